@@ -1,0 +1,105 @@
+/**
+ * @file sim.h
+ * @brief The coupled vehicle + road system and trajectory runs with samplers.
+ *
+ * A run integrates from t = 0 over `transient` excitation periods (discarded) and
+ * `record` periods (recorded), and streams what was asked for to sink callbacks:
+ *  - grid:    the state, x_r and body acceleration every T / samples_per_period;
+ *  - section: Poincare samples at t_k = (k + theta) T (stroboscopic);
+ *  - psp:     per recorded period k, max and min of x_s over [t_k, t_{k+1}),
+ *             from the dense output (extrema located where v_s = 0), not the samples.
+ * A sample at a stop time (hump edge) is the left limit, taken before the edge's jump:
+ * at t = 0 it is the initial state itself, before the first up-edge is applied.
+ * Recorded period index k runs 0 .. record-1; t is absolute time (s).
+ * The core does no I/O: results go to the sinks; a sink returning non-zero stops the
+ * run (HD_STOPPED for a positive value, HD_ESINK for a negative one).
+ */
+#ifndef HUMPDYN_SIM_H
+#define HUMPDYN_SIM_H
+
+#include <stddef.h>
+
+#include "humpdyn/road.h"
+#include "humpdyn/solver.h"
+#include "humpdyn/vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Vehicle and road together. */
+typedef struct hd_model {
+  hd_vehicle veh;
+  hd_road road;
+} hd_model;
+
+/** Validate and derive both; message naming the bad parameter in @p err. */
+int hd_model_init(hd_model *m, const hd_vehicle_params *vp, const hd_road_params *rp,
+                  char *err, size_t errlen);
+
+/** The paper's initial condition [-delta_s, 0, -delta_u, 0]. */
+void hd_model_initial_state(const hd_model *m, double x[4]);
+
+/** Set up a solver configuration's reference period to the model's excitation period. */
+void hd_model_solver_config(const hd_model *m, hd_solver_config *cfg);
+
+/** What a trajectory run computes. */
+typedef struct hd_run_spec {
+  long transient;         /**< excitation periods discarded (>= 0) */
+  long record;            /**< excitation periods recorded (>= 1) */
+  double theta;           /**< Poincare section phase in [0, 1) */
+  int samples_per_period; /**< grid samples per period (0: no grid) */
+  int grid_all;           /**< 1: grid over transient + record; 0: record window only */
+  int psp;                /**< 1: compute per-period peak-to-peak of x_s */
+} hd_run_spec;
+
+/** Defaults: transient 500, record 100, theta 0, 50 samples, record window, no psp. */
+void hd_run_spec_default(hd_run_spec *s);
+
+/** Sinks (any may be NULL). Return 0 to go on. */
+typedef struct hd_sinks {
+  void *ctx;
+  int (*grid)(void *ctx, double t, const double x[4], double xr, double a_s);
+  int (*section)(void *ctx, long k, double t, const double x[4]);
+  int (*psp)(void *ctx, long k, double t0, double xmin, double xmax);
+  /** Optional: every accepted step (for analyses that need the dense solution). */
+  int (*step)(void *ctx, const hd_step_info *s);
+} hd_sinks;
+
+/** Outcome of a run. */
+typedef struct hd_run_result {
+  int status;            /**< HD_OK, HD_EDIVERGED, ... */
+  double t_reached;      /**< s */
+  double x_final[4];     /**< state at t_reached (left limit) */
+  const char *why;       /**< static reason when diverged, else NULL */
+  hd_solver_stats stats;
+} hd_run_result;
+
+/**
+ * Run one trajectory from @p x0 at t = 0. The solver must have dimension 4; it is reset
+ * and its reference period set to the model's T. @return the run's status.
+ */
+int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
+                      const hd_run_spec *spec, const hd_sinks *sinks, hd_run_result *res);
+
+/**
+ * The coupled system as a generic hd_ode over [0, inf) with stops at every hump edge;
+ * for analyses that drive the solver themselves. @p ctx must point to caller storage of
+ * hd_model_ode_ctx; extra stops (e.g. section times) are not included.
+ */
+typedef struct hd_model_ode_ctx {
+  const hd_model *m;
+  long next_bp;      /**< index of the next pending road breakpoint */
+  double bp_t;       /**< its time */
+  double bp_jump;    /**< its jump */
+} hd_model_ode_ctx;
+void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode);
+
+/** Jacobian of the frozen-mode right-hand side, row-major 4x4 (d f_i / d x_j). */
+void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                         unsigned mode, double J[16]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

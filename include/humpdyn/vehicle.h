@@ -1,0 +1,155 @@
+/**
+ * @file vehicle.h
+ * @brief The nonlinear 2-DOF quarter-car of the paper (eqs. 2-8).
+ *
+ * State x = [x_s, v_s, x_u, v_u]: body displacement (m), body velocity (m/s),
+ * wheel displacement (m), wheel velocity (m/s), measured from the static
+ * equilibrium on flat road (x = 0 at rest).
+ *
+ *   y = x_s - x_u - delta_s,  w = v_s - v_u
+ *   F_ks = k1 y + k2 y^2 + k3 y^3            F_cs = c1 w + c2 w^2   (eq. 3, as printed)
+ *   z = x_u - x_r - delta_u
+ *   F_ku = 100^(n-1) ku sign(z) |z|^n        F_cu = c_u (v_u - xdot_r)
+ *   c_u = c3 if v_u - xdot_r >= 0 else c4    (eq. 4)
+ *   Ms xdd_s = -F_ks - F_cs - Ms g
+ *   Mu xdd_u =  F_ks + F_cs - F_ku - F_cu - Mu g                   (eq. 2 / 8)
+ *
+ * The vehicle knows nothing of humps beyond x_r and its rate.
+ */
+#ifndef HUMPDYN_VEHICLE_H
+#define HUMPDYN_VEHICLE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Physical parameters (SI). Defaults are the paper's. */
+typedef struct hd_vehicle_params {
+  double ms; /**< sprung (body) mass, kg (315) */
+  double mu; /**< unsprung (wheel) mass, kg (30) */
+  double k1; /**< linear suspension stiffness, N/m (12394) */
+  double k2; /**< quadratic suspension stiffness, N/m^2 (-73696) */
+  double k3; /**< cubic suspension stiffness, N/m^3 (3170400) */
+  double ku; /**< tire stiffness coefficient, N/m^n scaled by 100^(n-1) (187000) */
+  double c1; /**< linear suspension damping, N s/m (1385.4) */
+  double c2; /**< quadratic suspension damping, N s^2/m^2 (524.28) */
+  double c3; /**< tire damping when v_u - xdot_r >= 0, N s/m (8) */
+  double c4; /**< tire damping when v_u - xdot_r < 0, N s/m (5) */
+  double n;  /**< tire force exponent, dimensionless (1.2) */
+  double g;  /**< gravitational acceleration, m/s^2 (9.81) */
+  int symmetric_damper; /**< 0: F_cs = c1 w + c2 w^2 (paper); 1: c1 w + c2 w|w| */
+  int tire_liftoff;     /**< 0: tire pulls in tension when z > 0 (paper); 1: no tire force then */
+} hd_vehicle_params;
+
+/** Vehicle with derived quantities; fill with hd_vehicle_init(). */
+typedef struct hd_vehicle {
+  hd_vehicle_params p;
+  double delta_s; /**< static suspension deflection, m (eq. 5/7) */
+  double delta_u; /**< static tire deflection, m (eq. 6) */
+  double kt;      /**< 100^(n-1) ku, N/m^n */
+  double w_min;   /**< damper stays dissipative for w > w_min, m/s (-c1/c2; -inf if c2<=0 or symmetric) */
+  double w_max;   /**< ... and w < w_max, m/s (c1/|c2| if c2<0, else +inf) */
+  double x_bound; /**< |x_s|,|x_u| beyond this (plus the road height) is outside the model, m */
+} hd_vehicle;
+
+/** Instantaneous forces (N) at a state. */
+typedef struct hd_forces {
+  double fks, fcs, fku, fcu;
+} hd_forces;
+
+/** Guard (switching function) indices: the vector field has a kink where one changes sign. */
+enum {
+  HD_GUARD_TIRE_DAMPER = 0, /**< g = v_u - xdot_r: c_u switches between c3 and c4 */
+  HD_GUARD_TIRE_SPRING = 1, /**< g = -z = -(x_u - x_r - delta_u): |z|^n and sign(z) */
+  HD_GUARD_BODY_DAMPER = 2, /**< g = w (only with symmetric_damper: w|w|) */
+  HD_VEHICLE_MAX_GUARDS = 3
+};
+
+/** Fill @p p with the paper's parameters. */
+void hd_vehicle_params_default(hd_vehicle_params *p);
+
+/**
+ * Validate @p p and compute the derived quantities into @p v.
+ * @param err     buffer for a one-line message naming the offending parameter and its
+ *                allowed range (may be NULL); @p errlen its size.
+ * @return HD_OK; HD_EINVAL for a non-finite, non-positive or out-of-range parameter;
+ *         HD_EROOTS when the static suspension equation has no positive root or the
+ *         spring characteristic is not monotone (the spring would snap through).
+ */
+int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t errlen);
+
+/**
+ * Static suspension deflection from the closed form of eq. (7), corrected.
+ * The printed eq. (7) has two typos (inside U2 the term is k1^2 k2^2, not k1^2 k2^3;
+ * the numerator of the second term is 6 k1 k3 - 2 k2^2, not 6 k1 k2 - 2 k2^2); as printed
+ * it gives 0.136 m, which does not satisfy eq. (5). Corrected it gives 0.0800438 m.
+ * Valid when the cubic has one real root (U2's radicand >= 0).
+ * @return HD_OK or HD_EROOTS.
+ */
+int hd_static_deflection_closed(const hd_vehicle_params *p, double *delta_s);
+
+/**
+ * Solve Ms g = k1 d - k2 d^2 + k3 d^3 by safeguarded Newton from @p guess (m).
+ * @return HD_OK or HD_EROOTS when it fails to converge to a positive root.
+ */
+int hd_static_deflection_newton(const hd_vehicle_params *p, double guess, double *delta_s);
+
+/** Static tire deflection of eq. (6), m. */
+double hd_static_deflection_tire(const hd_vehicle_params *p);
+
+/**
+ * Guard values at a state, for road height @p xr (m) and rate @p xr_rate (m/s).
+ * @p g receives hd_vehicle_nguards() values.
+ */
+void hd_vehicle_guards(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                       double *g);
+
+/** Number of guards in use (2, or 3 with the symmetric damper). */
+size_t hd_vehicle_nguards(const hd_vehicle *v);
+
+/** Mode bits from the guards: bit i set iff guard i < 0 (bit 0: c_u = c4; bit 1: tension). */
+unsigned hd_vehicle_mode(const hd_vehicle *v, const double x[4], double xr, double xr_rate);
+
+/**
+ * Forces in a frozen @p mode (the smooth extension of that branch), N.
+ * With mode = hd_vehicle_mode(...) these are the forces of eq. (3).
+ */
+void hd_vehicle_forces(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                       unsigned mode, hd_forces *f);
+
+/** Right-hand side of eq. (8) in a frozen @p mode: f = dx/dt. */
+void hd_vehicle_rhs(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                    unsigned mode, double f[4]);
+
+/** Body acceleration xdd_s at a state (true mode), m/s^2. */
+double hd_vehicle_body_accel(const hd_vehicle *v, const double x[4], double xr, double xr_rate);
+
+/**
+ * Velocity jump of the wheel when the road height jumps by @p dxr (m) under the
+ * `impulse` road-rate treatment: Mu dv_u = c_u dxr with c_u = c4 for dxr > 0
+ * (v_u - xdot_r -> -inf) and c3 for dxr < 0. Returns dv_u, m/s.
+ */
+double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr);
+
+/**
+ * Whether the state is inside the model's meaningful region: finite, |x_s|, |x_u| <=
+ * x_bound + @p road_height, and the damper dissipative (w_min < w < w_max).
+ * @param why  if not NULL and the state is invalid, receives a static reason string.
+ * @return 1 if valid, 0 if not.
+ */
+int hd_vehicle_state_valid(const hd_vehicle *v, const double x[4], double road_height,
+                           const char **why);
+
+/**
+ * Mechanical energy (J) relative to the flat-road equilibrium with road height @p xr:
+ * kinetic + suspension and tire spring potentials + gravity.
+ * (Used for the work-energy balance check.)
+ */
+double hd_vehicle_energy(const hd_vehicle *v, const double x[4], double xr);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
