@@ -90,10 +90,21 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
 typedef struct hd_model_ode_ctx {
   const hd_model *m;
   long next_bp;      /**< index of the next pending road breakpoint */
-  double bp_t;       /**< its time */
-  double bp_jump;    /**< its jump */
+  double bp_t;       /**< its time, s */
+  double bp_jump;    /**< its jump of x_r, m */
+  double xr;         /**< x_r on the current piece, m */
+  double xr_rate;    /**< its rate, m/s */
+  const char *why;   /**< reason of the last validity failure */
 } hd_model_ode_ctx;
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode);
+
+/**
+ * Apply the road breakpoint pending in @p ctx at its time to the state @p x in place
+ * (x_r jumps; with the impulse treatment v_u jumps by hd_vehicle_impulse_dv) and
+ * advance to the next one. Used by hd_model_ode's at_stop and by analyses that need
+ * the jump's effect on tangent vectors.
+ */
+void hd_model_apply_breakpoint(hd_model_ode_ctx *ctx, double *x);
 
 /** Jacobian of the frozen-mode right-hand side, row-major 4x4 (d f_i / d x_j). */
 void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, double xr_rate,

@@ -1,0 +1,351 @@
+/**
+ * @file io.h
+ * @brief The io layer of humpdyn: settings (INI, --set, defaults), road derivation,
+ *        atomic output files, CSV, JSON summaries and figures.
+ *
+ * Everything here uses only the public library headers; all file and text I/O of the
+ * project lives in this layer or in cli/. Nothing here keeps state in globals: every
+ * function works on caller storage and is safe to call from several threads on
+ * distinct objects.
+ *
+ * Settings: one table of keys (hd_settings_keys()) drives the INI parser, the
+ * `--set SECTION.KEY=VALUE` overrides, the help texts and the JSON dump, so that a key
+ * is named, typed, range-checked and documented in exactly one place. Sections and keys:
+ *
+ *   [vehicle] ms mu k1 k2 k3 ku c1 c2 c3 c4 n g symmetric_damper tire_liftoff   (SI)
+ *   [road]    height_mm width_mm gap_mm duty_pct keep xr_rate
+ *   [solver]  method rtol atol steps_per_period
+ *   [run]     speed_kmh transient record phase samples_per_period threads
+ *
+ * Precedence: defaults < config file < --set < explicit options; each key remembers the
+ * source (hd_source) that set it last, which decides road conflicts (see
+ * hd_settings_resolve()).
+ *
+ * Error messages are written into a caller buffer as one line without a trailing
+ * newline and without the "humpdyn: error: " prefix, e.g.
+ *   "--height: 'abc' is not a number"
+ *   "cfg.ini:3: [vehicle] ms = -3: must be > 0 kg"
+ *   "--duty 120: must be in (0, 100) percent"
+ */
+#ifndef HUMPDYN_IO_H
+#define HUMPDYN_IO_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "humpdyn/road.h"
+#include "humpdyn/sim.h"
+#include "humpdyn/solver.h"
+#include "humpdyn/vehicle.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------------------ */
+/* Settings                                                                              */
+/* ------------------------------------------------------------------------------------ */
+
+/** Where a setting's value came from, in increasing precedence. */
+typedef enum hd_source {
+  HD_SRC_DEFAULT = 0, /**< built-in (or the command's) default */
+  HD_SRC_CONFIG = 1,  /**< a --config INI file */
+  HD_SRC_SET = 2,     /**< a --set SECTION.KEY=VALUE override */
+  HD_SRC_OPTION = 3   /**< an explicit command-line option (--width, ...) */
+} hd_source;
+
+/** What `--duty` keeps fixed. */
+typedef enum hd_keep {
+  HD_KEEP_WIDTH = 0, /**< S kept, S0 = S/phi - S */
+  HD_KEEP_PERIOD = 1 /**< L = S + S0 kept, S = phi L, S0 = L - S */
+} hd_keep;
+
+/** Integrators by index (names: "rk4", "dopri5", "dop853"). */
+typedef enum hd_method {
+  HD_METHOD_RK4 = 0,
+  HD_METHOD_DOPRI5 = 1,
+  HD_METHOD_DOP853 = 2
+} hd_method;
+
+/** Bits of hd_road_user.derived: which road quantities were computed, not given. */
+enum {
+  HD_DERIVED_WIDTH = 1u << 0, /**< S from phi and S0 (or from phi L) */
+  HD_DERIVED_GAP = 1u << 1,   /**< S0 from S and phi (or L - S) */
+  HD_DERIVED_DUTY = 1u << 2   /**< phi from S and S0 (no --duty given) */
+};
+
+/** The road and speed as the user sees them (mm, percent, km/h). */
+typedef struct hd_road_user {
+  double height_mm; /**< H, mm, in (0, 200] (5) */
+  double width_mm;  /**< S, mm, in (0, 100000] (500) */
+  double gap_mm;    /**< S0, mm, in (0, 100000] (500) */
+  double duty_pct;  /**< phi, percent, in (0, 100); from S and S0 unless given (50) */
+  int keep;         /**< hd_keep: what --duty keeps fixed (width) */
+  int xr_rate;      /**< hd_xr_rate: road-rate treatment (impulse) */
+  unsigned derived; /**< HD_DERIVED_* bits, set by hd_settings_resolve() */
+} hd_road_user;
+
+/** Solver choices as given. */
+typedef struct hd_solver_user {
+  int method;            /**< hd_method (dop853) */
+  double rtol;           /**< relative tolerance, in [1e-14, 1e-2] (1e-10) */
+  double atol;           /**< absolute tolerance, in [1e-16, 1] (1e-12) */
+  long steps_per_period; /**< rk4 steps per excitation period, in [4, 1e6] (200) */
+} hd_solver_user;
+
+/** What a run does. */
+typedef struct hd_run_user {
+  double speed_kmh;        /**< V, km/h, in (0, 400] (50) */
+  long transient;          /**< excitation periods discarded, in [0, 1e7] (500) */
+  long record;             /**< excitation periods recorded, in [1, 1e7] (100) */
+  double phase;            /**< Poincare section phase theta in [0, 1) (0) */
+  long samples_per_period; /**< grid samples per period, in [1, 1e5] (50) */
+  long threads;            /**< worker threads, in [1, 1024] (the caller sets all cores) */
+} hd_run_user;
+
+/** Upper bound on the number of keys in the table (checked at compile time). */
+#define HD_SETTINGS_MAX_KEYS 40
+
+/** Everything one run needs. Fill with hd_settings_default(); no globals anywhere. */
+typedef struct hd_settings {
+  hd_vehicle_params vehicle; /**< [vehicle], SI */
+  hd_road_user road;         /**< [road] */
+  hd_solver_user solver;     /**< [solver] */
+  hd_run_user run;           /**< [run] */
+  unsigned char source[HD_SETTINGS_MAX_KEYS]; /**< hd_source of each key, table order */
+  int quiet;                 /**< 1: no progress output */
+  const char *out_path;      /**< CSV output; NULL or "-": stdout (not owned) */
+  const char *json_path;     /**< JSON summary; NULL: none (not owned) */
+  const char *plot_path;     /**< figure; NULL: none (not owned) */
+} hd_settings;
+
+/** Value type of a key. */
+typedef enum hd_key_type {
+  HD_KEY_DOUBLE = 0, /**< double, finite, range-checked */
+  HD_KEY_LONG = 1,   /**< long integer (decimal or an integral "1e6"), range-checked */
+  HD_KEY_BOOL = 2,   /**< int 0/1: 0 1 true false yes no on off */
+  HD_KEY_ENUM = 3    /**< int index into choices */
+} hd_key_type;
+
+/** One settings key: the single place where it is named, typed, bounded, documented. */
+typedef struct hd_key {
+  const char *section;         /**< "vehicle", "road", "solver", "run" */
+  const char *name;            /**< key inside the section */
+  hd_key_type type;
+  size_t offset;               /**< of the value inside hd_settings */
+  double min, max;             /**< range (-HUGE_VAL / HUGE_VAL: unbounded) */
+  int min_open, max_open;      /**< 1: bound excluded */
+  const char *const *choices;  /**< HD_KEY_ENUM: NULL-terminated names */
+  const char *unit;            /**< unit for messages and help ("" if none) */
+  const char *help;            /**< one-line description */
+} hd_key;
+
+/** The key table and its length. */
+const hd_key *hd_settings_keys(size_t *n);
+
+/** Key by section and name, or NULL. */
+const hd_key *hd_settings_find_key(const char *section, const char *name);
+
+/** Index of @p k in the table (for hd_settings.source). */
+size_t hd_settings_key_index(const hd_key *k);
+
+/** Defaults: the paper's vehicle and road, 50 km/h, dop853, 500 + 100 periods, 1 thread. */
+void hd_settings_default(hd_settings *s);
+
+/**
+ * Parse @p value for key @p k and store it with source @p src.
+ * @param label  how to name the origin in messages: for HD_SRC_OPTION the option
+ *               ("--duty"); for HD_SRC_CONFIG a prefix such as "cfg.ini:3" (or NULL);
+ *               ignored for HD_SRC_SET and HD_SRC_DEFAULT.
+ * @return HD_OK, or HD_EINVAL with a message in @p err (value not parsable, NaN/inf,
+ *         out of range, not a choice). On error the setting is unchanged.
+ */
+int hd_settings_set(hd_settings *s, const hd_key *k, const char *value, hd_source src,
+                    const char *label, char *err, size_t errlen);
+
+/**
+ * Apply one `SECTION.KEY=VALUE` override (the argument of --set).
+ * @return HD_OK or HD_EINVAL (bad syntax, unknown section or key, bad value).
+ */
+int hd_settings_apply_set(hd_settings *s, const char *assignment, char *err, size_t errlen);
+
+/**
+ * Read an INI file (sections [vehicle] [road] [solver] [run]) into @p s with source
+ * HD_SRC_CONFIG. Stops at the first problem.
+ * @return HD_OK; HD_EIO if the file cannot be opened or read (message names it);
+ *         HD_EINVAL for a syntax error (with the line number), an unknown section or
+ *         key, or a bad value (with the line number).
+ */
+int hd_settings_load_ini(hd_settings *s, const char *path, char *err, size_t errlen);
+
+/**
+ * Format the current value of key @p k into @p buf ("%.17g" for doubles, the name for
+ * enums, "true"/"false" for booleans). Returns @p buf.
+ */
+char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_t len);
+
+/** Short text of the allowed range of @p k, e.g. "> 0 kg", "in (0, 100) percent". */
+char *hd_key_range_text(const hd_key *k, char *buf, size_t len);
+
+/** Names of hd_method, hd_keep, hd_xr_rate values (NULL-terminated lists). */
+extern const char *const hd_method_names[];
+extern const char *const hd_keep_names[];
+extern const char *const hd_xr_rate_names[];
+
+/**
+ * Derive the road (SPEC §2): with no duty given, phi = S / (S + S0). With a duty
+ * given, the width and gap that were given at the same or a higher precedence than
+ * the duty count as explicit, and:
+ *   - S and S0 explicit: they must agree with phi (relative 1e-9), else an error;
+ *   - only S explicit: S0 = S/phi - S;   only S0 explicit: S = phi S0 / (1 - phi);
+ *   - neither: keep width: S0 = S/phi - S; keep period: L = S + S0, S = phi L, S0 = L - S.
+ * A width or gap given below the duty's precedence is overridden (derived). Derived
+ * values must be in their keys' ranges. Writes the final S, S0, phi back into
+ * s->road and sets s->road.derived. Call once, after all inputs are applied.
+ * @return HD_OK or HD_EINVAL with a message naming the conflicting inputs.
+ */
+int hd_settings_resolve(hd_settings *s, char *err, size_t errlen);
+
+/** Text of the derived bits: "duty", "gap", "width", "width+gap" (static). */
+const char *hd_derived_text(unsigned derived);
+
+/**
+ * Convert resolved settings to library parameters (SI). Any output may be NULL.
+ * @p sc gets the method, tolerances and steps (its ref_period is left at the library
+ * default; hd_trajectory_run sets it). @p rs gets transient, record, theta,
+ * samples_per_period; grid_all = 0 and psp = 0 (the caller decides).
+ */
+void hd_settings_to_params(const hd_settings *s, hd_vehicle_params *vp, hd_road_params *rp,
+                           hd_solver_config *sc, hd_run_spec *rs);
+
+/* ------------------------------------------------------------------------------------ */
+/* Atomic output files                                                                   */
+/* ------------------------------------------------------------------------------------ */
+
+/**
+ * An output file written under a temporary name `<path>.tmp.<pid>` in the same
+ * directory and renamed onto @p path only on success, so that a failed or interrupted
+ * run leaves no half-written file. Path NULL or "-" writes to stdout directly.
+ */
+typedef struct hd_outfile {
+  FILE *fp;       /**< where to write */
+  char *path;     /**< final path (owned), NULL for stdout */
+  char *tmp;      /**< temporary path (owned), NULL for stdout */
+  int is_stdout;  /**< 1 when writing to stdout */
+} hd_outfile;
+
+/**
+ * Create the temporary file (exclusively, mode 0666 & ~umask). @p what names the option
+ * in messages ("--out"). @return HD_OK or HD_EIO / HD_ENOMEM with a message.
+ */
+int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err,
+                    size_t errlen);
+
+/**
+ * Flush, fsync, close and rename onto the final path (stdout: flush only).
+ * On any failure the temporary is removed. @return HD_OK or HD_EIO with a message.
+ */
+int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen);
+
+/** Close and unlink the temporary (stdout: flush only). Safe to call twice. */
+void hd_outfile_abort(hd_outfile *f);
+
+/* ------------------------------------------------------------------------------------ */
+/* CSV                                                                                   */
+/* ------------------------------------------------------------------------------------ */
+
+/** Write the header line `c0,c1,...`. @return HD_OK or HD_EIO. */
+int hd_csv_header(FILE *fp, const char *const *cols, size_t n);
+
+/**
+ * Write one row of doubles with "%.17g" (round-trip exact).
+ * @return HD_OK, HD_EINVAL if a value is not finite (nothing written: the CSV never
+ *         holds NaN or inf), HD_EIO on a write error.
+ */
+int hd_csv_row(FILE *fp, const double *v, size_t n);
+
+/** Write a `key,value` row with a double value ("%.17g"). Non-finite: HD_EINVAL. */
+int hd_csv_kv_double(FILE *fp, const char *key, double v);
+
+/** Write a `key,value` row with a text value (quoted if it holds , " or newline). */
+int hd_csv_kv_text(FILE *fp, const char *key, const char *v);
+
+/* ------------------------------------------------------------------------------------ */
+/* JSON summary                                                                          */
+/* ------------------------------------------------------------------------------------ */
+
+/** A JSON summary under construction (opaque; jansson inside). */
+typedef struct hd_summary hd_summary;
+
+/**
+ * Start a summary: program, version, command, all parameters (from the key table),
+ * the road in SI, the derived quantities of @p m (f, T, phi, L, delta_s, delta_u) and
+ * the solver settings. @p m may be NULL (no derived section). Returns NULL on ENOMEM.
+ */
+hd_summary *hd_summary_alloc(const char *command, const hd_settings *s, const hd_model *m);
+
+/** Free; NULL is a no-op. */
+void hd_summary_free(hd_summary *j);
+
+/** Record a run's outcome: status, t reached, final state and solver statistics. */
+int hd_summary_set_run(hd_summary *j, const hd_run_result *res);
+
+/** Add results.<key> = number (non-finite values become null). */
+int hd_summary_result_double(hd_summary *j, const char *key, double v);
+/** Add results.<key> = integer. */
+int hd_summary_result_long(hd_summary *j, const char *key, long v);
+/** Add results.<key> = string. */
+int hd_summary_result_text(hd_summary *j, const char *key, const char *v);
+
+/** Write atomically to @p path ("-": stdout). @return HD_OK or HD_EIO with a message. */
+int hd_summary_write(const hd_summary *j, const char *path, char *err, size_t errlen);
+
+/* ------------------------------------------------------------------------------------ */
+/* Figures (PLplot)                                                                      */
+/* ------------------------------------------------------------------------------------ */
+
+/**
+ * A bounded series of (x, y) points for a figure. When it holds @c cap points it drops
+ * every other one and keeps only every 2nd following point, and so on: memory stays
+ * bounded whatever the run length, and the figure keeps an even coverage.
+ */
+typedef struct hd_series {
+  double *x, *y;
+  size_t n, cap;
+  size_t stride; /**< keep one point of every @c stride pushed */
+  size_t skip;   /**< pushes since the last kept point */
+} hd_series;
+
+/** Allocate room for @p cap points (cap >= 2). @return HD_OK or HD_ENOMEM. */
+int hd_series_init(hd_series *s, size_t cap);
+/** Add a point. */
+void hd_series_push(hd_series *s, double x, double y);
+/** Release; safe on a zeroed or freed series. */
+void hd_series_free(hd_series *s);
+
+/** How a series is drawn. */
+typedef enum hd_plot_style { HD_PLOT_LINE = 0, HD_PLOT_POINTS = 1 } hd_plot_style;
+
+/** One figure: a single x-y panel. */
+typedef struct hd_figure {
+  const char *title;
+  const char *xlabel;
+  const char *ylabel;
+  hd_plot_style style;
+  const hd_series *series;
+} hd_figure;
+
+/** 1 if @p path ends in .png, .svg or .pdf (case-insensitive), else 0. */
+int hd_plot_format_ok(const char *path);
+
+/**
+ * Draw @p fig into @p path; the device follows the extension (.png pngcairo, .svg
+ * svgcairo, .pdf pdfcairo). Written atomically (temporary name, then rename).
+ * @return HD_OK, HD_EINVAL (unknown extension, empty series), HD_EIO.
+ */
+int hd_plot_write(const hd_figure *fig, const char *path, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

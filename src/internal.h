@@ -1,0 +1,19 @@
+/* internal.h - helpers shared inside the library (not installed). */
+#ifndef HUMPDYN_INTERNAL_H
+#define HUMPDYN_INTERNAL_H
+
+#include <stdarg.h>
+#include <stddef.h>
+
+/* The one funnel for error messages: formats into the caller's buffer (may be NULL)
+ * and returns @p status, so that `return hd_fail(err, len, HD_EINVAL, ...)` reads well. */
+int hd_fail(char *err, size_t errlen, int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* 1 if x is finite. */
+static inline int hd_isfinite(double x) { return x - x == 0.0; }
+
+#endif

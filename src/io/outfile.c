@@ -1,0 +1,111 @@
+/*
+ * outfile.c - atomic output files.
+ *
+ * The data goes to `<path>.tmp.<pid>` in the same directory (so rename(2) stays inside
+ * one file system and is atomic), is flushed and fsync'ed, and only then renamed onto
+ * the final name. A failed or aborted run unlinks the temporary: no half-written file
+ * is ever left under the final name. "-" (or no path) writes straight to stdout.
+ */
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 200809L
+#endif
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "humpdyn/io.h"
+#include "humpdyn/status.h"
+
+static char *dup_text(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+static int open_stdout(hd_outfile *f) {
+  f->fp = stdout;
+  f->is_stdout = 1;
+  return HD_OK;
+}
+
+int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err,
+                    size_t errlen) {
+  size_t n;
+  int fd;
+  memset(f, 0, sizeof *f);
+  if (!path || strcmp(path, "-") == 0) return open_stdout(f);
+  n = strlen(path) + 32;
+  f->path = dup_text(path);
+  f->tmp = malloc(n);
+  if (!f->path || !f->tmp) {
+    hd_outfile_abort(f);
+    if (err) snprintf(err, errlen, "%s %s: out of memory", what, path);
+    return HD_ENOMEM;
+  }
+  snprintf(f->tmp, n, "%s.tmp.%ld", path, (long)getpid());
+  fd = open(f->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+  if (fd >= 0) f->fp = fdopen(fd, "w");
+  if (fd < 0 || !f->fp) {
+    int e = errno;
+    if (fd >= 0) {
+      close(fd);
+      unlink(f->tmp);
+    }
+    free(f->tmp);
+    f->tmp = NULL;
+    free(f->path);
+    f->path = NULL;
+    if (err) snprintf(err, errlen, "%s %s: cannot create: %s", what, path, strerror(e));
+    return HD_EIO;
+  }
+  return HD_OK;
+}
+
+static void release(hd_outfile *f) {
+  free(f->path);
+  free(f->tmp);
+  f->path = f->tmp = NULL;
+  f->fp = NULL;
+}
+
+int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen) {
+  int e = 0;
+  errno = 0;
+  if (f->is_stdout) {
+    if (fflush(f->fp) != 0 || ferror(f->fp)) {
+      if (err) snprintf(err, errlen, "%s: writing to stdout failed: %s", what, strerror(errno));
+      return HD_EIO;
+    }
+    return HD_OK;
+  }
+  if (!f->fp) return HD_EIO;
+  if (fflush(f->fp) != 0 || ferror(f->fp) || fsync(fileno(f->fp)) != 0) e = errno ? errno : EIO;
+  if (fclose(f->fp) != 0 && !e) e = errno ? errno : EIO;
+  f->fp = NULL;
+  if (!e && rename(f->tmp, f->path) != 0) e = errno;
+  if (e) {
+    unlink(f->tmp);
+    if (err) snprintf(err, errlen, "%s %s: write failed: %s", what, f->path, strerror(e));
+    release(f);
+    return HD_EIO;
+  }
+  release(f);
+  return HD_OK;
+}
+
+void hd_outfile_abort(hd_outfile *f) {
+  if (f->is_stdout) {
+    if (f->fp) fflush(f->fp);
+    f->fp = NULL;
+    return;
+  }
+  if (f->fp) fclose(f->fp);
+  if (f->tmp) unlink(f->tmp);
+  release(f);
+}

@@ -1,0 +1,320 @@
+/*
+ * settings.c - the settings key table, defaults, strict value parsing and formatting.
+ *
+ * One table (keys[] below) names, types, bounds and documents every key; the INI
+ * reader (settings_ini.c), --set, the help texts of the CLI and the JSON dump
+ * (summary.c) all walk it. Parsing is strict: strtod/strtol must consume the whole
+ * string, NaN and infinities are refused, and every key has its range (SPEC §1-3).
+ */
+#include "humpdyn/io.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "humpdyn/status.h"
+
+const char *const hd_method_names[] = {"rk4", "dopri5", "dop853", NULL};
+const char *const hd_keep_names[] = {"width", "period", NULL};
+const char *const hd_xr_rate_names[] = {"impulse", "ignore", NULL};
+
+#define OFF(field) offsetof(hd_settings, field)
+#define NOLO (-HUGE_VAL)
+#define NOHI HUGE_VAL
+
+/* section, name, type, offset, min, max, min_open, max_open, choices, unit, help */
+static const hd_key keys[] = {
+    {"vehicle", "ms", HD_KEY_DOUBLE, OFF(vehicle.ms), 0, NOHI, 1, 0, NULL, "kg",
+     "sprung (body) mass"},
+    {"vehicle", "mu", HD_KEY_DOUBLE, OFF(vehicle.mu), 0, NOHI, 1, 0, NULL, "kg",
+     "unsprung (wheel) mass"},
+    {"vehicle", "k1", HD_KEY_DOUBLE, OFF(vehicle.k1), 0, NOHI, 1, 0, NULL, "N/m",
+     "linear suspension stiffness"},
+    {"vehicle", "k2", HD_KEY_DOUBLE, OFF(vehicle.k2), NOLO, NOHI, 0, 0, NULL, "N/m^2",
+     "quadratic suspension stiffness"},
+    {"vehicle", "k3", HD_KEY_DOUBLE, OFF(vehicle.k3), NOLO, NOHI, 0, 0, NULL, "N/m^3",
+     "cubic suspension stiffness"},
+    {"vehicle", "ku", HD_KEY_DOUBLE, OFF(vehicle.ku), 0, NOHI, 1, 0, NULL, "N/m^n",
+     "tire stiffness coefficient (scaled by 100^(n-1))"},
+    {"vehicle", "c1", HD_KEY_DOUBLE, OFF(vehicle.c1), 0, NOHI, 0, 0, NULL, "N s/m",
+     "linear suspension damping"},
+    {"vehicle", "c2", HD_KEY_DOUBLE, OFF(vehicle.c2), NOLO, NOHI, 0, 0, NULL, "N s^2/m^2",
+     "quadratic suspension damping"},
+    {"vehicle", "c3", HD_KEY_DOUBLE, OFF(vehicle.c3), 0, NOHI, 0, 0, NULL, "N s/m",
+     "tire damping when v_u - xdot_r >= 0"},
+    {"vehicle", "c4", HD_KEY_DOUBLE, OFF(vehicle.c4), 0, NOHI, 0, 0, NULL, "N s/m",
+     "tire damping when v_u - xdot_r < 0"},
+    {"vehicle", "n", HD_KEY_DOUBLE, OFF(vehicle.n), 1, 3, 0, 0, NULL, "",
+     "tire force exponent"},
+    {"vehicle", "g", HD_KEY_DOUBLE, OFF(vehicle.g), 0, NOHI, 1, 0, NULL, "m/s^2",
+     "gravitational acceleration"},
+    {"vehicle", "symmetric_damper", HD_KEY_BOOL, OFF(vehicle.symmetric_damper), 0, 1, 0, 0,
+     NULL, "", "damper c1 w + c2 w|w| instead of the paper's c1 w + c2 w^2"},
+    {"vehicle", "tire_liftoff", HD_KEY_BOOL, OFF(vehicle.tire_liftoff), 0, 1, 0, 0, NULL, "",
+     "no tire force when the tire leaves the road"},
+    {"road", "height_mm", HD_KEY_DOUBLE, OFF(road.height_mm), 0, 200, 1, 0, NULL, "mm",
+     "hump height H"},
+    {"road", "width_mm", HD_KEY_DOUBLE, OFF(road.width_mm), 0, 100000, 1, 0, NULL, "mm",
+     "hump width S"},
+    {"road", "gap_mm", HD_KEY_DOUBLE, OFF(road.gap_mm), 0, 100000, 1, 0, NULL, "mm",
+     "gap S0 between humps"},
+    {"road", "duty_pct", HD_KEY_DOUBLE, OFF(road.duty_pct), 0, 100, 1, 1, NULL, "percent",
+     "duty cycle phi = S/(S+S0)"},
+    {"road", "keep", HD_KEY_ENUM, OFF(road.keep), 0, 0, 0, 0, hd_keep_names, "",
+     "what the duty keeps fixed (S, or S+S0)"},
+    {"road", "xr_rate", HD_KEY_ENUM, OFF(road.xr_rate), 0, 0, 0, 0, hd_xr_rate_names, "",
+     "road-rate treatment at hump edges"},
+    {"solver", "method", HD_KEY_ENUM, OFF(solver.method), 0, 0, 0, 0, hd_method_names, "",
+     "integrator"},
+    {"solver", "rtol", HD_KEY_DOUBLE, OFF(solver.rtol), 1e-14, 1e-2, 0, 0, NULL, "",
+     "relative tolerance (adaptive methods)"},
+    {"solver", "atol", HD_KEY_DOUBLE, OFF(solver.atol), 1e-16, 1, 0, 0, NULL, "",
+     "absolute tolerance (adaptive methods)"},
+    {"solver", "steps_per_period", HD_KEY_LONG, OFF(solver.steps_per_period), 4, 1e6, 0, 0,
+     NULL, "", "fixed steps per excitation period (rk4)"},
+    {"run", "speed_kmh", HD_KEY_DOUBLE, OFF(run.speed_kmh), 0, 400, 1, 0, NULL, "km/h",
+     "vehicle speed"},
+    {"run", "transient", HD_KEY_LONG, OFF(run.transient), 0, 1e7, 0, 0, NULL, "periods",
+     "excitation periods discarded"},
+    {"run", "record", HD_KEY_LONG, OFF(run.record), 1, 1e7, 0, 0, NULL, "periods",
+     "excitation periods recorded"},
+    {"run", "phase", HD_KEY_DOUBLE, OFF(run.phase), 0, 1, 0, 1, NULL, "",
+     "Poincare section phase theta"},
+    {"run", "samples_per_period", HD_KEY_LONG, OFF(run.samples_per_period), 1, 1e5, 0, 0,
+     NULL, "", "output samples per excitation period"},
+    {"run", "threads", HD_KEY_LONG, OFF(run.threads), 1, 1024, 0, 0, NULL, "",
+     "worker threads"},
+};
+
+#define NKEYS (sizeof keys / sizeof keys[0])
+_Static_assert(sizeof keys / sizeof keys[0] <= HD_SETTINGS_MAX_KEYS,
+               "raise HD_SETTINGS_MAX_KEYS");
+
+const hd_key *hd_settings_keys(size_t *n) {
+  if (n) *n = NKEYS;
+  return keys;
+}
+
+const hd_key *hd_settings_find_key(const char *section, const char *name) {
+  for (size_t i = 0; i < NKEYS; i++)
+    if (strcmp(keys[i].section, section) == 0 && strcmp(keys[i].name, name) == 0)
+      return &keys[i];
+  return NULL;
+}
+
+size_t hd_settings_key_index(const hd_key *k) { return (size_t)(k - keys); }
+
+void hd_settings_default(hd_settings *s) {
+  memset(s, 0, sizeof *s);
+  hd_vehicle_params_default(&s->vehicle);
+  s->road.height_mm = 5;
+  s->road.width_mm = 500;
+  s->road.gap_mm = 500;
+  s->road.duty_pct = 50;
+  s->road.keep = HD_KEEP_WIDTH;
+  s->road.xr_rate = HD_XR_IMPULSE;
+  s->solver.method = HD_METHOD_DOP853;
+  s->solver.rtol = 1e-10;
+  s->solver.atol = 1e-12;
+  s->solver.steps_per_period = 200;
+  s->run.speed_kmh = 50;
+  s->run.transient = 500;
+  s->run.record = 100;
+  s->run.phase = 0;
+  s->run.samples_per_period = 50;
+  s->run.threads = 1;
+}
+
+/* ---- message subjects ------------------------------------------------------------- */
+
+/* "SUBJECT" of a message, with the offending value when with_value is set:
+ *   option: "--duty 120" / "--duty";  config: "f.ini:3: [road] duty_pct = 120";
+ *   set:    "--set road.duty_pct=120" (always with the value). */
+static void subject(char *buf, size_t len, const hd_key *k, const char *value, hd_source src,
+                    const char *label, int with_value) {
+  if (src == HD_SRC_OPTION && label) {
+    if (with_value)
+      snprintf(buf, len, "%s %s", label, value);
+    else
+      snprintf(buf, len, "%s", label);
+  } else if (src == HD_SRC_SET) {
+    snprintf(buf, len, "--set %s.%s=%s", k->section, k->name, value);
+  } else {
+    snprintf(buf, len, "%s%s[%s] %s%s%s", label ? label : "", label ? ": " : "", k->section,
+             k->name, with_value ? " = " : "", with_value ? value : "");
+  }
+}
+
+static void fmt_bound(char *buf, size_t len, double v) {
+  if (v == floor(v) && fabs(v) < 1e15)
+    snprintf(buf, len, "%.0f", v);
+  else
+    snprintf(buf, len, "%g", v);
+}
+
+char *hd_key_range_text(const hd_key *k, char *buf, size_t len) {
+  char lo[32], hi[32];
+  const char *sp = k->unit[0] ? " " : "";
+  if (k->type == HD_KEY_ENUM || k->type == HD_KEY_BOOL) {
+    const char *const *c = k->type == HD_KEY_BOOL ? NULL : k->choices;
+    size_t used = 0;
+    buf[0] = '\0';
+    if (!c) {
+      snprintf(buf, len, "one of true, false (1, 0, yes, no, on, off)");
+      return buf;
+    }
+    used += (size_t)snprintf(buf, len, "one of ");
+    for (size_t i = 0; c[i] && used < len; i++)
+      used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? ", " : "", c[i]);
+    return buf;
+  }
+  fmt_bound(lo, sizeof lo, k->min);
+  fmt_bound(hi, sizeof hi, k->max);
+  if (isinf(k->min) && isinf(k->max))
+    snprintf(buf, len, "finite%s%s", sp, k->unit);
+  else if (isinf(k->max))
+    snprintf(buf, len, "%s %s%s%s", k->min_open ? ">" : ">=", lo, sp, k->unit);
+  else if (isinf(k->min))
+    snprintf(buf, len, "%s %s%s%s", k->max_open ? "<" : "<=", hi, sp, k->unit);
+  else
+    snprintf(buf, len, "in %c%s, %s%c%s%s", k->min_open ? '(' : '[', lo, hi,
+             k->max_open ? ')' : ']', sp, k->unit);
+  return buf;
+}
+
+/* ---- strict parsing --------------------------------------------------------------- */
+
+static int is_blank(const char *p) {
+  while (*p == ' ' || *p == '\t') p++;
+  return *p == '\0';
+}
+
+/* 0 ok; 1 not a number; 2 not finite. */
+static int parse_double(const char *text, double *out) {
+  char *end = NULL;
+  double v;
+  if (!text[0] || is_blank(text)) return 1;
+  errno = 0;
+  v = strtod(text, &end);
+  if (end == text || !is_blank(end)) return 1;
+  if (!isfinite(v)) return 2;
+  if (errno == ERANGE && v != 0.0) return 2; /* overflow; underflow to a tiny value is fine */
+  *out = v;
+  return 0;
+}
+
+/* 0 ok; 1 not a number; 2 not finite; 3 not an integer. Accepts "1e6". */
+static int parse_long(const char *text, long *out) {
+  char *end = NULL;
+  double d;
+  int rc;
+  errno = 0;
+  long v = strtol(text, &end, 10);
+  if (end != text && is_blank(end) && errno == 0) {
+    *out = v;
+    return 0;
+  }
+  rc = parse_double(text, &d);
+  if (rc) return rc;
+  if (d != floor(d) || fabs(d) > 9e15) return 3;
+  *out = (long)d;
+  return 0;
+}
+
+static int in_range(const hd_key *k, double v) {
+  if (k->min_open ? !(v > k->min) : !(v >= k->min)) return 0;
+  if (k->max_open ? !(v < k->max) : !(v <= k->max)) return 0;
+  return 1;
+}
+
+static int lookup_choice(const char *const *choices, const char *text) {
+  for (int i = 0; choices[i]; i++)
+    if (strcmp(choices[i], text) == 0) return i;
+  return -1;
+}
+
+static int parse_bool(const char *text) {
+  static const char *const yes[] = {"1", "true", "yes", "on", NULL};
+  static const char *const no[] = {"0", "false", "no", "off", NULL};
+  if (lookup_choice(yes, text) >= 0) return 1;
+  if (lookup_choice(no, text) >= 0) return 0;
+  return -1;
+}
+
+static int fail_value(const hd_key *k, const char *value, hd_source src, const char *label,
+                      const char *why, char *err, size_t errlen) {
+  char subj[256];
+  subject(subj, sizeof subj, k, value, src, label, 0);
+  if (err) snprintf(err, errlen, "%s: '%s' %s", subj, value, why);
+  return HD_EINVAL;
+}
+
+static int fail_range(const hd_key *k, const char *value, hd_source src, const char *label,
+                      char *err, size_t errlen) {
+  char subj[256], range[160];
+  subject(subj, sizeof subj, k, value, src, label, 1);
+  if (err) snprintf(err, errlen, "%s: must be %s", subj, hd_key_range_text(k, range, sizeof range));
+  return HD_EINVAL;
+}
+
+static int set_number(hd_settings *s, const hd_key *k, const char *value, hd_source src,
+                      const char *label, char *err, size_t errlen) {
+  char *base = (char *)s + k->offset;
+  double d = 0;
+  long l = 0;
+  int rc = k->type == HD_KEY_DOUBLE ? parse_double(value, &d) : parse_long(value, &l);
+  if (rc == 1) return fail_value(k, value, src, label, "is not a number", err, errlen);
+  if (rc == 2) return fail_value(k, value, src, label, "is not a finite number", err, errlen);
+  if (rc == 3) return fail_value(k, value, src, label, "is not an integer", err, errlen);
+  if (k->type == HD_KEY_LONG) d = (double)l;
+  if (!in_range(k, d)) return fail_range(k, value, src, label, err, errlen);
+  if (k->type == HD_KEY_DOUBLE)
+    memcpy(base, &d, sizeof d);
+  else
+    memcpy(base, &l, sizeof l);
+  return HD_OK;
+}
+
+int hd_settings_set(hd_settings *s, const hd_key *k, const char *value, hd_source src,
+                    const char *label, char *err, size_t errlen) {
+  char *base = (char *)s + k->offset;
+  int rc = HD_OK;
+  if (k->type == HD_KEY_DOUBLE || k->type == HD_KEY_LONG) {
+    rc = set_number(s, k, value, src, label, err, errlen);
+  } else {
+    int v = k->type == HD_KEY_BOOL ? parse_bool(value) : lookup_choice(k->choices, value);
+    if (v < 0) return fail_range(k, value, src, label, err, errlen);
+    memcpy(base, &v, sizeof v);
+  }
+  if (rc == HD_OK) s->source[hd_settings_key_index(k)] = (unsigned char)src;
+  return rc;
+}
+
+char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_t len) {
+  const char *base = (const char *)s + k->offset;
+  double d;
+  long l;
+  int i;
+  switch (k->type) {
+  case HD_KEY_DOUBLE:
+    memcpy(&d, base, sizeof d);
+    snprintf(buf, len, "%.17g", d);
+    break;
+  case HD_KEY_LONG:
+    memcpy(&l, base, sizeof l);
+    snprintf(buf, len, "%ld", l);
+    break;
+  case HD_KEY_BOOL:
+    memcpy(&i, base, sizeof i);
+    snprintf(buf, len, "%s", i ? "true" : "false");
+    break;
+  default:
+    memcpy(&i, base, sizeof i);
+    snprintf(buf, len, "%s", k->choices[i]);
+    break;
+  }
+  return buf;
+}

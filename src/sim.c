@@ -1,0 +1,288 @@
+/*
+ * sim.c - the coupled vehicle + road system as a piecewise-smooth ODE with stops at the
+ * hump edges, and trajectory runs streaming time grid, Poincare samples and PSP.
+ *
+ * Between two road breakpoints x_r is constant (rectangular train), so the field is
+ * eq. (8) with that x_r and xdot_r = 0. At a breakpoint x_r jumps by dx_r; with the
+ * `impulse` road-rate treatment the Dirac part of the tire damper force integrates to
+ * Mu dv_u = c_u dx_r (SPEC §2), applied as a jump of v_u.
+ * Samples at a stop are left limits (taken before the jump).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "humpdyn/sim.h"
+#include "humpdyn/status.h"
+#include "internal.h"
+
+int hd_model_init(hd_model *m, const hd_vehicle_params *vp, const hd_road_params *rp,
+                  char *err, size_t errlen) {
+  int rc = hd_vehicle_init(&m->veh, vp, err, errlen);
+  if (rc) return rc;
+  return hd_road_init(&m->road, hd_road_rectangular, rp, err, errlen);
+}
+
+void hd_model_initial_state(const hd_model *m, double x[4]) {
+  x[0] = -m->veh.delta_s;
+  x[1] = 0.0;
+  x[2] = -m->veh.delta_u;
+  x[3] = 0.0;
+}
+
+void hd_model_solver_config(const hd_model *m, hd_solver_config *cfg) {
+  cfg->ref_period = m->road.period;
+}
+
+void hd_run_spec_default(hd_run_spec *s) {
+  memset(s, 0, sizeof *s);
+  s->transient = 500;
+  s->record = 100;
+  s->theta = 0.0;
+  s->samples_per_period = 50;
+  s->grid_all = 0;
+  s->psp = 0;
+}
+
+/* ---- the coupled system as an hd_ode ---------------------------------------------- */
+
+static void model_rhs(void *vctx, double t, const double *x, unsigned mode, double *f) {
+  const hd_model_ode_ctx *c = vctx;
+  (void)t;
+  hd_vehicle_rhs(&c->m->veh, x, c->xr, c->xr_rate, mode, f);
+}
+
+static void model_guards(void *vctx, double t, const double *x, double *g) {
+  const hd_model_ode_ctx *c = vctx;
+  (void)t;
+  hd_vehicle_guards(&c->m->veh, x, c->xr, c->xr_rate, g);
+}
+
+static double model_next_stop(void *vctx) { return ((hd_model_ode_ctx *)vctx)->bp_t; }
+
+static void load_breakpoint(hd_model_ode_ctx *c) {
+  hd_road_breakpoint(&c->m->road, c->next_bp, &c->bp_t, &c->bp_jump);
+}
+
+void hd_model_apply_breakpoint(hd_model_ode_ctx *c, double *x) {
+  const hd_model *m = c->m;
+  if (m->road.p.xr_rate == HD_XR_IMPULSE) x[3] += hd_vehicle_impulse_dv(&m->veh, c->bp_jump);
+  hd_road_eval(&m->road, c->bp_t, &c->xr, &c->xr_rate);
+  c->next_bp++;
+  load_breakpoint(c);
+}
+
+static int model_at_stop(void *vctx, double t, double *x) {
+  (void)t;
+  hd_model_apply_breakpoint(vctx, x);
+  return HD_OK;
+}
+
+static int model_valid(void *vctx, double t, const double *x) {
+  hd_model_ode_ctx *c = vctx;
+  (void)t;
+  return hd_vehicle_state_valid(&c->m->veh, x, c->m->road.type->max_height(&c->m->road),
+                                &c->why);
+}
+
+static void model_ctx_init(const hd_model *m, hd_model_ode_ctx *c, double t0) {
+  memset(c, 0, sizeof *c);
+  c->m = m;
+  c->next_bp = hd_road_first_breakpoint_at_or_after(&m->road, t0);
+  load_breakpoint(c);
+  /* x_r on the piece that ends at the pending breakpoint (left limit at t0). */
+  c->xr = hd_road_height_left(&m->road, c->bp_t);
+  c->xr_rate = 0.0;
+}
+
+void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode) {
+  model_ctx_init(m, ctx, t0);
+  memset(ode, 0, sizeof *ode);
+  ode->dim = 4;
+  ode->nguard = hd_vehicle_nguards(&m->veh);
+  ode->ctx = ctx;
+  ode->rhs = model_rhs;
+  ode->guards = model_guards;
+  ode->next_stop = model_next_stop;
+  ode->at_stop = model_at_stop;
+  ode->valid = model_valid;
+}
+
+/* ---- trajectory runs with samplers ------------------------------------------------ */
+
+typedef struct traj {
+  hd_model_ode_ctx base; /* first member: the model callbacks cast ctx to it */
+  const hd_run_spec *spec;
+  const hd_sinks *sinks;
+  double T;
+  long sec_k, sec_end; /* absolute period index of the next section stop; one past last */
+  double sec_t;
+  long grid_j, grid_end; /* next grid index, one past the last */
+  double grid_t;
+  int psp_open;
+  long psp_k;
+  double psp_t0, pmin, pmax;
+  int sink_rc;
+} traj;
+
+static double grid_time(const traj *c, long j) {
+  return ((double)j / (double)c->spec->samples_per_period) * c->T;
+}
+
+static int emit_grid(traj *c, double t, const double *x) {
+  const hd_model *m = c->base.m;
+  double a = hd_vehicle_body_accel(&m->veh, x, c->base.xr, c->base.xr_rate);
+  return c->sinks->grid(c->sinks->ctx, t, x, c->base.xr, a);
+}
+
+static double traj_next_stop(void *vctx) {
+  traj *c = vctx;
+  return fmin(c->base.bp_t, c->sec_t);
+}
+
+static void psp_update(traj *c, double xs) {
+  if (xs < c->pmin) c->pmin = xs;
+  if (xs > c->pmax) c->pmax = xs;
+}
+
+static int psp_close(traj *c) {
+  if (!c->psp_open) return 0;
+  c->psp_open = 0;
+  return c->sinks->psp ? c->sinks->psp(c->sinks->ctx, c->psp_k, c->psp_t0, c->pmin, c->pmax)
+                       : 0;
+}
+
+static int traj_at_stop(void *vctx, double t, double *x) {
+  traj *c = vctx;
+  int rc = 0;
+  /* grid points exactly at this stop: left limit */
+  while (!rc && c->grid_j < c->grid_end && c->grid_t <= t) {
+    rc = emit_grid(c, c->grid_t, x);
+    c->grid_t = grid_time(c, ++c->grid_j);
+  }
+  if (!rc && c->sec_t == t) {
+    long k = c->sec_k - c->spec->transient;
+    if (c->sinks->section) rc = c->sinks->section(c->sinks->ctx, k, t, x);
+    if (!rc && c->spec->psp) {
+      rc = psp_close(c);
+      c->psp_open = 1;
+      c->psp_k = k;
+      c->psp_t0 = t;
+      c->pmin = c->pmax = x[0];
+    }
+    c->sec_k++;
+    c->sec_t = c->sec_k < c->sec_end ? ((double)c->sec_k + c->spec->theta) * c->T : INFINITY;
+  }
+  if (!rc && c->base.bp_t == t) hd_model_apply_breakpoint(&c->base, x);
+  if (rc) {
+    c->sink_rc = rc;
+    return rc > 0 ? HD_STOPPED : HD_ESINK;
+  }
+  return HD_OK;
+}
+
+/* Extremum of x_s inside a step where v_s changes sign: locate v_s = 0 on the dense
+ * output (Illinois) and evaluate x_s there. */
+static double psp_interior(const hd_step_info *s, double va, double vb) {
+  double ta = s->t0, tb = s->t1, y[HD_SOLVER_MAX_DIM];
+  int side = 0;
+  for (int it = 0; it < 60; ++it) {
+    double tm = (ta * vb - tb * va) / (vb - va);
+    if (!(tm > ta && tm < tb)) tm = 0.5 * (ta + tb);
+    hd_solver_dense(s->solver, tm, y);
+    double vm = y[1];
+    if (vm == 0.0 || tb - ta <= 1e-15 * fabs(tb)) break;
+    if ((vm < 0.0) == (vb < 0.0)) {
+      tb = tm;
+      vb = vm;
+      if (side == -1) va *= 0.5;
+      side = -1;
+    } else {
+      ta = tm;
+      va = vm;
+      if (side == 1) vb *= 0.5;
+      side = 1;
+    }
+  }
+  return y[0];
+}
+
+static int traj_on_step(void *vctx, const hd_step_info *s) {
+  traj *c = vctx;
+  int rc = 0;
+  if (c->sinks->grid) {
+    double y[HD_SOLVER_MAX_DIM];
+    while (!rc && c->grid_j < c->grid_end && c->grid_t <= s->t1) {
+      if (c->grid_t >= s->t1) {
+        rc = emit_grid(c, c->grid_t, s->x1);
+      } else {
+        hd_solver_dense(s->solver, c->grid_t, y);
+        rc = emit_grid(c, c->grid_t, y);
+      }
+      c->grid_t = grid_time(c, ++c->grid_j);
+    }
+  }
+  if (!rc && c->psp_open) {
+    double va = s->x0[1], vb = s->x1[1];
+    if ((va < 0.0 && vb > 0.0) || (va > 0.0 && vb < 0.0)) psp_update(c, psp_interior(s, va, vb));
+    psp_update(c, s->x1[0]);
+  }
+  if (!rc && c->sinks->step) rc = c->sinks->step(c->sinks->ctx, s);
+  if (rc) c->sink_rc = rc;
+  return rc;
+}
+
+int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
+                      const hd_run_spec *spec, const hd_sinks *sinks, hd_run_result *res) {
+  static const hd_sinks none = {0};
+  if (!sinks) sinks = &none;
+  memset(res, 0, sizeof *res);
+  if (!m || !s || !x0 || !spec || spec->transient < 0 || spec->record < 1 ||
+      !(spec->theta >= 0.0 && spec->theta < 1.0) || spec->samples_per_period < 0) {
+    res->status = HD_EINVAL;
+    return HD_EINVAL;
+  }
+  traj c;
+  memset(&c, 0, sizeof c);
+  model_ctx_init(m, &c.base, 0.0);
+  c.spec = spec;
+  c.sinks = sinks;
+  c.T = m->road.period;
+  c.sec_k = spec->transient;
+  c.sec_end = spec->transient + spec->record;
+  c.sec_t = ((double)c.sec_k + spec->theta) * c.T;
+  if (sinks->grid && spec->samples_per_period > 0) {
+    long M = spec->samples_per_period;
+    c.grid_j = spec->grid_all ? 0 : spec->transient * M;
+    c.grid_end = (spec->transient + spec->record) * M + 1;
+    c.grid_t = grid_time(&c, c.grid_j);
+  }
+
+  hd_ode ode;
+  memset(&ode, 0, sizeof ode);
+  ode.dim = 4;
+  ode.nguard = hd_vehicle_nguards(&m->veh);
+  ode.ctx = &c;
+  ode.rhs = model_rhs;
+  ode.guards = model_guards;
+  ode.next_stop = traj_next_stop;
+  ode.at_stop = traj_at_stop;
+  ode.valid = model_valid;
+  ode.on_step = traj_on_step;
+
+  hd_solver_reset(s);
+  hd_solver_set_ref_period(s, c.T);
+  double x[4] = {x0[0], x0[1], x0[2], x0[3]};
+  double t = 0.0;
+  double t_end = ((double)(spec->transient + spec->record) + spec->theta) * c.T;
+  int rc = hd_solver_run(s, &ode, &t, x, t_end);
+  if (rc == HD_OK && spec->psp) {
+    int r2 = psp_close(&c);
+    if (r2) rc = r2 > 0 ? HD_STOPPED : HD_ESINK;
+  }
+  res->status = rc;
+  res->t_reached = t;
+  memcpy(res->x_final, x, sizeof x);
+  res->why = rc == HD_EDIVERGED ? c.base.why : NULL;
+  hd_solver_get_stats(s, &res->stats);
+  return rc;
+}

@@ -1,0 +1,256 @@
+/*
+ * vehicle.c - the nonlinear 2-DOF quarter car of the paper: forces (eq. 3), the damper
+ * switch (eq. 4), the right-hand side of eq. (8), its Jacobian, the impulse of the
+ * road rate at a hump edge, validity bounds and the mechanical energy.
+ *
+ * Frozen modes: the field is smooth except where a guard changes sign. In a frozen mode
+ * every force is the smooth extension of its branch, so a step that overshoots a guard
+ * by a little stays finite and smooth:
+ *   bit 0 (v_u - xdot_r < 0): c_u = c4, else c3                          (eq. 4)
+ *   bit 1 (z > 0, tension):   F_ku = +kt |z|^n (0 with lift-off), else -kt |z|^n
+ *   bit 2 (w < 0, symmetric damper only): F_cs = c1 w - c2 w^2, else c1 w + c2 w^2
+ */
+#include <math.h>
+#include <string.h>
+
+#include "humpdyn/sim.h"
+#include "humpdyn/status.h"
+#include "humpdyn/vehicle.h"
+#include "internal.h"
+
+#define MODE_C4 1u
+#define MODE_TENSION 2u
+#define MODE_WNEG 4u
+
+void hd_vehicle_params_default(hd_vehicle_params *p) {
+  memset(p, 0, sizeof *p);
+  p->ms = 315.0;
+  p->mu = 30.0;
+  p->k1 = 12394.0;
+  p->k2 = -73696.0;
+  p->k3 = 3170400.0;
+  p->ku = 187000.0;
+  p->c1 = 1385.4;
+  p->c2 = 524.28;
+  p->c3 = 8.0;
+  p->c4 = 5.0;
+  p->n = 1.2;
+  p->g = 9.81;
+}
+
+/* Real roots of the equilibrium cubic when it has three (trigonometric form);
+ * returns how many of them are positive and the positive one if unique. */
+static int positive_roots_three(const hd_vehicle_params *p, double *root) {
+  /* k3 d^3 - k2 d^2 + k1 d - Ms g = 0  ->  d^3 + a d^2 + b d + c = 0 */
+  double a = -p->k2 / p->k3, b = p->k1 / p->k3, c = -p->ms * p->g / p->k3;
+  double q = (a * a - 3.0 * b) / 9.0, r = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
+  if (!(q > 0.0)) return 0;
+  double sq = sqrt(q), ang = acos(fmax(-1.0, fmin(1.0, r / (q * sq))));
+  const double pi = 3.14159265358979323846;
+  int count = 0;
+  for (int k = 0; k < 3; ++k) {
+    double d = -2.0 * sq * cos((ang + 2.0 * pi * k) / 3.0) - a / 3.0;
+    if (d > 0.0) {
+      ++count;
+      *root = d;
+    }
+  }
+  return count;
+}
+
+static int check_param(char *err, size_t len, const char *name, double v, double lo,
+                       int lo_open, double hi, const char *unit) {
+  int ok = hd_isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  if (ok) return HD_OK;
+  if (hi >= 1e300)
+    return hd_fail(err, len, HD_EINVAL, "vehicle.%s = %g: must be finite and %s %g %s", name, v,
+                   lo_open ? ">" : ">=", lo, unit);
+  return hd_fail(err, len, HD_EINVAL, "vehicle.%s = %g: must be in %s%g, %g] %s", name, v,
+                 lo_open ? "(" : "[", lo, hi, unit);
+}
+
+int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t errlen) {
+  const double big = 1e300;
+  int st;
+  if ((st = check_param(err, errlen, "ms", p->ms, 0, 1, big, "kg")) ||
+      (st = check_param(err, errlen, "mu", p->mu, 0, 1, big, "kg")) ||
+      (st = check_param(err, errlen, "k1", p->k1, 0, 1, big, "N/m")) ||
+      (st = check_param(err, errlen, "k2", p->k2, -big, 0, big, "N/m^2")) ||
+      (st = check_param(err, errlen, "k3", p->k3, 0, 1, big, "N/m^3")) ||
+      (st = check_param(err, errlen, "ku", p->ku, 0, 1, big, "N/m^n")) ||
+      (st = check_param(err, errlen, "c1", p->c1, 0, 1, big, "N s/m")) ||
+      (st = check_param(err, errlen, "c2", p->c2, -big, 0, big, "N s^2/m^2")) ||
+      (st = check_param(err, errlen, "c3", p->c3, 0, 0, big, "N s/m")) ||
+      (st = check_param(err, errlen, "c4", p->c4, 0, 0, big, "N s/m")) ||
+      (st = check_param(err, errlen, "n", p->n, 1, 0, 3, "")) ||
+      (st = check_param(err, errlen, "g", p->g, 0, 1, big, "m/s^2")))
+    return st;
+  memset(v, 0, sizeof *v);
+  v->p = *p;
+  v->kt = pow(100.0, p->n - 1.0) * p->ku;
+
+  double ds = 0.0;
+  if (hd_static_deflection_closed(p, &ds) != HD_OK) {
+    int npos = positive_roots_three(p, &ds);
+    if (npos != 1)
+      return hd_fail(err, errlen, HD_EROOTS,
+                     "vehicle: the static suspension equation Ms g = k1 d - k2 d^2 + k3 d^3 "
+                     "has %d positive roots (need exactly 1: the spring would snap through)",
+                     npos);
+  }
+  double dn = 0.0;
+  if (hd_static_deflection_newton(p, ds, &dn) != HD_OK)
+    return hd_fail(err, errlen, HD_EROOTS, "vehicle: Newton on eq. (5) did not converge");
+  v->delta_s = dn;
+  v->delta_u = hd_static_deflection_tire(p);
+  if (!(v->delta_s > 0.0) || !(v->delta_u > 0.0) || !hd_isfinite(v->delta_u))
+    return hd_fail(err, errlen, HD_EROOTS, "vehicle: no positive static deflection");
+
+  /* Dissipative range of the suspension damper: F_cs w > 0. */
+  v->w_min = -INFINITY;
+  v->w_max = INFINITY;
+  if (!p->symmetric_damper) {
+    if (p->c2 > 0.0) v->w_min = -p->c1 / p->c2;
+    if (p->c2 < 0.0) v->w_max = p->c1 / -p->c2;
+  } else if (p->c2 < 0.0) {
+    v->w_min = -p->c1 / -p->c2;
+    v->w_max = p->c1 / -p->c2;
+  }
+  /* Ten static deflections of travel is far outside any meaningful suspension motion. */
+  v->x_bound = 10.0 * (v->delta_s + v->delta_u);
+  return HD_OK;
+}
+
+size_t hd_vehicle_nguards(const hd_vehicle *v) { return v->p.symmetric_damper ? 3u : 2u; }
+
+void hd_vehicle_guards(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                       double *g) {
+  g[HD_GUARD_TIRE_DAMPER] = x[3] - xr_rate;
+  g[HD_GUARD_TIRE_SPRING] = -(x[2] - xr - v->delta_u);
+  if (v->p.symmetric_damper) g[HD_GUARD_BODY_DAMPER] = x[1] - x[3];
+}
+
+unsigned hd_vehicle_mode(const hd_vehicle *v, const double x[4], double xr, double xr_rate) {
+  double g[HD_VEHICLE_MAX_GUARDS];
+  hd_vehicle_guards(v, x, xr, xr_rate, g);
+  unsigned m = 0;
+  size_t ng = hd_vehicle_nguards(v);
+  for (size_t i = 0; i < ng; ++i)
+    if (g[i] < 0.0) m |= 1u << i;
+  return m;
+}
+
+void hd_vehicle_forces(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                       unsigned mode, hd_forces *f) {
+  const hd_vehicle_params *p = &v->p;
+  double y = x[0] - x[2] - v->delta_s;
+  double w = x[1] - x[3];
+  double z = x[2] - xr - v->delta_u;
+  f->fks = ((p->k3 * y + p->k2) * y + p->k1) * y;
+  double q = p->c2 * w * w;
+  if (p->symmetric_damper && (mode & MODE_WNEG)) q = -q;
+  f->fcs = p->c1 * w + q;
+  double az = fabs(z);
+  double tire = v->kt * pow(az, p->n);
+  if (mode & MODE_TENSION) {
+    f->fku = p->tire_liftoff ? 0.0 : tire;
+  } else {
+    f->fku = -tire;
+  }
+  double cu = (mode & MODE_C4) ? p->c4 : p->c3;
+  f->fcu = (p->tire_liftoff && (mode & MODE_TENSION)) ? 0.0 : cu * (x[3] - xr_rate);
+}
+
+void hd_vehicle_rhs(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                    unsigned mode, double f[4]) {
+  hd_forces F;
+  hd_vehicle_forces(v, x, xr, xr_rate, mode, &F);
+  f[0] = x[1];
+  f[1] = -(F.fks + F.fcs) / v->p.ms - v->p.g;
+  f[2] = x[3];
+  f[3] = (F.fks + F.fcs - F.fku - F.fcu) / v->p.mu - v->p.g;
+}
+
+double hd_vehicle_body_accel(const hd_vehicle *v, const double x[4], double xr, double xr_rate) {
+  hd_forces F;
+  hd_vehicle_forces(v, x, xr, xr_rate, hd_vehicle_mode(v, x, xr, xr_rate), &F);
+  return -(F.fks + F.fcs) / v->p.ms - v->p.g;
+}
+
+void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                         unsigned mode, double J[16]) {
+  const hd_vehicle_params *p = &v->p;
+  (void)xr_rate; /* the rate enters F_cu only as a constant shift */
+  double y = x[0] - x[2] - v->delta_s;
+  double w = x[1] - x[3];
+  double z = x[2] - xr - v->delta_u;
+  double K = (3.0 * p->k3 * y + 2.0 * p->k2) * y + p->k1;
+  double C = p->c1 + 2.0 * p->c2 * w;
+  if (p->symmetric_damper && (mode & MODE_WNEG)) C = p->c1 - 2.0 * p->c2 * w;
+  /* d/dz of s kt |z|^n = s kt n |z|^(n-1) sign(z), s = +1 tension, -1 compression */
+  double sgn = (z > 0.0) - (z < 0.0);
+  double kz = v->kt * p->n * pow(fabs(z), p->n - 1.0) * sgn;
+  double cu = (mode & MODE_C4) ? p->c4 : p->c3;
+  if (mode & MODE_TENSION) {
+    if (p->tire_liftoff) {
+      kz = 0.0;
+      cu = 0.0;
+    }
+  } else {
+    kz = -kz;
+  }
+  memset(J, 0, 16 * sizeof J[0]);
+  J[1] = 1.0;
+  J[4] = -K / p->ms;
+  J[5] = -C / p->ms;
+  J[6] = K / p->ms;
+  J[7] = C / p->ms;
+  J[11] = 1.0;
+  J[12] = K / p->mu;
+  J[13] = C / p->mu;
+  J[14] = (-K - kz) / p->mu;
+  J[15] = (-C - cu) / p->mu;
+}
+
+double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr) {
+  if (dxr > 0.0) return v->p.c4 * dxr / v->p.mu;
+  if (dxr < 0.0) return v->p.c3 * dxr / v->p.mu;
+  return 0.0;
+}
+
+int hd_vehicle_state_valid(const hd_vehicle *v, const double x[4], double road_height,
+                           const char **why) {
+  for (int i = 0; i < 4; ++i)
+    if (!hd_isfinite(x[i])) {
+      if (why) *why = "non-finite state";
+      return 0;
+    }
+  double xb = v->x_bound + fabs(road_height);
+  if (fabs(x[0]) > xb || fabs(x[2]) > xb) {
+    if (why) *why = "displacement beyond ten static deflections (x_bound)";
+    return 0;
+  }
+  double w = x[1] - x[3];
+  if (!(w > v->w_min) || !(w < v->w_max)) {
+    if (why)
+      *why = "suspension velocity w outside the damper's dissipative range "
+             "(c1 w + c2 w^2 changes sign at w = -c1/c2)";
+    return 0;
+  }
+  return 1;
+}
+
+double hd_vehicle_energy(const hd_vehicle *v, const double x[4], double xr) {
+  const hd_vehicle_params *p = &v->p;
+  double y = x[0] - x[2] - v->delta_s;
+  double y0 = -v->delta_s;
+  double z = x[2] - xr - v->delta_u;
+  double z0 = -v->delta_u;
+  double vs_pot = ((p->k3 * y / 4.0 + p->k2 / 3.0) * y + p->k1 / 2.0) * y * y -
+                  ((p->k3 * y0 / 4.0 + p->k2 / 3.0) * y0 + p->k1 / 2.0) * y0 * y0;
+  double e_z = v->kt * pow(fabs(z), p->n + 1.0) / (p->n + 1.0);
+  if (p->tire_liftoff && z > 0.0) e_z = 0.0;
+  double vu_pot = e_z - v->kt * pow(fabs(z0), p->n + 1.0) / (p->n + 1.0);
+  double kin = 0.5 * p->ms * x[1] * x[1] + 0.5 * p->mu * x[3] * x[3];
+  return kin + vs_pot + vu_pot + p->g * (p->ms * x[0] + p->mu * x[2]);
+}
