@@ -179,8 +179,9 @@ int hd_settings_apply_set(hd_settings *s, const char *assignment, char *err, siz
 int hd_settings_load_ini(hd_settings *s, const char *path, char *err, size_t errlen);
 
 /**
- * Format the current value of key @p k into @p buf ("%.17g" for doubles, the name for
- * enums, "true"/"false" for booleans). Returns @p buf.
+ * Format the current value of key @p k into @p buf (doubles: the shortest of %.15g,
+ * %.16g, %.17g that reads back exactly; enums: the name; booleans: "true"/"false").
+ * Returns @p buf.
  */
 char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_t len);
 
@@ -193,9 +194,9 @@ extern const char *const hd_keep_names[];
 extern const char *const hd_xr_rate_names[];
 
 /**
- * Derive the road (SPEC §2): with no duty given, phi = S / (S + S0). With a duty
- * given, the width and gap that were given at the same or a higher precedence than
- * the duty count as explicit, and:
+ * Derive the road (SPEC §2): with no duty given, or a duty overridden by a width and a
+ * gap both given at a higher precedence, phi = S / (S + S0). Otherwise the width and
+ * gap given at the same or a higher precedence than the duty count as explicit, and:
  *   - S and S0 explicit: they must agree with phi (relative 1e-9), else an error;
  *   - only S explicit: S0 = S/phi - S;   only S0 explicit: S = phi S0 / (1 - phi);
  *   - neither: keep width: S0 = S/phi - S; keep period: L = S + S0, S = phi L, S0 = L - S.

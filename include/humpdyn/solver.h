@@ -133,6 +133,8 @@ void hd_solver_dense(hd_solver *s, double t, double *x);
 /**
  * One bare step of the method with frozen mode, from (t, x) with step h: for order
  * and convergence tests. Returns the error estimate's weighted RMS norm (0 for rk4).
+ * Afterwards hd_solver_dense() interpolates this step; @p x and @p x1 must stay valid
+ * until then.
  */
 double hd_solver_single_step(hd_solver *s, const hd_ode *ode, unsigned mode, double t,
                              double h, const double *x, double *x1);

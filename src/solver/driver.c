@@ -100,7 +100,8 @@ hd_solver *hd_solver_alloc(const hd_solver_config *cfg, size_t dim, char *err, s
   s->xs = p, p += dim;
   s->fs = p, p += dim;
   s->ev = p;
-  s->true_mode = !s->type->adaptive;
+  /* without event location a fixed-step method evaluates the true mode at every stage */
+  s->true_mode = !s->type->adaptive && !cfg->locate_events;
   return s;
 }
 
@@ -242,6 +243,58 @@ static double locate_crossing(hd_solver *s, size_t i, double ta, double ga, doub
   return tb;
 }
 
+/* After a step [tc, *t1] in the frozen mode: if a guard changed sign, locate the first
+ * crossing on the dense output, redo the step exactly to it (updating *t1, x1, f1) and
+ * set *mode_next to the flipped mode. Returns 0 (no event), 1 (event: step shortened or
+ * ending on the surface) or -1 (already past the surface at tc: the mode was flipped in
+ * place and f0 recomputed; retake the step). *stuck counts -1 returns in a row. */
+static int handle_events(hd_solver *s, double tc, double *t1p, const double *x0, double *f0,
+                         double *x1, double *f1, unsigned *mode_next, int *stuck) {
+  const hd_ode *ode = s->ode;
+  double t1 = *t1p;
+  if (!s->cfg.locate_events || !ode->nguard) return 0;
+  unsigned changed = hd_solver_mode_at(s, t1, x1) ^ s->mode;
+  if (!changed) {
+    *stuck = 0;
+    return 0;
+  }
+  set_step(s, tc, t1 - tc, x0, f0, x1, f1);
+  double ga[8], gb[8], best = t1;
+  size_t which = 0;
+  int found = 0;
+  ode->guards(ode->ctx, tc, x0, ga);
+  ode->guards(ode->ctx, t1, x1, gb);
+  for (size_t i = 0; i < ode->nguard; ++i) {
+    if (!(changed & (1u << i))) continue;
+    int start_new_side = (ga[i] < 0.0) == (gb[i] < 0.0);
+    double ti = start_new_side ? tc : locate_crossing(s, i, tc, ga[i], t1, gb[i]);
+    if (!found || ti < best) {
+      best = ti;
+      which = i;
+      found = 1;
+    }
+  }
+  if (best <= tc) {
+    /* Already on the new side at the step's start (a crossing at tc itself): flip
+     * without stepping, at most twice in a row to exclude chattering. */
+    if (++*stuck <= 2) {
+      s->mode ^= 1u << which;
+      hd_solver_rhs(s, tc, x0, f0);
+      s->stats.nevents++;
+      return -1;
+    }
+    return 0;
+  }
+  *stuck = 0;
+  if (best < t1) { /* redo the step exactly to the crossing */
+    s->type->step(s, tc, best - tc, x0, f0, x1, f1);
+    *t1p = best;
+  }
+  *mode_next = s->mode ^ (1u << which);
+  s->stats.nevents++;
+  return 1;
+}
+
 /* Integrate one smooth segment [*t, target] with an adaptive method. */
 static int segment_adaptive(hd_solver *s, double *t, double *x, double target) {
   const hd_ode *ode = s->ode;
@@ -286,52 +339,9 @@ static int segment_adaptive(hd_solver *s, double *t, double *x, double target) {
     double t1 = last ? target : tc + h;
     unsigned mode_next = s->mode;
 
-    if (s->cfg.locate_events && ode->nguard) {
-      unsigned mend = hd_solver_mode_at(s, t1, x1);
-      unsigned changed = mend ^ s->mode;
-      if (changed) {
-        set_step(s, tc, t1 - tc, x0, f0, x1, f1);
-        double ga[8], best = t1;
-        size_t which = 0;
-        int found = 0;
-        ode->guards(ode->ctx, tc, x0, ga);
-        double gb[8];
-        ode->guards(ode->ctx, t1, x1, gb);
-        for (size_t i = 0; i < ode->nguard; ++i) {
-          if (!(changed & (1u << i))) continue;
-          int start_new_side = (ga[i] < 0.0) == (gb[i] < 0.0);
-          double ti = start_new_side ? tc : locate_crossing(s, i, tc, ga[i], t1, gb[i]);
-          if (!found || ti < best) {
-            best = ti;
-            which = i;
-            found = 1;
-          }
-        }
-        if (best <= tc) {
-          /* Already on the new side at the step's start (a crossing at tc itself):
-           * flip without stepping, at most twice in a row to exclude chattering. */
-          if (++stuck <= 2) {
-            s->mode ^= 1u << which;
-            hd_solver_rhs(s, tc, x0, f0);
-            s->stats.nevents++;
-            continue;
-          }
-        } else {
-          stuck = 0;
-          if (best < t1) {
-            /* Redo the step exactly to the crossing. */
-            double hc = best - tc;
-            s->type->step(s, tc, hc, x0, f0, x1, f1);
-            t1 = best;
-            shortened = 1;
-          }
-          mode_next = s->mode ^ (1u << which);
-          s->stats.nevents++;
-        }
-      } else {
-        stuck = 0;
-      }
-    }
+    int ev = handle_events(s, tc, &t1, x0, f0, x1, f1, &mode_next, &stuck);
+    if (ev < 0) continue; /* mode flipped at the step's start: retake it */
+    if (ev > 0) shortened = 1;
 
     if (ode->valid && !ode->valid(ode->ctx, t1, x1)) {
       memcpy(x, x0, n * sizeof *x);
@@ -369,7 +379,9 @@ static int segment_adaptive(hd_solver *s, double *t, double *x, double target) {
   return HD_OK;
 }
 
-/* Integrate one smooth segment with fixed-step rk4: round(len / h_nom) equal steps. */
+/* Integrate one smooth segment with a fixed-step method: round(len / h_nom) equal steps;
+ * a step in which a guard changes sign is split at the located crossing (when
+ * locate_events), so the grid points stay where they are and the order holds. */
 static int segment_fixed(hd_solver *s, double *t, double *x, double target) {
   const hd_ode *ode = s->ode;
   const size_t n = s->dim;
@@ -382,34 +394,47 @@ static int segment_fixed(hd_solver *s, double *t, double *x, double target) {
   const double h = len / nd;
   double *x0 = s->xa, *f0 = s->fa, *x1 = s->xb, *f1 = s->fb;
   memcpy(x0, x, n * sizeof *x);
+  s->mode = hd_solver_mode_at(s, t0, x0);
   hd_solver_rhs(s, t0, x0, f0);
   double ta = t0;
+  int stuck = 0;
+  long guard = 0;
   for (long i = 1; i <= nst; ++i) {
-    double tb = (i == nst) ? target : t0 + (double)i * h;
-    s->type->step(s, ta, tb - ta, x0, f0, x1, f1);
-    if (ode->valid && !ode->valid(ode->ctx, tb, x1)) {
-      memcpy(x, x0, n * sizeof *x);
-      *t = ta;
-      return HD_EDIVERGED;
-    }
-    s->stats.nsteps++;
-    if (ode->on_step) {
-      set_step(s, ta, tb - ta, x0, f0, x1, f1);
-      hd_step_info si = {ta, tb, x0, x1, 0u, s};
-      int rc = ode->on_step(ode->ctx, &si);
-      if (rc) {
-        memcpy(x, x1, n * sizeof *x);
-        *t = tb;
-        return rc > 0 ? HD_STOPPED : HD_ESINK;
+    const double tb = (i == nst) ? target : t0 + (double)i * h;
+    while (ta < tb) {
+      if (++guard > 4 * s->cfg.max_steps_segment) return HD_EMAXSTEPS;
+      s->type->step(s, ta, tb - ta, x0, f0, x1, f1);
+      double t1 = tb;
+      unsigned mode_next = s->mode;
+      if (handle_events(s, ta, &t1, x0, f0, x1, f1, &mode_next, &stuck) < 0) continue;
+      if (ode->valid && !ode->valid(ode->ctx, t1, x1)) {
+        memcpy(x, x0, n * sizeof *x);
+        *t = ta;
+        return HD_EDIVERGED;
+      }
+      s->stats.nsteps++;
+      if (ode->on_step) {
+        set_step(s, ta, t1 - ta, x0, f0, x1, f1);
+        hd_step_info si = {ta, t1, x0, x1, s->mode, s};
+        int rc = ode->on_step(ode->ctx, &si);
+        if (rc) {
+          memcpy(x, x1, n * sizeof *x);
+          *t = t1;
+          return rc > 0 ? HD_STOPPED : HD_ESINK;
+        }
+      }
+      double *tmp = x0;
+      x0 = x1;
+      x1 = tmp;
+      tmp = f0;
+      f0 = f1;
+      f1 = tmp;
+      ta = t1;
+      if (mode_next != s->mode) {
+        s->mode = mode_next;
+        hd_solver_rhs(s, ta, x0, f0);
       }
     }
-    double *tmp = x0;
-    x0 = x1;
-    x1 = tmp;
-    tmp = f0;
-    f0 = f1;
-    f1 = tmp;
-    ta = tb;
   }
   memcpy(x, x0, n * sizeof *x);
   *t = target;
@@ -447,5 +472,6 @@ double hd_solver_single_step(hd_solver *s, const hd_ode *ode, unsigned mode, dou
   hd_solver_rhs(s, t, x, s->fa);
   double err = s->type->step(s, t, h, x, s->fa, x1, s->fb);
   s->true_mode = saved;
+  set_step(s, t, h, x, s->fa, x1, s->fb); /* hd_solver_dense() may follow */
   return err;
 }

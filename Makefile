@@ -1,0 +1,71 @@
+# Makefile - thin wrapper around CMake; the build itself lives in CMakeLists.txt.
+#
+#   make run        install the Debian packages, build, reproduce the paper into results/paper
+#   make test       install, build (Release), run ctest
+#   make asan       ASan+UBSan Debug build in build-asan and its ctest; make ubsan likewise
+#   make bench      build and run bench/*.c
+#   make format | lint | leakcheck | clean
+#
+# Extra CMake options go in CMAKE_FLAGS, e.g. make test CMAKE_FLAGS=-DHUMPDYN_WERROR=ON
+
+MAKEFLAGS += --no-print-directory
+CMAKE_FLAGS ?=
+CTEST_JOBS ?= 2
+NPROC := $(shell nproc 2>/dev/null || echo 2)
+BUILD := build
+# Sanitizer builds: -O1 keeps them fast enough to run every test (ASan's advice), -g for
+# readable reports.
+SAN_C_FLAGS := -g -O1
+CTEST := ctest --output-on-failure -j$(CTEST_JOBS)
+SRC_DIRS := $(wildcard include src cli tests bench examples)
+
+.PHONY: all deps build test run bench asan ubsan format lint leakcheck clean
+
+all: build
+
+deps:
+	bash scripts/install-deps
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(NPROC)
+
+test: build
+	$(CTEST) --test-dir $(BUILD)
+
+run: build
+	mkdir -p results/paper
+	./$(BUILD)/humpdyn paper --out-dir results/paper
+
+bench: build
+	cmake --build $(BUILD) --target bench
+
+# OpenMPI's MPI_Init leaks by design and LeakSanitizer cannot suppress it (the leaks come from
+# plugins it has unloaded), so the ASan build leaves MPI out; ubsan keeps it.
+asan: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="$(SAN_C_FLAGS)" \
+	  -DHUMPDYN_SANITIZE=address,undefined -DHUMPDYN_MPI=OFF $(CMAKE_FLAGS)
+	cmake --build build-asan -j$(NPROC)
+	$(CTEST) --test-dir build-asan
+
+ubsan: deps
+	cmake -S . -B build-ubsan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_FLAGS_DEBUG="$(SAN_C_FLAGS)" \
+	  -DHUMPDYN_SANITIZE=undefined $(CMAKE_FLAGS)
+	cmake --build build-ubsan -j$(NPROC)
+	$(CTEST) --test-dir build-ubsan
+
+format:
+	@files=$$(find $(SRC_DIRS) -name '*.[ch]' 2>/dev/null | sort); \
+	if [ -n "$$files" ]; then clang-format -i $$files; fi
+
+lint:
+	@files=$$(find $(SRC_DIRS) -name '*.[ch]' 2>/dev/null | sort); \
+	if [ -n "$$files" ]; then clang-format --dry-run --Werror $$files; fi
+	cppcheck --error-exitcode=1 --enable=warning,portability -q --std=c11 --inline-suppr \
+	  -I include -I src $(wildcard src cli)
+
+leakcheck: build
+	valgrind --error-exitcode=1 --leak-check=full ./$(BUILD)/humpdyn info
+
+clean:
+	rm -rf $(BUILD) build-asan build-ubsan
