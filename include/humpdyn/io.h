@@ -6,7 +6,8 @@
  * Everything here uses only the public library headers; all file and text I/O of the
  * project lives in this layer or in cli/. Nothing here keeps state in globals: every
  * function works on caller storage and is safe to call from several threads on
- * distinct objects.
+ * distinct objects, except hd_plot_write() and hd_plot_check(): PLplot keeps global
+ * state, so figures are drawn from one thread at a time.
  *
  * Settings: one table of keys (hd_settings_keys()) drives the INI parser, the
  * `--set SECTION.KEY=VALUE` overrides, the help texts and the JSON dump, so that a key
@@ -108,15 +109,15 @@ typedef struct hd_run_user {
 
 /** Everything one run needs. Fill with hd_settings_default(); no globals anywhere. */
 typedef struct hd_settings {
-  hd_vehicle_params vehicle; /**< [vehicle], SI */
-  hd_road_user road;         /**< [road] */
-  hd_solver_user solver;     /**< [solver] */
-  hd_run_user run;           /**< [run] */
+  hd_vehicle_params vehicle;                  /**< [vehicle], SI */
+  hd_road_user road;                          /**< [road] */
+  hd_solver_user solver;                      /**< [solver] */
+  hd_run_user run;                            /**< [run] */
   unsigned char source[HD_SETTINGS_MAX_KEYS]; /**< hd_source of each key, table order */
-  int quiet;                 /**< 1: no progress output */
-  const char *out_path;      /**< CSV output; NULL or "-": stdout (not owned) */
-  const char *json_path;     /**< JSON summary; NULL: none (not owned) */
-  const char *plot_path;     /**< figure; NULL: none (not owned) */
+  int quiet;                                  /**< 1: no progress output */
+  const char *out_path;                       /**< CSV output; NULL or "-": stdout (not owned) */
+  const char *json_path;                      /**< JSON summary; NULL: none (not owned) */
+  const char *plot_path;                      /**< figure; NULL: none (not owned) */
 } hd_settings;
 
 /** Value type of a key. */
@@ -129,15 +130,15 @@ typedef enum hd_key_type {
 
 /** One settings key: the single place where it is named, typed, bounded, documented. */
 typedef struct hd_key {
-  const char *section;         /**< "vehicle", "road", "solver", "run" */
-  const char *name;            /**< key inside the section */
+  const char *section; /**< "vehicle", "road", "solver", "run" */
+  const char *name;    /**< key inside the section */
   hd_key_type type;
-  size_t offset;               /**< of the value inside hd_settings */
-  double min, max;             /**< range (-HUGE_VAL / HUGE_VAL: unbounded) */
-  int min_open, max_open;      /**< 1: bound excluded */
-  const char *const *choices;  /**< HD_KEY_ENUM: NULL-terminated names */
-  const char *unit;            /**< unit for messages and help ("" if none) */
-  const char *help;            /**< one-line description */
+  size_t offset;              /**< of the value inside hd_settings */
+  double min, max;            /**< range (-HUGE_VAL / HUGE_VAL: unbounded) */
+  int min_open, max_open;     /**< 1: bound excluded */
+  const char *const *choices; /**< HD_KEY_ENUM: NULL-terminated names */
+  const char *unit;           /**< unit for messages and help ("" if none) */
+  const char *help;           /**< one-line description */
 } hd_key;
 
 /** The key table and its length. */
@@ -229,18 +230,17 @@ void hd_settings_to_params(const hd_settings *s, hd_vehicle_params *vp, hd_road_
  * run leaves no half-written file. Path NULL or "-" writes to stdout directly.
  */
 typedef struct hd_outfile {
-  FILE *fp;       /**< where to write */
-  char *path;     /**< final path (owned), NULL for stdout */
-  char *tmp;      /**< temporary path (owned), NULL for stdout */
-  int is_stdout;  /**< 1 when writing to stdout */
+  FILE *fp;      /**< where to write */
+  char *path;    /**< final path (owned), NULL for stdout */
+  char *tmp;     /**< temporary path (owned), NULL for stdout */
+  int is_stdout; /**< 1 when writing to stdout */
 } hd_outfile;
 
 /**
  * Create the temporary file (exclusively, mode 0666 & ~umask). @p what names the option
  * in messages ("--out"). @return HD_OK or HD_EIO / HD_ENOMEM with a message.
  */
-int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err,
-                    size_t errlen);
+int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err, size_t errlen);
 
 /**
  * Flush, fsync, close and rename onto the final path (stdout: flush only).
@@ -298,6 +298,9 @@ int hd_summary_result_long(hd_summary *j, const char *key, long v);
 /** Add results.<key> = string. */
 int hd_summary_result_text(hd_summary *j, const char *key, const char *v);
 
+/** Write the JSON text (and a final newline) to @p fp. @return HD_OK or HD_EIO. */
+int hd_summary_dump(const hd_summary *j, FILE *fp);
+
 /** Write atomically to @p path ("-": stdout). @return HD_OK or HD_EIO with a message. */
 int hd_summary_write(const hd_summary *j, const char *path, char *err, size_t errlen);
 
@@ -325,7 +328,10 @@ void hd_series_push(hd_series *s, double x, double y);
 void hd_series_free(hd_series *s);
 
 /** How a series is drawn. */
-typedef enum hd_plot_style { HD_PLOT_LINE = 0, HD_PLOT_POINTS = 1 } hd_plot_style;
+typedef enum hd_plot_style {
+  HD_PLOT_LINE = 0,
+  HD_PLOT_POINTS = 1
+} hd_plot_style;
 
 /** One figure: a single x-y panel. */
 typedef struct hd_figure {
@@ -338,6 +344,13 @@ typedef struct hd_figure {
 
 /** 1 if @p path ends in .png, .svg or .pdf (case-insensitive), else 0. */
 int hd_plot_format_ok(const char *path);
+
+/**
+ * Check before a run that @p path can take a figure: known extension, PLplot device
+ * installed, temporary creatable in its directory (created and removed again).
+ * @return HD_OK, HD_EINVAL (extension) or HD_EIO, with a message.
+ */
+int hd_plot_check(const char *path, char *err, size_t errlen);
 
 /**
  * Draw @p fig into @p path; the device follows the extension (.png pngcairo, .svg

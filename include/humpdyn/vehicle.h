@@ -75,8 +75,9 @@ void hd_vehicle_params_default(hd_vehicle_params *p);
  * @param err     buffer for a one-line message naming the offending parameter and its
  *                allowed range (may be NULL); @p errlen its size.
  * @return HD_OK; HD_EINVAL for a non-finite, non-positive or out-of-range parameter;
- *         HD_EROOTS when the static suspension equation has no positive root or the
- *         spring characteristic is not monotone (the spring would snap through).
+ *         HD_EROOTS when the static suspension equation Ms g = k1 d - k2 d^2 + k3 d^3 has
+ *         no positive root or more than one (the spring would snap through between
+ *         them). A spring with a falling branch but a single positive root is accepted.
  */
 int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t errlen);
 

@@ -12,36 +12,45 @@
 
 int hd_csv_header(FILE *fp, const char *const *cols, size_t n) {
   for (size_t i = 0; i < n; i++)
-    if (fprintf(fp, "%s%s", i ? "," : "", cols[i]) < 0) return HD_EIO;
+    if (fprintf(fp, "%s%s", i ? "," : "", cols[i]) < 0)
+      return HD_EIO;
   return fputc('\n', fp) == EOF ? HD_EIO : HD_OK;
 }
 
 int hd_csv_row(FILE *fp, const double *v, size_t n) {
   for (size_t i = 0; i < n; i++)
-    if (!isfinite(v[i])) return HD_EINVAL;
+    if (!isfinite(v[i]))
+      return HD_EINVAL;
   for (size_t i = 0; i < n; i++)
-    if (fprintf(fp, i ? ",%.17g" : "%.17g", v[i]) < 0) return HD_EIO;
+    if (fprintf(fp, i ? ",%.17g" : "%.17g", v[i]) < 0)
+      return HD_EIO;
   return fputc('\n', fp) == EOF ? HD_EIO : HD_OK;
 }
 
 int hd_csv_kv_double(FILE *fp, const char *key, double v) {
-  if (!isfinite(v)) return HD_EINVAL;
+  if (!isfinite(v))
+    return HD_EINVAL;
   return fprintf(fp, "%s,%.17g\n", key, v) < 0 ? HD_EIO : HD_OK;
 }
 
 static int put_quoted(FILE *fp, const char *v) {
-  if (fputc('"', fp) == EOF) return HD_EIO;
+  if (fputc('"', fp) == EOF)
+    return HD_EIO;
   for (const char *p = v; *p; p++) {
-    if (*p == '"' && fputc('"', fp) == EOF) return HD_EIO;
-    if (fputc(*p, fp) == EOF) return HD_EIO;
+    if (*p == '"' && fputc('"', fp) == EOF)
+      return HD_EIO;
+    if (fputc(*p, fp) == EOF)
+      return HD_EIO;
   }
   return fputc('"', fp) == EOF ? HD_EIO : HD_OK;
 }
 
 int hd_csv_kv_text(FILE *fp, const char *key, const char *v) {
-  if (fprintf(fp, "%s,", key) < 0) return HD_EIO;
+  if (fprintf(fp, "%s,", key) < 0)
+    return HD_EIO;
   if (strpbrk(v, ",\"\n\r")) {
-    if (put_quoted(fp, v) != HD_OK) return HD_EIO;
+    if (put_quoted(fp, v) != HD_OK)
+      return HD_EIO;
   } else if (fputs(v, fp) == EOF) {
     return HD_EIO;
   }

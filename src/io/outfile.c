@@ -24,7 +24,8 @@
 static char *dup_text(const char *s) {
   size_t n = strlen(s) + 1;
   char *d = malloc(n);
-  if (d) memcpy(d, s, n);
+  if (d)
+    memcpy(d, s, n);
   return d;
 }
 
@@ -34,23 +35,31 @@ static int open_stdout(hd_outfile *f) {
   return HD_OK;
 }
 
-int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err,
-                    size_t errlen) {
+int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err, size_t errlen) {
+  struct stat st;
   size_t n;
   int fd;
   memset(f, 0, sizeof *f);
-  if (!path || strcmp(path, "-") == 0) return open_stdout(f);
+  if (!path || strcmp(path, "-") == 0)
+    return open_stdout(f);
+  if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
+    if (err)
+      snprintf(err, errlen, "%s %s: is a directory", what, path);
+    return HD_EIO;
+  }
   n = strlen(path) + 32;
   f->path = dup_text(path);
   f->tmp = malloc(n);
   if (!f->path || !f->tmp) {
     hd_outfile_abort(f);
-    if (err) snprintf(err, errlen, "%s %s: out of memory", what, path);
+    if (err)
+      snprintf(err, errlen, "%s %s: out of memory", what, path);
     return HD_ENOMEM;
   }
   snprintf(f->tmp, n, "%s.tmp.%ld", path, (long)getpid());
   fd = open(f->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
-  if (fd >= 0) f->fp = fdopen(fd, "w");
+  if (fd >= 0)
+    f->fp = fdopen(fd, "w");
   if (fd < 0 || !f->fp) {
     int e = errno;
     if (fd >= 0) {
@@ -61,7 +70,8 @@ int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err
     f->tmp = NULL;
     free(f->path);
     f->path = NULL;
-    if (err) snprintf(err, errlen, "%s %s: cannot create: %s", what, path, strerror(e));
+    if (err)
+      snprintf(err, errlen, "%s %s: cannot create: %s", what, path, strerror(e));
     return HD_EIO;
   }
   return HD_OK;
@@ -79,19 +89,25 @@ int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen)
   errno = 0;
   if (f->is_stdout) {
     if (fflush(f->fp) != 0 || ferror(f->fp)) {
-      if (err) snprintf(err, errlen, "%s: writing to stdout failed: %s", what, strerror(errno));
+      if (err)
+        snprintf(err, errlen, "%s: writing to stdout failed: %s", what, strerror(errno));
       return HD_EIO;
     }
     return HD_OK;
   }
-  if (!f->fp) return HD_EIO;
-  if (fflush(f->fp) != 0 || ferror(f->fp) || fsync(fileno(f->fp)) != 0) e = errno ? errno : EIO;
-  if (fclose(f->fp) != 0 && !e) e = errno ? errno : EIO;
+  if (!f->fp)
+    return HD_EIO;
+  if (fflush(f->fp) != 0 || ferror(f->fp) || fsync(fileno(f->fp)) != 0)
+    e = errno ? errno : EIO;
+  if (fclose(f->fp) != 0 && !e)
+    e = errno ? errno : EIO;
   f->fp = NULL;
-  if (!e && rename(f->tmp, f->path) != 0) e = errno;
+  if (!e && rename(f->tmp, f->path) != 0)
+    e = errno;
   if (e) {
     unlink(f->tmp);
-    if (err) snprintf(err, errlen, "%s %s: write failed: %s", what, f->path, strerror(e));
+    if (err)
+      snprintf(err, errlen, "%s %s: write failed: %s", what, f->path, strerror(e));
     release(f);
     return HD_EIO;
   }
@@ -101,11 +117,14 @@ int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen)
 
 void hd_outfile_abort(hd_outfile *f) {
   if (f->is_stdout) {
-    if (f->fp) fflush(f->fp);
+    if (f->fp)
+      fflush(f->fp);
     f->fp = NULL;
     return;
   }
-  if (f->fp) fclose(f->fp);
-  if (f->tmp) unlink(f->tmp);
+  if (f->fp)
+    fclose(f->fp);
+  if (f->tmp)
+    unlink(f->tmp);
   release(f);
 }

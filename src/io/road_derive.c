@@ -27,38 +27,51 @@ static unsigned char src_of(const hd_settings *s, const char *name) {
 static void name_input(const hd_settings *s, const char *key, const char *option, char *buf,
                        size_t len) {
   switch (src_of(s, key)) {
-  case HD_SRC_OPTION: snprintf(buf, len, "%s", option); break;
-  case HD_SRC_SET: snprintf(buf, len, "--set road.%s", key); break;
-  case HD_SRC_CONFIG: snprintf(buf, len, "[road] %s", key); break;
-  default: snprintf(buf, len, "the default %s", key); break;
+  case HD_SRC_OPTION:
+    snprintf(buf, len, "%s", option);
+    break;
+  case HD_SRC_SET:
+    snprintf(buf, len, "--set road.%s", key);
+    break;
+  case HD_SRC_CONFIG:
+    snprintf(buf, len, "[road] %s", key);
+    break;
+  default:
+    snprintf(buf, len, "the default %s", key);
+    break;
   }
+}
+
+static const char *value_of(const hd_settings *s, const char *key, char buf[40]) {
+  return hd_settings_format(s, hd_settings_find_key("road", key), buf, 40);
 }
 
 static int check_derived(const hd_settings *s, const char *key, double v, char *err,
                          size_t errlen) {
   const hd_key *k = hd_settings_find_key("road", key);
-  char duty[64], range[96];
+  char duty[64], range[96], dv[40];
   int ok = (k->min_open ? v > k->min : v >= k->min) && (k->max_open ? v < k->max : v <= k->max);
-  if (ok) return HD_OK;
+  if (ok)
+    return HD_OK;
   name_input(s, "duty_pct", "--duty", duty, sizeof duty);
   if (err)
-    snprintf(err, errlen, "%s %.17g gives %s = %.6g %s: must be %s", duty, s->road.duty_pct,
+    snprintf(err, errlen, "%s %s gives %s = %.6g %s: must be %s", duty, value_of(s, "duty_pct", dv),
              key, v, k->unit, hd_key_range_text(k, range, sizeof range));
   return HD_EINVAL;
 }
 
 static int conflict(const hd_settings *s, char *err, size_t errlen) {
-  char w[64], g[64], d[64];
+  char w[64], g[64], d[64], wv[40], gv[40], dv[40];
   const hd_road_user *r = &s->road;
   name_input(s, "width_mm", "--width", w, sizeof w);
   name_input(s, "gap_mm", "--gap", g, sizeof g);
   name_input(s, "duty_pct", "--duty", d, sizeof d);
   if (err)
     snprintf(err, errlen,
-             "%s %.17g conflicts with %s %.17g and %s %.17g (they give a duty of %.6g %%); "
+             "%s %s conflicts with %s %s and %s %s (they give a duty of %.6g %%); "
              "give at most two of width, gap, duty",
-             d, r->duty_pct, w, r->width_mm, g, r->gap_mm,
-             100.0 * r->width_mm / (r->width_mm + r->gap_mm));
+             d, value_of(s, "duty_pct", dv), w, value_of(s, "width_mm", wv), g,
+             value_of(s, "gap_mm", gv), 100.0 * r->width_mm / (r->width_mm + r->gap_mm));
   return HD_EINVAL;
 }
 
@@ -69,7 +82,8 @@ static int derive_from_duty(hd_settings *s, char *err, size_t errlen) {
   int es = src_of(s, "width_mm") >= ld, eg = src_of(s, "gap_mm") >= ld;
   double phi = r->duty_pct / 100.0, S = r->width_mm, G = r->gap_mm;
   if (es && eg) {
-    if (fabs(S / (S + G) - phi) > DUTY_AGREE_RTOL * phi) return conflict(s, err, errlen);
+    if (fabs(S / (S + G) - phi) > DUTY_AGREE_RTOL * phi)
+      return conflict(s, err, errlen);
     r->derived = 0;
     return HD_OK;
   }
@@ -85,8 +99,10 @@ static int derive_from_duty(hd_settings *s, char *err, size_t errlen) {
     G = L - S;
     r->derived = HD_DERIVED_WIDTH | HD_DERIVED_GAP;
   }
-  if (check_derived(s, "width_mm", S, err, errlen) != HD_OK) return HD_EINVAL;
-  if (check_derived(s, "gap_mm", G, err, errlen) != HD_OK) return HD_EINVAL;
+  if (check_derived(s, "width_mm", S, err, errlen) != HD_OK)
+    return HD_EINVAL;
+  if (check_derived(s, "gap_mm", G, err, errlen) != HD_OK)
+    return HD_EINVAL;
   r->width_mm = S;
   r->gap_mm = G;
   return HD_OK;
@@ -94,7 +110,9 @@ static int derive_from_duty(hd_settings *s, char *err, size_t errlen) {
 
 int hd_settings_resolve(hd_settings *s, char *err, size_t errlen) {
   hd_road_user *r = &s->road;
-  if (src_of(s, "duty_pct") == HD_SRC_DEFAULT) {
+  unsigned char ld = src_of(s, "duty_pct");
+  /* No duty, or one overridden by a width and a gap both given at a higher precedence. */
+  if (ld == HD_SRC_DEFAULT || (src_of(s, "width_mm") > ld && src_of(s, "gap_mm") > ld)) {
     r->duty_pct = 100.0 * r->width_mm / (r->width_mm + r->gap_mm);
     r->derived = HD_DERIVED_DUTY;
     return HD_OK;
@@ -103,16 +121,21 @@ int hd_settings_resolve(hd_settings *s, char *err, size_t errlen) {
 }
 
 const char *hd_derived_text(unsigned derived) {
-  if ((derived & HD_DERIVED_WIDTH) && (derived & HD_DERIVED_GAP)) return "width+gap";
-  if (derived & HD_DERIVED_WIDTH) return "width";
-  if (derived & HD_DERIVED_GAP) return "gap";
-  if (derived & HD_DERIVED_DUTY) return "duty";
+  if ((derived & HD_DERIVED_WIDTH) && (derived & HD_DERIVED_GAP))
+    return "width+gap";
+  if (derived & HD_DERIVED_WIDTH)
+    return "width";
+  if (derived & HD_DERIVED_GAP)
+    return "gap";
+  if (derived & HD_DERIVED_DUTY)
+    return "duty";
   return "none";
 }
 
 void hd_settings_to_params(const hd_settings *s, hd_vehicle_params *vp, hd_road_params *rp,
                            hd_solver_config *sc, hd_run_spec *rs) {
-  if (vp) *vp = s->vehicle;
+  if (vp)
+    *vp = s->vehicle;
   if (rp) {
     hd_road_params_default(rp);
     rp->height = s->road.height_mm / 1000.0;

@@ -35,11 +35,11 @@ static const hd_key keys[] = {
      "linear suspension stiffness"},
     {"vehicle", "k2", HD_KEY_DOUBLE, OFF(vehicle.k2), NOLO, NOHI, 0, 0, NULL, "N/m^2",
      "quadratic suspension stiffness"},
-    {"vehicle", "k3", HD_KEY_DOUBLE, OFF(vehicle.k3), NOLO, NOHI, 0, 0, NULL, "N/m^3",
+    {"vehicle", "k3", HD_KEY_DOUBLE, OFF(vehicle.k3), 0, NOHI, 1, 0, NULL, "N/m^3",
      "cubic suspension stiffness"},
     {"vehicle", "ku", HD_KEY_DOUBLE, OFF(vehicle.ku), 0, NOHI, 1, 0, NULL, "N/m^n",
      "tire stiffness coefficient (scaled by 100^(n-1))"},
-    {"vehicle", "c1", HD_KEY_DOUBLE, OFF(vehicle.c1), 0, NOHI, 0, 0, NULL, "N s/m",
+    {"vehicle", "c1", HD_KEY_DOUBLE, OFF(vehicle.c1), 0, NOHI, 1, 0, NULL, "N s/m",
      "linear suspension damping"},
     {"vehicle", "c2", HD_KEY_DOUBLE, OFF(vehicle.c2), NOLO, NOHI, 0, 0, NULL, "N s^2/m^2",
      "quadratic suspension damping"},
@@ -47,12 +47,11 @@ static const hd_key keys[] = {
      "tire damping when v_u - xdot_r >= 0"},
     {"vehicle", "c4", HD_KEY_DOUBLE, OFF(vehicle.c4), 0, NOHI, 0, 0, NULL, "N s/m",
      "tire damping when v_u - xdot_r < 0"},
-    {"vehicle", "n", HD_KEY_DOUBLE, OFF(vehicle.n), 1, 3, 0, 0, NULL, "",
-     "tire force exponent"},
+    {"vehicle", "n", HD_KEY_DOUBLE, OFF(vehicle.n), 1, 3, 0, 0, NULL, "", "tire force exponent"},
     {"vehicle", "g", HD_KEY_DOUBLE, OFF(vehicle.g), 0, NOHI, 1, 0, NULL, "m/s^2",
      "gravitational acceleration"},
-    {"vehicle", "symmetric_damper", HD_KEY_BOOL, OFF(vehicle.symmetric_damper), 0, 1, 0, 0,
-     NULL, "", "damper c1 w + c2 w|w| instead of the paper's c1 w + c2 w^2"},
+    {"vehicle", "symmetric_damper", HD_KEY_BOOL, OFF(vehicle.symmetric_damper), 0, 1, 0, 0, NULL,
+     "", "damper c1 w + c2 w|w| instead of the paper's c1 w + c2 w^2"},
     {"vehicle", "tire_liftoff", HD_KEY_BOOL, OFF(vehicle.tire_liftoff), 0, 1, 0, 0, NULL, "",
      "no tire force when the tire leaves the road"},
     {"road", "height_mm", HD_KEY_DOUBLE, OFF(road.height_mm), 0, 200, 1, 0, NULL, "mm",
@@ -73,8 +72,8 @@ static const hd_key keys[] = {
      "relative tolerance (adaptive methods)"},
     {"solver", "atol", HD_KEY_DOUBLE, OFF(solver.atol), 1e-16, 1, 0, 0, NULL, "",
      "absolute tolerance (adaptive methods)"},
-    {"solver", "steps_per_period", HD_KEY_LONG, OFF(solver.steps_per_period), 4, 1e6, 0, 0,
-     NULL, "", "fixed steps per excitation period (rk4)"},
+    {"solver", "steps_per_period", HD_KEY_LONG, OFF(solver.steps_per_period), 4, 1e6, 0, 0, NULL,
+     "", "fixed steps per excitation period (rk4)"},
     {"run", "speed_kmh", HD_KEY_DOUBLE, OFF(run.speed_kmh), 0, 400, 1, 0, NULL, "km/h",
      "vehicle speed"},
     {"run", "transient", HD_KEY_LONG, OFF(run.transient), 0, 1e7, 0, 0, NULL, "periods",
@@ -83,18 +82,17 @@ static const hd_key keys[] = {
      "excitation periods recorded"},
     {"run", "phase", HD_KEY_DOUBLE, OFF(run.phase), 0, 1, 0, 1, NULL, "",
      "Poincare section phase theta"},
-    {"run", "samples_per_period", HD_KEY_LONG, OFF(run.samples_per_period), 1, 1e5, 0, 0,
-     NULL, "", "output samples per excitation period"},
-    {"run", "threads", HD_KEY_LONG, OFF(run.threads), 1, 1024, 0, 0, NULL, "",
-     "worker threads"},
+    {"run", "samples_per_period", HD_KEY_LONG, OFF(run.samples_per_period), 1, 1e5, 0, 0, NULL, "",
+     "output samples per excitation period"},
+    {"run", "threads", HD_KEY_LONG, OFF(run.threads), 1, 1024, 0, 0, NULL, "", "worker threads"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
-_Static_assert(sizeof keys / sizeof keys[0] <= HD_SETTINGS_MAX_KEYS,
-               "raise HD_SETTINGS_MAX_KEYS");
+_Static_assert(sizeof keys / sizeof keys[0] <= HD_SETTINGS_MAX_KEYS, "raise HD_SETTINGS_MAX_KEYS");
 
 const hd_key *hd_settings_keys(size_t *n) {
-  if (n) *n = NKEYS;
+  if (n)
+    *n = NKEYS;
   return keys;
 }
 
@@ -135,6 +133,8 @@ void hd_settings_default(hd_settings *s) {
  *   set:    "--set road.duty_pct=120" (always with the value). */
 static void subject(char *buf, size_t len, const hd_key *k, const char *value, hd_source src,
                     const char *label, int with_value) {
+  if (!value[0])
+    value = "''"; /* an empty value stays visible */
   if (src == HD_SRC_OPTION && label) {
     if (with_value)
       snprintf(buf, len, "%s %s", label, value);
@@ -174,7 +174,8 @@ char *hd_key_range_text(const hd_key *k, char *buf, size_t len) {
   fmt_bound(lo, sizeof lo, k->min);
   fmt_bound(hi, sizeof hi, k->max);
   if (isinf(k->min) && isinf(k->max))
-    snprintf(buf, len, "finite%s%s", sp, k->unit);
+    snprintf(buf, len, "any finite value%s%s%s", k->unit[0] ? " (" : "", k->unit,
+             k->unit[0] ? ")" : "");
   else if (isinf(k->max))
     snprintf(buf, len, "%s %s%s%s", k->min_open ? ">" : ">=", lo, sp, k->unit);
   else if (isinf(k->min))
@@ -188,7 +189,8 @@ char *hd_key_range_text(const hd_key *k, char *buf, size_t len) {
 /* ---- strict parsing --------------------------------------------------------------- */
 
 static int is_blank(const char *p) {
-  while (*p == ' ' || *p == '\t') p++;
+  while (*p == ' ' || *p == '\t')
+    p++;
   return *p == '\0';
 }
 
@@ -196,12 +198,16 @@ static int is_blank(const char *p) {
 static int parse_double(const char *text, double *out) {
   char *end = NULL;
   double v;
-  if (!text[0] || is_blank(text)) return 1;
+  if (!text[0] || is_blank(text))
+    return 1;
   errno = 0;
   v = strtod(text, &end);
-  if (end == text || !is_blank(end)) return 1;
-  if (!isfinite(v)) return 2;
-  if (errno == ERANGE && v != 0.0) return 2; /* overflow; underflow to a tiny value is fine */
+  if (end == text || !is_blank(end))
+    return 1;
+  if (!isfinite(v))
+    return 2;
+  if (errno == ERANGE && v != 0.0)
+    return 2; /* overflow; underflow to a tiny value is fine */
   *out = v;
   return 0;
 }
@@ -218,29 +224,36 @@ static int parse_long(const char *text, long *out) {
     return 0;
   }
   rc = parse_double(text, &d);
-  if (rc) return rc;
-  if (d != floor(d) || fabs(d) > 9e15) return 3;
+  if (rc)
+    return rc;
+  if (d != floor(d) || fabs(d) > 9e15)
+    return 3;
   *out = (long)d;
   return 0;
 }
 
 static int in_range(const hd_key *k, double v) {
-  if (k->min_open ? !(v > k->min) : !(v >= k->min)) return 0;
-  if (k->max_open ? !(v < k->max) : !(v <= k->max)) return 0;
+  if (k->min_open ? !(v > k->min) : !(v >= k->min))
+    return 0;
+  if (k->max_open ? !(v < k->max) : !(v <= k->max))
+    return 0;
   return 1;
 }
 
 static int lookup_choice(const char *const *choices, const char *text) {
   for (int i = 0; choices[i]; i++)
-    if (strcmp(choices[i], text) == 0) return i;
+    if (strcmp(choices[i], text) == 0)
+      return i;
   return -1;
 }
 
 static int parse_bool(const char *text) {
   static const char *const yes[] = {"1", "true", "yes", "on", NULL};
   static const char *const no[] = {"0", "false", "no", "off", NULL};
-  if (lookup_choice(yes, text) >= 0) return 1;
-  if (lookup_choice(no, text) >= 0) return 0;
+  if (lookup_choice(yes, text) >= 0)
+    return 1;
+  if (lookup_choice(no, text) >= 0)
+    return 0;
   return -1;
 }
 
@@ -248,7 +261,8 @@ static int fail_value(const hd_key *k, const char *value, hd_source src, const c
                       const char *why, char *err, size_t errlen) {
   char subj[256];
   subject(subj, sizeof subj, k, value, src, label, 0);
-  if (err) snprintf(err, errlen, "%s: '%s' %s", subj, value, why);
+  if (err)
+    snprintf(err, errlen, "%s: '%s' %s", subj, value, why);
   return HD_EINVAL;
 }
 
@@ -256,7 +270,8 @@ static int fail_range(const hd_key *k, const char *value, hd_source src, const c
                       char *err, size_t errlen) {
   char subj[256], range[160];
   subject(subj, sizeof subj, k, value, src, label, 1);
-  if (err) snprintf(err, errlen, "%s: must be %s", subj, hd_key_range_text(k, range, sizeof range));
+  if (err)
+    snprintf(err, errlen, "%s: must be %s", subj, hd_key_range_text(k, range, sizeof range));
   return HD_EINVAL;
 }
 
@@ -266,11 +281,16 @@ static int set_number(hd_settings *s, const hd_key *k, const char *value, hd_sou
   double d = 0;
   long l = 0;
   int rc = k->type == HD_KEY_DOUBLE ? parse_double(value, &d) : parse_long(value, &l);
-  if (rc == 1) return fail_value(k, value, src, label, "is not a number", err, errlen);
-  if (rc == 2) return fail_value(k, value, src, label, "is not a finite number", err, errlen);
-  if (rc == 3) return fail_value(k, value, src, label, "is not an integer", err, errlen);
-  if (k->type == HD_KEY_LONG) d = (double)l;
-  if (!in_range(k, d)) return fail_range(k, value, src, label, err, errlen);
+  if (rc == 1)
+    return fail_value(k, value, src, label, "is not a number", err, errlen);
+  if (rc == 2)
+    return fail_value(k, value, src, label, "is not a finite number", err, errlen);
+  if (rc == 3)
+    return fail_value(k, value, src, label, "is not an integer", err, errlen);
+  if (k->type == HD_KEY_LONG)
+    d = (double)l;
+  if (!in_range(k, d))
+    return fail_range(k, value, src, label, err, errlen);
   if (k->type == HD_KEY_DOUBLE)
     memcpy(base, &d, sizeof d);
   else
@@ -286,11 +306,23 @@ int hd_settings_set(hd_settings *s, const hd_key *k, const char *value, hd_sourc
     rc = set_number(s, k, value, src, label, err, errlen);
   } else {
     int v = k->type == HD_KEY_BOOL ? parse_bool(value) : lookup_choice(k->choices, value);
-    if (v < 0) return fail_range(k, value, src, label, err, errlen);
+    if (v < 0)
+      return fail_range(k, value, src, label, err, errlen);
     memcpy(base, &v, sizeof v);
   }
-  if (rc == HD_OK) s->source[hd_settings_key_index(k)] = (unsigned char)src;
+  if (rc == HD_OK)
+    s->source[hd_settings_key_index(k)] = (unsigned char)src;
   return rc;
+}
+
+/* The shortest of %.15g %.16g %.17g that reads back as the same double: 1e-12 prints
+ * as "1e-12", not "9.9999999999999998e-13", and still round-trips exactly. */
+static void format_shortest(char *buf, size_t len, double v) {
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, len, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v)
+      return;
+  }
 }
 
 char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_t len) {
@@ -301,7 +333,7 @@ char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_
   switch (k->type) {
   case HD_KEY_DOUBLE:
     memcpy(&d, base, sizeof d);
-    snprintf(buf, len, "%.17g", d);
+    format_shortest(buf, len, d);
     break;
   case HD_KEY_LONG:
     memcpy(&l, base, sizeof l);

@@ -22,7 +22,8 @@ static const char *const sections[] = {"vehicle", "road", "solver", "run", NULL}
 
 static int known_section(const char *name) {
   for (size_t i = 0; sections[i]; i++)
-    if (strcmp(sections[i], name) == 0) return 1;
+    if (strcmp(sections[i], name) == 0)
+      return 1;
   return 0;
 }
 
@@ -32,16 +33,17 @@ static void list_keys(const char *section, char *buf, size_t len) {
   const hd_key *k = hd_settings_keys(&n);
   buf[0] = '\0';
   for (size_t i = 0; i < n && used + 1 < len; i++) {
-    if (strcmp(k[i].section, section) != 0) continue;
+    if (strcmp(k[i].section, section) != 0)
+      continue;
     int w = snprintf(buf + used, len - used, "%s%s", used ? " " : "", k[i].name);
-    if (w < 0) break;
+    if (w < 0)
+      break;
     used += (size_t)w;
   }
 }
 
 /* Find the key or explain why not ("unknown section [x] ..." / "unknown key ..."). */
-static const hd_key *find_or_explain(const char *section, const char *name, char *why,
-                                     size_t len) {
+static const hd_key *find_or_explain(const char *section, const char *name, char *why, size_t len) {
   char known[256];
   const hd_key *k;
   if (!known_section(section)) {
@@ -77,7 +79,8 @@ int hd_settings_apply_set(hd_settings *s, const char *assignment, char *err, siz
   name[ln] = '\0';
   k = find_or_explain(section, name, why, sizeof why);
   if (!k) {
-    if (err) snprintf(err, errlen, "--set %s: %s", assignment, why);
+    if (err)
+      snprintf(err, errlen, "--set %s: %s", assignment, why);
     return HD_EINVAL;
   }
   return hd_settings_set(s, k, eq + 1, HD_SRC_SET, NULL, err, errlen);
@@ -89,10 +92,10 @@ typedef struct ini_ctx {
   hd_settings *s;
   FILE *fp;
   const char *path;
-  int line;         /* line being parsed (1-based) */
+  int line; /* line being parsed (1-based) */
   int at_line_start;
-  int failed;       /* a handler error was recorded ... */
-  int fail_line;    /* ... at this line */
+  int failed;    /* a handler error was recorded ... */
+  int fail_line; /* ... at this line */
   char *err;
   size_t errlen;
 } ini_ctx;
@@ -100,7 +103,8 @@ typedef struct ini_ctx {
 static char *counting_reader(char *str, int num, void *stream) {
   ini_ctx *c = stream;
   char *r;
-  if (c->at_line_start) c->line++;
+  if (c->at_line_start)
+    c->line++;
   r = fgets(str, num, c->fp);
   if (r) {
     size_t n = strlen(r);
@@ -113,19 +117,23 @@ static int on_key(void *user, const char *section, const char *name, const char 
   ini_ctx *c = user;
   char where[300], why[400];
   const hd_key *k;
-  if (c->failed) return 0;
+  if (c->failed)
+    return 0;
   c->fail_line = c->line;
   snprintf(where, sizeof where, "%s:%d", c->path, c->line);
   if (!section[0]) {
     if (c->err)
-      snprintf(c->err, c->errlen, "%s: key '%s' outside any section (sections: vehicle, road, "
-               "solver, run)", where, name);
+      snprintf(c->err, c->errlen,
+               "%s: key '%s' outside any section (sections: vehicle, road, "
+               "solver, run)",
+               where, name);
     c->failed = 1;
     return 0;
   }
   k = find_or_explain(section, name, why, sizeof why);
   if (!k) {
-    if (c->err) snprintf(c->err, c->errlen, "%s: %s", where, why);
+    if (c->err)
+      snprintf(c->err, c->errlen, "%s: %s", where, why);
     c->failed = 1;
     return 0;
   }
@@ -147,21 +155,23 @@ int hd_settings_load_ini(hd_settings *s, const char *path, char *err, size_t err
   c.errlen = errlen;
   c.fp = fopen(path, "r");
   if (!c.fp) {
-    if (err) snprintf(err, errlen, "--config %s: cannot open: %s", path, strerror(errno));
+    if (err)
+      snprintf(err, errlen, "--config %s: cannot open: %s", path, strerror(errno));
     return HD_EIO;
   }
   rc = ini_parse_stream(counting_reader, &c, on_key, &c);
   if (ferror(c.fp)) {
-    if (err) snprintf(err, errlen, "--config %s: read error: %s", path, strerror(errno));
+    if (err)
+      snprintf(err, errlen, "--config %s: read error: %s", path, strerror(errno));
     fclose(c.fp);
     return HD_EIO;
   }
   fclose(c.fp);
-  if (rc == 0) return HD_OK;
+  if (rc == 0)
+    return HD_OK;
   if ((!c.failed || rc < c.fail_line) && err) {
     if (rc > 0)
-      snprintf(err, errlen, "%s:%d: syntax error (expected [section] or key = value)", path,
-               rc);
+      snprintf(err, errlen, "%s:%d: syntax error (expected [section] or key = value)", path, rc);
     else
       snprintf(err, errlen, "--config %s: cannot parse (out of memory)", path);
   }

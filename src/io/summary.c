@@ -39,10 +39,18 @@ static json_t *key_value(const hd_settings *s, const hd_key *k) {
   long l;
   int i;
   switch (k->type) {
-  case HD_KEY_DOUBLE: memcpy(&d, base, sizeof d); return jnum(d);
-  case HD_KEY_LONG: memcpy(&l, base, sizeof l); return json_integer((json_int_t)l);
-  case HD_KEY_BOOL: memcpy(&i, base, sizeof i); return json_boolean(i);
-  default: memcpy(&i, base, sizeof i); return json_string(k->choices[i]);
+  case HD_KEY_DOUBLE:
+    memcpy(&d, base, sizeof d);
+    return jnum(d);
+  case HD_KEY_LONG:
+    memcpy(&l, base, sizeof l);
+    return json_integer((json_int_t)l);
+  case HD_KEY_BOOL:
+    memcpy(&i, base, sizeof i);
+    return json_boolean(i);
+  default:
+    memcpy(&i, base, sizeof i);
+    return json_string(k->choices[i]);
   }
 }
 
@@ -57,7 +65,8 @@ static int add_parameters(json_t *params, const hd_settings *s) {
       sec = json_object();
       rc = put(params, k[i].section, sec);
     }
-    if (rc == HD_OK) rc = put(sec, k[i].name, key_value(s, &k[i]));
+    if (rc == HD_OK)
+      rc = put(sec, k[i].name, key_value(s, &k[i]));
   }
   return rc;
 }
@@ -68,11 +77,16 @@ static int add_road_si(json_t *params, const hd_settings *s) {
   int rc;
   hd_settings_to_params(s, NULL, &rp, NULL, NULL);
   rc = put(params, "road_si", o);
-  if (rc == HD_OK) rc = put(o, "height_m", jnum(rp.height));
-  if (rc == HD_OK) rc = put(o, "width_m", jnum(rp.width));
-  if (rc == HD_OK) rc = put(o, "gap_m", jnum(rp.gap));
-  if (rc == HD_OK) rc = put(o, "speed_ms", jnum(rp.speed));
-  if (rc == HD_OK) rc = put(o, "xr_rate", json_string(hd_xr_rate_names[s->road.xr_rate]));
+  if (rc == HD_OK)
+    rc = put(o, "height_m", jnum(rp.height));
+  if (rc == HD_OK)
+    rc = put(o, "width_m", jnum(rp.width));
+  if (rc == HD_OK)
+    rc = put(o, "gap_m", jnum(rp.gap));
+  if (rc == HD_OK)
+    rc = put(o, "speed_ms", jnum(rp.speed));
+  if (rc == HD_OK)
+    rc = put(o, "xr_rate", json_string(hd_xr_rate_names[s->road.xr_rate]));
   return rc;
 }
 
@@ -80,17 +94,28 @@ static int add_derived(json_t *root, const hd_settings *s, const hd_model *m) {
   json_t *o = json_object();
   const hd_road *r = &m->road;
   int rc = put(root, "derived", o);
-  if (rc == HD_OK) rc = put(o, "f_hz", jnum(r->freq));
-  if (rc == HD_OK) rc = put(o, "T_s", jnum(r->period));
-  if (rc == HD_OK) rc = put(o, "phi", jnum(r->duty));
-  if (rc == HD_OK) rc = put(o, "L_m", jnum(r->period_len));
-  if (rc == HD_OK) rc = put(o, "S_m", jnum(r->p.width));
-  if (rc == HD_OK) rc = put(o, "S0_m", jnum(r->p.gap));
-  if (rc == HD_OK) rc = put(o, "H_m", jnum(r->p.height));
-  if (rc == HD_OK) rc = put(o, "V_ms", jnum(r->p.speed));
-  if (rc == HD_OK) rc = put(o, "delta_s_m", jnum(m->veh.delta_s));
-  if (rc == HD_OK) rc = put(o, "delta_u_m", jnum(m->veh.delta_u));
-  if (rc == HD_OK) rc = put(o, "derived_road", json_string(hd_derived_text(s->road.derived)));
+  if (rc == HD_OK)
+    rc = put(o, "f_hz", jnum(r->freq));
+  if (rc == HD_OK)
+    rc = put(o, "T_s", jnum(r->period));
+  if (rc == HD_OK)
+    rc = put(o, "phi", jnum(r->duty));
+  if (rc == HD_OK)
+    rc = put(o, "L_m", jnum(r->period_len));
+  if (rc == HD_OK)
+    rc = put(o, "S_m", jnum(r->p.width));
+  if (rc == HD_OK)
+    rc = put(o, "S0_m", jnum(r->p.gap));
+  if (rc == HD_OK)
+    rc = put(o, "H_m", jnum(r->p.height));
+  if (rc == HD_OK)
+    rc = put(o, "V_ms", jnum(r->p.speed));
+  if (rc == HD_OK)
+    rc = put(o, "delta_s_m", jnum(m->veh.delta_s));
+  if (rc == HD_OK)
+    rc = put(o, "delta_u_m", jnum(m->veh.delta_u));
+  if (rc == HD_OK)
+    rc = put(o, "derived_road", json_string(hd_derived_text(s->road.derived)));
   return rc;
 }
 
@@ -99,29 +124,44 @@ static int add_solver(json_t *root, const hd_settings *s) {
   const hd_step_type *t = hd_step_type_by_name(hd_method_names[s->solver.method]);
   int adaptive = t ? hd_step_type_is_adaptive(t) : s->solver.method != HD_METHOD_RK4;
   int rc = put(root, "solver", o);
-  if (rc == HD_OK) rc = put(o, "method", json_string(hd_method_names[s->solver.method]));
-  if (rc == HD_OK) rc = put(o, "adaptive", json_boolean(adaptive));
-  if (rc == HD_OK && t) rc = put(o, "order", json_integer(hd_step_type_order(t)));
-  if (rc == HD_OK && adaptive) rc = put(o, "rtol", jnum(s->solver.rtol));
-  if (rc == HD_OK && adaptive) rc = put(o, "atol", jnum(s->solver.atol));
+  if (rc == HD_OK)
+    rc = put(o, "method", json_string(hd_method_names[s->solver.method]));
+  if (rc == HD_OK)
+    rc = put(o, "adaptive", json_boolean(adaptive));
+  if (rc == HD_OK && t)
+    rc = put(o, "order", json_integer(hd_step_type_order(t)));
+  if (rc == HD_OK && adaptive)
+    rc = put(o, "rtol", jnum(s->solver.rtol));
+  if (rc == HD_OK && adaptive)
+    rc = put(o, "atol", jnum(s->solver.atol));
   if (rc == HD_OK && !adaptive)
     rc = put(o, "steps_per_period", json_integer((json_int_t)s->solver.steps_per_period));
-  if (rc == HD_OK) rc = put(o, "transient", json_integer((json_int_t)s->run.transient));
-  if (rc == HD_OK) rc = put(o, "record", json_integer((json_int_t)s->run.record));
-  if (rc == HD_OK) rc = put(o, "phase", jnum(s->run.phase));
+  if (rc == HD_OK)
+    rc = put(o, "transient", json_integer((json_int_t)s->run.transient));
+  if (rc == HD_OK)
+    rc = put(o, "record", json_integer((json_int_t)s->run.record));
+  if (rc == HD_OK)
+    rc = put(o, "phase", jnum(s->run.phase));
   return rc;
 }
 
 static int build(hd_summary *j, const char *command, const hd_settings *s, const hd_model *m) {
   json_t *params = json_object();
   int rc = put(j->root, "program", json_string("humpdyn"));
-  if (rc == HD_OK) rc = put(j->root, "version", json_string(HD_VERSION_STRING));
-  if (rc == HD_OK) rc = put(j->root, "command", json_string(command));
-  if (rc == HD_OK) rc = put(j->root, "parameters", params);
-  if (rc == HD_OK) rc = add_parameters(params, s);
-  if (rc == HD_OK) rc = add_road_si(params, s);
-  if (rc == HD_OK && m) rc = add_derived(j->root, s, m);
-  if (rc == HD_OK) rc = add_solver(j->root, s);
+  if (rc == HD_OK)
+    rc = put(j->root, "version", json_string(HD_VERSION_STRING));
+  if (rc == HD_OK)
+    rc = put(j->root, "command", json_string(command));
+  if (rc == HD_OK)
+    rc = put(j->root, "parameters", params);
+  if (rc == HD_OK)
+    rc = add_parameters(params, s);
+  if (rc == HD_OK)
+    rc = add_road_si(params, s);
+  if (rc == HD_OK && m)
+    rc = add_derived(j->root, s, m);
+  if (rc == HD_OK)
+    rc = add_solver(j->root, s);
   if (rc == HD_OK) {
     j->results = json_object(); /* owned by root; j->results is a borrowed handle */
     rc = put(j->root, "results", j->results);
@@ -131,7 +171,8 @@ static int build(hd_summary *j, const char *command, const hd_settings *s, const
 
 hd_summary *hd_summary_alloc(const char *command, const hd_settings *s, const hd_model *m) {
   hd_summary *j = calloc(1, sizeof *j);
-  if (!j) return NULL;
+  if (!j)
+    return NULL;
   j->root = json_object();
   if (!j->root || build(j, command, s, m) != HD_OK) {
     hd_summary_free(j);
@@ -141,40 +182,54 @@ hd_summary *hd_summary_alloc(const char *command, const hd_settings *s, const hd
 }
 
 void hd_summary_free(hd_summary *j) {
-  if (!j) return;
+  if (!j)
+    return;
   json_decref(j->root);
   free(j);
 }
 
 static const char *status_name(int status) {
   switch (status) {
-  case HD_OK: return "ok";
-  case HD_STOPPED: return "stopped";
-  case HD_EDIVERGED: return "diverged";
-  default: return hd_strerror(status);
+  case HD_OK:
+    return "ok";
+  case HD_STOPPED:
+    return "stopped";
+  case HD_EDIVERGED:
+    return "diverged";
+  default:
+    return hd_strerror(status);
   }
 }
 
 static int add_stats(json_t *res, const hd_solver_stats *st) {
   json_t *o = json_object();
   int rc = put(res, "solver_stats", o);
-  if (rc == HD_OK) rc = put(o, "rhs_evaluations", json_integer((json_int_t)st->nrhs));
-  if (rc == HD_OK) rc = put(o, "steps", json_integer((json_int_t)st->nsteps));
-  if (rc == HD_OK) rc = put(o, "rejected", json_integer((json_int_t)st->nreject));
-  if (rc == HD_OK) rc = put(o, "events", json_integer((json_int_t)st->nevents));
-  if (rc == HD_OK) rc = put(o, "stops", json_integer((json_int_t)st->nstops));
+  if (rc == HD_OK)
+    rc = put(o, "rhs_evaluations", json_integer((json_int_t)st->nrhs));
+  if (rc == HD_OK)
+    rc = put(o, "steps", json_integer((json_int_t)st->nsteps));
+  if (rc == HD_OK)
+    rc = put(o, "rejected", json_integer((json_int_t)st->nreject));
+  if (rc == HD_OK)
+    rc = put(o, "events", json_integer((json_int_t)st->nevents));
+  if (rc == HD_OK)
+    rc = put(o, "stops", json_integer((json_int_t)st->nstops));
   return rc;
 }
 
 int hd_summary_set_run(hd_summary *j, const hd_run_result *res) {
   json_t *x = json_array();
   int rc = put(j->results, "status", json_string(status_name(res->status)));
-  if (rc == HD_OK) rc = put(j->results, "t_reached_s", jnum(res->t_reached));
-  if (rc == HD_OK) rc = put(j->results, "x_final", x);
+  if (rc == HD_OK)
+    rc = put(j->results, "t_reached_s", jnum(res->t_reached));
+  if (rc == HD_OK)
+    rc = put(j->results, "x_final", x);
   for (int i = 0; i < 4 && rc == HD_OK; i++)
     rc = json_array_append_new(x, jnum(res->x_final[i])) == 0 ? HD_OK : HD_ENOMEM;
-  if (rc == HD_OK && res->why) rc = put(j->results, "why", json_string(res->why));
-  if (rc == HD_OK) rc = add_stats(j->results, &res->stats);
+  if (rc == HD_OK && res->why)
+    rc = put(j->results, "why", json_string(res->why));
+  if (rc == HD_OK)
+    rc = add_stats(j->results, &res->stats);
   return rc;
 }
 
@@ -190,14 +245,22 @@ int hd_summary_result_text(hd_summary *j, const char *key, const char *v) {
   return put(j->results, key, json_string(v));
 }
 
+int hd_summary_dump(const hd_summary *j, FILE *fp) {
+  if (json_dumpf(j->root, fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0 ||
+      fputc('\n', fp) == EOF)
+    return HD_EIO;
+  return HD_OK;
+}
+
 int hd_summary_write(const hd_summary *j, const char *path, char *err, size_t errlen) {
   hd_outfile f;
   int rc = hd_outfile_open(&f, path, "--json", err, errlen);
-  if (rc != HD_OK) return rc;
-  if (json_dumpf(j->root, f.fp, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) != 0 ||
-      fputc('\n', f.fp) == EOF) {
+  if (rc != HD_OK)
+    return rc;
+  if (hd_summary_dump(j, f.fp) != HD_OK) {
     hd_outfile_abort(&f);
-    if (err) snprintf(err, errlen, "--json %s: write failed", path);
+    if (err)
+      snprintf(err, errlen, "--json %s: write failed", path);
     return HD_EIO;
   }
   return hd_outfile_commit(&f, "--json", err, errlen);

@@ -1,0 +1,60 @@
+/*
+ * cli.h - what the humpdyn commands share: the command table entry, error printing,
+ * exit codes.
+ *
+ * Exit codes (INTERFACE.md): 0 done; 1 a failure while running (I/O, solver, diverged);
+ * 2 bad usage or bad input; 130 interrupted (SIGINT/SIGTERM). Every error is one stderr
+ * line starting "humpdyn: error: ".
+ */
+#ifndef HUMPDYN_CLI_H
+#define HUMPDYN_CLI_H
+
+#include <stddef.h>
+
+enum {
+  CLI_EXIT_OK = 0,
+  CLI_EXIT_FAIL = 1,
+  CLI_EXIT_USAGE = 2,
+  CLI_EXIT_INTERRUPTED = 130,
+  CLI_CONTINUE = -1 /* not an exit code: go on */
+};
+
+/* Option groups a command accepts (bits). */
+enum {
+  CLI_G_PARAM = 1u << 0,   /* the common parameters of INTERFACE.md */
+  CLI_G_OUT = 1u << 1,     /* --out */
+  CLI_G_JSON = 1u << 2,    /* --json */
+  CLI_G_PLOT = 1u << 3,    /* --plot */
+  CLI_G_SAMPLES = 1u << 4, /* --samples-per-period */
+  CLI_G_QUIET = 1u << 5    /* --quiet */
+};
+
+typedef struct cli_command cli_command;
+
+/** One command of the table in humpdyn.c. */
+struct cli_command {
+  const char *name;
+  const char *summary;     /* one line for `humpdyn --help` */
+  const char *description; /* a paragraph for `humpdyn CMD --help` */
+  const char *columns;     /* --out CSV columns */
+  unsigned groups;         /* CLI_G_* */
+  long default_samples;    /* samples_per_period default of this command (0: the global) */
+  const char *figure;      /* what --plot draws (NULL: no figure) */
+  int (*main)(const cli_command *cmd, int argc, char **argv);
+};
+
+/** Print "humpdyn: error: MSG\n" to stderr. */
+void cli_error(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
+/* The commands (cmd_*.c). argv[0] is the command name. */
+int cmd_info(const cli_command *cmd, int argc, char **argv);
+int cmd_simulate(const cli_command *cmd, int argc, char **argv);
+int cmd_poincare(const cli_command *cmd, int argc, char **argv);
+int cmd_phase(const cli_command *cmd, int argc, char **argv);
+int cmd_psp(const cli_command *cmd, int argc, char **argv);
+
+#endif

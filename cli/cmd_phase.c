@@ -1,0 +1,49 @@
+/*
+ * cmd_phase.c - `humpdyn phase`: the recorded window, densely, for a phase portrait:
+ * `t,x_s,v_s,x_u,v_u` every T / samples-per-period (default 200) from the start of the
+ * record to its end inclusive, record * samples_per_period + 1 rows (grid_all = 0),
+ * from the dense output. Figure: v_s against x_s.
+ */
+#include "cli.h"
+#include "run.h"
+
+typedef struct phase_state {
+  cli_run *run; /* first: cli_step_sink reads it */
+} phase_state;
+
+static int on_grid(void *ctx, double t, const double x[4], double xr, double a_s) {
+  phase_state *st = ctx;
+  double row[5] = {t, x[0], x[1], x[2], x[3]};
+  (void)xr;
+  (void)a_s;
+  hd_series_push(&st->run->series, x[0], x[1]);
+  return cli_row(st->run, t, row, 5);
+}
+
+int cmd_phase(const cli_command *cmd, int argc, char **argv) {
+  static const char *const cols[] = {"t", "x_s", "v_s", "x_u", "v_u"};
+  cli_run r;
+  phase_state st;
+  hd_sinks sinks = {0};
+  hd_run_result res;
+  hd_figure fig = {"humpdyn phase: phase portrait of the body", "x#ds#u (m)", "v#ds#u (m/s)",
+                   HD_PLOT_LINE, NULL};
+  int rc = cli_setup_run(&r, cmd, argc, argv);
+  st.run = &r;
+  sinks.ctx = &st;
+  sinks.grid = on_grid;
+  sinks.step = cli_step_sink;
+  fig.series = &r.series;
+  if (rc == CLI_CONTINUE) {
+    r.spec.grid_all = 0;
+    rc = cli_plot_begin(&r);
+  }
+  if (rc == CLI_CONTINUE)
+    rc = cli_open_out(&r, cols, 5);
+  if (rc == CLI_CONTINUE)
+    rc = cli_execute(&r, &sinks, &res);
+  if (rc == CLI_CONTINUE)
+    rc = cli_finish(&r, &res, NULL, NULL, &fig);
+  cli_cleanup(&r);
+  return rc;
+}

@@ -1,0 +1,329 @@
+/*
+ * options.c - parsing of the common options into hd_settings, and per-command help.
+ *
+ * Options are "--name VALUE" or "--name=VALUE". Parsing runs in two passes: the first
+ * checks every argument (unknown option -> the closest known one is suggested; missing
+ * value; flag with a value) and collects them; the second applies them by precedence:
+ * --config files, then --set overrides, then explicit options, each group in the order
+ * given. Values are checked by the settings key table (src/io/settings.c).
+ */
+#include "options.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "humpdyn/status.h"
+
+typedef enum opt_kind {
+  K_KEY,
+  K_CONFIG,
+  K_SET,
+  K_OUT,
+  K_JSON,
+  K_PLOT,
+  K_QUIET,
+  K_HELP
+} opt_kind;
+
+typedef struct cli_option {
+  const char *name;
+  const char *metavar; /* NULL: a flag */
+  opt_kind kind;
+  const char *section, *key; /* K_KEY: the settings key it sets */
+  unsigned group;            /* CLI_G_* (0: every command) */
+  const char *help;          /* NULL: the key's help */
+} cli_option;
+
+#define KEY(opt, meta, sec, key, grp)                                                              \
+  { opt, meta, K_KEY, sec, key, grp, NULL }
+
+static const cli_option options[] = {
+    KEY("--speed", "KMH", "run", "speed_kmh", CLI_G_PARAM),
+    KEY("--height", "MM", "road", "height_mm", CLI_G_PARAM),
+    KEY("--width", "MM", "road", "width_mm", CLI_G_PARAM),
+    KEY("--gap", "MM", "road", "gap_mm", CLI_G_PARAM),
+    KEY("--duty", "PCT", "road", "duty_pct", CLI_G_PARAM),
+    KEY("--keep", "width|period", "road", "keep", CLI_G_PARAM),
+    KEY("--xr-rate", "impulse|ignore", "road", "xr_rate", CLI_G_PARAM),
+    {"--config", "FILE", K_CONFIG, NULL, NULL, CLI_G_PARAM,
+     "INI file, sections [vehicle] [road] [solver] [run] (repeatable, read in order)"},
+    {"--set", "SECTION.KEY=VALUE", K_SET, NULL, NULL, CLI_G_PARAM,
+     "override one key of the config (repeatable), e.g. --set vehicle.ms=300"},
+    KEY("--method", "rk4|dopri5|dop853", "solver", "method", CLI_G_PARAM),
+    KEY("--rtol", "X", "solver", "rtol", CLI_G_PARAM),
+    KEY("--atol", "X", "solver", "atol", CLI_G_PARAM),
+    KEY("--steps-per-period", "N", "solver", "steps_per_period", CLI_G_PARAM),
+    KEY("--transient", "N", "run", "transient", CLI_G_PARAM),
+    KEY("--record", "N", "run", "record", CLI_G_PARAM),
+    KEY("--phase", "THETA", "run", "phase", CLI_G_PARAM),
+    KEY("--threads", "N", "run", "threads", CLI_G_PARAM),
+    KEY("--samples-per-period", "N", "run", "samples_per_period", CLI_G_SAMPLES),
+    {"--out", "FILE", K_OUT, NULL, NULL, CLI_G_OUT, "CSV output ('-': stdout)"},
+    {"--json", "FILE", K_JSON, NULL, NULL, CLI_G_JSON,
+     "machine-readable summary: parameters, derived quantities, results, solver"},
+    {"--plot", "FILE", K_PLOT, NULL, NULL, CLI_G_PLOT, "the command's figure: .png, .svg or .pdf"},
+    {"--quiet", NULL, K_QUIET, NULL, NULL, CLI_G_QUIET, "no progress bar on stderr"},
+    {"--help", NULL, K_HELP, NULL, NULL, 0, "this help"},
+};
+
+#define NOPTIONS (sizeof options / sizeof options[0])
+
+static int accepts(const cli_command *cmd, const cli_option *o) {
+  return o->group == 0 || (cmd->groups & o->group) != 0;
+}
+
+static const cli_option *find_option(const char *name, size_t len) {
+  for (size_t i = 0; i < NOPTIONS; i++)
+    if (strlen(options[i].name) == len && strncmp(options[i].name, name, len) == 0)
+      return &options[i];
+  return NULL;
+}
+
+size_t cli_edit_distance(const char *a, const char *b) {
+  size_t la = strlen(a), lb = strlen(b), row[65], prev[65];
+  if (la > 64)
+    la = 64;
+  if (lb > 64)
+    lb = 64;
+  for (size_t j = 0; j <= lb; j++)
+    prev[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t sub = prev[j - 1] + (a[i - 1] != b[j - 1]);
+      size_t del = prev[j] + 1, ins = row[j - 1] + 1;
+      row[j] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+    }
+    memcpy(prev, row, (lb + 1) * sizeof row[0]);
+  }
+  return prev[lb];
+}
+
+/* The accepted option closest to @p name, if close enough to be a typo. */
+static const char *suggest(const cli_command *cmd, const char *name, size_t len) {
+  char buf[65];
+  size_t best = (size_t)-1;
+  const char *hit = NULL;
+  if (len > 64)
+    return NULL;
+  memcpy(buf, name, len);
+  buf[len] = '\0';
+  for (size_t i = 0; i < NOPTIONS; i++) {
+    size_t d;
+    if (!accepts(cmd, &options[i]))
+      continue;
+    d = cli_edit_distance(buf, options[i].name);
+    if (d < best) {
+      best = d;
+      hit = options[i].name;
+    }
+  }
+  return best <= 2 || best * 3 <= len ? hit : NULL;
+}
+
+static int unknown_option(const cli_command *cmd, const char *arg, size_t len, char *err,
+                          size_t errlen) {
+  const cli_option *o = find_option(arg, len);
+  const char *near = o ? NULL : suggest(cmd, arg, len);
+  if (o)
+    snprintf(err, errlen, "option '%.*s' is not available for '%s' (try 'humpdyn %s --help')",
+             (int)len, arg, cmd->name, cmd->name);
+  else if (near)
+    snprintf(err, errlen, "unknown option '%.*s'; did you mean '%s'? (try 'humpdyn %s --help')",
+             (int)len, arg, near, cmd->name);
+  else
+    snprintf(err, errlen, "unknown option '%.*s' (try 'humpdyn %s --help')", (int)len, arg,
+             cmd->name);
+  return CLI_EXIT_USAGE;
+}
+
+typedef struct pending {
+  const cli_option *o;
+  const char *value;
+} pending;
+
+/* Pass 1: check and collect. Returns CLI_CONTINUE or CLI_EXIT_USAGE. */
+static int collect(const cli_command *cmd, int argc, char **argv, pending *list, size_t *n,
+                   char *err, size_t errlen) {
+  *n = 0;
+  for (int i = 1; i < argc; i++) {
+    const char *arg = argv[i], *eq = strchr(arg, '=');
+    size_t len = eq ? (size_t)(eq - arg) : strlen(arg);
+    const cli_option *o;
+    if (strncmp(arg, "--", 2) != 0 || len == 2) {
+      if (arg[0] == '-')
+        return unknown_option(cmd, arg, len, err, errlen);
+      snprintf(err, errlen,
+               "unexpected argument '%s' (options start with --; try 'humpdyn %s "
+               "--help')",
+               arg, cmd->name);
+      return CLI_EXIT_USAGE;
+    }
+    o = find_option(arg, len);
+    if (!o || !accepts(cmd, o))
+      return unknown_option(cmd, arg, len, err, errlen);
+    list[*n].o = o;
+    list[*n].value = NULL;
+    if (o->metavar && eq) {
+      list[*n].value = eq + 1;
+    } else if (o->metavar) {
+      if (i + 1 >= argc || (strncmp(argv[i + 1], "--", 2) == 0 && argv[i + 1][2] != '\0')) {
+        snprintf(err, errlen, "%s: missing value (%s)", o->name, o->metavar);
+        return CLI_EXIT_USAGE;
+      }
+      list[*n].value = argv[++i];
+    } else if (eq) {
+      snprintf(err, errlen, "%s takes no value (got '%s')", o->name, eq + 1);
+      return CLI_EXIT_USAGE;
+    }
+    (*n)++;
+  }
+  return CLI_CONTINUE;
+}
+
+static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind kind, char *err,
+                      size_t errlen) {
+  for (size_t i = 0; i < n; i++) {
+    const cli_option *o = list[i].o;
+    int rc = HD_OK;
+    if (o->kind != kind)
+      continue;
+    if (kind == K_CONFIG)
+      rc = hd_settings_load_ini(s, list[i].value, err, errlen);
+    if (kind == K_SET)
+      rc = hd_settings_apply_set(s, list[i].value, err, errlen);
+    if (kind == K_KEY)
+      rc = hd_settings_set(s, hd_settings_find_key(o->section, o->key), list[i].value,
+                           HD_SRC_OPTION, o->name, err, errlen);
+    if (kind == K_OUT)
+      s->out_path = list[i].value;
+    if (kind == K_JSON)
+      s->json_path = list[i].value;
+    if (kind == K_PLOT)
+      s->plot_path = list[i].value;
+    if (kind == K_QUIET)
+      s->quiet = 1;
+    if (rc != HD_OK)
+      return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+static int check_paths(const hd_settings *s, char *err, size_t errlen) {
+  if (s->plot_path && !hd_plot_format_ok(s->plot_path)) {
+    snprintf(err, errlen, "--plot %s: unknown format (use .png, .svg or .pdf)", s->plot_path);
+    return CLI_EXIT_USAGE;
+  }
+  if (s->json_path && !s->json_path[0]) {
+    snprintf(err, errlen, "--json: empty file name");
+    return CLI_EXIT_USAGE;
+  }
+  if (s->out_path && !s->out_path[0]) {
+    snprintf(err, errlen, "--out: empty file name");
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+static int wants_help(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0)
+      return 1;
+  return 0;
+}
+
+void cli_command_defaults(const cli_command *cmd, hd_settings *s) {
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  hd_settings_default(s);
+  s->run.threads = cores < 1 ? 1 : (cores > 1024 ? 1024 : cores);
+  if (cmd->default_samples > 0)
+    s->run.samples_per_period = cmd->default_samples;
+}
+
+int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings *s, int *help,
+                      char *err, size_t errlen) {
+  static const opt_kind order[] = {K_CONFIG, K_SET, K_KEY, K_OUT, K_JSON, K_PLOT, K_QUIET};
+  pending *list;
+  size_t n = 0;
+  int rc;
+  cli_command_defaults(cmd, s);
+  *help = wants_help(argc, argv);
+  if (*help)
+    return CLI_CONTINUE;
+  list = calloc((size_t)(argc > 0 ? argc : 1), sizeof *list);
+  if (!list) {
+    snprintf(err, errlen, "out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  rc = collect(cmd, argc, argv, list, &n, err, errlen);
+  for (size_t k = 0; k < sizeof order / sizeof order[0] && rc == CLI_CONTINUE; k++)
+    rc = apply_kind(s, list, n, order[k], err, errlen);
+  free(list);
+  return rc == CLI_CONTINUE ? check_paths(s, err, errlen) : rc;
+}
+
+/* ---- help ------------------------------------------------------------------------- */
+
+static void option_text(const cli_option *o, const hd_settings *d, char *buf, size_t len) {
+  char range[160], def[64];
+  const hd_key *k;
+  if (o->kind != K_KEY) {
+    snprintf(buf, len, "%s", o->help);
+    return;
+  }
+  k = hd_settings_find_key(o->section, o->key);
+  hd_settings_format(d, k, def, sizeof def);
+  if (strcmp(o->key, "duty_pct") == 0)
+    snprintf(def, sizeof def, "from width and gap");
+  if (strcmp(o->key, "threads") == 0)
+    snprintf(def, sizeof def, "all cores, %ld here", d->run.threads);
+  snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
+           def);
+}
+
+static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp) {
+  char lhs[64], text[400];
+  fprintf(fp, "Options:\n");
+  for (size_t i = 0; i < NOPTIONS; i++) {
+    const cli_option *o = &options[i];
+    if (!accepts(cmd, o))
+      continue;
+    snprintf(lhs, sizeof lhs, "%s%s%s", o->name, o->metavar ? " " : "",
+             o->metavar ? o->metavar : "");
+    option_text(o, d, text, sizeof text);
+    if (strlen(lhs) > 26)
+      fprintf(fp, "  %s\n  %-26s  %s\n", lhs, "", text);
+    else
+      fprintf(fp, "  %-26s  %s\n", lhs, text);
+  }
+}
+
+static void print_keys(const hd_settings *d, FILE *fp) {
+  size_t n;
+  const hd_key *k = hd_settings_keys(&n);
+  char lhs[64], range[160], def[64];
+  fprintf(fp, "\nConfig keys (--config FILE, or --set SECTION.KEY=VALUE):\n");
+  for (size_t i = 0; i < n; i++) {
+    snprintf(lhs, sizeof lhs, "%s.%s", k[i].section, k[i].name);
+    fprintf(fp, "  %-26s  %s, %s (default %s)\n", lhs, k[i].help,
+            hd_key_range_text(&k[i], range, sizeof range),
+            hd_settings_format(d, &k[i], def, sizeof def));
+  }
+  fprintf(fp, "Precedence: defaults < config file < --set < explicit options.\n");
+}
+
+void cli_print_command_help(const cli_command *cmd, FILE *fp) {
+  hd_settings d;
+  cli_command_defaults(cmd, &d);
+  fprintf(fp, "usage: humpdyn %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
+  if (cmd->columns)
+    fprintf(fp, "\n--out CSV columns: %s\n", cmd->columns);
+  if (cmd->figure)
+    fprintf(fp, "--plot draws: %s\n", cmd->figure);
+  fprintf(fp, "\n");
+  print_options(cmd, &d, fp);
+  if (cmd->groups & CLI_G_PARAM)
+    print_keys(&d, fp);
+  fprintf(fp, "\nExit status: 0 done, 1 failure while running, 2 bad usage or input.\n");
+}

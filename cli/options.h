@@ -1,0 +1,40 @@
+/*
+ * options.h - the command-line options common to the humpdyn commands.
+ *
+ * One table (options.c) lists every option: its name, value placeholder, the settings
+ * key it sets (if any), the group it belongs to and its help. A command accepts the
+ * groups of its cli_command entry; `humpdyn CMD --help` prints exactly those options,
+ * with their defaults, units and ranges taken from the settings key table.
+ *
+ * Precedence: defaults (with the command's own) < --config files (in order) < --set
+ * (in order) < explicit options (in order).
+ */
+#ifndef HUMPDYN_CLI_OPTIONS_H
+#define HUMPDYN_CLI_OPTIONS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "humpdyn/io.h"
+
+/**
+ * Parse argv[1..argc-1] (argv[0] is the command name) into @p s.
+ * @param help  set to 1 when --help / -h was given: nothing is applied then, and the
+ *              caller prints the help.
+ * @return CLI_CONTINUE (parsed, or help asked), or CLI_EXIT_USAGE with a one-line
+ *         message in @p err (unknown option, missing value, bad value, bad config file).
+ */
+int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings *s, int *help,
+                      char *err, size_t errlen);
+
+/** The defaults a command starts from (before any config file or option). */
+void cli_command_defaults(const cli_command *cmd, hd_settings *s);
+
+/** Print `humpdyn CMD --help` to @p fp. */
+void cli_print_command_help(const cli_command *cmd, FILE *fp);
+
+/** Levenshtein distance of two short strings (capped at 64 characters). */
+size_t cli_edit_distance(const char *a, const char *b);
+
+#endif

@@ -1,0 +1,260 @@
+/*
+ * run.c - the shared frame of the trajectory commands (see run.h).
+ *
+ * Interrupts: SIGINT and SIGTERM set a flag (the only global here: a signal cannot
+ * reach anything else) that the step sink checks; the run then stops, the --out
+ * temporary is unlinked and the exit status is 130. A second signal kills at once
+ * (SA_RESETHAND).
+ */
+#include "run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "options.h"
+
+/* Room kept for a figure: enough for a smooth curve, bounded whatever the run length. */
+#define CLI_PLOT_POINTS 200000
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_signal(int sig) {
+  (void)sig;
+  interrupted = 1;
+}
+
+static void install_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sa.sa_flags = (int)SA_RESETHAND;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  int help = 0, rc;
+  memset(r, 0, sizeof *r);
+  r->cmd = cmd;
+  rc = cli_parse_options(cmd, argc, argv, &r->set, &help, r->err, sizeof r->err);
+  if (rc != CLI_CONTINUE) {
+    cli_error("%s", r->err);
+    return rc;
+  }
+  if (help) {
+    cli_print_command_help(cmd, stdout);
+    return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
+  }
+  if (hd_settings_resolve(&r->set, r->err, sizeof r->err) != HD_OK) {
+    cli_error("%s", r->err);
+    return CLI_EXIT_USAGE;
+  }
+  hd_settings_to_params(&r->set, &vp, &rp, NULL, &r->spec);
+  r->err[0] = '\0';
+  rc = hd_model_init(&r->model, &vp, &rp, r->err, sizeof r->err);
+  if (rc != HD_OK) {
+    cli_error("%s", r->err[0] ? r->err : hd_strerror(rc));
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv) {
+  hd_solver_config sc;
+  int rc = cli_setup_model(r, cmd, argc, argv);
+  if (rc != CLI_CONTINUE)
+    return rc;
+  hd_settings_to_params(&r->set, NULL, NULL, &sc, NULL);
+  hd_model_solver_config(&r->model, &sc);
+  r->err[0] = '\0';
+  r->solver = hd_solver_alloc(&sc, 4, r->err, sizeof r->err);
+  if (!r->solver) {
+    cli_error("%s", r->err[0] ? r->err : "cannot set up the solver");
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+static void abort_outputs(cli_run *r) {
+  if (r->out_open)
+    hd_outfile_abort(&r->out);
+  if (r->json_open)
+    hd_outfile_abort(&r->json);
+  r->out_open = r->json_open = 0;
+}
+
+int cli_open_out(cli_run *r, const char *const *cols, size_t n) {
+  char *e = r->err;
+  size_t len = sizeof r->err;
+  if (r->set.plot_path && hd_plot_check(r->set.plot_path, e, len) != HD_OK) {
+    cli_error("%s", e);
+    return CLI_EXIT_FAIL;
+  }
+  if (r->set.json_path) {
+    if (hd_outfile_open(&r->json, r->set.json_path, "--json", e, len) != HD_OK) {
+      cli_error("%s", e);
+      return CLI_EXIT_FAIL;
+    }
+    r->json_open = 1;
+  }
+  if (hd_outfile_open(&r->out, r->set.out_path, "--out", e, len) != HD_OK) {
+    cli_error("%s", e);
+    abort_outputs(r);
+    return CLI_EXIT_FAIL;
+  }
+  r->out_open = 1;
+  if (hd_csv_header(r->out.fp, cols, n) != HD_OK) {
+    cli_error("--out %s: write failed: %s", r->set.out_path ? r->set.out_path : "-",
+              strerror(errno));
+    abort_outputs(r);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+int cli_row(cli_run *r, double t, const double *v, size_t n) {
+  int rc = hd_csv_row(r->out.fp, v, n);
+  if (rc == HD_OK) {
+    r->rows++;
+    return 0;
+  }
+  r->sink_failure = rc;
+  r->sink_errno = errno;
+  r->sink_t = t;
+  return -1;
+}
+
+int cli_step_sink(void *ctx, const hd_step_info *s) {
+  cli_run *r = *(cli_run **)ctx;
+  if (interrupted) {
+    r->sink_failure = HD_EINTERRUPTED;
+    return -1;
+  }
+  cli_progress_update(&r->prog, s->t1 / r->model.road.period);
+  return 0;
+}
+
+int cli_plot_begin(cli_run *r) {
+  if (!r->set.plot_path)
+    return CLI_CONTINUE;
+  if (hd_series_init(&r->series, CLI_PLOT_POINTS) != HD_OK) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+static int sink_failed(cli_run *r) {
+  const char *path = r->set.out_path ? r->set.out_path : "-";
+  switch (r->sink_failure) {
+  case HD_EINTERRUPTED:
+    cli_error("interrupted; no output written");
+    return CLI_EXIT_INTERRUPTED;
+  case HD_EINVAL:
+    cli_error("a non-finite value at t = %.9g s; no output written", r->sink_t);
+    return CLI_EXIT_FAIL;
+  default:
+    cli_error("--out %s: write failed: %s", path, strerror(r->sink_errno));
+    return CLI_EXIT_FAIL;
+  }
+}
+
+static int run_failed(cli_run *r, const hd_run_result *res) {
+  const char *what = r->out.is_stdout ? "the output on stdout is incomplete" : "no output written";
+  double T = r->model.road.period;
+  long total = r->spec.transient + r->spec.record;
+  if (res->status == HD_EDIVERGED) {
+    cli_error("the state diverged at t = %.9g s, in period %ld of %ld (%s); %s (the model is "
+              "not valid there: try a lower --height or --speed)",
+              res->t_reached, (long)floor(res->t_reached / T), total,
+              res->why ? res->why : "left the valid region", what);
+    return CLI_EXIT_FAIL;
+  }
+  if (res->status == HD_ESINK || res->status == HD_STOPPED)
+    return sink_failed(r);
+  cli_error("the solver failed at t = %.9g s: %s; %s (try --method or a looser --rtol/--atol)",
+            res->t_reached, hd_strerror(res->status), what);
+  return CLI_EXIT_FAIL;
+}
+
+int cli_execute(cli_run *r, hd_sinks *sinks, hd_run_result *res) {
+  double x0[4];
+  int rc;
+  install_signals();
+  cli_progress_start(&r->prog, r->set.quiet, (double)(r->spec.transient + r->spec.record),
+                     "periods");
+  hd_model_initial_state(&r->model, x0);
+  rc = hd_trajectory_run(&r->model, r->solver, x0, &r->spec, sinks, res);
+  cli_progress_finish(&r->prog);
+  if (rc == HD_OK && r->sink_failure == HD_OK)
+    return CLI_CONTINUE;
+  if (rc == HD_OK)
+    res->status = HD_ESINK;
+  rc = run_failed(r, res);
+  abort_outputs(r);
+  return rc;
+}
+
+static int write_json(cli_run *r, const hd_run_result *res, cli_add_results add, void *ctx) {
+  hd_summary *j = hd_summary_alloc(r->cmd->name, &r->set, &r->model);
+  int rc = j ? HD_OK : HD_ENOMEM;
+  if (rc == HD_OK && res)
+    rc = hd_summary_set_run(j, res);
+  if (rc == HD_OK && res)
+    rc = hd_summary_result_long(j, "rows", r->rows);
+  if (rc == HD_OK && add)
+    rc = add(j, ctx);
+  if (rc != HD_OK) {
+    hd_summary_free(j);
+    cli_error("--json %s: out of memory", r->set.json_path);
+    return CLI_EXIT_FAIL;
+  }
+  rc = hd_summary_dump(j, r->json.fp);
+  hd_summary_free(j);
+  r->json_open = 0;
+  if (rc != HD_OK) {
+    hd_outfile_abort(&r->json);
+    cli_error("--json %s: write failed: %s", r->set.json_path, strerror(errno));
+    return CLI_EXIT_FAIL;
+  }
+  if (hd_outfile_commit(&r->json, "--json", r->err, sizeof r->err) != HD_OK) {
+    cli_error("%s", r->err);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *ctx,
+               const hd_figure *fig) {
+  if (r->set.plot_path && fig &&
+      hd_plot_write(fig, r->set.plot_path, r->err, sizeof r->err) != HD_OK) {
+    cli_error("%s", r->err);
+    abort_outputs(r);
+    return CLI_EXIT_FAIL;
+  }
+  if (r->json_open && write_json(r, res, add, ctx) != CLI_CONTINUE) {
+    abort_outputs(r);
+    return CLI_EXIT_FAIL;
+  }
+  if (r->out_open) {
+    r->out_open = 0;
+    if (hd_outfile_commit(&r->out, "--out", r->err, sizeof r->err) != HD_OK) {
+      cli_error("%s", r->err);
+      return CLI_EXIT_FAIL;
+    }
+  }
+  return CLI_EXIT_OK;
+}
+
+void cli_cleanup(cli_run *r) {
+  abort_outputs(r);
+  hd_solver_free(r->solver);
+  r->solver = NULL;
+  hd_series_free(&r->series);
+}

@@ -1,0 +1,84 @@
+/*
+ * run.h - the frame every trajectory command shares: parse options, derive the road,
+ * build model and solver, open the atomic --out file, run with progress and interrupt
+ * handling, then commit the CSV and write --json and --plot. A command only supplies
+ * its columns, its sinks and its results.
+ */
+#ifndef HUMPDYN_CLI_RUN_H
+#define HUMPDYN_CLI_RUN_H
+
+#include <stddef.h>
+
+#include "cli.h"
+#include "humpdyn/humpdyn.h"
+#include "humpdyn/io.h"
+#include "progress.h"
+
+typedef struct cli_run {
+  const cli_command *cmd;
+  hd_settings set;
+  hd_model model;
+  hd_solver *solver; /* NULL for commands that do not integrate (info) */
+  hd_run_spec spec;
+  hd_outfile out; /* --out, open from cli_open_out to cli_finish */
+  int out_open;
+  hd_outfile json; /* --json, opened with --out so that a bad path fails before the run */
+  int json_open;
+  cli_progress prog;
+  int sink_failure; /* HD_OK, or why a sink stopped the run: HD_EIO, HD_EINVAL, HD_EINTERRUPTED */
+  int sink_errno;
+  double sink_t;    /* time of the sample that failed, s */
+  long rows;        /* CSV rows written */
+  hd_series series; /* figure data (allocated only with --plot) */
+  char err[1024];
+} cli_run;
+
+/**
+ * Parse, resolve the road and build the model (no solver). Prints the command's help
+ * for --help. @return CLI_CONTINUE, or the exit code (0 after help, 2 on bad input).
+ */
+int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv);
+
+/** cli_setup_model, then the solver and the run spec. Same returns. */
+int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv);
+
+/**
+ * Check --plot's path, open --json and --out (temporaries), write the CSV header: every
+ * output problem shows before the run. @return CLI_CONTINUE or CLI_EXIT_FAIL.
+ */
+int cli_open_out(cli_run *r, const char *const *cols, size_t n);
+
+/** Write one CSV row (for sinks). @return 0, or -1 after recording the failure. */
+int cli_row(cli_run *r, double t, const double *v, size_t n);
+
+/**
+ * hd_sinks.step callback: progress and interrupt check. @p ctx must point to a struct
+ * whose first member is a `cli_run *`.
+ */
+int cli_step_sink(void *ctx, const hd_step_info *s);
+
+/**
+ * Run the trajectory with @p sinks (set sinks->step to cli_step_sink to get progress).
+ * @return CLI_CONTINUE on success, else the exit code after printing the error (the
+ *         --out file is discarded).
+ */
+int cli_execute(cli_run *r, hd_sinks *sinks, hd_run_result *res);
+
+/** Results a command adds to the JSON summary. */
+typedef int (*cli_add_results)(hd_summary *j, void *ctx);
+
+/**
+ * Draw --plot (@p fig, may be NULL when no figure), write and commit --json (with @p res
+ * if not NULL, and @p add), then commit --out: the CSV appears only if all went well.
+ * @return the exit code.
+ */
+int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *ctx,
+               const hd_figure *fig);
+
+/** Start the figure series when --plot is given. @return CLI_CONTINUE or CLI_EXIT_FAIL. */
+int cli_plot_begin(cli_run *r);
+
+/** Release everything (discarding an --out still open). */
+void cli_cleanup(cli_run *r);
+
+#endif
