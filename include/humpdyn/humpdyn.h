@@ -19,6 +19,8 @@
 #include "humpdyn/road.h"
 #include "humpdyn/solver.h"
 #include "humpdyn/sim.h"
+#include "humpdyn/comfort.h"
+#include "humpdyn/sweep.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,0 +1,1436 @@
+/*
+ * figure.c - figures of the analyses with PLplot's cairo devices (figure.h).
+ *
+ * One figure = one PLplot stream of its own (plmkstrm ... plend1) drawn under a
+ * process-wide lock, into `<path>.tmp.<pid>.<n>`, renamed onto <path> when complete.
+ * PLplot exits the process when it cannot open its output file, so the temporary is
+ * created (and checked) first; the device is looked up in PLplot's list, because PLplot
+ * would otherwise prompt for one interactively.
+ *
+ * Layout: panels are viewports in normalised page coordinates; labels and titles are
+ * placed with plmtex in character heights, the y label's distance from the axis derived
+ * from the longest tick label the range can produce, so labels never run into numbers.
+ * Dots: each dot series is reduced to one point per device pixel of its panel (the first
+ * point that lands in the pixel), then drawn as round dots (plpoin code -1 with a wide
+ * pen): a million bifurcation samples draw in well under a second and a vector file holds
+ * at most one dot per pixel.
+ */
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 200809L
+#endif
+
+#include <errno.h>
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <plplot/plplot.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "humpdyn/figure.h"
+#include "humpdyn/status.h"
+
+/* ---- lock, formats, files ---------------------------------------------------------- */
+
+static pthread_mutex_t fig_mutex = PTHREAD_MUTEX_INITIALIZER;
+static unsigned long fig_serial; /* temporary-name counter; only touched under the lock */
+
+void hd_fig_lock(void) { pthread_mutex_lock(&fig_mutex); }
+void hd_fig_unlock(void) { pthread_mutex_unlock(&fig_mutex); }
+
+static const char *const fig_ext[] = {".png", ".svg", ".pdf"};
+static const char *const fig_dev[] = {"pngcairo", "svgcairo", "pdfcairo"};
+
+int hd_fig_format_of(const char *path) {
+  if (!path)
+    return -1;
+  size_t n = strlen(path);
+  for (int i = 0; i < 3; i++)
+    if (n > 4 && strcasecmp(path + n - 4, fig_ext[i]) == 0)
+      return i;
+  return -1;
+}
+
+static int device_available(const char *name) {
+  const char *menus[128], *devs[128];
+  const char **pm = menus, **pd = devs;
+  int n = 128; /* in: room in the arrays; out: number of devices */
+  plgDevs(&pm, &pd, &n);
+  for (int i = 0; i < n; i++)
+    if (strcmp(devs[i], name) == 0)
+      return 1;
+  return 0;
+}
+
+static int fig_fail(char *err, size_t errlen, int status, const char *path, const char *what) {
+  if (err && errlen)
+    snprintf(err, errlen, "figure %s: %s", path ? path : "(null)", what);
+  return status;
+}
+
+void hd_fig_opts_default(hd_fig_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->width = 1200;
+  o->height = 900;
+  o->xmin = o->xmax = o->ymin = o->ymax = NAN;
+  o->font_scale = 1.0;
+  o->legend = 1;
+  o->legend_pos = -1;
+}
+
+/* ---- colours ----------------------------------------------------------------------- */
+
+/* cmap0: 0 white background, 1 black, 2..9 the palette, 10 light grey, 11 mid grey. */
+enum {
+  COL_BG = 0,
+  COL_BLACK = 1,
+  COL_PAL = 2,
+  COL_LIGHT = 10,
+  COL_GREY = 11,
+  NCOL0 = 16
+};
+
+/* Okabe-Ito, reordered for lines: blue, vermillion, bluish green, orange, reddish purple,
+ * sky blue, black, yellow (yellow last: weak on white as a line, fine as an area). */
+static const int palette[HD_FIG_NCOLORS][3] = {{0, 114, 178}, {213, 94, 0},    {0, 158, 115},
+                                               {230, 159, 0}, {204, 121, 167}, {86, 180, 233},
+                                               {0, 0, 0},     {240, 228, 66}};
+
+static void set_colours(void) {
+  plscmap0n(NCOL0);
+  plscol0(COL_BG, 255, 255, 255);
+  plscol0(COL_BLACK, 0, 0, 0);
+  for (int i = 0; i < HD_FIG_NCOLORS; i++)
+    plscol0(COL_PAL + i, palette[i][0], palette[i][1], palette[i][2]);
+  plscol0(COL_LIGHT, 200, 200, 200);
+  plscol0(COL_GREY, 140, 140, 140);
+}
+
+/* ---- page -------------------------------------------------------------------------- */
+
+typedef struct page {
+  const char *path;
+  char *tmp;
+  int fmt;
+  PLINT stream, prev_stream;
+  int w, h;
+  double fs;         /* font scale (hd_fig_opts.font_scale) */
+  double ch_x, ch_y; /* height of a character at the base size, normalised page units */
+} page;
+
+/* Base character scale: characters (digits) about 2.9 % of the page height, 26 px on a
+ * 900 px page: 7-8 pt type when a 1200 px wide figure is shrunk to a 3.4 inch column. */
+#define BASE_CHR 1.25
+/* Width of a digit and of average text, in character heights (DejaVu Sans through
+ * cairo: ten digits measure 8.3 heights; a parameter line such as the subtitles measures
+ * 0.73 heights per character). TEXT_W errs on the wide side: it decides what must shrink
+ * to fit the page. */
+#define DIGIT_W 0.85
+#define TEXT_W 0.78
+
+static void set_chr(const page *pg, double rel) { plschr(0.0, BASE_CHR * pg->fs * rel); }
+
+static int page_open(page *pg, const char *path, const hd_fig_opts *o, char *err, size_t errlen) {
+  memset(pg, 0, sizeof *pg);
+  pg->path = path;
+  pg->fmt = hd_fig_format_of(path);
+  if (pg->fmt < 0)
+    return fig_fail(err, errlen, HD_EINVAL, path, "unknown format (use .png, .svg or .pdf)");
+  pg->w = o->width > 0 ? o->width : 1200;
+  pg->h = o->height > 0 ? o->height : 900;
+  if (pg->w < 200 || pg->h < 150 || pg->w > 20000 || pg->h > 20000)
+    return fig_fail(err, errlen, HD_EINVAL, path, "page size must be 200x150 .. 20000x20000");
+  pg->fs = o->font_scale > 0 && isfinite(o->font_scale) ? o->font_scale : 1.0;
+  /* the same type size relative to the page whatever its pixel size */
+  pg->fs *= (double)pg->h / 900.0;
+  if (!device_available(fig_dev[pg->fmt]))
+    return fig_fail(err, errlen, HD_EIO, path, "PLplot's cairo device is not installed");
+  size_t len = strlen(path) + 64;
+  pg->tmp = malloc(len);
+  if (!pg->tmp)
+    return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  snprintf(pg->tmp, len, "%s.tmp.%ld.%lu", path, (long)getpid(), ++fig_serial);
+  FILE *fp = fopen(pg->tmp, "wx");
+  if (!fp) {
+    char msg[256];
+    snprintf(msg, sizeof msg, "cannot create %s: %s", pg->tmp, strerror(errno));
+    free(pg->tmp);
+    pg->tmp = NULL;
+    return fig_fail(err, errlen, HD_EIO, path, msg);
+  }
+  fclose(fp);
+  plgstrm(&pg->prev_stream);
+  plmkstrm(&pg->stream);
+  if (pg->stream < 0) {
+    unlink(pg->tmp);
+    free(pg->tmp);
+    pg->tmp = NULL;
+    return fig_fail(err, errlen, HD_EIO, path, "no free PLplot stream");
+  }
+  plsdev(fig_dev[pg->fmt]);
+  plsfnam(pg->tmp);
+  plscolbg(255, 255, 255);
+  plspage(0.0, 0.0, pg->w, pg->h, 0, 0);
+  plinit();
+  set_colours();
+  pladv(0);
+  set_chr(pg, 1.0);
+  PLFLT def, ht, x0, x1, y0, y1;
+  plgchr(&def, &ht);
+  plgspa(&x0, &x1, &y0, &y1);
+  pg->ch_x = ht / (x1 - x0);
+  pg->ch_y = ht / (y1 - y0);
+  return HD_OK;
+}
+
+static int page_close(page *pg, char *err, size_t errlen) {
+  struct stat st;
+  plend1();
+  plsstrm(pg->prev_stream);
+  int ok = stat(pg->tmp, &st) == 0 && st.st_size > 0;
+  int e = errno;
+  if (ok && rename(pg->tmp, pg->path) == 0) {
+    free(pg->tmp);
+    return HD_OK;
+  }
+  if (ok)
+    e = errno;
+  unlink(pg->tmp);
+  free(pg->tmp);
+  char msg[256];
+  snprintf(msg, sizeof msg, "cannot write the figure: %s", ok ? strerror(e) : "empty output");
+  return fig_fail(err, errlen, HD_EIO, pg->path, msg);
+}
+
+/* ---- ranges, ticks, labels --------------------------------------------------------- */
+
+typedef struct range {
+  double lo, hi;
+} range;
+
+static double val(const double *p, size_t i, size_t stride) { return p[i * (stride ? stride : 1)]; }
+
+static void range_add(range *r, double v) {
+  if (!isfinite(v))
+    return;
+  if (v < r->lo)
+    r->lo = v;
+  if (v > r->hi)
+    r->hi = v;
+}
+
+/* Smallest span of an automatic range, relative to its magnitude: far above the solver's
+ * tolerances (differences below it are round-off and integration error, e.g. a period-1
+ * Poincare point "spiralling" at 1e-10), and what 6-digit tick labels can still resolve. */
+#define MIN_REL_SPAN 1e-5
+
+/* Pad a data range by 4 % (a degenerate one by 10 % of its value, or +-1). */
+static void range_finish(range *r, double fixed_lo, double fixed_hi) {
+  if (!(r->lo <= r->hi))
+    r->lo = r->hi = 0.0;
+  double big = fmax(fabs(r->lo), fabs(r->hi));
+  if (r->hi > r->lo && r->hi - r->lo < MIN_REL_SPAN * big) {
+    double c = 0.5 * (r->lo + r->hi);
+    r->lo = c - 0.5 * MIN_REL_SPAN * big;
+    r->hi = c + 0.5 * MIN_REL_SPAN * big;
+  }
+  double pad = r->hi > r->lo ? 0.04 * (r->hi - r->lo) : (r->lo != 0.0 ? 0.1 * fabs(r->lo) : 1.0);
+  r->lo -= pad;
+  r->hi += pad;
+  if (isfinite(fixed_lo))
+    r->lo = fixed_lo;
+  if (isfinite(fixed_hi))
+    r->hi = fixed_hi;
+  if (!(r->hi > r->lo))
+    r->hi = r->lo + 1.0;
+}
+
+/* An axis with our own ticks: a 1-2-5 step giving 4..8 labels, labels with exactly the
+ * decimals the step needs (PLplot's own labels drop digits and move a common factor into
+ * an "x10^n" note that runs off the page). */
+typedef struct axis {
+  double lo, hi, step;
+  int nsub;  /* minor intervals per major */
+  int dec;   /* decimals of fixed notation */
+  int expo;  /* 1: %.{prec}e notation (very large or very small values) */
+  int prec;  /* digits after the point in e notation */
+  int chars; /* longest label, characters */
+} axis;
+
+static void axis_format(const axis *a, double v, char *buf, size_t n) {
+  if (fabs(v) < 1e-9 * a->step)
+    v = 0.0; /* no "-0.00" */
+  if (a->expo)
+    snprintf(buf, n, "%.*e", a->prec, v);
+  else
+    snprintf(buf, n, "%.*f", a->dec, v);
+}
+
+/* Ticks every @p step (a 1-2-5 multiple of a power of ten) over r; label formats. */
+static void axis_set(axis *a, range r, double step) {
+  memset(a, 0, sizeof *a);
+  a->lo = r.lo;
+  a->hi = r.hi;
+  a->step = step;
+  double lg = log10(step), m = step / pow(10.0, floor(lg + 1e-9));
+  a->nsub = fabs(m - 2.0) < 0.1 ? 4 : 5;
+  a->dec = lg < 0 ? (int)ceil(-lg - 1e-9) : 0;
+  double big = fmax(fabs(r.lo), fabs(r.hi));
+  int p = big > 0 ? (int)floor(log10(big)) - (int)floor(lg + 1e-9) : 0;
+  a->prec = p < 0 ? 0 : (p > 8 ? 8 : p);
+  /* fixed or e notation: whichever writes the longest label shorter (e always from 1e6) */
+  int chars[2] = {1, 1};
+  for (int e = 0; e < 2; e++) {
+    char buf[64];
+    a->expo = e;
+    for (double t = ceil(a->lo / step) * step; t <= a->hi + 1e-9 * step; t += step) {
+      axis_format(a, t, buf, sizeof buf);
+      int len = (int)strlen(buf);
+      if (len > chars[e])
+        chars[e] = len;
+    }
+  }
+  a->expo = big >= 1e6 || chars[1] < chars[0];
+  a->chars = chars[a->expo];
+}
+
+/* The next coarser 1-2-5 step. */
+static double step_up(double step) {
+  double mag = pow(10.0, floor(log10(step) + 1e-9)), m = step / mag;
+  return (m < 1.5 ? 2.0 : (m < 3.0 ? 5.0 : 10.0)) * mag;
+}
+
+static void axis_make(axis *a, range r) {
+  double raw = (r.hi - r.lo) / 6.0, mag = pow(10.0, floor(log10(raw))), norm = raw / mag;
+  double m = norm < 1.5 ? 1.0 : norm < 3.0 ? 2.0 : norm < 7.0 ? 5.0 : 10.0;
+  axis_set(a, r, m * mag);
+}
+
+static void label_cb(PLINT which, PLFLT v, char *buf, PLINT len, PLPointer data) {
+  const axis *const *ax = data;
+  axis_format(which == PL_X_AXIS ? ax[0] : ax[1], v, buf, (size_t)len);
+}
+
+/* Visible characters of a PLplot text: escapes (#d #u #g? #(nnn)) and UTF-8 continuation
+ * bytes do not count, a greek letter or symbol counts one. */
+static int text_chars(const char *s) {
+  int n = 0;
+  for (; s && *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c == '#' && s[1]) {
+      s++;
+      if (*s == 'g' && s[1]) {
+        s++;
+        n++;
+      } else if (*s == '(') {
+        while (*s && *s != ')')
+          s++;
+        n++;
+        if (!*s)
+          break;
+      } else if (*s == '#') {
+        n++;
+      }
+      continue;
+    }
+    if ((c & 0xC0) != 0x80)
+      n++;
+  }
+  return n;
+}
+
+/* ---- panels and layout ------------------------------------------------------------- */
+
+typedef struct panel {
+  double vx0, vx1, vy0, vy1; /* viewport, normalised page coordinates */
+  axis x, y;
+  const char *xlabel, *ylabel;
+  int xnum; /* 1: numbers and label on the x axis */
+} panel;
+
+static void panel_ranges(panel *p, range x, range y) {
+  axis_make(&p->x, x);
+  axis_make(&p->y, y);
+}
+
+/* Coarsen the x axis ticks until their labels, a character apart, fit the frame's
+ * width @p w (normalised page units). */
+static void axis_fit(axis *a, double w, double ch) {
+  for (int guard = 0; guard < 8; guard++) {
+    double nticks = floor((a->hi - a->lo) / a->step) + 1.0;
+    if (nticks * (a->chars + 1.0) * DIGIT_W * ch <= w)
+      return;
+    range r = {a->lo, a->hi};
+    axis_set(a, r, step_up(a->step));
+  }
+}
+
+/* Distances from the frame, in base character heights (measured on pngcairo output):
+ * the numbers of the left axis end 0.5 heights left of the frame and take DIGIT_W per
+ * character; a rotated label on the left side has its baseline 0.8 heights inside `disp`
+ * (towards the frame), its glyph tops 0.2 beyond it, and descenders or a subscript reach
+ * 0.5 below the baseline. */
+#define XLABEL_DISP 3.0
+static double ylabel_disp(const panel *p) { return 0.5 + DIGIT_W * p->y.chars + 0.35 + 1.35; }
+
+static double margin_left(const page *pg, const panel *p) {
+  /* the label's glyph tops reach about 0.2 beyond disp, ascenders a little more */
+  return pg->ch_x * (ylabel_disp(p) + 0.75);
+}
+static double margin_bottom(const page *pg) { return pg->ch_y * (XLABEL_DISP + 1.3); }
+static double margin_right(const page *pg, const panel *p) {
+  return pg->ch_x * (0.5 * DIGIT_W * p->x.chars + 0.6);
+}
+/* The title block: the title on one line, the subtitle on one line or, when it would have
+ * to shrink a lot, on two (split at its last "; "). */
+typedef struct titles {
+  double st, ss; /* scales of title and subtitle lines (relative to the base size) */
+  int nsub;      /* subtitle lines: 0, 1, 2 */
+  char sub[2][512];
+} titles;
+
+static double fit_scale(const page *pg, const char *text, double rel, double frac);
+
+static void titles_plan(const page *pg, const hd_fig_opts *o, titles *t) {
+  memset(t, 0, sizeof *t);
+  if (o->title)
+    t->st = fit_scale(pg, o->title, 1.2, 0.96);
+  if (!o->subtitle)
+    return;
+  snprintf(t->sub[0], sizeof t->sub[0], "%s", o->subtitle);
+  t->nsub = 1;
+  t->ss = fit_scale(pg, t->sub[0], 0.82, 0.96);
+  char *cut = NULL;
+  for (char *q = strstr(t->sub[0], "; "); q; q = strstr(q + 1, "; "))
+    cut = q;
+  if (t->ss < 0.7 && cut) {
+    *cut = '\0';
+    snprintf(t->sub[1], sizeof t->sub[1], "%s", cut + 2);
+    t->nsub = 2;
+    t->ss = fmin(fit_scale(pg, t->sub[0], 0.82, 0.96), fit_scale(pg, t->sub[1], 0.82, 0.96));
+  }
+}
+
+/* Base character heights from the frame top: the top tick label's upper half and a gap,
+ * the subtitle lines, the title, a margin. */
+#define TITLE_GAP 1.25
+#define LINE_SPACING 1.6 /* baseline to baseline, in the line's heights */
+#define TITLE_SEP 0.55   /* above the subtitle's glyphs, below the title's baseline */
+static double titles_height(const titles *t) {
+  double h = TITLE_GAP;
+  if (t->nsub)
+    h += t->nsub * LINE_SPACING * t->ss;
+  if (t->st > 0)
+    h += TITLE_SEP + t->st;
+  return h + 0.45;
+}
+
+static double margin_top(const page *pg, const hd_fig_opts *o) {
+  titles t;
+  titles_plan(pg, o, &t);
+  return pg->ch_y * (t.st > 0 || t.nsub ? titles_height(&t) : 1.0);
+}
+
+static void panel_axes(const page *pg, panel *p) {
+  axis_fit(&p->x, p->vx1 - p->vx0, pg->ch_x);
+  const axis *ax[2] = {&p->x, &p->y};
+  plvpor(p->vx0, p->vx1, p->vy0, p->vy1);
+  plwind(p->x.lo, p->x.hi, p->y.lo, p->y.hi);
+  plcol0(COL_BLACK);
+  plwidth(1.5 * (double)pg->h / 900.0);
+  set_chr(pg, 1.0);
+  plslabelfunc(label_cb, (PLPointer)ax);
+  plbox(p->xnum ? "bcnsto" : "bcst", p->x.step, p->x.nsub, "bcnstvo", p->y.step, p->y.nsub);
+  plslabelfunc(NULL, NULL);
+  if (p->xlabel && p->xnum)
+    plmtex("b", XLABEL_DISP, 0.5, 0.5, p->xlabel);
+  if (p->ylabel)
+    plmtex("l", ylabel_disp(p), 0.5, 0.5, p->ylabel);
+}
+
+/* Scale (relative to the base size) at which @p text fits @p frac of the page width. */
+static double fit_scale(const page *pg, const char *text, double rel, double frac) {
+  double w = TEXT_W * text_chars(text) * rel * pg->ch_x;
+  return w > frac ? rel * frac / w : rel;
+}
+
+/* Title and subtitle centred on the page above the frame top @p vy1. */
+static void draw_titles(const page *pg, const hd_fig_opts *o, double vy1) {
+  titles t;
+  titles_plan(pg, o, &t);
+  plvpor(0.0, 1.0, vy1 - 0.05, vy1);
+  plcol0(COL_BLACK);
+  double base = TITLE_GAP; /* base heights from the frame to the next line's baseline */
+  for (int k = t.nsub - 1; k >= 0; k--) {
+    set_chr(pg, t.ss);
+    plmtex("t", base / t.ss, 0.5, 0.5, t.sub[k]);
+    base += LINE_SPACING * t.ss;
+  }
+  if (t.st > 0) {
+    if (t.nsub)
+      base += TITLE_SEP - (LINE_SPACING - 1.0) * t.ss;
+    set_chr(pg, t.st);
+    plmtex("t", base / t.st, 0.5, 0.5, o->title);
+  }
+  set_chr(pg, 1.0);
+}
+
+/* ---- series ------------------------------------------------------------------------ */
+
+static int next_color(int *used) {
+  for (int i = 0; i < HD_FIG_NCOLORS; i++)
+    if (!used[i]) {
+      used[i] = 1;
+      return i;
+    }
+  return 0;
+}
+
+/* Resolve automatic colours in order. */
+static void assign_colors(const hd_fig_series *s, size_t ns, int *col) {
+  int used[HD_FIG_NCOLORS] = {0};
+  for (size_t i = 0; i < ns; i++)
+    if (s[i].color >= 0 && s[i].color < HD_FIG_NCOLORS)
+      used[s[i].color] = 1;
+  for (size_t i = 0; i < ns; i++)
+    col[i] = s[i].color >= 0 && s[i].color < HD_FIG_NCOLORS ? s[i].color : next_color(used);
+}
+
+static void draw_line(const hd_fig_series *s, double *bx, double *by) {
+  size_t run = 0;
+  for (size_t i = 0; i <= s->n; i++) {
+    double x = i < s->n ? val(s->x, i, s->stride) : NAN;
+    double y = i < s->n ? val(s->y, i, s->stride) : NAN;
+    int good = isfinite(x) && isfinite(y);
+    if (good) {
+      bx[run] = x;
+      by[run] = y;
+      run++;
+    }
+    if ((!good || i == s->n) && run > 0) {
+      if (run > 1)
+        plline((PLINT)run, bx, by);
+      run = 0;
+    }
+  }
+}
+
+/* Points of s inside the panel, one per device pixel when dedup is set. */
+static size_t gather_points(const page *pg, const panel *p, const hd_fig_series *s, int dedup,
+                            double *bx, double *by) {
+  size_t pw = (size_t)((p->vx1 - p->vx0) * pg->w) + 1, ph = (size_t)((p->vy1 - p->vy0) * pg->h) + 1;
+  unsigned char *seen = dedup ? calloc(pw * ph, 1) : NULL;
+  double sx = (double)pw / (p->x.hi - p->x.lo), sy = (double)ph / (p->y.hi - p->y.lo);
+  size_t m = 0;
+  if (dedup && !seen)
+    dedup = 0; /* out of memory: draw them all */
+  for (size_t i = 0; i < s->n; i++) {
+    double x = val(s->x, i, s->stride), y = val(s->y, i, s->stride);
+    if (!isfinite(x) || !isfinite(y) || x < p->x.lo || x > p->x.hi || y < p->y.lo || y > p->y.hi)
+      continue;
+    if (dedup) {
+      size_t cx = (size_t)((x - p->x.lo) * sx), cy = (size_t)((y - p->y.lo) * sy);
+      if (cx >= pw)
+        cx = pw - 1;
+      if (cy >= ph)
+        cy = ph - 1;
+      if (seen[cy * pw + cx])
+        continue;
+      seen[cy * pw + cx] = 1;
+    }
+    bx[m] = x;
+    by[m] = y;
+    m++;
+  }
+  free(seen);
+  return m;
+}
+
+/* Dot diameter (pen width, px at 900 px height): 3 px in a dense cloud, larger when the
+ * dots are few, so that a period-1 branch reads as a curve, not as dust. */
+static double dot_width(const page *pg, double size, size_t ndots) {
+  double d = ndots < 3000 ? 5.0 : (ndots < 30000 ? 4.0 : 3.0);
+  return (size > 0 ? size : 1.0) * d * (double)pg->h / 900.0;
+}
+
+static int draw_series(const page *pg, const panel *p, const hd_fig_series *s, size_t ns,
+                       const int *col) {
+  size_t nmax = 0;
+  for (size_t i = 0; i < ns; i++)
+    nmax = s[i].n > nmax ? s[i].n : nmax;
+  double *bx = malloc((nmax + 1) * sizeof *bx), *by = malloc((nmax + 1) * sizeof *by);
+  if (!bx || !by) {
+    free(bx);
+    free(by);
+    return HD_ENOMEM;
+  }
+  plvpor(p->vx0, p->vx1, p->vy0, p->vy1);
+  plwind(p->x.lo, p->x.hi, p->y.lo, p->y.hi);
+  for (size_t i = 0; i < ns; i++) {
+    const hd_fig_series *si = &s[i];
+    double sz = si->size > 0 ? si->size : 1.0;
+    plcol0(COL_PAL + col[i]);
+    if (si->style == HD_FIG_DOTS) {
+      size_t m = gather_points(pg, p, si, 1, bx, by);
+      plwidth(dot_width(pg, sz, m));
+      if (m > 0)
+        plpoin((PLINT)m, bx, by, -1);
+    }
+    if (si->style == HD_FIG_LINE || si->style == HD_FIG_LINE_MARKERS) {
+      double lw = si->style == HD_FIG_LINE ? 2.2 * sz : 1.5;
+      plwidth(lw * (double)pg->h / 900.0);
+      pllsty(si->dashed ? 3 : 1);
+      draw_line(si, bx, by);
+      pllsty(1);
+    }
+    if (si->style == HD_FIG_MARKERS || si->style == HD_FIG_LINE_MARKERS) {
+      size_t m = gather_points(pg, p, si, 0, bx, by);
+      plwidth(1.0);
+      set_chr(pg, 1.0);
+      plssym(0.0, 0.5 * sz * BASE_CHR * pg->fs);
+      if (m > 0)
+        plpoin((PLINT)m, bx, by, 17);
+    }
+  }
+  plwidth(1.0);
+  free(bx);
+  free(by);
+  return HD_OK;
+}
+
+/* ---- legend ------------------------------------------------------------------------ */
+
+#define LEGEND_TEXT 0.9    /* legend text, relative to the base size */
+#define LEGEND_SPACING 1.9 /* between entries, in text heights */
+
+typedef struct legend_box {
+  double w, h; /* normalised page units */
+} legend_box;
+
+static legend_box legend_size(const page *pg, const hd_fig_series *s, size_t ns) {
+  legend_box b = {0, 0};
+  int n = 0, chars = 0;
+  for (size_t i = 0; i < ns; i++)
+    if (s[i].name) {
+      n++;
+      int c = text_chars(s[i].name);
+      if (c > chars)
+        chars = c;
+    }
+  if (n == 0)
+    return b;
+  b.w = pg->ch_x * LEGEND_TEXT * (TEXT_W * chars + 6.0);
+  b.h = pg->ch_y * LEGEND_TEXT * (LEGEND_SPACING * n + 0.6);
+  return b;
+}
+
+/* Count the points of the series inside a box of the panel (normalised viewport units
+ * [0,1]^2), looking at up to ~20000 points per series. */
+static size_t points_in(const panel *p, const hd_fig_series *s, size_t ns, double bx0, double bx1,
+                        double by0, double by1) {
+  size_t c = 0;
+  for (size_t i = 0; i < ns; i++) {
+    size_t step = s[i].n / 20000 + 1;
+    for (size_t j = 0; j < s[i].n; j += step) {
+      double u = (val(s[i].x, j, s[i].stride) - p->x.lo) / (p->x.hi - p->x.lo);
+      double v = (val(s[i].y, j, s[i].stride) - p->y.lo) / (p->y.hi - p->y.lo);
+      if (u >= bx0 && u <= bx1 && v >= by0 && v <= by1)
+        c += step;
+    }
+    /* a line passing through the box without a vertex inside is missed: fine for a
+     * placement heuristic */
+  }
+  return c;
+}
+
+/* Choose the legend corner: the one with the fewest points; if every corner is crowded,
+ * make room above the data by raising the top of the y range. Returns the corner
+ * (0 top right, 1 top left, 2 bottom left, 3 bottom right). */
+static int legend_auto(const page *pg, panel *p, const hd_fig_opts *o, const hd_fig_series *s,
+                       size_t ns) {
+  legend_box b = legend_size(pg, s, ns);
+  if (b.w <= 0)
+    return 0;
+  double fw = (b.w + 0.02) / (p->vx1 - p->vx0), fh = (b.h + 0.03) / (p->vy1 - p->vy0);
+  if (fw > 1)
+    fw = 1;
+  if (fh > 1)
+    fh = 1;
+  size_t total = points_in(p, s, ns, 0, 1, 0, 1);
+  size_t cnt[4] = {points_in(p, s, ns, 1 - fw, 1, 1 - fh, 1), points_in(p, s, ns, 0, fw, 1 - fh, 1),
+                   points_in(p, s, ns, 0, fw, 0, fh), points_in(p, s, ns, 1 - fw, 1, 0, fh)};
+  int best = 0;
+  for (int k = 1; k < 4; k++)
+    if (cnt[k] < cnt[best])
+      best = k;
+  if (cnt[best] * 200 <= total || isfinite(o->ymax) || fh > 0.6)
+    return best;
+  /* raise the top: data keeps the lower (1 - fh) of the frame */
+  double span = p->y.hi - p->y.lo;
+  range r = {p->y.lo, p->y.lo + span / (1.0 - fh)};
+  axis_make(&p->y, r);
+  return cnt[0] <= cnt[1] ? 0 : 1;
+}
+
+/* Legend of the named series in corner @p pos (4: outside right). */
+static void draw_legend(const page *pg, const panel *p, int pos_code, const hd_fig_series *s,
+                        size_t ns, const int *col) {
+  PLINT opt[HD_FIG_MAX_SERIES], tcol[HD_FIG_MAX_SERIES], lcol[HD_FIG_MAX_SERIES],
+      lsty[HD_FIG_MAX_SERIES], scol[HD_FIG_MAX_SERIES], snum[HD_FIG_MAX_SERIES];
+  PLFLT lwid[HD_FIG_MAX_SERIES], sscale[HD_FIG_MAX_SERIES];
+  const char *text[HD_FIG_MAX_SERIES], *sym[HD_FIG_MAX_SERIES];
+  PLINT n = 0;
+  for (size_t i = 0; i < ns && n < HD_FIG_MAX_SERIES; i++) {
+    if (!s[i].name)
+      continue;
+    int st = s[i].style;
+    opt[n] = 0;
+    if (st == HD_FIG_LINE || st == HD_FIG_LINE_MARKERS)
+      opt[n] |= PL_LEGEND_LINE;
+    if (st != HD_FIG_LINE)
+      opt[n] |= PL_LEGEND_SYMBOL;
+    tcol[n] = COL_BLACK;
+    lcol[n] = scol[n] = COL_PAL + col[i];
+    lsty[n] = s[i].dashed ? 3 : 1;
+    lwid[n] = 2.2 * (s[i].size > 0 ? s[i].size : 1.0) * (double)pg->h / 900.0;
+    sscale[n] = st == HD_FIG_DOTS ? 0.55 : 0.8;
+    snum[n] = 1;
+    sym[n] = "\xe2\x97\x8f"; /* U+25CF BLACK CIRCLE, drawn in the series' colour */
+    text[n] = s[i].name;
+    n++;
+  }
+  if (n == 0)
+    return;
+  PLINT pos = PL_POSITION_INSIDE;
+  switch (pos_code) {
+  case 1:
+    pos |= PL_POSITION_TOP | PL_POSITION_LEFT;
+    break;
+  case 2:
+    pos |= PL_POSITION_BOTTOM | PL_POSITION_LEFT;
+    break;
+  case 3:
+    pos |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT;
+    break;
+  case 4:
+    pos = PL_POSITION_OUTSIDE | PL_POSITION_RIGHT;
+    break;
+  default:
+    pos |= PL_POSITION_TOP | PL_POSITION_RIGHT;
+    break;
+  }
+  PLFLT lw, lh;
+  plvpor(p->vx0, p->vx1, p->vy0, p->vy1);
+  plwind(p->x.lo, p->x.hi, p->y.lo, p->y.hi);
+  plwidth(1.0);
+  set_chr(pg, 1.0);
+  pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.015, 0.02, 0.07, COL_BG,
+           COL_BLACK, 1, 0, 0, n, opt, 0.8, LEGEND_TEXT, LEGEND_SPACING, 0.0, tcol,
+           (const char *const *)text, NULL, NULL, NULL, NULL, lcol, lsty, lwid, scol, sscale, snum,
+           (const char *const *)sym);
+}
+
+/* ---- the x-y panel ----------------------------------------------------------------- */
+
+/* Ranges of a set of series on each axis. */
+static int series_ranges(const hd_fig_series *s, size_t ns, range *rx, range *ry) {
+  rx->lo = ry->lo = HUGE_VAL;
+  rx->hi = ry->hi = -HUGE_VAL;
+  size_t good = 0;
+  for (size_t i = 0; i < ns; i++)
+    for (size_t j = 0; j < s[i].n; j++) {
+      double x = val(s[i].x, j, s[i].stride), y = val(s[i].y, j, s[i].stride);
+      if (!isfinite(x) || !isfinite(y))
+        continue;
+      range_add(rx, x);
+      range_add(ry, y);
+      good++;
+    }
+  return good > 0;
+}
+
+static int check_series(const char *path, const hd_fig_series *s, size_t ns, char *err,
+                        size_t errlen) {
+  if (!s || ns == 0)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  if (ns > HD_FIG_MAX_SERIES)
+    return fig_fail(err, errlen, HD_EINVAL, path, "too many series (at most 16)");
+  for (size_t i = 0; i < ns; i++) {
+    if (s[i].n > 0 && (!s[i].x || !s[i].y))
+      return fig_fail(err, errlen, HD_EINVAL, path, "a series has no data arrays");
+    if (s[i].n > (size_t)INT_MAX)
+      return fig_fail(err, errlen, HD_EINVAL, path, "a series has more than 2^31 points");
+    if (s[i].style < HD_FIG_LINE || s[i].style > HD_FIG_LINE_MARKERS)
+      return fig_fail(err, errlen, HD_EINVAL, path, "unknown series style");
+  }
+  range rx, ry;
+  if (!series_ranges(s, ns, &rx, &ry))
+    return fig_fail(err, errlen, HD_EINVAL, path, "no finite point to draw");
+  return HD_OK;
+}
+
+static void ranges_for(const hd_fig_opts *o, const hd_fig_series *s, size_t ns, panel *p) {
+  range rx, ry;
+  series_ranges(s, ns, &rx, &ry);
+  range_finish(&rx, o->xmin, o->xmax);
+  range_finish(&ry, o->ymin, o->ymax);
+  panel_ranges(p, rx, ry);
+}
+
+/* Axes, data, frame and (when legend_pos >= 0) the legend of one panel. */
+static int draw_xy_panel(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
+                         int legend_pos) {
+  int col[HD_FIG_MAX_SERIES];
+  assign_colors(s, ns, col);
+  panel_axes(pg, p);
+  int rc = draw_series(pg, p, s, ns, col);
+  /* the frame again over the data, so that dots on the border do not hide it */
+  plcol0(COL_BLACK);
+  plwidth(1.5 * (double)pg->h / 900.0);
+  plbox("bc", 0.0, 0, "bc", 0.0, 0);
+  if (legend_pos >= 0)
+    draw_legend(pg, p, legend_pos, s, ns, col);
+  return rc;
+}
+
+static int has_names(const hd_fig_series *s, size_t ns) {
+  for (size_t i = 0; i < ns; i++)
+    if (s[i].name)
+      return 1;
+  return 0;
+}
+
+int hd_fig_xy(const char *path, const hd_fig_opts *o, const hd_fig_series *s, size_t ns, char *err,
+              size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  int rc = check_series(path, s, ns, err, errlen);
+  if (rc)
+    return rc;
+  hd_fig_lock();
+  page pg;
+  rc = page_open(&pg, path, o, err, errlen);
+  if (rc == HD_OK) {
+    panel p;
+    memset(&p, 0, sizeof p);
+    ranges_for(o, s, ns, &p);
+    p.xlabel = o->xlabel ? o->xlabel : "x";
+    p.ylabel = o->ylabel ? o->ylabel : "y";
+    p.xnum = 1;
+    /* legend: -1 none, 0..3 a corner inside, 4 outside right */
+    int legend = o->legend && has_names(s, ns) ? o->legend_pos : -1;
+    int automatic = o->legend && has_names(s, ns) && (legend < 0 || legend > 4);
+    double right = 1.0 - margin_right(&pg, &p);
+    if (legend == 4)
+      right -= legend_size(&pg, s, ns).w + 0.02;
+    p.vx0 = margin_left(&pg, &p);
+    p.vx1 = right;
+    p.vy0 = margin_bottom(&pg);
+    p.vy1 = 1.0 - margin_top(&pg, o);
+    if (automatic)
+      legend = legend_auto(&pg, &p, o, s, ns);
+    /* the left margin follows the (possibly raised) y axis labels */
+    p.vx0 = margin_left(&pg, &p);
+    rc = draw_xy_panel(&pg, &p, s, ns, legend);
+    draw_titles(&pg, o, p.vy1);
+    int rc2 = page_close(&pg, err, errlen);
+    if (rc == HD_OK)
+      rc = rc2;
+  }
+  hd_fig_unlock();
+  return rc;
+}
+
+/* ---- typed figures ----------------------------------------------------------------- */
+
+/* Scaled copy of a strided array (SI -> display units), NaN kept. */
+static double *scaled(const double *v, size_t n, size_t stride, double k) {
+  double *out = malloc((n ? n : 1) * sizeof *out);
+  if (!out)
+    return NULL;
+  for (size_t i = 0; i < n; i++)
+    out[i] = k * val(v, i, stride);
+  return out;
+}
+
+static const char *or_default(const char *a, const char *b) { return a ? a : b; }
+
+int hd_fig_time_history(const char *path, const hd_fig_opts *o, const double *t, const double *xs,
+                        const double *as, size_t n, char *err, size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!t || !xs || !as || n < 2)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  double *xmm = scaled(xs, n, 1, 1e3);
+  if (!xmm)
+    return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  hd_fig_series s1 = {NULL, t, xmm, n, 1, HD_FIG_LINE, 0, 1.0, 0};
+  hd_fig_series s2 = {NULL, t, as, n, 1, HD_FIG_LINE, 1, 1.0, 0};
+  int rc = check_series(path, &s1, 1, err, errlen);
+  if (rc == HD_OK)
+    rc = check_series(path, &s2, 1, err, errlen);
+  if (rc) {
+    free(xmm);
+    return rc;
+  }
+  hd_fig_lock();
+  page pg;
+  rc = page_open(&pg, path, o, err, errlen);
+  if (rc == HD_OK) {
+    panel top, bot;
+    memset(&top, 0, sizeof top);
+    memset(&bot, 0, sizeof bot);
+    ranges_for(o, &s1, 1, &top); /* o's x and y ranges: time and x_s */
+    hd_fig_opts ob = *o;
+    ob.ymin = ob.ymax = NAN; /* a_s always from its data */
+    ranges_for(&ob, &s2, 1, &bot);
+    bot.x = top.x;
+    top.ylabel = "x#ds#u (mm)";
+    bot.ylabel = "a#ds#u (m/s²)";
+    bot.xlabel = or_default(o->xlabel, "time t (s)");
+    top.xnum = 0;
+    bot.xnum = 1;
+    double lm = fmax(margin_left(&pg, &top), margin_left(&pg, &bot));
+    /* both y labels at the same distance from the frame */
+    int chars = top.y.chars > bot.y.chars ? top.y.chars : bot.y.chars;
+    top.y.chars = bot.y.chars = chars;
+    double ytop = 1.0 - margin_top(&pg, o), ybot = margin_bottom(&pg), gap = 0.03;
+    top.vx0 = bot.vx0 = lm;
+    top.vx1 = bot.vx1 = 1.0 - margin_right(&pg, &bot);
+    bot.vy0 = ybot;
+    bot.vy1 = ybot + 0.5 * (ytop - ybot - gap);
+    top.vy0 = bot.vy1 + gap;
+    top.vy1 = ytop;
+    rc = draw_xy_panel(&pg, &top, &s1, 1, -1);
+    if (rc == HD_OK)
+      rc = draw_xy_panel(&pg, &bot, &s2, 1, -1);
+    draw_titles(&pg, o, top.vy1);
+    int rc2 = page_close(&pg, err, errlen);
+    if (rc == HD_OK)
+      rc = rc2;
+  }
+  hd_fig_unlock();
+  free(xmm);
+  return rc;
+}
+
+int hd_fig_phase(const char *path, const hd_fig_opts *o, const double *x, size_t n, int wheel,
+                 char *err, size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!x || n < 2)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  /* display units: displacements in mm, velocities in m/s */
+  double *xs = scaled(x, n, 4, 1e3), *vs = scaled(x + 1, n, 4, 1.0);
+  double *xu = scaled(x + 2, n, 4, 1e3), *vu = scaled(x + 3, n, 4, 1.0);
+  int rc = xs && vs && xu && vu ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  hd_fig_series sb = {NULL, xs, vs, n, 1, HD_FIG_LINE, 0, 1.0, 0};
+  hd_fig_series sw = {NULL, xu, vu, n, 1, HD_FIG_LINE, 1, 1.0, 0};
+  if (rc == HD_OK)
+    rc = check_series(path, &sb, 1, err, errlen);
+  if (rc == HD_OK && wheel)
+    rc = check_series(path, &sw, 1, err, errlen);
+  if (rc == HD_OK) {
+    hd_fig_lock();
+    page pg;
+    rc = page_open(&pg, path, o, err, errlen);
+    if (rc == HD_OK) {
+      panel a, b;
+      memset(&a, 0, sizeof a);
+      memset(&b, 0, sizeof b);
+      ranges_for(o, &sb, 1, &a);
+      a.xlabel = or_default(o->xlabel, "x#ds#u (mm)");
+      a.ylabel = or_default(o->ylabel, "v#ds#u (m/s)");
+      a.xnum = b.xnum = 1;
+      double ytop = 1.0 - margin_top(&pg, o), ybot = margin_bottom(&pg);
+      a.vx0 = margin_left(&pg, &a);
+      a.vy0 = b.vy0 = ybot;
+      a.vy1 = b.vy1 = ytop;
+      if (wheel) { /* the wheel panel beside the body panel, its own automatic ranges */
+        hd_fig_opts ob = *o;
+        ob.xmin = ob.xmax = ob.ymin = ob.ymax = NAN;
+        ranges_for(&ob, &sw, 1, &b);
+        b.xlabel = "x#du#u (mm)";
+        b.ylabel = "v#du#u (m/s)";
+        b.vx1 = 1.0 - margin_right(&pg, &b);
+        double w = 0.5 * (b.vx1 - a.vx0 - margin_left(&pg, &b) - margin_right(&pg, &a));
+        a.vx1 = a.vx0 + w;
+        b.vx0 = b.vx1 - w;
+      } else {
+        a.vx1 = 1.0 - margin_right(&pg, &a);
+      }
+      rc = draw_xy_panel(&pg, &a, &sb, 1, -1);
+      if (wheel && rc == HD_OK)
+        rc = draw_xy_panel(&pg, &b, &sw, 1, -1);
+      draw_titles(&pg, o, ytop);
+      int rc2 = page_close(&pg, err, errlen);
+      if (rc == HD_OK)
+        rc = rc2;
+    }
+    hd_fig_unlock();
+  }
+  free(xs);
+  free(vs);
+  free(xu);
+  free(vu);
+  return rc;
+}
+
+int hd_fig_poincare(const char *path, const hd_fig_opts *o, const double *x, size_t n, char *err,
+                    size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!x || n < 1)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  double *xs = scaled(x, n, 4, 1e3);
+  if (!xs)
+    return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  double *vs = scaled(x + 1, n, 4, 1.0);
+  int rc = vs ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  if (rc == HD_OK) {
+    hd_fig_series s = {
+        NULL, xs, vs, n, 1, n > 20000 ? HD_FIG_DOTS : HD_FIG_MARKERS, 0, n > 2000 ? 0.6 : 1.0, 0};
+    hd_fig_opts oo = *o;
+    oo.xlabel = or_default(o->xlabel, "x#ds#u (mm)");
+    oo.ylabel = or_default(o->ylabel, "v#ds#u (m/s)");
+    rc = hd_fig_xy(path, &oo, &s, 1, err, errlen);
+  }
+  free(xs);
+  free(vs);
+  return rc;
+}
+
+int hd_fig_psp(const char *path, const hd_fig_opts *o, const double *psp, size_t n, char *err,
+               size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!psp || n < 1)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  double *k = malloc(n * sizeof *k), *mm = scaled(psp, n, 1, 1e3);
+  int rc = k && mm ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  if (rc == HD_OK) {
+    for (size_t i = 0; i < n; i++)
+      k[i] = (double)i;
+    /* few periods: markers joined by a thin line; many: markers only, smaller */
+    hd_fig_series s = {NULL, k,
+                       mm,   n,
+                       1,    n <= 400 ? HD_FIG_LINE_MARKERS : HD_FIG_MARKERS,
+                       0,    n <= 150 ? 1.2 : (n <= 400 ? 0.8 : 0.5),
+                       0};
+    hd_fig_opts oo = *o;
+    oo.xlabel = or_default(o->xlabel, "period k");
+    oo.ylabel = or_default(o->ylabel, "PSP#dk#u (mm)");
+    rc = hd_fig_xy(path, &oo, &s, 1, err, errlen);
+  }
+  free(k);
+  free(mm);
+  return rc;
+}
+
+static const char *const comp_label[4] = {"x#ds#u (mm)", "v#ds#u (m/s)", "x#du#u (mm)",
+                                          "v#du#u (m/s)"};
+static const double comp_scale[4] = {1e3, 1.0, 1e3, 1.0};
+
+int hd_fig_bifurcation(const char *path, const hd_fig_opts *o, const double *value, const double *y,
+                       size_t n, int component, char *err, size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (component < 0 || component > 3)
+    return fig_fail(err, errlen, HD_EINVAL, path, "component must be 0..3 (x_s v_s x_u v_u)");
+  if (!value || !y || n < 1)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  double *ys = scaled(y, n, 1, comp_scale[component]);
+  if (!ys)
+    return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  hd_fig_series s = {NULL, value, ys, n, 1, HD_FIG_DOTS, 0, 1.0, 0};
+  hd_fig_opts oo = *o;
+  oo.xlabel = or_default(o->xlabel, "parameter");
+  oo.ylabel = or_default(o->ylabel, comp_label[component]);
+  int rc = hd_fig_xy(path, &oo, &s, 1, err, errlen);
+  free(ys);
+  return rc;
+}
+
+int hd_fig_psp_bifurcation(const char *path, const hd_fig_opts *o, const double *value,
+                           const double *psp, size_t n, const double *mvalue, const double *mean,
+                           size_t nm, char *err, size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!value || !psp || n < 1)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  double *p = scaled(psp, n, 1, 1e3), *m = mean && nm ? scaled(mean, nm, 1, 1e3) : NULL;
+  int rc =
+      p && (m || !(mean && nm)) ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  if (rc == HD_OK) {
+    hd_fig_series s[2] = {{"PSP#dk#u", value, p, n, 1, HD_FIG_DOTS, 0, 1.0, 0},
+                          {"mean", mvalue, m, nm, 1, HD_FIG_LINE, 1, 0.7, 0}};
+    hd_fig_opts oo = *o;
+    oo.xlabel = or_default(o->xlabel, "parameter");
+    oo.ylabel = or_default(o->ylabel, "PSP (mm)");
+    rc = hd_fig_xy(path, &oo, s, m && mvalue ? 2 : 1, err, errlen);
+  }
+  free(p);
+  free(m);
+  return rc;
+}
+
+/* ---- maps -------------------------------------------------------------------------- */
+
+/* Edges of cells centred on v[0..n-1]: halfway between neighbours, half a spacing beyond the
+ * ends. e has n + 1 values. Values must be strictly monotone (either direction). */
+static int cell_edges(const double *v, size_t n, double *e) {
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(v[i]))
+      return 0;
+  if (n == 1) {
+    double h = v[0] != 0.0 ? 0.05 * fabs(v[0]) : 0.5;
+    e[0] = v[0] - h;
+    e[1] = v[0] + h;
+    return 1;
+  }
+  int up = v[1] > v[0];
+  for (size_t i = 1; i < n; i++)
+    if (up ? !(v[i] > v[i - 1]) : !(v[i] < v[i - 1]))
+      return 0;
+  for (size_t i = 1; i < n; i++)
+    e[i] = 0.5 * (v[i - 1] + v[i]);
+  e[0] = v[0] - (e[1] - v[0]);
+  e[n] = v[n - 1] + (v[n - 1] - e[n - 1]);
+  return 1;
+}
+
+static void fill_rect(double x0, double x1, double y0, double y1) {
+  PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, y1, y1};
+  plfill(4, px, py);
+}
+
+/* Fixed colours of the motion names (RGB), or -1. */
+static int motion_rgb(const char *name, int rgb[3]) {
+  static const struct {
+    const char *name;
+    int r, g, b;
+  } known[] = {{"periodic", 0, 114, 178}, {"quasiperiodic", 0, 158, 115},
+               {"chaotic", 213, 94, 0},   {"unsettled", 240, 228, 66},
+               {"diverged", 0, 0, 0},     {"unknown", 170, 170, 170},
+               {"invalid", 220, 220, 220}};
+  for (size_t i = 0; name && i < sizeof known / sizeof known[0]; i++)
+    if (strcmp(name, known[i].name) == 0) {
+      rgb[0] = known[i].r;
+      rgb[1] = known[i].g;
+      rgb[2] = known[i].b;
+      return 1;
+    }
+  return 0;
+}
+
+typedef struct map_grid {
+  double *ex, *ey;
+  range x, y;
+} map_grid;
+
+static int map_prepare(const char *path, const double *x, size_t nx, const double *y, size_t ny,
+                       map_grid *g, char *err, size_t errlen) {
+  memset(g, 0, sizeof *g);
+  if (!x || !y || nx < 1 || ny < 1 || nx > 100000 || ny > 100000)
+    return fig_fail(err, errlen, HD_EINVAL, path, "map needs 1..100000 values on each axis");
+  g->ex = malloc((nx + 1) * sizeof *g->ex);
+  g->ey = malloc((ny + 1) * sizeof *g->ey);
+  if (!g->ex || !g->ey) {
+    free(g->ex);
+    free(g->ey);
+    return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
+  }
+  if (!cell_edges(x, nx, g->ex) || !cell_edges(y, ny, g->ey)) {
+    free(g->ex);
+    free(g->ey);
+    return fig_fail(err, errlen, HD_EINVAL, path, "map axis values must be finite and monotone");
+  }
+  g->x.lo = fmin(g->ex[0], g->ex[nx]);
+  g->x.hi = fmax(g->ex[0], g->ex[nx]);
+  g->y.lo = fmin(g->ey[0], g->ey[ny]);
+  g->y.hi = fmax(g->ey[0], g->ey[ny]);
+  return HD_OK;
+}
+
+static void map_panel(const page *pg, const hd_fig_opts *o, const map_grid *g, panel *p,
+                      double reserve_right) {
+  memset(p, 0, sizeof *p);
+  range x = g->x, y = g->y;
+  if (isfinite(o->xmin))
+    x.lo = o->xmin;
+  if (isfinite(o->xmax))
+    x.hi = o->xmax;
+  if (isfinite(o->ymin))
+    y.lo = o->ymin;
+  if (isfinite(o->ymax))
+    y.hi = o->ymax;
+  panel_ranges(p, x, y);
+  p->xlabel = or_default(o->xlabel, "parameter 1");
+  p->ylabel = or_default(o->ylabel, "parameter 2");
+  p->xnum = 1;
+  p->vx0 = margin_left(pg, p);
+  p->vx1 = 1.0 - margin_right(pg, p) - reserve_right;
+  p->vy0 = margin_bottom(pg);
+  p->vy1 = 1.0 - margin_top(pg, o);
+}
+
+int hd_fig_map(const char *path, const hd_fig_opts *o, const double *x, size_t nx, const double *y,
+               size_t ny, const int *cat, const char *const *names, size_t ncat, char *err,
+               size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!cat || ncat < 1 || ncat > HD_FIG_MAX_SERIES)
+    return fig_fail(err, errlen, HD_EINVAL, path, "map needs 1..16 categories");
+  map_grid g;
+  int rc = map_prepare(path, x, nx, y, ny, &g, err, errlen);
+  if (rc)
+    return rc;
+  for (size_t k = 0; k < nx * ny; k++)
+    if (cat[k] >= (int)ncat) {
+      free(g.ex);
+      free(g.ey);
+      return fig_fail(err, errlen, HD_EINVAL, path, "map category out of range");
+    }
+  hd_fig_lock();
+  page pg;
+  rc = page_open(&pg, path, o, err, errlen);
+  if (rc == HD_OK) {
+    /* category colours in cmap0 slots 12.. (fixed for motion names, else the palette) */
+    int used[HD_FIG_NCOLORS] = {0};
+    PLINT ccol[HD_FIG_MAX_SERIES];
+    plscmap0n(12 + HD_FIG_MAX_SERIES);
+    for (size_t c = 0; c < ncat; c++) {
+      int rgb[3];
+      if (!(names && motion_rgb(names[c], rgb))) {
+        int pi = next_color(used);
+        rgb[0] = palette[pi][0];
+        rgb[1] = palette[pi][1];
+        rgb[2] = palette[pi][2];
+      }
+      ccol[c] = (PLINT)(12 + c);
+      plscol0(ccol[c], rgb[0], rgb[1], rgb[2]);
+    }
+    int chars = 1;
+    for (size_t c = 0; c < ncat; c++) {
+      int k = names && names[c] ? text_chars(names[c]) : 3;
+      if (k > chars)
+        chars = k;
+    }
+    /* colour box, gaps and text (0.62 heights per character is the average of names) */
+    double reserve = pg.ch_x * LEGEND_TEXT * (0.62 * chars + 5.0) + 0.03;
+    panel p;
+    map_panel(&pg, o, &g, &p, reserve);
+    panel_axes(&pg, &p);
+    /* runs of equal category along x: one rectangle each */
+    for (size_t j = 0; j < ny; j++) {
+      size_t i = 0;
+      while (i < nx) {
+        int c = cat[j * nx + i];
+        size_t i1 = i + 1;
+        while (i1 < nx && cat[j * nx + i1] == c)
+          i1++;
+        if (c >= 0) {
+          plcol0(ccol[c]);
+          fill_rect(g.ex[i], g.ex[i1], g.ey[j], g.ey[j + 1]);
+        }
+        i = i1;
+      }
+    }
+    plcol0(COL_BLACK);
+    plwidth(1.5 * (double)pg.h / 900.0);
+    plbox("bcst", p.x.step, p.x.nsub, "bcst", p.y.step, p.y.nsub);
+    /* legend: a colour box per category, outside right */
+    PLINT opt[HD_FIG_MAX_SERIES], tcol[HD_FIG_MAX_SERIES], bpat[HD_FIG_MAX_SERIES];
+    PLFLT bscale[HD_FIG_MAX_SERIES], bwid[HD_FIG_MAX_SERIES];
+    const char *text[HD_FIG_MAX_SERIES];
+    char label[HD_FIG_MAX_SERIES][24];
+    for (size_t c = 0; c < ncat; c++) {
+      opt[c] = PL_LEGEND_COLOR_BOX;
+      tcol[c] = COL_BLACK;
+      bpat[c] = 0;
+      bscale[c] = 1.0;
+      bwid[c] = 1.0;
+      if (names && names[c]) {
+        text[c] = names[c];
+      } else {
+        snprintf(label[c], sizeof label[c], "%zu", c);
+        text[c] = label[c];
+      }
+    }
+    PLFLT lw, lh;
+    plwidth(1.0);
+    set_chr(&pg, 1.0);
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_OUTSIDE | PL_POSITION_RIGHT, 0.015, 0.0, 0.035, COL_BG, COL_BLACK, 1, 0, 0,
+             (PLINT)ncat, opt, 0.8, LEGEND_TEXT, LEGEND_SPACING, 0.0, tcol,
+             (const char *const *)text, ccol, bpat, bscale, bwid, NULL, NULL, NULL, NULL, NULL,
+             NULL, NULL);
+    draw_titles(&pg, o, p.vy1);
+    rc = page_close(&pg, err, errlen);
+  }
+  hd_fig_unlock();
+  free(g.ex);
+  free(g.ey);
+  return rc;
+}
+
+/* Position in cmap1 of value v: linear over r, or two linear halves meeting at 0. */
+static double colour_pos(double v, range r, int diverging) {
+  double c = diverging ? (v < 0.0 ? 0.5 * (1.0 - v / r.lo) : 0.5 + 0.5 * v / r.hi)
+                       : (v - r.lo) / (r.hi - r.lo);
+  return c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);
+}
+
+int hd_fig_map_values(const char *path, const hd_fig_opts *o, const double *x, size_t nx,
+                      const double *y, size_t ny, const double *z, const char *zlabel, char *err,
+                      size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!z)
+    return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
+  map_grid g;
+  int rc = map_prepare(path, x, nx, y, ny, &g, err, errlen);
+  if (rc)
+    return rc;
+  range rz = {HUGE_VAL, -HUGE_VAL};
+  for (size_t k = 0; k < nx * ny; k++)
+    range_add(&rz, z[k]);
+  if (!(rz.lo <= rz.hi)) {
+    free(g.ex);
+    free(g.ey);
+    return fig_fail(err, errlen, HD_EINVAL, path, "no finite value to draw");
+  }
+  /* both signs: a diverging scale with white at 0 and each side stretched over its own
+   * half, so that a small positive exponent (chaos) stands out however negative the rest */
+  int diverging = rz.lo < 0.0 && rz.hi > 0.0;
+  if (!diverging && !(rz.hi > rz.lo)) {
+    double h = rz.lo != 0.0 ? 0.05 * fabs(rz.lo) : 1.0;
+    rz.lo -= h;
+    rz.hi += h;
+  }
+  hd_fig_lock();
+  page pg;
+  rc = page_open(&pg, path, o, err, errlen);
+  if (rc == HD_OK) {
+    /* cmap1: diverging blue - white - vermillion, or sequential white - blue */
+    PLFLT pos3[3] = {0.0, 0.5, 1.0}, r3[3] = {0.0, 1.0, 213 / 255.0},
+          g3[3] = {114 / 255.0, 1.0, 94 / 255.0}, b3[3] = {178 / 255.0, 1.0, 0.0};
+    PLFLT pos2[2] = {0.0, 1.0}, r2[2] = {0.93, 0.0}, g2[2] = {0.96, 0.2}, b2[2] = {1.0, 0.45};
+    plscmap1n(256);
+    if (diverging)
+      plscmap1l(1, 3, pos3, r3, g3, b3, NULL);
+    else
+      plscmap1l(1, 2, pos2, r2, g2, b2, NULL);
+    axis za;
+    axis_make(&za, rz);
+    /* colour bar: 0.03 wide, 0.025 from the map, its numbers and its label to its right */
+    double bar_w = 0.03, bar_gap = 0.025;
+    double reserve = bar_gap + bar_w + pg.ch_x * (0.6 + DIGIT_W * za.chars + 1.6);
+    panel p;
+    map_panel(&pg, o, &g, &p, reserve);
+    panel_axes(&pg, &p);
+    for (size_t j = 0; j < ny; j++)
+      for (size_t i = 0; i < nx; i++) {
+        double v = z[j * nx + i];
+        if (!isfinite(v))
+          continue;
+        plcol1(colour_pos(v, rz, diverging));
+        fill_rect(g.ex[i], g.ex[i + 1], g.ey[j], g.ey[j + 1]);
+      }
+    plcol0(COL_BLACK);
+    plwidth(1.5 * (double)pg.h / 900.0);
+    plbox("bcst", p.x.step, p.x.nsub, "bcst", p.y.step, p.y.nsub);
+    draw_titles(&pg, o, p.vy1);
+    /* colour bar: strips in its own viewport, numbers and label on the right */
+    plvpor(p.vx1 + bar_gap, p.vx1 + bar_gap + bar_w, p.vy0, p.vy1);
+    plwind(0.0, 1.0, rz.lo, rz.hi);
+    for (int k = 0; k < 128; k++) {
+      double z0 = rz.lo + (rz.hi - rz.lo) * k / 128.0;
+      double z1 = rz.lo + (rz.hi - rz.lo) * (k + 1) / 128.0;
+      plcol1(colour_pos(0.5 * (z0 + z1), rz, diverging));
+      fill_rect(0.0, 1.0, z0, z1);
+    }
+    plcol0(COL_BLACK);
+    const axis *ax[2] = {&za, &za};
+    plslabelfunc(label_cb, (PLPointer)ax);
+    plbox("bc", 0.0, 0, "bcmstvo", za.step, za.nsub);
+    plslabelfunc(NULL, NULL);
+    if (zlabel)
+      plmtex("r", 1.0 + DIGIT_W * za.chars + 1.0, 0.5, 0.5, zlabel);
+    rc = page_close(&pg, err, errlen);
+  }
+  hd_fig_unlock();
+  free(g.ex);
+  free(g.ey);
+  return rc;
+}
+
+/* ---- descriptions ------------------------------------------------------------------ */
+
+char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed_too,
+                      const hd_solver_config *sc, const hd_run_spec *spec) {
+  size_t used = 0;
+  if (!buf || len == 0)
+    return buf;
+  buf[0] = '\0';
+#define PUT(...)                                                                                   \
+  do {                                                                                             \
+    if (used < len) {                                                                              \
+      int k_ = snprintf(buf + used, len - used, __VA_ARGS__);                                      \
+      if (k_ > 0)                                                                                  \
+        used += (size_t)k_;                                                                        \
+    }                                                                                              \
+  } while (0)
+  if (rp) {
+    double L = rp->width + rp->gap;
+    PUT("H = %.4g mm, S = %.4g mm, S#d0#u = %.4g mm (#gf = %.4g %%)", 1e3 * rp->height,
+        1e3 * rp->width, 1e3 * rp->gap, L > 0 ? 100.0 * rp->width / L : NAN);
+    if (speed_too)
+      PUT(", V = %.4g km/h", hd_ms_to_kmh(rp->speed));
+  }
+  if (sc && sc->method) {
+    const char *name = hd_step_type_name(sc->method);
+    if (hd_step_type_is_adaptive(sc->method))
+      PUT("%s%s rtol %.0e", used ? "; " : "", name, sc->rtol);
+    else
+      PUT("%s%s %d steps/period", used ? "; " : "", name, sc->steps_per_period);
+  }
+  if (spec)
+    PUT("%stransient %ld, record %ld", used ? ", " : "", spec->transient, spec->record);
+#undef PUT
+  if (used >= len)
+    buf[len - 1] = '\0';
+  return buf;
+}

@@ -1,0 +1,823 @@
+/*
+ * sweep.c - one-parameter sweeps (bifurcation, PSP and VS against a parameter) with an
+ * ordered, bit-reproducible parallel driver.
+ *
+ * Values: value_i = from + i (to - from) / (points - 1) from the index (the last one is
+ * `to` exactly), SI value = value / unit_div. A point is the base vehicle and road with the
+ * swept parameter replaced (duty: width or period kept, SPEC §2).
+ *
+ * Work unit: hd_sweep_point_run() builds the point's model, runs hd_trajectory_run() with
+ * sinks that store the Poincare samples, the per-period PSP and the body acceleration on a
+ * grid of M = hd_comfort_samples_per_period(f, fs_min) samples per period, then computes
+ * the comfort figures (comfort.c) and calls the summary hook. Its result depends only on
+ * the sweep, the index and the start state: the solver is reset by hd_trajectory_run (step
+ * size history and counters), the sample buffer is overwritten.
+ *
+ * Drivers:
+ *  - fresh: blocks of B points; one OpenMP parallel loop per block (dynamic schedule, one
+ *    workspace per thread number) into B result slots; then the block is emitted in index
+ *    order by the calling thread. Which thread computed a point does not change its bits,
+ *    so the output is the same for any thread count and any B; memory is B results.
+ *  - follow: a chain, sequential per direction. With both + down_from_start and >= 2
+ *    threads, two OpenMP sections: the up chain emits as it goes; the down chain fills a
+ *    bounded buffer and pauses when it is full; after the up chain the buffer is emitted
+ *    and the down chain resumes where it paused (carrying its state).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "humpdyn/comfort.h"
+#include "humpdyn/status.h"
+#include "humpdyn/sweep.h"
+#include "internal.h"
+
+/* ---- parameters ------------------------------------------------------------------- */
+
+static const hd_param_info param_table[HD_PARAM_COUNT] = {
+    {"speed", "m/s", "km/h", 3.6, "speed V (km/h)"},
+    {"height", "m", "mm", 1000.0, "hump height H (mm)"},
+    {"width", "m", "mm", 1000.0, "hump width S (mm)"},
+    {"gap", "m", "mm", 1000.0, "hump gap S0 (mm)"},
+    {"duty", "1", "%", 100.0, "duty cycle phi (%)"},
+    {"ms", "kg", "kg", 1.0, "body mass Ms (kg)"},
+    {"mu", "kg", "kg", 1.0, "wheel mass Mu (kg)"},
+    {"k1", "N/m", "N/m", 1.0, "k1 (N/m)"},
+    {"k2", "N/m^2", "N/m^2", 1.0, "k2 (N/m^2)"},
+    {"k3", "N/m^3", "N/m^3", 1.0, "k3 (N/m^3)"},
+    {"ku", "N/m^n", "N/m^n", 1.0, "tire stiffness ku"},
+    {"c1", "N s/m", "N s/m", 1.0, "c1 (N s/m)"},
+    {"c2", "N s^2/m^2", "N s^2/m^2", 1.0, "c2 (N s^2/m^2)"},
+    {"c3", "N s/m", "N s/m", 1.0, "c3 (N s/m)"},
+    {"c4", "N s/m", "N s/m", 1.0, "c4 (N s/m)"},
+    {"n", "1", "1", 1.0, "tire exponent n"},
+    {"g", "m/s^2", "m/s^2", 1.0, "g (m/s^2)"},
+};
+
+const hd_param_info *hd_param_info_get(int id) {
+  return id >= 0 && id < HD_PARAM_COUNT ? &param_table[id] : NULL;
+}
+
+int hd_param_by_name(const char *name) {
+  if (!name)
+    return -1;
+  for (int i = 0; i < HD_PARAM_COUNT; ++i)
+    if (strcmp(param_table[i].name, name) == 0)
+      return i;
+  return -1;
+}
+
+static double *vehicle_field(int id, hd_vehicle_params *vp) {
+  switch (id) {
+  case HD_PARAM_MS:
+    return &vp->ms;
+  case HD_PARAM_MU:
+    return &vp->mu;
+  case HD_PARAM_K1:
+    return &vp->k1;
+  case HD_PARAM_K2:
+    return &vp->k2;
+  case HD_PARAM_K3:
+    return &vp->k3;
+  case HD_PARAM_KU:
+    return &vp->ku;
+  case HD_PARAM_C1:
+    return &vp->c1;
+  case HD_PARAM_C2:
+    return &vp->c2;
+  case HD_PARAM_C3:
+    return &vp->c3;
+  case HD_PARAM_C4:
+    return &vp->c4;
+  case HD_PARAM_N:
+    return &vp->n;
+  case HD_PARAM_G:
+    return &vp->g;
+  default:
+    return NULL;
+  }
+}
+
+int hd_param_apply(int id, double v, int keep, hd_vehicle_params *vp, hd_road_params *rp) {
+  switch (id) {
+  case HD_PARAM_SPEED:
+    rp->speed = v;
+    return HD_OK;
+  case HD_PARAM_HEIGHT:
+    rp->height = v;
+    return HD_OK;
+  case HD_PARAM_WIDTH:
+    rp->width = v;
+    return HD_OK;
+  case HD_PARAM_GAP:
+    rp->gap = v;
+    return HD_OK;
+  case HD_PARAM_DUTY:
+    if (keep) {
+      double L = rp->width + rp->gap;
+      rp->width = v * L;
+      rp->gap = L - rp->width;
+    } else {
+      rp->gap = rp->width / v - rp->width;
+    }
+    return HD_OK;
+  default: {
+    double *f = vehicle_field(id, vp);
+    if (!f)
+      return HD_EINVAL;
+    *f = v;
+    return HD_OK;
+  }
+  }
+}
+
+double hd_param_value(int id, const hd_vehicle_params *vp, const hd_road_params *rp) {
+  switch (id) {
+  case HD_PARAM_SPEED:
+    return rp->speed;
+  case HD_PARAM_HEIGHT:
+    return rp->height;
+  case HD_PARAM_WIDTH:
+    return rp->width;
+  case HD_PARAM_GAP:
+    return rp->gap;
+  case HD_PARAM_DUTY:
+    return rp->width / (rp->width + rp->gap);
+  default: {
+    hd_vehicle_params tmp = *vp;
+    double *f = vehicle_field(id, &tmp);
+    return f ? *f : NAN;
+  }
+  }
+}
+
+/* ---- configuration ---------------------------------------------------------------- */
+
+void hd_sweep_config_default(hd_sweep_config *c) {
+  memset(c, 0, sizeof *c);
+  c->param = HD_PARAM_SPEED;
+  c->from = c->to = hd_kmh_to_ms(50.0);
+  c->points = 1;
+  c->unit_div = 1.0;
+  c->mode = HD_SWEEP_FRESH;
+  c->direction = HD_DIR_UP;
+  c->down_from_start = 0;
+  c->keep = 0;
+  c->threads = 0;
+  c->block = 0;
+  c->buffer_bytes = 0;
+  c->psp = 1;
+  c->comfort = 1;
+  c->fs_min = HD_COMFORT_FS_MIN;
+  c->have_x0 = 0;
+}
+
+struct hd_sweep {
+  hd_sweep_config cfg;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_solver_config sc;
+  hd_run_spec spec;
+  hd_comfort_config ccfg;
+  hd_sweep_hook hook;
+};
+
+struct hd_sweep_work {
+  const hd_sweep *sw;
+  void *hook_state; /* hook.worker_alloc's state */
+  hd_solver *solver;
+  double *abuf; /* body acceleration samples of the recorded window */
+  size_t acap;
+};
+
+/* 64 MiB: a few thousand points of 100 recorded periods. */
+#define DEFAULT_BUFFER_BYTES ((size_t)64 << 20)
+
+hd_sweep *hd_sweep_alloc(const hd_sweep_config *cfg, const hd_vehicle_params *vp,
+                         const hd_road_params *rp, const hd_solver_config *sc,
+                         const hd_run_spec *spec, char *err, size_t errlen) {
+  if (!cfg || !vp || !rp || !sc || !spec) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: missing argument");
+    return NULL;
+  }
+  if (!hd_param_info_get(cfg->param)) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: parameter id %d: not a sweepable parameter",
+            cfg->param);
+    return NULL;
+  }
+  const char *pn = param_table[cfg->param].name;
+  if (cfg->points < 1) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep %s: points = %ld: must be >= 1", pn, cfg->points);
+    return NULL;
+  }
+  if (!hd_isfinite(cfg->from) || !hd_isfinite(cfg->to) || !hd_isfinite(cfg->unit_div) ||
+      !(cfg->unit_div > 0.0)) {
+    hd_fail(err, errlen, HD_EINVAL,
+            "sweep %s: from = %g, to = %g, unit_div = %g: must be finite (unit_div > 0)", pn,
+            cfg->from, cfg->to, cfg->unit_div);
+    return NULL;
+  }
+  if (cfg->mode != HD_SWEEP_FRESH && cfg->mode != HD_SWEEP_FOLLOW) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: mode %d: must be fresh (0) or follow (1)", cfg->mode);
+    return NULL;
+  }
+  if (cfg->direction < HD_DIR_UP || cfg->direction > HD_DIR_BOTH) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: direction %d: must be up, down or both",
+            cfg->direction);
+    return NULL;
+  }
+  if (cfg->threads < 0 || cfg->block < 0) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: threads = %d, block = %ld: must be >= 0", cfg->threads,
+            cfg->block);
+    return NULL;
+  }
+  if (cfg->comfort && !(cfg->fs_min >= 0.0 && hd_isfinite(cfg->fs_min))) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: fs_min = %g Hz: must be finite and >= 0", cfg->fs_min);
+    return NULL;
+  }
+  if (cfg->have_x0)
+    for (int j = 0; j < 4; ++j)
+      if (!hd_isfinite(cfg->x0[j])) {
+        hd_fail(err, errlen, HD_EINVAL, "sweep: initial state component %d is not finite", j);
+        return NULL;
+      }
+  if (spec->transient < 0 || spec->record < 1 || !(spec->theta >= 0.0 && spec->theta < 1.0)) {
+    hd_fail(err, errlen, HD_EINVAL,
+            "sweep: transient = %ld (>= 0), record = %ld (>= 1), theta = %g (in [0, 1))",
+            spec->transient, spec->record, spec->theta);
+    return NULL;
+  }
+  /* The result arrays must be addressable: record x 4 doubles. */
+  if ((size_t)spec->record > ((size_t)-1) / (8 * sizeof(double))) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: record = %ld: too large", spec->record);
+    return NULL;
+  }
+  hd_solver *probe = hd_solver_alloc(sc, 4, err, errlen);
+  if (!probe)
+    return NULL;
+  hd_solver_free(probe);
+
+  hd_sweep *sw = calloc(1, sizeof *sw);
+  if (!sw) {
+    hd_fail(err, errlen, HD_ENOMEM, "sweep: out of memory");
+    return NULL;
+  }
+  sw->cfg = *cfg;
+  if (sw->cfg.mode == HD_SWEEP_FRESH)
+    sw->cfg.direction = HD_DIR_UP;
+  if (!(sw->cfg.fs_min > 0.0))
+    sw->cfg.fs_min = HD_COMFORT_FS_MIN;
+  sw->vp = *vp;
+  sw->rp = *rp;
+  sw->sc = *sc;
+  sw->spec = *spec;
+  sw->spec.grid_all = 0;
+  sw->spec.psp = cfg->psp ? 1 : 0;
+  hd_comfort_config_default(&sw->ccfg);
+  return sw;
+}
+
+void hd_sweep_free(hd_sweep *sw) { free(sw); }
+
+const hd_sweep_config *hd_sweep_get_config(const hd_sweep *sw) { return &sw->cfg; }
+const hd_run_spec *hd_sweep_get_spec(const hd_sweep *sw) { return &sw->spec; }
+
+void hd_sweep_set_hook(hd_sweep *sw, const hd_sweep_hook *hook) {
+  if (hook)
+    sw->hook = *hook;
+  else
+    memset(&sw->hook, 0, sizeof sw->hook);
+}
+
+double hd_sweep_value(const hd_sweep *sw, long i) {
+  const hd_sweep_config *c = &sw->cfg;
+  if (c->points <= 1 || i <= 0)
+    return c->from;
+  if (i >= c->points - 1)
+    return c->to;
+  return c->from + (double)i * (c->to - c->from) / (double)(c->points - 1);
+}
+
+long hd_sweep_total(const hd_sweep *sw) {
+  return sw->cfg.mode == HD_SWEEP_FOLLOW && sw->cfg.direction == HD_DIR_BOTH ? 2 * sw->cfg.points
+                                                                             : sw->cfg.points;
+}
+
+int hd_sweep_point_model(const hd_sweep *sw, long i, hd_model *m, char *err, size_t errlen) {
+  hd_vehicle_params vp = sw->vp;
+  hd_road_params rp = sw->rp;
+  double v = hd_sweep_value(sw, i) / sw->cfg.unit_div;
+  hd_param_apply(sw->cfg.param, v, sw->cfg.keep, &vp, &rp);
+  return hd_model_init(m, &vp, &rp, err, errlen);
+}
+
+/* ---- results and workspaces ------------------------------------------------------- */
+
+int hd_point_result_init(hd_point_result *r, const hd_sweep *sw) {
+  memset(r, 0, sizeof *r);
+  size_t rec = (size_t)sw->spec.record;
+  r->record = sw->spec.record;
+  r->poincare = malloc(rec * 4 * sizeof *r->poincare);
+  r->psp = malloc(rec * sizeof *r->psp);
+  if (!r->poincare || !r->psp) {
+    hd_point_result_free(r);
+    return HD_ENOMEM;
+  }
+  return HD_OK;
+}
+
+void hd_point_result_free(hd_point_result *r) {
+  free(r->poincare);
+  free(r->psp);
+  r->poincare = NULL;
+  r->psp = NULL;
+  r->record = 0;
+}
+
+hd_sweep_work *hd_sweep_work_alloc(const hd_sweep *sw, char *err, size_t errlen) {
+  hd_sweep_work *w = calloc(1, sizeof *w);
+  if (!w) {
+    hd_fail(err, errlen, HD_ENOMEM, "sweep: out of memory");
+    return NULL;
+  }
+  w->sw = sw;
+  w->solver = hd_solver_alloc(&sw->sc, 4, err, errlen);
+  if (!w->solver) {
+    free(w);
+    return NULL;
+  }
+  if (sw->hook.worker_alloc && !(w->hook_state = sw->hook.worker_alloc(sw->hook.ctx))) {
+    hd_solver_free(w->solver);
+    free(w);
+    hd_fail(err, errlen, HD_ENOMEM, "sweep: the summary hook's worker state failed");
+    return NULL;
+  }
+  return w;
+}
+
+void hd_sweep_work_free(hd_sweep_work *w) {
+  if (!w)
+    return;
+  if (w->hook_state && w->sw->hook.worker_free)
+    w->sw->hook.worker_free(w->sw->hook.ctx, w->hook_state);
+  hd_solver_free(w->solver);
+  free(w->abuf);
+  free(w);
+}
+
+/* ---- the work unit ---------------------------------------------------------------- */
+
+typedef struct point_ctx {
+  hd_point_result *r;
+  double *abuf;
+  size_t na, acap;
+} point_ctx;
+
+static int on_section(void *vctx, long k, double t, const double x[4]) {
+  point_ctx *c = vctx;
+  (void)t;
+  if (k < 0 || k >= c->r->record)
+    return 0;
+  memcpy(c->r->poincare + 4 * k, x, 4 * sizeof *x);
+  c->r->nsec = k + 1;
+  return 0;
+}
+
+static int on_psp(void *vctx, long k, double t0, double xmin, double xmax) {
+  point_ctx *c = vctx;
+  (void)t0;
+  if (k < 0 || k >= c->r->record)
+    return 0;
+  c->r->psp[k] = xmax - xmin;
+  c->r->npsp = k + 1;
+  return 0;
+}
+
+static int on_grid(void *vctx, double t, const double x[4], double xr, double a_s) {
+  point_ctx *c = vctx;
+  (void)t;
+  (void)x;
+  (void)xr;
+  if (c->na < c->acap)
+    c->abuf[c->na] = a_s;
+  c->na++;
+  return 0;
+}
+
+static void summary_default(hd_point_summary *s, const char *motion) {
+  s->motion = motion;
+  s->period = 0;
+  s->lyapunov = NAN;
+  s->k01 = NAN;
+  s->converged = -1;
+}
+
+/* Reset everything a point fills, keeping the arrays. */
+static void result_reset(hd_point_result *r, long index, int direction) {
+  double *pc = r->poincare, *ps = r->psp;
+  long rec = r->record;
+  memset(r, 0, sizeof *r);
+  r->poincare = pc;
+  r->psp = ps;
+  r->record = rec;
+  r->index = index;
+  r->direction = direction;
+  r->psp_mean = NAN;
+  r->freq = NAN;
+  r->t_reached = 0.0;
+  hd_comfort_clear(&r->comfort);
+  summary_default(&r->summary, "unknown");
+}
+
+int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int direction,
+                       const double *x0, hd_point_result *r) {
+  if (!sw || !w || !r || !r->poincare || r->record != sw->spec.record || index < 0 ||
+      index >= sw->cfg.points)
+    return HD_EINVAL;
+  result_reset(r, index, direction == HD_DIR_DOWN ? HD_DIR_DOWN : HD_DIR_UP);
+  r->value = hd_sweep_value(sw, index);
+  r->value_si = r->value / sw->cfg.unit_div;
+
+  hd_model m;
+  int rc = hd_sweep_point_model(sw, index, &m, r->msg, sizeof r->msg);
+  if (rc != HD_OK) {
+    r->status = rc;
+    summary_default(&r->summary, "invalid");
+    return HD_OK;
+  }
+  r->freq = m.road.freq;
+
+  double xs[4];
+  if (x0)
+    memcpy(xs, x0, sizeof xs);
+  else if (sw->cfg.have_x0)
+    memcpy(xs, sw->cfg.x0, sizeof xs);
+  else
+    hd_model_initial_state(&m, xs);
+  memcpy(r->x_start, xs, sizeof xs);
+
+  hd_run_spec spec = sw->spec;
+  spec.samples_per_period = 0;
+  point_ctx pc = {r, NULL, 0, 0};
+  size_t nwin = 0;
+  if (sw->cfg.comfort) {
+    int M = hd_comfort_samples_per_period(m.road.freq, sw->cfg.fs_min);
+    size_t need = (size_t)spec.record * (size_t)M + 1;
+    if (M > 0 && need / (size_t)M >= (size_t)spec.record) {
+      if (need > w->acap) {
+        double *nb = realloc(w->abuf, need * sizeof *nb);
+        if (!nb)
+          return HD_ENOMEM;
+        w->abuf = nb;
+        w->acap = need;
+      }
+      spec.samples_per_period = M;
+      nwin = need - 1; /* the window [t_0, t_0 + record T) without its closing sample */
+      pc.abuf = w->abuf;
+      pc.acap = need;
+    }
+  }
+
+  hd_sinks sinks;
+  memset(&sinks, 0, sizeof sinks);
+  sinks.ctx = &pc;
+  sinks.section = on_section;
+  if (spec.psp)
+    sinks.psp = on_psp;
+  if (spec.samples_per_period > 0)
+    sinks.grid = on_grid;
+
+  hd_run_result res;
+  rc = hd_trajectory_run(&m, w->solver, xs, &spec, &sinks, &res);
+  r->status = rc;
+  r->t_reached = res.t_reached;
+  r->why = res.why;
+  memcpy(r->x_final, res.x_final, sizeof r->x_final);
+  r->stats = res.stats;
+  if (rc == HD_EINVAL || rc == HD_ENOMEM)
+    return rc; /* cannot happen: validated */
+  if (rc != HD_OK) {
+    summary_default(&r->summary, "diverged");
+    return HD_OK;
+  }
+
+  if (r->npsp > 0) {
+    double s = 0.0;
+    for (long k = 0; k < r->npsp; ++k)
+      s += r->psp[k];
+    r->psp_mean = s / (double)r->npsp;
+  }
+  if (nwin > 0 && pc.na >= nwin) {
+    double fs = (double)spec.samples_per_period * m.road.freq;
+    if (hd_comfort_compute(w->abuf, nwin, fs, &sw->ccfg, &r->comfort, NULL, 0) != HD_OK)
+      hd_comfort_clear(&r->comfort);
+  }
+  if (sw->hook.summary) {
+    int hr = sw->hook.summary(sw->hook.ctx, w->hook_state, &m, w->solver, &sw->spec, r);
+    if (hr < 0)
+      return hr;
+  }
+  return HD_OK;
+}
+
+/* ---- emission --------------------------------------------------------------------- */
+
+static int sink_code(int rc) { return rc > 0 ? HD_STOPPED : rc < 0 ? HD_ESINK : HD_OK; }
+
+static int emit(const hd_sweep *sw, const hd_sweep_sinks *sinks, const hd_point_result *r,
+                hd_sweep_stats *st, long *done) {
+  st->emitted++;
+  if (r->status == HD_OK)
+    st->ok++;
+  else if (r->status == HD_EINVAL || r->status == HD_EROOTS)
+    st->invalid++;
+  else
+    st->diverged++;
+  ++*done;
+  if (sinks && sinks->point) {
+    int rc = sinks->point(sinks->ctx, r);
+    if (rc)
+      return sink_code(rc);
+  }
+  if (sinks && sinks->progress) {
+    int rc = sinks->progress(sinks->ctx, *done, hd_sweep_total(sw));
+    if (rc)
+      return sink_code(rc);
+  }
+  return HD_OK;
+}
+
+static int nthreads_of(const hd_sweep *sw) {
+  int n = sw->cfg.threads;
+#ifdef _OPENMP
+  if (n <= 0)
+    n = omp_get_max_threads();
+#else
+  n = 1;
+#endif
+  return n < 1 ? 1 : n;
+}
+
+static int thread_num(void) {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+/* ---- fresh mode: parallel blocks, ordered emission ---------------------------------- */
+
+static int run_fresh(const hd_sweep *sw, long first, long count, const hd_sweep_sinks *sinks,
+                     hd_sweep_stats *st, long *done) {
+  int nt = nthreads_of(sw);
+  long block = sw->cfg.block > 0 ? sw->cfg.block : 4L * nt;
+  if (block > count)
+    block = count;
+  if ((long)nt > block)
+    nt = (int)block;
+  if (block < 1)
+    return HD_OK;
+
+  hd_point_result *res = calloc((size_t)block, sizeof *res);
+  hd_sweep_work **work = calloc((size_t)nt, sizeof *work);
+  int rc = res && work ? HD_OK : HD_ENOMEM;
+  for (long j = 0; rc == HD_OK && j < block; ++j)
+    rc = hd_point_result_init(&res[j], sw);
+  for (int t = 0; rc == HD_OK && t < nt; ++t)
+    if (!(work[t] = hd_sweep_work_alloc(sw, NULL, 0)))
+      rc = HD_ENOMEM;
+
+  for (long b0 = first; rc == HD_OK && b0 < first + count; b0 += block) {
+    long nb = first + count - b0 < block ? first + count - b0 : block;
+    int brc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+#endif
+    for (long j = 0; j < nb; ++j) {
+      int prc = hd_sweep_point_run(sw, work[thread_num()], b0 + j, HD_DIR_UP, NULL, &res[j]);
+      if (prc != HD_OK) {
+#ifdef _OPENMP
+#pragma omp critical(hd_sweep_err)
+#endif
+        {
+          if (brc == HD_OK)
+            brc = prc;
+        }
+      }
+    }
+    rc = brc;
+    for (long j = 0; rc == HD_OK && j < nb; ++j)
+      rc = emit(sw, sinks, &res[j], st, done);
+  }
+
+  if (work)
+    for (int t = 0; t < nt; ++t)
+      hd_sweep_work_free(work[t]);
+  if (res)
+    for (long j = 0; j < block; ++j)
+      hd_point_result_free(&res[j]);
+  free(work);
+  free(res);
+  return rc;
+}
+
+/* ---- follow mode: chains ---------------------------------------------------------- */
+
+/* State of one chain along a direction. */
+typedef struct chain {
+  const hd_sweep *sw;
+  int dir;
+  long pos, end;  /* next position, one past the last */
+  int have_state; /* carry holds the previous point's final state */
+  double carry[4];
+  hd_sweep_work *work;
+} chain;
+
+static long index_of(const hd_sweep *sw, int dir, long pos) {
+  return dir == HD_DIR_DOWN ? sw->cfg.points - 1 - pos : pos;
+}
+
+/* One step of a chain into @p r. */
+static int chain_step(chain *c, hd_point_result *r) {
+  int rc = hd_sweep_point_run(c->sw, c->work, index_of(c->sw, c->dir, c->pos), c->dir,
+                              c->have_state ? c->carry : NULL, r);
+  if (rc != HD_OK)
+    return rc;
+  r->restarted = !c->have_state;
+  c->have_state = r->status == HD_OK;
+  if (c->have_state)
+    memcpy(c->carry, r->x_final, sizeof c->carry);
+  c->pos++;
+  return HD_OK;
+}
+
+static int chain_init(chain *c, const hd_sweep *sw, int dir, long first, long count,
+                      const double *x0) {
+  memset(c, 0, sizeof *c);
+  c->sw = sw;
+  c->dir = dir;
+  c->pos = first;
+  c->end = first + count;
+  if (x0) {
+    memcpy(c->carry, x0, sizeof c->carry);
+    c->have_state = 1;
+  }
+  c->work = hd_sweep_work_alloc(sw, NULL, 0);
+  return c->work ? HD_OK : HD_ENOMEM;
+}
+
+/* Run the chain to its end, emitting each result; stops early when *stop is set. */
+static int chain_emit_all(chain *c, const hd_sweep_sinks *sinks, hd_sweep_stats *st, long *done) {
+  hd_point_result r;
+  int rc = hd_point_result_init(&r, c->sw);
+  while (rc == HD_OK && c->pos < c->end) {
+    rc = chain_step(c, &r);
+    if (rc == HD_OK)
+      rc = emit(c->sw, sinks, &r, st, done);
+  }
+  hd_point_result_free(&r);
+  return rc;
+}
+
+static int run_follow(const hd_sweep *sw, int dir, long first, long count, const double *x0,
+                      const hd_sweep_sinks *sinks, hd_sweep_stats *st, long *done) {
+  chain c;
+  int rc = chain_init(&c, sw, dir, first, count, x0);
+  if (rc == HD_OK)
+    rc = chain_emit_all(&c, sinks, st, done);
+  hd_sweep_work_free(c.work);
+  return rc;
+}
+
+/* Up then down; the down chain independent of the up chain (down_from_start), run beside
+ * it into a bounded buffer. */
+static int run_both_parallel(const hd_sweep *sw, const hd_sweep_sinks *sinks, hd_sweep_stats *st,
+                             long *done) {
+  long P = sw->cfg.points;
+  size_t per = sizeof(hd_point_result) + (size_t)sw->spec.record * 5 * sizeof(double);
+  size_t bytes = sw->cfg.buffer_bytes ? sw->cfg.buffer_bytes : DEFAULT_BUFFER_BYTES;
+  long cap = (long)(bytes / per);
+  if (cap < 1)
+    cap = 1;
+  if (cap > P)
+    cap = P;
+
+  chain up, down;
+  int rc = chain_init(&up, sw, HD_DIR_UP, 0, P, NULL);
+  int rc2 = chain_init(&down, sw, HD_DIR_DOWN, 0, P, NULL);
+  hd_point_result *buf = calloc((size_t)cap, sizeof *buf);
+  long nbuf = 0;
+  if (rc == HD_OK)
+    rc = rc2;
+  if (rc == HD_OK && !buf)
+    rc = HD_ENOMEM;
+  for (long j = 0; rc == HD_OK && j < cap; ++j)
+    rc = hd_point_result_init(&buf[j], sw);
+
+  if (rc == HD_OK) {
+    int up_rc = HD_OK, down_rc = HD_OK, stop = 0;
+#ifdef _OPENMP
+#pragma omp parallel sections num_threads(2)
+#endif
+    {
+#ifdef _OPENMP
+#pragma omp section
+#endif
+      {
+        up_rc = chain_emit_all(&up, sinks, st, done);
+        if (up_rc != HD_OK) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+          stop = 1;
+        }
+      }
+#ifdef _OPENMP
+#pragma omp section
+#endif
+      {
+        while (down_rc == HD_OK && nbuf < cap && down.pos < down.end) {
+          int s;
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+          s = stop;
+          if (s)
+            break;
+          down_rc = chain_step(&down, &buf[nbuf]);
+          if (down_rc == HD_OK)
+            nbuf++;
+        }
+      }
+    }
+    rc = up_rc != HD_OK ? up_rc : down_rc;
+    for (long j = 0; rc == HD_OK && j < nbuf; ++j)
+      rc = emit(sw, sinks, &buf[j], st, done);
+    if (rc == HD_OK)
+      rc = chain_emit_all(&down, sinks, st, done);
+  }
+
+  if (buf)
+    for (long j = 0; j < cap; ++j)
+      hd_point_result_free(&buf[j]);
+  free(buf);
+  hd_sweep_work_free(up.work);
+  hd_sweep_work_free(down.work);
+  return rc;
+}
+
+/* ---- drivers ---------------------------------------------------------------------- */
+
+int hd_sweep_run_range(const hd_sweep *sw, int direction, long first, long count, const double *x0,
+                       const hd_sweep_sinks *sinks, hd_sweep_stats *st) {
+  hd_sweep_stats local;
+  long done = 0;
+  if (!st)
+    st = &local;
+  memset(st, 0, sizeof *st);
+  if (!sw || first < 0 || count < 0 || first > sw->cfg.points - count)
+    return HD_EINVAL;
+  if (sw->cfg.mode == HD_SWEEP_FRESH) {
+    if (direction != HD_DIR_UP)
+      return HD_EINVAL;
+    return run_fresh(sw, first, count, sinks, st, &done);
+  }
+  if (direction != HD_DIR_UP && direction != HD_DIR_DOWN)
+    return HD_EINVAL;
+  return run_follow(sw, direction, first, count, x0, sinks, st, &done);
+}
+
+int hd_sweep_run(const hd_sweep *sw, const hd_sweep_sinks *sinks, hd_sweep_stats *st) {
+  hd_sweep_stats local;
+  long done = 0;
+  if (!st)
+    st = &local;
+  memset(st, 0, sizeof *st);
+  if (!sw)
+    return HD_EINVAL;
+  const hd_sweep_config *c = &sw->cfg;
+  long P = c->points;
+  if (c->mode == HD_SWEEP_FRESH)
+    return run_fresh(sw, 0, P, sinks, st, &done);
+  if (c->direction != HD_DIR_BOTH)
+    return run_follow(sw, c->direction, 0, P, NULL, sinks, st, &done);
+  if (c->down_from_start && nthreads_of(sw) >= 2)
+    return run_both_parallel(sw, sinks, st, &done);
+
+  /* up, then down: from the start, or continuing from the up chain's last state */
+  chain up;
+  int rc = chain_init(&up, sw, HD_DIR_UP, 0, P, NULL);
+  if (rc == HD_OK)
+    rc = chain_emit_all(&up, sinks, st, &done);
+  if (rc == HD_OK) {
+    const double *x0 = !c->down_from_start && up.have_state ? up.carry : NULL;
+    rc = run_follow(sw, HD_DIR_DOWN, 0, P, x0, sinks, st, &done);
+  }
+  hd_sweep_work_free(up.work);
+  return rc;
+}
