@@ -1,0 +1,99 @@
+/**
+ * @file design.h
+ * @brief Hump design (the paper's "parameter adjustment", done properly) and the
+ *        motion-classification hook that sweeps use.
+ *
+ * A candidate design is a hump width S, duty cycle phi (the gap follows, S0 = S/phi - S)
+ * and height H. For each candidate the motion is classified (chaos.h) at `v_points`
+ * speeds spread over the speed-limit window [v_lo, v_hi], and the vibration strength is
+ * measured inside the window and just above it (v_above):
+ *   - feasible: every window speed is periodic (no chaotic, quasi-periodic, unsettled or
+ *     diverged motion) -- SPEC §4 "no chaotic motion inside the window", made strict
+ *     because an undecided verdict is no guarantee;
+ *   - aw_worst: the worst (largest) ISO 2631-1 Wk-weighted RMS a_w inside the window;
+ *   - control: a_rms at v_above divided by the mean a_rms inside the window -- the
+ *     paper's "rationality analysis": humps must still punish speeding;
+ *   - objective = control / aw_worst (m^-1 s^2): speed-control effect per unit of
+ *     discomfort at legal speeds; the short list ranks feasible candidates by it.
+ * Every candidate is reported, feasible or not.
+ */
+#ifndef HUMPDYN_DESIGN_H
+#define HUMPDYN_DESIGN_H
+
+#include <stddef.h>
+
+#include "humpdyn/chaos.h"
+#include "humpdyn/sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * Fill @p hook with a sweep hook that classifies every point with hd_classify_run
+ * (one hd_classify_workspace per worker), starting from the point's final state, and
+ * writes motion, period, lyapunov (1/s), k01 into the point's summary. @p ctx is caller
+ * storage that must outlive the sweep; it keeps copies of @p cfg and @p opts.
+ */
+typedef struct hd_classify_hook_ctx {
+  hd_solver_config cfg;
+  hd_classify_opts opts;
+  int check; /**< 1: hd_classify_check (convergence check, twice the cost) */
+} hd_classify_hook_ctx;
+
+void hd_classify_hook_init(hd_sweep_hook *hook, hd_classify_hook_ctx *ctx,
+                           const hd_solver_config *cfg, const hd_classify_opts *opts, int check);
+
+/** Design search settings (user units: km/h, mm, percent). */
+typedef struct hd_design_config {
+  double v_lo, v_hi;          /**< speed-limit window, km/h (50, 70) */
+  long v_points;              /**< speeds classified inside the window (11) */
+  double v_above;             /**< speed just above the window, km/h (v_hi + 10) */
+  double s_from, s_to;        /**< hump width S range, mm (300, 900) */
+  long s_points;              /**< (5) */
+  double duty_from, duty_to;  /**< duty cycle range, percent (30, 70) */
+  long duty_points;           /**< (5) */
+  double h_from, h_to;        /**< hump height range, mm (3, 15) */
+  long h_points;              /**< (3) */
+  int threads;                /**< 0: all */
+} hd_design_config;
+
+void hd_design_config_default(hd_design_config *c);
+
+/** Total number of candidates (s_points * duty_points * h_points). */
+long hd_design_count(const hd_design_config *c);
+
+/** One evaluated candidate. */
+typedef struct hd_design_candidate {
+  long index;                 /**< candidate number, S fastest, then duty, then H */
+  double width_mm, duty_pct, gap_mm, height_mm;
+  int n_periodic, n_quasi, n_chaotic, n_unsettled, n_diverged, n_invalid;
+  int max_period;             /**< largest period seen inside the window */
+  int feasible;               /**< all window speeds periodic */
+  double aw_worst;            /**< m/s^2 */
+  double arms_inside;         /**< mean a_rms inside the window, m/s^2 */
+  double arms_above;          /**< a_rms at v_above, m/s^2 */
+  double control;             /**< arms_above / arms_inside */
+  double objective;           /**< control / aw_worst */
+  double lambda_max;          /**< largest lambda1 inside the window, 1/s */
+} hd_design_candidate;
+
+/** Called once per candidate, in index order. Return 0 to go on. */
+typedef int (*hd_design_sink)(void *ctx, const hd_design_candidate *c,
+                              const hd_point_result *window /* v_points results */);
+
+/**
+ * Evaluate every candidate. @p vp, @p rp: the base vehicle and road (rp's width, gap and
+ * height are replaced per candidate); @p sc, @p spec: solver and run settings of the
+ * comfort runs; @p copts: classification settings.
+ * @return HD_OK, HD_EINVAL (bad ranges: message in @p err), HD_ENOMEM, HD_STOPPED.
+ */
+int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
+                  const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,
+                  const hd_classify_opts *copts, hd_design_sink sink, void *ctx, char *err,
+                  size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

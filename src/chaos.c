@@ -1,0 +1,539 @@
+/*
+ * chaos.c - classification of the motion at one parameter point (SPEC §4 "Motion
+ * type", §5 "Numerical trust"): settle (optionally until the Poincare sequence stops
+ * contracting, or a cap), record the Poincare samples together with the variational
+ * lambda1, cross-check it with the two-trajectory estimate, detect the period, diagnose
+ * the transient, run the 0-1 test on x_s, and combine. The verdict never rests on one
+ * number: chaos needs lambda1 > 0 beyond its uncertainty AND K > 0.5 AND no period;
+ * quasi-periodicity needs lambda1 ~ 0 AND K small AND no period. The convergence check
+ * reruns with half the step (rk4) or rtol/100 (adaptive).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "humpdyn/chaos.h"
+#include "humpdyn/status.h"
+#include "internal.h"
+
+#define HD_PI 3.14159265358979323846
+
+struct hd_classify_workspace {
+  hd_classify_opts o;
+  hd_solver_config cfg, fine;
+  hd_lyap_workspace *lw, *lw_fine;
+  hd_solver *base, *base_fine; /* 4-dim solvers for the transient */
+  hd_zero_one_workspace *zw;
+  long window;      /* settling window, samples */
+  double *samples;  /* record x 4 */
+  double *series;   /* record */
+  double *win;      /* window x 4 */
+};
+
+static const char *const motion_names[] = {"periodic", "quasiperiodic", "chaotic",
+                                           "unsettled", "diverged"};
+
+const char *hd_motion_name(hd_motion m) {
+  if ((int)m < 0 || (int)m > (int)HD_MOTION_DIVERGED) return "?";
+  return motion_names[m];
+}
+
+int hd_motion_from_name(const char *name, hd_motion *m) {
+  if (!name || !m) return HD_EINVAL;
+  for (int i = 0; i <= (int)HD_MOTION_DIVERGED; ++i)
+    if (strcmp(name, motion_names[i]) == 0) {
+      *m = (hd_motion)i;
+      return HD_OK;
+    }
+  return HD_EINVAL;
+}
+
+void hd_classify_opts_default(hd_classify_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->transient = 500;
+  o->transient_auto = 0;
+  o->transient_chunk = 100;
+  o->transient_cap = 20000;
+  o->settle_window = 0;
+  o->record = 500;
+  o->tangent_transient = 20;
+  o->theta = 0.0;
+  o->max_period = HD_MAX_PERIOD_DEFAULT;
+  o->tol_factor = 1e3;
+  o->tol_floor = 1e-9;
+  o->lambda_zero = 0.01;
+  o->k_chaos = 0.5;
+  o->k_regular = 0.3;
+  o->benettin = 1;
+  o->benettin_rel = 0.05;
+  o->seed = 1;
+  o->k01_nc = 100;
+}
+
+void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine) {
+  *fine = *cfg;
+  if (cfg->method && hd_step_type_is_adaptive(cfg->method)) {
+    fine->rtol = cfg->rtol / 100.0;
+    fine->atol = cfg->atol / 100.0;
+  } else {
+    fine->steps_per_period = 2 * cfg->steps_per_period;
+  }
+}
+
+static int opts_valid(const hd_classify_opts *o, char *err, size_t errlen) {
+  if (o->transient < 0 || o->record < 20 || o->tangent_transient < 0 || o->max_period < 1 ||
+      !(o->theta >= 0.0 && o->theta < 1.0) || o->transient_chunk < 1 ||
+      o->transient_cap < o->transient || o->settle_window < 0)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "classify: need transient >= 0, record >= 20, tangent_transient >= 0, "
+                   "max_period >= 1, theta in [0, 1), transient_chunk >= 1, "
+                   "transient_cap >= transient");
+  if (!(o->tol_factor >= 0.0) || !(o->tol_floor > 0.0) || !(o->lambda_zero >= 0.0) ||
+      !(o->k_chaos > 0.0 && o->k_chaos <= 1.0) || !(o->k_regular > 0.0) ||
+      !(o->k_regular <= o->k_chaos) || !(o->benettin_rel > 0.0) || o->k01_nc < 1)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "classify: need tol_factor >= 0, tol_floor > 0, lambda_zero >= 0, "
+                   "0 < k_regular <= k_chaos <= 1, benettin_rel > 0, k01_nc >= 1");
+  return HD_OK;
+}
+
+hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
+                                         const hd_classify_opts *opts, char *err,
+                                         size_t errlen) {
+  hd_classify_opts def;
+  if (!opts) {
+    hd_classify_opts_default(&def);
+    opts = &def;
+  }
+  if (!cfg) {
+    hd_fail(err, errlen, HD_EINVAL, "classify: no solver configuration");
+    return NULL;
+  }
+  if (opts_valid(opts, err, errlen)) return NULL;
+  hd_classify_workspace *w = calloc(1, sizeof *w);
+  if (!w) {
+    hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
+    return NULL;
+  }
+  w->o = *opts;
+  w->cfg = *cfg;
+  hd_solver_config_refined(cfg, &w->fine);
+  long wmin = 2L * opts->max_period + 8;
+  w->window = opts->settle_window ? opts->settle_window
+                                  : (opts->record > wmin ? opts->record : wmin);
+  w->lw = hd_lyap_alloc(&w->cfg, 4, 1, err, errlen);
+  w->lw_fine = w->lw ? hd_lyap_alloc(&w->fine, 4, 1, err, errlen) : NULL;
+  w->base = w->lw_fine ? hd_solver_alloc(&w->cfg, 4, err, errlen) : NULL;
+  w->base_fine = w->base ? hd_solver_alloc(&w->fine, 4, err, errlen) : NULL;
+  size_t R = (size_t)opts->record;
+  w->zw = hd_zero_one_alloc(R, opts->k01_nc);
+  w->samples = malloc(4 * R * sizeof *w->samples);
+  w->series = malloc(R * sizeof *w->series);
+  w->win = malloc(4 * (size_t)w->window * sizeof *w->win);
+  if (!w->base_fine) {
+    hd_classify_free(w);
+    return NULL;
+  }
+  if (!w->zw || !w->samples || !w->series || !w->win) {
+    hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
+    hd_classify_free(w);
+    return NULL;
+  }
+  return w;
+}
+
+void hd_classify_free(hd_classify_workspace *w) {
+  if (!w) return;
+  hd_lyap_free(w->lw);
+  hd_lyap_free(w->lw_fine);
+  hd_solver_free(w->base);
+  hd_solver_free(w->base_fine);
+  hd_zero_one_free(w->zw);
+  free(w->samples);
+  free(w->series);
+  free(w->win);
+  free(w);
+}
+
+/* A base (4-dim) run continued period by period. */
+typedef struct base_run {
+  hd_model_ode_ctx ctx;
+  hd_ode ode;
+  hd_solver *s;
+  double t;
+  double x[4];
+  double T, theta;
+} base_run;
+
+static int base_advance(base_run *b, long k) {
+  return hd_solver_run(b->s, &b->ode, &b->t, b->x, ((double)k + b->theta) * b->T);
+}
+
+static void tolerances(const hd_classify_workspace *w, const hd_solver_config *cfg, double T,
+                       const double *samples, size_t n, double tol[4]) {
+  double f = w->o.tol_floor, fv = f * 2.0 * HD_PI / T;
+  double floor[4] = {f, fv, f, fv};
+  double rel = hd_step_type_is_adaptive(cfg->method) ? w->o.tol_factor * cfg->rtol : 0.0;
+  hd_period_tolerance(samples, n, 4, rel, floor, tol);
+}
+
+static void add_stats(hd_solver_stats *a, const hd_solver_stats *b) {
+  a->nrhs += b->nrhs;
+  a->nsteps += b->nsteps;
+  a->nreject += b->nreject;
+  a->nevents += b->nevents;
+  a->nstops += b->nstops;
+}
+
+/* Settle on the base system with solver @p s. State at (used + theta) T into b->x. */
+static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_run *b,
+                  long target, long *used, int *settled) {
+  const hd_classify_opts *o = &w->o;
+  int rc = base_advance(b, target);
+  *used = target;
+  *settled = 1;
+  if (rc || !o->transient_auto) return rc;
+  const size_t W = (size_t)w->window;
+  for (;;) {
+    for (size_t j = 0; j < W; ++j) {
+      memcpy(w->win + 4 * j, b->x, sizeof b->x);
+      rc = base_advance(b, *used + (long)j + 1);
+      if (rc) return rc;
+    }
+    *used += (long)W;
+    double tol[4];
+    tolerances(w, cfg, b->T, w->win, W, tol);
+    hd_period_result pr;
+    hd_contraction cr;
+    hd_detect_period(w->win, W, 4, o->max_period, tol, &pr);
+    hd_contraction_estimate(w->win, W, 4, o->max_period, tol, pr.period, &cr);
+    if (cr.settled) {
+      *settled = 1;
+      return HD_OK;
+    }
+    *settled = 0;
+    if (*used >= o->transient_cap) return HD_OK;
+    long ext = cr.periods_needed > o->transient_chunk ? cr.periods_needed : o->transient_chunk;
+    if (ext > o->transient_cap - *used) ext = o->transient_cap - *used;
+    rc = base_advance(b, *used + ext);
+    *used += ext;
+    if (rc) return rc;
+    /* at the cap, one last window decides */
+  }
+}
+
+static void set_diverged(hd_classify_result *res, const char *why, double t,
+                         const double *x) {
+  res->status = HD_OK;
+  res->motion = HD_MOTION_DIVERGED;
+  res->period = 0;
+  res->why = why ? why : "left the valid region";
+  res->ev.reason = "the state left the model's valid region (SPEC §3)";
+  res->t_final = t;
+  memcpy(res->x_final, x, 4 * sizeof *x);
+}
+
+static void decide(const hd_classify_opts *o, double T, hd_classify_result *res) {
+  hd_chaos_evidence *ev = &res->ev;
+  double lam = ev->lambda1, unc = ev->lambda1_unc;
+  double band = o->lambda_zero / T;
+  if (hd_isfinite(unc) && 3.0 * unc > band) band = 3.0 * unc;
+  int ben_pos = !o->benettin || !hd_isfinite(ev->lambda1_benettin) || ev->lambda1_benettin > 0.0;
+  int ben_zero = !o->benettin || !hd_isfinite(ev->lambda1_benettin) ||
+                 fabs(ev->lambda1_benettin) <= band;
+  res->period = 0;
+  if (!ev->settled) {
+    res->motion = HD_MOTION_UNSETTLED;
+    ev->reason = ev->period > 0
+                     ? "the samples repeat within tolerance, but their envelope still "
+                       "contracts geometrically: a dying transient, more transient needed"
+                     : "the Poincare sequence still contracts geometrically toward an "
+                       "orbit: more transient needed";
+    return;
+  }
+  if (ev->period > 0) {
+    res->motion = HD_MOTION_PERIODIC;
+    res->period = ev->period;
+    ev->reason = lam > band ? "periodic window, but lambda1 > 0: inconsistent (an unstable "
+                              "orbit held by the numerics?); check convergence"
+                            : "the Poincare samples repeat with period N within tolerance";
+    return;
+  }
+  if (lam > band && ev->k01 > o->k_chaos && ben_pos) {
+    res->motion = HD_MOTION_CHAOTIC;
+    ev->reason = "no period, lambda1 > 0 beyond its uncertainty, K > k_chaos";
+    return;
+  }
+  if (fabs(lam) <= band && ev->k01 < o->k_regular && ben_zero) {
+    res->motion = HD_MOTION_QUASIPERIODIC;
+    ev->reason = "no period, lambda1 = 0 within its uncertainty, K < k_regular";
+    return;
+  }
+  res->motion = HD_MOTION_UNSETTLED;
+  if (lam < -band)
+    ev->reason = "lambda1 < 0 but no period <= max_period: a longer transient or a larger "
+                 "max_period is needed";
+  else if (lam > band && ev->k01 <= o->k_chaos)
+    ev->reason = "lambda1 > 0 but K <= k_chaos: the diagnostics disagree (longer record?)";
+  else if (lam > band)
+    ev->reason = "lambda1 > 0 but the two-trajectory estimate is not: the diagnostics disagree";
+  else
+    ev->reason = "lambda1 = 0 within its uncertainty but K is not small: the diagnostics "
+                 "disagree (longer record?)";
+}
+
+/* Record `record` periods from (tstart, xstart) = the state at period index k0:
+ * variational lambda1 with the Poincare samples, Benettin, period, contraction, 0-1 test,
+ * the verdict. Returns HD_OK (verdict in res), or an error; a divergence is a verdict. */
+static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
+                             const hd_solver_config *cfg, const hd_model *m, long k0,
+                             long ntt, double tstart, const double xstart[4],
+                             hd_classify_result *res) {
+  const hd_classify_opts *o = &w->o;
+  const double T = m->road.period;
+  hd_chaos_evidence *ev = &res->ev;
+  hd_model_lyap ml;
+  hd_model_lyap_system(m, tstart, &ml);
+  hd_lyap_opts lo;
+  hd_lyap_opts_default(&lo);
+  lo.m = 1;
+  lo.interval = T;
+  lo.phase = o->theta;
+  lo.n_transient = ntt;
+  lo.n_record = o->record;
+  lo.state_out = w->samples;
+  hd_lyap_result lr;
+  int rc = hd_lyapunov_ode(lw, &ml.sys, &lo, k0, xstart, &lr);
+  add_stats(&res->stats, &lr.stats);
+  if (rc == HD_EDIVERGED) {
+    set_diverged(res, lr.why ? lr.why : ml.ctx.why, lr.t_end, lr.x_end);
+    return HD_OK;
+  }
+  /* The tangent equation is rougher than the state's (the tire law |z|^n, n = 1.2, has a
+   * Jacobian ~ |z|^0.2 at contact): at tight tolerances its steps can hit the round-off
+   * floor where the state's do not. Then lambda1 and the samples come from the
+   * two-trajectory run, which needs no tangent equation. */
+  const int var_ok = rc == HD_OK;
+  ev->variational_status = rc;
+  ev->lambda1_source = 0;
+  if (!var_ok && !(o->benettin && (rc == HD_ESTEPSIZE || rc == HD_EMAXSTEPS))) return rc;
+  double unc = 0.0;
+  if (var_ok) {
+    ev->lambda1 = lr.lambda[0];
+    ev->lambda1_spread = lr.spread;
+    ev->lambda1_sem = lr.sem;
+    if (hd_isfinite(lr.spread)) unc = 0.5 * lr.spread;
+    if (hd_isfinite(lr.sem) && 2.0 * lr.sem > unc) unc = 2.0 * lr.sem;
+    ev->ncross = lr.ncross;
+    ev->salt_dev = lr.salt_dev;
+    ev->jump_dev = lr.jump_dev;
+    res->t_final = lr.t_end;
+    memcpy(res->x_final, lr.x_end, sizeof res->x_final);
+  }
+
+  /* the two-trajectory cross-check over the same window */
+  ev->lambda1_benettin = NAN;
+  ev->lambda_agree = -1;
+  if (o->benettin) {
+    hd_model_lyap mb;
+    hd_model_lyap_system(m, tstart, &mb);
+    lo.state_out = var_ok ? NULL : w->samples;
+    hd_lyap_result br;
+    rc = hd_benettin_ode(lw, &mb.sys, &lo, k0, xstart, &br);
+    add_stats(&res->stats, &br.stats);
+    if (rc == HD_OK) {
+      ev->lambda1_benettin = br.lambda[0];
+      if (var_ok) {
+        double d = fabs(br.lambda[0] - ev->lambda1);
+        double sc = fmax(fabs(br.lambda[0]), fabs(ev->lambda1));
+        ev->lambda_agree = (d <= o->benettin_rel * sc || d <= unc) ? 1 : 0;
+      } else {
+        ev->lambda1_source = 1;
+        ev->lambda1 = br.lambda[0];
+        ev->lambda1_spread = br.spread;
+        ev->lambda1_sem = br.sem;
+        if (hd_isfinite(br.spread)) unc = 0.5 * br.spread;
+        if (hd_isfinite(br.sem) && 2.0 * br.sem > unc) unc = 2.0 * br.sem;
+        res->t_final = br.t_end;
+        memcpy(res->x_final, br.x_end, sizeof res->x_final);
+      }
+    } else if (!var_ok) {
+      if (rc == HD_EDIVERGED) {
+        set_diverged(res, br.why ? br.why : mb.ctx.why, br.t_end, br.x_end);
+        return HD_OK;
+      }
+      return rc;
+    } else if (rc != HD_EDIVERGED) {
+      return rc; /* (a perturbed copy that leaves the valid region: no estimate) */
+    }
+  }
+  ev->lambda1_per_period = ev->lambda1 * T;
+  ev->lambda1_unc = unc;
+
+  /* period, transient, 0-1 test */
+  const size_t R = (size_t)o->record;
+  tolerances(w, cfg, T, w->samples, R, ev->tol);
+  hd_period_result pr;
+  hd_detect_period(w->samples, R, 4, o->max_period, ev->tol, &pr);
+  ev->period = pr.period;
+  ev->period_residual = pr.residual;
+  hd_contraction_estimate(w->samples, R, 4, o->max_period, ev->tol, pr.period,
+                          &ev->contraction);
+  ev->settled = ev->contraction.settled;
+  for (size_t k = 0; k < R; ++k) w->series[k] = w->samples[4 * k];
+  hd_zero_one_opts zo;
+  hd_zero_one_opts_default(&zo);
+  zo.nc = o->k01_nc;
+  zo.seed = o->seed;
+  zo.const_tol = ev->tol[0];
+  hd_zero_one_result zr;
+  ev->k01 = NAN;
+  if (hd_zero_one_test(w->zw, w->series, R, &zo, &zr) == HD_OK) {
+    ev->k01 = zr.K;
+    ev->k01_degenerate = zr.degenerate;
+  }
+  decide(o, T, res);
+  res->status = HD_OK;
+  return HD_OK;
+}
+
+static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solver *bs,
+                        const hd_solver_config *cfg, const hd_model *m, const double *x0in,
+                        hd_classify_result *res) {
+  const hd_classify_opts *o = &w->o;
+  memset(res, 0, sizeof *res);
+  res->converged = -1;
+  res->ev.lambda1_benettin = NAN;
+  res->ev.lambda_agree = -1;
+  res->ev.k01 = NAN;
+  res->refined_lambda1 = NAN;
+  res->refined_motion = HD_MOTION_UNSETTLED;
+  const double T = m->road.period;
+  res->T = T;
+  double x0[4];
+  if (x0in)
+    memcpy(x0, x0in, sizeof x0);
+  else
+    hd_model_initial_state(m, x0);
+
+  /* 1. settle on the base system */
+  base_run b;
+  memset(&b, 0, sizeof b);
+  b.s = bs;
+  hd_model_ode(m, &b.ctx, 0.0, &b.ode);
+  hd_solver_reset(b.s);
+  hd_solver_set_ref_period(b.s, T);
+  memcpy(b.x, x0, sizeof x0);
+  b.T = T;
+  b.theta = o->theta;
+  long ntt = o->tangent_transient;
+  long target = o->transient;
+  if (!o->transient_auto) {
+    if (ntt > target) ntt = target;
+    target -= ntt;
+  }
+  long used = 0;
+  int settled = 1;
+  int rc = settle(w, cfg, &b, target, &used, &settled);
+  for (;;) {
+    if (rc == HD_EDIVERGED) {
+      set_diverged(res, b.ctx.why, b.t, b.x);
+      rc = HD_OK; /* a verdict, not an error */
+      break;
+    }
+    if (rc) break;
+    res->ev.transient_used = used + ntt;
+    res->ev.record = o->record;
+    /* 2. record from the settled state (the base run stays there) */
+    rc = record_and_decide(w, lw, cfg, m, used, ntt, b.t, b.x, res);
+    if (rc || !o->transient_auto || res->motion != HD_MOTION_UNSETTLED || res->ev.settled)
+      break;
+    /* --transient auto, and the record window itself still contracts: the settling
+     * windows could not see it (slow contraction); extend past the record and retry. */
+    long need = res->ev.contraction.periods_needed;
+    long ext = need > o->transient_chunk ? need : o->transient_chunk;
+    long next = used + ntt + o->record + ext;
+    if (next > o->transient_cap) {
+      if (used + ntt + o->record >= o->transient_cap) break; /* cap reached: unsettled */
+      next = o->transient_cap;
+    }
+    rc = base_advance(&b, next);
+    used = next;
+  }
+  hd_solver_stats st;
+  hd_solver_get_stats(b.s, &st);
+  add_stats(&res->stats, &st);
+  res->status = rc;
+  return rc;
+}
+
+int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double x0[4],
+                       double x_out[4], long *transient_used, int *settled,
+                       const char **why) {
+  if (!w || !m || !x0 || !x_out || !transient_used || !settled) return HD_EINVAL;
+  base_run b;
+  memset(&b, 0, sizeof b);
+  b.s = w->base;
+  hd_model_ode(m, &b.ctx, 0.0, &b.ode);
+  hd_solver_reset(b.s);
+  hd_solver_set_ref_period(b.s, m->road.period);
+  memcpy(b.x, x0, sizeof b.x);
+  b.T = m->road.period;
+  b.theta = w->o.theta;
+  int rc = settle(w, &w->cfg, &b, w->o.transient, transient_used, settled);
+  memcpy(x_out, b.x, sizeof b.x);
+  if (why) *why = rc == HD_EDIVERGED ? b.ctx.why : NULL;
+  return rc;
+}
+
+int hd_classify_run(hd_classify_workspace *w, const hd_model *m, const double *x0,
+                    hd_classify_result *res) {
+  if (!res) return HD_EINVAL;
+  if (!w || !m) {
+    memset(res, 0, sizeof *res);
+    res->status = HD_EINVAL;
+    return HD_EINVAL;
+  }
+  return classify_one(w, w->lw, w->base, &w->cfg, m, x0, res);
+}
+
+int hd_classify_check(hd_classify_workspace *w, const hd_model *m, const double *x0,
+                      hd_classify_result *res) {
+  int rc = hd_classify_run(w, m, x0, res);
+  if (rc) return rc;
+  hd_classify_result fine;
+  rc = classify_one(w, w->lw_fine, w->base_fine, &w->fine, m, x0, &fine);
+  add_stats(&res->stats, &fine.stats);
+  res->refined_status = rc;
+  if (rc) {
+    /* the refined run could not be done (e.g. HD_ESTEPSIZE at rtol/100): the verdict
+     * is not confirmed; it stands, flagged */
+    res->converged = 0;
+    return HD_OK;
+  }
+  res->refined_motion = fine.motion;
+  res->refined_period = fine.period;
+  res->refined_lambda1 = fine.ev.lambda1;
+  res->converged = (fine.motion == res->motion && fine.period == res->period) ? 1 : 0;
+  return HD_OK;
+}
+
+int hd_classify_model(const hd_model *m, const hd_solver_config *cfg,
+                      const hd_classify_opts *opts, const double *x0, int check,
+                      hd_classify_result *res) {
+  if (!res) return HD_EINVAL;
+  memset(res, 0, sizeof *res);
+  hd_solver_config def;
+  if (!cfg) {
+    hd_solver_config_default(&def);
+    cfg = &def;
+  }
+  hd_classify_workspace *w = hd_classify_alloc(cfg, opts, NULL, 0);
+  if (!w) {
+    res->status = HD_EINVAL;
+    return HD_EINVAL;
+  }
+  int rc = check ? hd_classify_check(w, m, x0, res) : hd_classify_run(w, m, x0, res);
+  hd_classify_free(w);
+  return rc;
+}

@@ -1,0 +1,242 @@
+/*
+ * design.c - hump design search (SPEC §4, the paper's "parameter adjustment" and its
+ * "rationality analysis") and the classification hook for sweeps.
+ *
+ * Per candidate (S, phi, H): one speed sweep over the window with the classification
+ * hook (motion and lambda1 at every speed, comfort figures from the sweep engine), and
+ * one point at v_above for the speed-control effect. Candidates run one after another;
+ * each sweep runs its speeds in parallel, with the engine's ordered, thread-count
+ * independent results.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "humpdyn/design.h"
+#include "humpdyn/status.h"
+#include "internal.h"
+
+/* ---- classification hook ------------------------------------------------------------ */
+
+static void *hook_worker_alloc(void *vctx) {
+  hd_classify_hook_ctx *c = vctx;
+  return hd_classify_alloc(&c->cfg, &c->opts, NULL, 0);
+}
+
+static void hook_worker_free(void *vctx, void *ws) {
+  (void)vctx;
+  hd_classify_free(ws);
+}
+
+static int hook_summary(void *vctx, void *ws, const hd_model *m, hd_solver *s,
+                        const hd_run_spec *spec, hd_point_result *r) {
+  hd_classify_hook_ctx *c = vctx;
+  (void)s;
+  (void)spec;
+  hd_classify_result res;
+  /* Start from the point's final state: it has already been through the sweep's
+   * transient, so the classifier's own transient continues the settling. */
+  int rc = c->check ? hd_classify_check(ws, m, r->x_final, &res)
+                    : hd_classify_run(ws, m, r->x_final, &res);
+  if (rc != HD_OK && res.motion != HD_MOTION_DIVERGED) {
+    r->summary.motion = "unsettled"; /* the classifier's solver failed: no verdict */
+    r->summary.period = 0;
+    r->summary.lyapunov = NAN;
+    r->summary.k01 = NAN;
+    r->summary.converged = 0;
+    return HD_OK;
+  }
+  r->summary.motion = hd_motion_name(res.motion);
+  r->summary.period = res.period;
+  r->summary.lyapunov = res.ev.lambda1;
+  r->summary.k01 = res.ev.k01;
+  r->summary.converged = res.converged;
+  return HD_OK;
+}
+
+void hd_classify_hook_init(hd_sweep_hook *hook, hd_classify_hook_ctx *ctx,
+                           const hd_solver_config *cfg, const hd_classify_opts *opts, int check) {
+  ctx->cfg = *cfg;
+  if (opts)
+    ctx->opts = *opts;
+  else
+    hd_classify_opts_default(&ctx->opts);
+  ctx->check = check;
+  memset(hook, 0, sizeof *hook);
+  hook->ctx = ctx;
+  hook->worker_alloc = hook_worker_alloc;
+  hook->worker_free = hook_worker_free;
+  hook->summary = hook_summary;
+}
+
+/* ---- design search ------------------------------------------------------------------ */
+
+void hd_design_config_default(hd_design_config *c) {
+  memset(c, 0, sizeof *c);
+  c->v_lo = 50.0;
+  c->v_hi = 70.0;
+  c->v_points = 11;
+  c->v_above = 80.0;
+  c->s_from = 300.0;
+  c->s_to = 900.0;
+  c->s_points = 5;
+  c->duty_from = 30.0;
+  c->duty_to = 70.0;
+  c->duty_points = 5;
+  c->h_from = 3.0;
+  c->h_to = 15.0;
+  c->h_points = 3;
+}
+
+long hd_design_count(const hd_design_config *c) {
+  return c->s_points * c->duty_points * c->h_points;
+}
+
+static double lin(double a, double b, long i, long n) {
+  return n <= 1 ? a : a + (double)i * (b - a) / (double)(n - 1);
+}
+
+typedef struct collect {
+  hd_point_result *rows; /* v_points results, copied */
+  long n, cap;
+  long record;
+} collect;
+
+static int copy_result(hd_point_result *dst, const hd_point_result *src) {
+  double *pc = dst->poincare, *ps = dst->psp;
+  long rec = dst->record;
+  *dst = *src;
+  dst->poincare = pc;
+  dst->psp = ps;
+  dst->record = rec;
+  if (src->nsec > rec || src->npsp > rec) return HD_EINVAL;
+  if (src->nsec) memcpy(pc, src->poincare, (size_t)src->nsec * 4 * sizeof *pc);
+  if (src->npsp) memcpy(ps, src->psp, (size_t)src->npsp * sizeof *ps);
+  return HD_OK;
+}
+
+static int collect_point(void *vctx, const hd_point_result *r) {
+  collect *c = vctx;
+  if (c->n >= c->cap) return -1;
+  return copy_result(&c->rows[c->n++], r) == HD_OK ? 0 : -1;
+}
+
+static int check_range(const char *what, double a, double b, long n, double lo, double hi,
+                       char *err, size_t errlen) {
+  if (!hd_isfinite(a) || !hd_isfinite(b) || !(a >= lo) || !(b <= hi) || !(a <= b))
+    return hd_fail(err, errlen, HD_EINVAL, "design: %s range [%g, %g] must lie in [%g, %g]",
+                   what, a, b, lo, hi);
+  if (n < 1 || n > 10000)
+    return hd_fail(err, errlen, HD_EINVAL, "design: %s points = %ld must be in [1, 10000]",
+                   what, n);
+  return HD_OK;
+}
+
+int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
+                  const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,
+                  const hd_classify_opts *copts, hd_design_sink sink, void *ctx, char *err,
+                  size_t errlen) {
+  int rc;
+  if ((rc = check_range("speed window", dc->v_lo, dc->v_hi, dc->v_points, 1e-3, 400.0, err,
+                        errlen)) ||
+      (rc = check_range("width", dc->s_from, dc->s_to, dc->s_points, 1e-3, 1e5, err, errlen)) ||
+      (rc = check_range("duty", dc->duty_from, dc->duty_to, dc->duty_points, 1e-6, 100.0 - 1e-6,
+                        err, errlen)) ||
+      (rc = check_range("height", dc->h_from, dc->h_to, dc->h_points, 1e-6, 200.0, err, errlen)))
+    return rc;
+  if (!hd_isfinite(dc->v_above) || !(dc->v_above > dc->v_hi) || !(dc->v_above <= 400.0))
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "design: the speed above the window (%g km/h) must be in (%g, 400]",
+                   dc->v_above, dc->v_hi);
+
+  hd_classify_hook_ctx hctx;
+  hd_sweep_hook hook;
+  hd_classify_hook_init(&hook, &hctx, sc, copts, 0);
+
+  collect col;
+  memset(&col, 0, sizeof col);
+  col.cap = dc->v_points + 1;
+  col.rows = calloc((size_t)col.cap, sizeof *col.rows);
+  if (!col.rows) return hd_fail(err, errlen, HD_ENOMEM, "design: out of memory");
+
+  rc = HD_OK;
+  const long total = hd_design_count(dc);
+  for (long idx = 0; idx < total && rc == HD_OK; ++idx) {
+    long is = idx % dc->s_points, id = (idx / dc->s_points) % dc->duty_points,
+         ih = idx / (dc->s_points * dc->duty_points);
+    hd_design_candidate cand;
+    memset(&cand, 0, sizeof cand);
+    cand.index = idx;
+    cand.width_mm = lin(dc->s_from, dc->s_to, is, dc->s_points);
+    cand.duty_pct = lin(dc->duty_from, dc->duty_to, id, dc->duty_points);
+    cand.height_mm = lin(dc->h_from, dc->h_to, ih, dc->h_points);
+    double phi = cand.duty_pct / 100.0;
+    cand.gap_mm = cand.width_mm / phi - cand.width_mm;
+    hd_road_params r = *rp;
+    r.width = cand.width_mm / 1000.0;
+    r.gap = cand.gap_mm / 1000.0;
+    r.height = cand.height_mm / 1000.0;
+
+    /* window sweep with classification, then the point above the window */
+    for (int pass = 0; pass < 2 && rc == HD_OK; ++pass) {
+      hd_sweep_config cfg;
+      hd_sweep_config_default(&cfg);
+      cfg.param = HD_PARAM_SPEED;
+      cfg.unit_div = hd_param_info_get(HD_PARAM_SPEED)->user_div;
+      cfg.from = pass ? dc->v_above : dc->v_lo;
+      cfg.to = pass ? dc->v_above : dc->v_hi;
+      cfg.points = pass ? 1 : dc->v_points;
+      cfg.threads = dc->threads;
+      hd_sweep *sw = hd_sweep_alloc(&cfg, vp, &r, sc, spec, err, errlen);
+      if (!sw) {
+        rc = HD_EINVAL;
+        break;
+      }
+      if (!pass) hd_sweep_set_hook(sw, &hook);
+      if (!col.rows[0].poincare)
+        for (long i = 0; i < col.cap && rc == HD_OK; ++i)
+          rc = hd_point_result_init(&col.rows[i], sw);
+      if (rc == HD_OK) {
+        col.n = pass ? dc->v_points : 0;
+        hd_sweep_sinks sinks = {&col, collect_point, NULL};
+        rc = hd_sweep_run(sw, &sinks, NULL);
+        if (rc != HD_OK) hd_fail(err, errlen, rc, "design: sweep failed: %s", hd_strerror(rc));
+      }
+      hd_sweep_free(sw);
+    }
+    if (rc != HD_OK) break;
+
+    double aw = 0.0, arms = 0.0, lmax = -INFINITY;
+    long nc = 0;
+    for (long i = 0; i < dc->v_points; ++i) {
+      const hd_point_result *p = &col.rows[i];
+      const char *mo = p->summary.motion;
+      if (p->status == HD_EINVAL || p->status == HD_EROOTS) cand.n_invalid++;
+      else if (p->status != HD_OK || strcmp(mo, "diverged") == 0) cand.n_diverged++;
+      else if (strcmp(mo, "periodic") == 0) {
+        cand.n_periodic++;
+        if (p->summary.period > cand.max_period) cand.max_period = p->summary.period;
+      } else if (strcmp(mo, "chaotic") == 0) cand.n_chaotic++;
+      else if (strcmp(mo, "quasiperiodic") == 0) cand.n_quasi++;
+      else cand.n_unsettled++;
+      if (p->status == HD_OK && hd_isfinite(p->comfort.a_w)) {
+        aw = fmax(aw, p->comfort.a_w);
+        arms += p->comfort.a_rms;
+        ++nc;
+      }
+      if (hd_isfinite(p->summary.lyapunov)) lmax = fmax(lmax, p->summary.lyapunov);
+    }
+    const hd_point_result *above = &col.rows[dc->v_points];
+    cand.feasible = cand.n_periodic == dc->v_points;
+    cand.aw_worst = nc ? aw : NAN;
+    cand.arms_inside = nc ? arms / (double)nc : NAN;
+    cand.arms_above = above->status == HD_OK ? above->comfort.a_rms : NAN;
+    cand.control = cand.arms_above / cand.arms_inside;
+    cand.objective = cand.control / cand.aw_worst;
+    cand.lambda_max = hd_isfinite(lmax) ? lmax : NAN;
+    if (sink && sink(ctx, &cand, col.rows)) rc = HD_STOPPED;
+  }
+  for (long i = 0; i < col.cap; ++i) hd_point_result_free(&col.rows[i]);
+  free(col.rows);
+  return rc;
+}
