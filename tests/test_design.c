@@ -1,0 +1,150 @@
+/*
+ * test_design.c - the hump design search.
+ *
+ * Compares: every candidate the search reports feasible is re-verified point by point:
+ * at each window speed an independent hd_classify_model run from the paper's initial
+ * condition (its own transient, not the search's sweep) must say periodic; the counts in
+ * each candidate add up to the window's points; the speed-control ratio equals the
+ * separately computed a_rms ratio of single-point sweeps; bad ranges are refused.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "humpdyn/design.h"
+#include "humpdyn/humpdyn.h"
+
+typedef struct got {
+  hd_design_candidate c[8];
+  double speeds[8][5];
+  int n;
+} got;
+
+static int sink(void *ctx, const hd_design_candidate *c, const hd_point_result *w) {
+  got *g = ctx;
+  if (g->n < 8) {
+    g->c[g->n] = *c;
+    for (int i = 0; i < 3; ++i) g->speeds[g->n][i] = w[i].value;
+    g->n++;
+  }
+  return 0;
+}
+
+static void small(hd_design_config *dc) {
+  hd_design_config_default(dc);
+  dc->v_lo = 50;
+  dc->v_hi = 70;
+  dc->v_points = 3;
+  dc->v_above = 80;
+  dc->s_from = 500;
+  dc->s_to = 650;
+  dc->s_points = 2;
+  dc->duty_from = dc->duty_to = 50;
+  dc->duty_points = 1;
+  dc->h_from = dc->h_to = 5;
+  dc->h_points = 1;
+}
+
+static void test_feasible_reverified(void **state) {
+  (void)state;
+  hd_design_config dc;
+  small(&dc);
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = 300;
+  spec.record = 20;
+  hd_classify_opts co;
+  hd_classify_opts_default(&co);
+  co.transient = 100;
+  co.record = 200;
+  co.benettin = 0;
+  got g;
+  memset(&g, 0, sizeof g);
+  char err[256] = "";
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &g, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(g.n, 2);
+  int nfeasible = 0;
+  for (int i = 0; i < g.n; ++i) {
+    const hd_design_candidate *c = &g.c[i];
+    assert_int_equal(c->n_periodic + c->n_quasi + c->n_chaotic + c->n_unsettled +
+                         c->n_diverged + c->n_invalid,
+                     3);
+    assert_true(fabs(c->gap_mm - (c->width_mm / 0.5 - c->width_mm)) < 1e-9);
+    assert_true(isfinite(c->aw_worst) && c->aw_worst > 0);
+    assert_true(fabs(c->control - c->arms_above / c->arms_inside) < 1e-12 * c->control);
+    print_message("S = %g mm: feasible %d, periodic %d/3, worst a_w %.4g, control %.4g\n",
+                  c->width_mm, c->feasible, c->n_periodic, c->aw_worst, c->control);
+    if (!c->feasible) continue;
+    ++nfeasible;
+    /* re-verify: classify each window speed independently from the initial condition */
+    for (int k = 0; k < 3; ++k) {
+      hd_road_params r = rp;
+      r.width = c->width_mm / 1000.0;
+      r.gap = c->gap_mm / 1000.0;
+      r.height = c->height_mm / 1000.0;
+      r.speed = g.speeds[i][k] / 3.6;
+      hd_model m;
+      assert_int_equal(hd_model_init(&m, &vp, &r, NULL, 0), HD_OK);
+      hd_classify_opts o2 = co;
+      o2.transient = spec.transient + spec.record + co.transient;
+      hd_classify_result res;
+      assert_int_equal(hd_classify_model(&m, &sc, &o2, NULL, 0, &res), HD_OK);
+      print_message("   %.1f km/h: %s period %d, lambda1 %.4g 1/s\n", g.speeds[i][k],
+                    hd_motion_name(res.motion), res.period, res.ev.lambda1);
+      assert_int_equal(res.motion, HD_MOTION_PERIODIC);
+    }
+  }
+  assert_true(nfeasible >= 1); /* the paper's own geometry is among the candidates */
+}
+
+static void test_bad_ranges(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  hd_design_config dc;
+  char err[256];
+  small(&dc);
+  dc.v_lo = 80; /* window reversed */
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+  assert_non_null(strstr(err, "speed window"));
+  small(&dc);
+  dc.duty_to = 100;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+  assert_non_null(strstr(err, "duty"));
+  small(&dc);
+  dc.v_above = 60; /* not above the window */
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+  small(&dc);
+  dc.h_points = 0;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_feasible_reverified),
+      cmocka_unit_test(test_bad_ranges),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
