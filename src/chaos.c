@@ -24,22 +24,24 @@ struct hd_classify_workspace {
   hd_lyap_workspace *lw, *lw_fine;
   hd_solver *base, *base_fine; /* 4-dim solvers for the transient */
   hd_zero_one_workspace *zw;
-  long window;      /* settling window, samples */
-  double *samples;  /* record x 4 */
-  double *series;   /* record */
-  double *win;      /* window x 4 */
+  long window;     /* settling window, samples */
+  double *samples; /* record x 4 */
+  double *series;  /* record */
+  double *win;     /* window x 4 */
 };
 
-static const char *const motion_names[] = {"periodic", "quasiperiodic", "chaotic",
-                                           "unsettled", "diverged"};
+static const char *const motion_names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled",
+                                           "diverged"};
 
 const char *hd_motion_name(hd_motion m) {
-  if ((int)m < 0 || (int)m > (int)HD_MOTION_DIVERGED) return "?";
+  if ((int)m < 0 || (int)m > (int)HD_MOTION_DIVERGED)
+    return "?";
   return motion_names[m];
 }
 
 int hd_motion_from_name(const char *name, hd_motion *m) {
-  if (!name || !m) return HD_EINVAL;
+  if (!name || !m)
+    return HD_EINVAL;
   for (int i = 0; i <= (int)HD_MOTION_DIVERGED; ++i)
     if (strcmp(name, motion_names[i]) == 0) {
       *m = (hd_motion)i;
@@ -97,9 +99,8 @@ static int opts_valid(const hd_classify_opts *o, char *err, size_t errlen) {
   return HD_OK;
 }
 
-hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
-                                         const hd_classify_opts *opts, char *err,
-                                         size_t errlen) {
+hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_classify_opts *opts,
+                                         char *err, size_t errlen) {
   hd_classify_opts def;
   if (!opts) {
     hd_classify_opts_default(&def);
@@ -109,7 +110,8 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
     hd_fail(err, errlen, HD_EINVAL, "classify: no solver configuration");
     return NULL;
   }
-  if (opts_valid(opts, err, errlen)) return NULL;
+  if (opts_valid(opts, err, errlen))
+    return NULL;
   hd_classify_workspace *w = calloc(1, sizeof *w);
   if (!w) {
     hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
@@ -119,8 +121,8 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
   w->cfg = *cfg;
   hd_solver_config_refined(cfg, &w->fine);
   long wmin = 2L * opts->max_period + 8;
-  w->window = opts->settle_window ? opts->settle_window
-                                  : (opts->record > wmin ? opts->record : wmin);
+  w->window =
+      opts->settle_window ? opts->settle_window : (opts->record > wmin ? opts->record : wmin);
   w->lw = hd_lyap_alloc(&w->cfg, 4, 1, err, errlen);
   w->lw_fine = w->lw ? hd_lyap_alloc(&w->fine, 4, 1, err, errlen) : NULL;
   w->base = w->lw_fine ? hd_solver_alloc(&w->cfg, 4, err, errlen) : NULL;
@@ -143,7 +145,8 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
 }
 
 void hd_classify_free(hd_classify_workspace *w) {
-  if (!w) return;
+  if (!w)
+    return;
   hd_lyap_free(w->lw);
   hd_lyap_free(w->lw_fine);
   hd_solver_free(w->base);
@@ -186,19 +189,21 @@ static void add_stats(hd_solver_stats *a, const hd_solver_stats *b) {
 }
 
 /* Settle on the base system with solver @p s. State at (used + theta) T into b->x. */
-static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_run *b,
-                  long target, long *used, int *settled) {
+static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_run *b, long target,
+                  long *used, int *settled) {
   const hd_classify_opts *o = &w->o;
   int rc = base_advance(b, target);
   *used = target;
   *settled = 1;
-  if (rc || !o->transient_auto) return rc;
+  if (rc || !o->transient_auto)
+    return rc;
   const size_t W = (size_t)w->window;
   for (;;) {
     for (size_t j = 0; j < W; ++j) {
       memcpy(w->win + 4 * j, b->x, sizeof b->x);
       rc = base_advance(b, *used + (long)j + 1);
-      if (rc) return rc;
+      if (rc)
+        return rc;
     }
     *used += (long)W;
     double tol[4];
@@ -212,18 +217,20 @@ static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_ru
       return HD_OK;
     }
     *settled = 0;
-    if (*used >= o->transient_cap) return HD_OK;
+    if (*used >= o->transient_cap)
+      return HD_OK;
     long ext = cr.periods_needed > o->transient_chunk ? cr.periods_needed : o->transient_chunk;
-    if (ext > o->transient_cap - *used) ext = o->transient_cap - *used;
+    if (ext > o->transient_cap - *used)
+      ext = o->transient_cap - *used;
     rc = base_advance(b, *used + ext);
     *used += ext;
-    if (rc) return rc;
+    if (rc)
+      return rc;
     /* at the cap, one last window decides */
   }
 }
 
-static void set_diverged(hd_classify_result *res, const char *why, double t,
-                         const double *x) {
+static void set_diverged(hd_classify_result *res, const char *why, double t, const double *x) {
   res->status = HD_OK;
   res->motion = HD_MOTION_DIVERGED;
   res->period = 0;
@@ -237,10 +244,11 @@ static void decide(const hd_classify_opts *o, double T, hd_classify_result *res)
   hd_chaos_evidence *ev = &res->ev;
   double lam = ev->lambda1, unc = ev->lambda1_unc;
   double band = o->lambda_zero / T;
-  if (hd_isfinite(unc) && 3.0 * unc > band) band = 3.0 * unc;
+  if (hd_isfinite(unc) && 3.0 * unc > band)
+    band = 3.0 * unc;
   int ben_pos = !o->benettin || !hd_isfinite(ev->lambda1_benettin) || ev->lambda1_benettin > 0.0;
-  int ben_zero = !o->benettin || !hd_isfinite(ev->lambda1_benettin) ||
-                 fabs(ev->lambda1_benettin) <= band;
+  int ben_zero =
+      !o->benettin || !hd_isfinite(ev->lambda1_benettin) || fabs(ev->lambda1_benettin) <= band;
   res->period = 0;
   if (!ev->settled) {
     res->motion = HD_MOTION_UNSETTLED;
@@ -286,9 +294,8 @@ static void decide(const hd_classify_opts *o, double T, hd_classify_result *res)
  * variational lambda1 with the Poincare samples, Benettin, period, contraction, 0-1 test,
  * the verdict. Returns HD_OK (verdict in res), or an error; a divergence is a verdict. */
 static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
-                             const hd_solver_config *cfg, const hd_model *m, long k0,
-                             long ntt, double tstart, const double xstart[4],
-                             hd_classify_result *res) {
+                             const hd_solver_config *cfg, const hd_model *m, long k0, long ntt,
+                             double tstart, const double xstart[4], hd_classify_result *res) {
   const hd_classify_opts *o = &w->o;
   const double T = m->road.period;
   hd_chaos_evidence *ev = &res->ev;
@@ -316,14 +323,17 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   const int var_ok = rc == HD_OK;
   ev->variational_status = rc;
   ev->lambda1_source = 0;
-  if (!var_ok && !(o->benettin && (rc == HD_ESTEPSIZE || rc == HD_EMAXSTEPS))) return rc;
+  if (!var_ok && !(o->benettin && (rc == HD_ESTEPSIZE || rc == HD_EMAXSTEPS)))
+    return rc;
   double unc = 0.0;
   if (var_ok) {
     ev->lambda1 = lr.lambda[0];
     ev->lambda1_spread = lr.spread;
     ev->lambda1_sem = lr.sem;
-    if (hd_isfinite(lr.spread)) unc = 0.5 * lr.spread;
-    if (hd_isfinite(lr.sem) && 2.0 * lr.sem > unc) unc = 2.0 * lr.sem;
+    if (hd_isfinite(lr.spread))
+      unc = 0.5 * lr.spread;
+    if (hd_isfinite(lr.sem) && 2.0 * lr.sem > unc)
+      unc = 2.0 * lr.sem;
     ev->ncross = lr.ncross;
     ev->salt_dev = lr.salt_dev;
     ev->jump_dev = lr.jump_dev;
@@ -352,8 +362,10 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
         ev->lambda1 = br.lambda[0];
         ev->lambda1_spread = br.spread;
         ev->lambda1_sem = br.sem;
-        if (hd_isfinite(br.spread)) unc = 0.5 * br.spread;
-        if (hd_isfinite(br.sem) && 2.0 * br.sem > unc) unc = 2.0 * br.sem;
+        if (hd_isfinite(br.spread))
+          unc = 0.5 * br.spread;
+        if (hd_isfinite(br.sem) && 2.0 * br.sem > unc)
+          unc = 2.0 * br.sem;
         res->t_final = br.t_end;
         memcpy(res->x_final, br.x_end, sizeof res->x_final);
       }
@@ -377,10 +389,10 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   hd_detect_period(w->samples, R, 4, o->max_period, ev->tol, &pr);
   ev->period = pr.period;
   ev->period_residual = pr.residual;
-  hd_contraction_estimate(w->samples, R, 4, o->max_period, ev->tol, pr.period,
-                          &ev->contraction);
+  hd_contraction_estimate(w->samples, R, 4, o->max_period, ev->tol, pr.period, &ev->contraction);
   ev->settled = ev->contraction.settled;
-  for (size_t k = 0; k < R; ++k) w->series[k] = w->samples[4 * k];
+  for (size_t k = 0; k < R; ++k)
+    w->series[k] = w->samples[4 * k];
   hd_zero_one_opts zo;
   hd_zero_one_opts_default(&zo);
   zo.nc = o->k01_nc;
@@ -429,7 +441,8 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   long ntt = o->tangent_transient;
   long target = o->transient;
   if (!o->transient_auto) {
-    if (ntt > target) ntt = target;
+    if (ntt > target)
+      ntt = target;
     target -= ntt;
   }
   long used = 0;
@@ -441,7 +454,8 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
       rc = HD_OK; /* a verdict, not an error */
       break;
     }
-    if (rc) break;
+    if (rc)
+      break;
     res->ev.transient_used = used + ntt;
     res->ev.record = o->record;
     /* 2. record from the settled state (the base run stays there) */
@@ -454,7 +468,8 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
     long ext = need > o->transient_chunk ? need : o->transient_chunk;
     long next = used + ntt + o->record + ext;
     if (next > o->transient_cap) {
-      if (used + ntt + o->record >= o->transient_cap) break; /* cap reached: unsettled */
+      if (used + ntt + o->record >= o->transient_cap)
+        break; /* cap reached: unsettled */
       next = o->transient_cap;
     }
     rc = base_advance(&b, next);
@@ -468,9 +483,9 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
 }
 
 int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double x0[4],
-                       double x_out[4], long *transient_used, int *settled,
-                       const char **why) {
-  if (!w || !m || !x0 || !x_out || !transient_used || !settled) return HD_EINVAL;
+                       double x_out[4], long *transient_used, int *settled, const char **why) {
+  if (!w || !m || !x0 || !x_out || !transient_used || !settled)
+    return HD_EINVAL;
   base_run b;
   memset(&b, 0, sizeof b);
   b.s = w->base;
@@ -482,13 +497,15 @@ int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double
   b.theta = w->o.theta;
   int rc = settle(w, &w->cfg, &b, w->o.transient, transient_used, settled);
   memcpy(x_out, b.x, sizeof b.x);
-  if (why) *why = rc == HD_EDIVERGED ? b.ctx.why : NULL;
+  if (why)
+    *why = rc == HD_EDIVERGED ? b.ctx.why : NULL;
   return rc;
 }
 
 int hd_classify_run(hd_classify_workspace *w, const hd_model *m, const double *x0,
                     hd_classify_result *res) {
-  if (!res) return HD_EINVAL;
+  if (!res)
+    return HD_EINVAL;
   if (!w || !m) {
     memset(res, 0, sizeof *res);
     res->status = HD_EINVAL;
@@ -500,7 +517,8 @@ int hd_classify_run(hd_classify_workspace *w, const hd_model *m, const double *x
 int hd_classify_check(hd_classify_workspace *w, const hd_model *m, const double *x0,
                       hd_classify_result *res) {
   int rc = hd_classify_run(w, m, x0, res);
-  if (rc) return rc;
+  if (rc)
+    return rc;
   hd_classify_result fine;
   rc = classify_one(w, w->lw_fine, w->base_fine, &w->fine, m, x0, &fine);
   add_stats(&res->stats, &fine.stats);
@@ -518,10 +536,10 @@ int hd_classify_check(hd_classify_workspace *w, const hd_model *m, const double 
   return HD_OK;
 }
 
-int hd_classify_model(const hd_model *m, const hd_solver_config *cfg,
-                      const hd_classify_opts *opts, const double *x0, int check,
-                      hd_classify_result *res) {
-  if (!res) return HD_EINVAL;
+int hd_classify_model(const hd_model *m, const hd_solver_config *cfg, const hd_classify_opts *opts,
+                      const double *x0, int check, hd_classify_result *res) {
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   hd_solver_config def;
   if (!cfg) {

@@ -93,7 +93,8 @@ hd_lyap_workspace *hd_lyap_alloc(const hd_solver_config *cfg, size_t n, int m, c
 }
 
 void hd_lyap_free(hd_lyap_workspace *w) {
-  if (!w) return;
+  if (!w)
+    return;
   hd_solver_free(w->base);
   hd_solver_free(w->var);
   hd_solver_free(w->ben);
@@ -110,23 +111,25 @@ int hd_saltation_surface(size_t n, const double *fm, const double *fp, const dou
     ng += grad_h[i] * grad_h[i];
     nf += fm[i] * fm[i];
   }
-  for (size_t i = 0; i < n * n; ++i) S[i] = 0.0;
-  for (size_t i = 0; i < n; ++i) S[i * n + i] = 1.0;
+  for (size_t i = 0; i < n * n; ++i)
+    S[i] = 0.0;
+  for (size_t i = 0; i < n; ++i)
+    S[i * n + i] = 1.0;
   /* Grazing: the surface is crossed (nearly) tangentially, the crossing time is not a
    * smooth function of the state; 1e3 eps relative is far below any transversal
    * crossing located by the driver. */
-  if (!(fabs(denom) > 1e3 * DBL_EPSILON * (sqrt(ng * nf) + fabs(dh_dt)))) return HD_EINVAL;
+  if (!(fabs(denom) > 1e3 * DBL_EPSILON * (sqrt(ng * nf) + fabs(dh_dt))))
+    return HD_EINVAL;
   for (size_t i = 0; i < n; ++i) {
     double df = (fp[i] - fm[i]) / denom;
-    for (size_t j = 0; j < n; ++j) S[i * n + j] += df * grad_h[j];
+    for (size_t j = 0; j < n; ++j)
+      S[i * n + j] += df * grad_h[j];
   }
   return HD_OK;
 }
 
-void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *xm,
-                                             double *xp),
-                         void *ctx, double t, const double *xm, const double *scale,
-                         double *S) {
+void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *xm, double *xp),
+                         void *ctx, double t, const double *xm, const double *scale, double *S) {
   /* cbrt(eps) balances the O(h^2) truncation of central differences against the
    * O(eps / h) rounding. */
   const double rel = cbrt(DBL_EPSILON);
@@ -141,7 +144,8 @@ void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *
     xa[j] = xq;
     G(ctx, t, xa, gb);
     double dh = xp - xq;
-    for (size_t i = 0; i < n; ++i) S[i * n + j] = (ga[i] - gb[i]) / dh;
+    for (size_t i = 0; i < n; ++i)
+      S[i * n + j] = (ga[i] - gb[i]) / dh;
   }
 }
 
@@ -155,8 +159,10 @@ static double log_abs_det(size_t n, const double *A) {
   for (size_t k = 0; k < n; ++k) {
     size_t p = k;
     for (size_t i = k + 1; i < n; ++i)
-      if (fabs(a[i * n + k]) > fabs(a[p * n + k])) p = i;
-    if (a[p * n + k] == 0.0) return -INFINITY;
+      if (fabs(a[i * n + k]) > fabs(a[p * n + k]))
+        p = i;
+    if (a[p * n + k] == 0.0)
+      return -INFINITY;
     if (p != k)
       for (size_t j = 0; j < n; ++j) {
         double tmp = a[k * n + j];
@@ -166,7 +172,8 @@ static double log_abs_det(size_t n, const double *A) {
     ld += log(fabs(a[k * n + k]));
     for (size_t i = k + 1; i < n; ++i) {
       double f = a[i * n + k] / a[k * n + k];
-      for (size_t j = k; j < n; ++j) a[i * n + j] -= f * a[k * n + j];
+      for (size_t j = k; j < n; ++j)
+        a[i * n + j] -= f * a[k * n + j];
     }
   }
   return ld;
@@ -177,7 +184,8 @@ static double dev_from_identity(size_t n, const double *S) {
   for (size_t i = 0; i < n; ++i)
     for (size_t j = 0; j < n; ++j) {
       double e = fabs(S[i * n + j] - (i == j ? 1.0 : 0.0));
-      if (e > d) d = e;
+      if (e > d)
+        d = e;
     }
   return d;
 }
@@ -189,7 +197,8 @@ static void apply_matrix(size_t n, int m, const double *S, double *V) {
     double *v = V + (size_t)k * n;
     for (size_t i = 0; i < n; ++i) {
       double acc = 0.0;
-      for (size_t j = 0; j < n; ++j) acc += S[i * n + j] * v[j];
+      for (size_t j = 0; j < n; ++j)
+        acc += S[i * n + j] * v[j];
       tmp[i] = acc;
     }
     memcpy(v, tmp, n * sizeof *v);
@@ -197,12 +206,14 @@ static void apply_matrix(size_t n, int m, const double *S, double *V) {
 }
 
 static unsigned mode_of(const hd_ode *b, double t, const double *x) {
-  if (!b->nguard || !b->guards) return 0;
+  if (!b->nguard || !b->guards)
+    return 0;
   double g[MAX_GUARDS];
   b->guards(b->ctx, t, x, g);
   unsigned md = 0;
   for (size_t i = 0; i < b->nguard; ++i)
-    if (g[i] < 0.0) md |= 1u << i;
+    if (g[i] < 0.0)
+      md |= 1u << i;
   return md;
 }
 
@@ -232,14 +243,18 @@ static void stats_init(stats *s, int m, long n_record, double tau) {
 
 /* One averaged interval j (0-based) with growth logs lg[0..m-1]. */
 static void stats_add(stats *s, long j, const double *lg, double *running_row) {
-  for (int i = 0; i < s->m; ++i) s->sumlog[i] += lg[i];
+  for (int i = 0; i < s->m; ++i)
+    s->sumlog[i] += lg[i];
   double el = (double)(j + 1) * s->tau;
-  for (int i = 0; running_row && i < s->m; ++i) running_row[i] = s->sumlog[i] / el;
+  for (int i = 0; running_row && i < s->m; ++i)
+    running_row[i] = s->sumlog[i] / el;
   double r1 = s->sumlog[0] / el;
   if (j >= s->n_record / 2) {
     s->have_half = 1;
-    if (r1 < s->rmin) s->rmin = r1;
-    if (r1 > s->rmax) s->rmax = r1;
+    if (r1 < s->rmin)
+      s->rmin = r1;
+    if (r1 > s->rmax)
+      s->rmax = r1;
   }
   int b = (int)((j * (long)s->nb) / s->n_record);
   s->bsum[b] += lg[0];
@@ -266,7 +281,8 @@ static void stats_finish(const stats *s, hd_lyap_result *res) {
       }
     mean /= nb;
     double var = 0.0;
-    for (int b = 0; b < nb; ++b) var += (mu[b] - mean) * (mu[b] - mean);
+    for (int b = 0; b < nb; ++b)
+      var += (mu[b] - mean) * (mu[b] - mean);
     res->sem = nb >= 2 ? sqrt(var / (nb - 1) / nb) : NAN;
   } else {
     res->sem = NAN;
@@ -275,7 +291,8 @@ static void stats_finish(const stats *s, hd_lyap_result *res) {
 
 static int check_common(const hd_lyap_workspace *w, const hd_lyap_system *sys,
                         const hd_lyap_opts *o, const double *x0) {
-  if (!w || !sys || !sys->ode || !sys->jacobian || !o || !x0) return 0;
+  if (!w || !sys || !sys->ode || !sys->jacobian || !o || !x0)
+    return 0;
   const hd_ode *b = sys->ode;
   if (b->dim != w->n || !b->rhs || b->nguard > MAX_GUARDS / 2 || (b->nguard && !b->guards))
     return 0;
@@ -284,9 +301,11 @@ static int check_common(const hd_lyap_workspace *w, const hd_lyap_system *sys,
     return 0;
   if (sys->scale)
     for (size_t i = 0; i < w->n; ++i)
-      if (!(sys->scale[i] > 0.0) || !hd_isfinite(sys->scale[i])) return 0;
+      if (!(sys->scale[i] > 0.0) || !hd_isfinite(sys->scale[i]))
+        return 0;
   for (size_t i = 0; i < w->n; ++i)
-    if (!hd_isfinite(x0[i])) return 0;
+    if (!hd_isfinite(x0[i]))
+      return 0;
   return 1;
 }
 
@@ -301,16 +320,16 @@ typedef struct var_ctx {
   const hd_ode *b;
   size_t n;
   int m;
-  size_t itr;        /* index of the integral of tr J (the last component) */
-  size_t used;       /* n + n m: components below itr that rhs fills; the rest are 0 */
-  int detect;        /* stop after a step that ends on a located crossing */
-  int crossed;       /* set by the observer */
+  size_t itr;  /* index of the integral of tr J (the last component) */
+  size_t used; /* n + n m: components below itr that rhs fills; the rest are 0 */
+  int detect;  /* stop after a step that ends on a located crossing */
+  int crossed; /* set by the observer */
   unsigned mode_before;
   unsigned near;     /* guards found just before their surface at a located crossing */
   double rtol, atol; /* the solver's tolerances (near-surface threshold) */
   long nnudge;
   double tau;
-  double logdet;     /* log|det S| of the jumps and crossings in the current interval */
+  double logdet; /* log|det S| of the jumps and crossings in the current interval */
   long njump, ncross, ngraze;
   double jump_dev, salt_dev;
 } var_ctx;
@@ -326,13 +345,16 @@ static void var_rhs(void *vc, double t, const double *X, unsigned mode, double *
     double *dv = F + n + (size_t)k * n;
     for (size_t i = 0; i < n; ++i) {
       double acc = 0.0;
-      for (size_t j = 0; j < n; ++j) acc += J[i * n + j] * v[j];
+      for (size_t j = 0; j < n; ++j)
+        acc += J[i * n + j] * v[j];
       dv[i] = acc;
     }
   }
-  for (size_t i = c->used; i < c->itr; ++i) F[i] = 0.0; /* spare vectors (m < w->m) */
+  for (size_t i = c->used; i < c->itr; ++i)
+    F[i] = 0.0; /* spare vectors (m < w->m) */
   double tr = 0.0;
-  for (size_t i = 0; i < n; ++i) tr += J[i * n + i];
+  for (size_t i = 0; i < n; ++i)
+    tr += J[i * n + i];
   F[c->itr] = tr;
 }
 
@@ -365,20 +387,22 @@ static int var_at_stop(void *vc, double t, double *X) {
     have = 1;
   }
   int rc = c->b->at_stop ? c->b->at_stop(c->b->ctx, t, X) : HD_OK;
-  if (rc) return rc;
+  if (rc)
+    return rc;
   if (have) {
     apply_matrix(n, c->m, S, X + n);
     c->logdet += log_abs_det(n, S);
     double d = dev_from_identity(n, S);
-    if (d > c->jump_dev) c->jump_dev = d;
+    if (d > c->jump_dev)
+      c->jump_dev = d;
     c->njump++;
   }
   return HD_OK;
 }
 
 /* Gradient of guard i in x and its partial time derivative, central differences. */
-static void guard_gradient(const var_ctx *c, size_t i, double t, const double *x,
-                           double *grad, double *dhdt) {
+static void guard_gradient(const var_ctx *c, size_t i, double t, const double *x, double *grad,
+                           double *dhdt) {
   const size_t n = c->n;
   const hd_ode *b = c->b;
   const double rel = cbrt(DBL_EPSILON); /* as in hd_jump_jacobian_fd */
@@ -405,7 +429,8 @@ static void guard_gradient(const var_ctx *c, size_t i, double t, const double *x
  * located crossing ends within this of the surface, on either side. */
 static double near_threshold(const var_ctx *c, const double *grad, const double *x) {
   double d = 0.0;
-  for (size_t j = 0; j < c->n; ++j) d += fabs(grad[j]) * (c->atol + c->rtol * fabs(x[j]));
+  for (size_t j = 0; j < c->n; ++j)
+    d += fabs(grad[j]) * (c->atol + c->rtol * fabs(x[j]));
   return 100.0 * d;
 }
 
@@ -418,35 +443,43 @@ static double near_threshold(const var_ctx *c, const double *grad, const double 
  * surface, whose guard had been far from it at the step's start. */
 static int var_on_step(void *vc, const hd_step_info *s) {
   var_ctx *c = vc;
-  if (!c->detect) return 0;
+  if (!c->detect)
+    return 0;
   const hd_ode *b = c->b;
   double g1[MAX_GUARDS];
   b->guards(b->ctx, s->t1, s->x1, g1);
   unsigned m1 = 0;
   for (size_t i = 0; i < b->nguard; ++i)
-    if (g1[i] < 0.0) m1 |= 1u << i;
+    if (g1[i] < 0.0)
+      m1 |= 1u << i;
   unsigned near = 0;
   double g0[MAX_GUARDS];
   int have_g0 = 0;
   for (size_t i = 0; i < b->nguard; ++i) {
     unsigned bit = 1u << i;
-    if ((m1 ^ s->mode) & bit) continue; /* already across */
+    if ((m1 ^ s->mode) & bit)
+      continue; /* already across */
     if (!have_g0) {
       b->guards(b->ctx, s->t0, s->x0, g0);
       have_g0 = 1;
     }
     /* cheap filter: the guard fell by a factor 1e6 over the step (or hit 0) */
-    if (!(g1[i] == 0.0 || fabs(g1[i]) <= 1e-6 * fabs(g0[i]))) continue;
+    if (!(g1[i] == 0.0 || fabs(g1[i]) <= 1e-6 * fabs(g0[i])))
+      continue;
     double grad[HD_LYAP_MAX_DIM], dhdt, f[HD_LYAP_MAX_DIM];
     guard_gradient(c, i, s->t1, s->x1, grad, &dhdt);
-    if (!(fabs(g1[i]) <= near_threshold(c, grad, s->x1))) continue;
+    if (!(fabs(g1[i]) <= near_threshold(c, grad, s->x1)))
+      continue;
     b->rhs(b->ctx, s->t1, s->x1, s->mode, f);
     double gdot = dhdt;
-    for (size_t j = 0; j < c->n; ++j) gdot += grad[j] * f[j];
+    for (size_t j = 0; j < c->n; ++j)
+      gdot += grad[j] * f[j];
     /* heading for the surface: from g >= 0 (bit clear) downward, from g < 0 upward */
-    if ((s->mode & bit) ? gdot > 0.0 : gdot < 0.0) near |= bit;
+    if ((s->mode & bit) ? gdot > 0.0 : gdot < 0.0)
+      near |= bit;
   }
-  if (m1 == s->mode && !near) return 0;
+  if (m1 == s->mode && !near)
+    return 0;
   c->crossed = 1;
   c->near = near;
   c->mode_before = s->mode;
@@ -459,12 +492,15 @@ static void nudge_across(var_ctx *c, double t, double *x) {
   const hd_ode *b = c->b;
   for (size_t i = 0; i < b->nguard; ++i) {
     unsigned bit = 1u << i;
-    if (!(c->near & bit)) continue;
+    if (!(c->near & bit))
+      continue;
     double grad[HD_LYAP_MAX_DIM], dhdt, g[MAX_GUARDS];
     guard_gradient(c, i, t, x, grad, &dhdt);
     double g2 = 0.0;
-    for (size_t j = 0; j < c->n; ++j) g2 += grad[j] * grad[j];
-    if (!(g2 > 0.0)) continue;
+    for (size_t j = 0; j < c->n; ++j)
+      g2 += grad[j] * grad[j];
+    if (!(g2 > 0.0))
+      continue;
     b->guards(b->ctx, t, x, g);
     int up = (c->mode_before & bit) != 0; /* g < 0 before: cross upward */
     double mag = fmax(fabs(g[i]), 4.0 * DBL_EPSILON * (fabs(g[i]) + 1e-300));
@@ -472,7 +508,8 @@ static void nudge_across(var_ctx *c, double t, double *x) {
       double target = up ? mag : -mag;
       double step = (target - g[i]) / g2;
       double y[HD_LYAP_MAX_DIM];
-      for (size_t j = 0; j < c->n; ++j) y[j] = x[j] + step * grad[j];
+      for (size_t j = 0; j < c->n; ++j)
+        y[j] = x[j] + step * grad[j];
       double gy[MAX_GUARDS];
       b->guards(b->ctx, t, y, gy);
       if (up ? !(gy[i] < 0.0) : gy[i] < 0.0) {
@@ -490,12 +527,14 @@ static void nudge_across(var_ctx *c, double t, double *x) {
 static void apply_saltation(var_ctx *c, double t, double *X) {
   const size_t n = c->n;
   const hd_ode *b = c->b;
-  if (c->near) nudge_across(c, t, X);
+  if (c->near)
+    nudge_across(c, t, X);
   unsigned now = mode_of(b, t, X);
   unsigned changed = now ^ c->mode_before, cur = c->mode_before;
   for (size_t i = 0; i < b->nguard; ++i) {
     unsigned bit = 1u << i;
-    if (!(changed & bit)) continue;
+    if (!(changed & bit))
+      continue;
     double fm[HD_LYAP_MAX_DIM], fp[HD_LYAP_MAX_DIM], grad[HD_LYAP_MAX_DIM], dhdt;
     double S[HD_LYAP_MAX_DIM * HD_LYAP_MAX_DIM];
     b->rhs(b->ctx, t, X, cur, fm);
@@ -509,7 +548,8 @@ static void apply_saltation(var_ctx *c, double t, double *X) {
     apply_matrix(n, c->m, S, X + n);
     c->logdet += log_abs_det(n, S);
     double d = dev_from_identity(n, S);
-    if (d > c->salt_dev) c->salt_dev = d;
+    if (d > c->salt_dev)
+      c->salt_dev = d;
     c->ncross++;
   }
 }
@@ -526,15 +566,20 @@ static int orthonormalise(size_t n, int m, const double *scale, double *V, doubl
     for (int j = 0; j < k; ++j) {
       const double *q = U + (size_t)j * n;
       double r = 0.0;
-      for (size_t i = 0; i < n; ++i) r += q[i] * u[i];
-      for (size_t i = 0; i < n; ++i) u[i] -= r * q[i];
+      for (size_t i = 0; i < n; ++i)
+        r += q[i] * u[i];
+      for (size_t i = 0; i < n; ++i)
+        u[i] -= r * q[i];
     }
     double nr = 0.0;
-    for (size_t i = 0; i < n; ++i) nr += u[i] * u[i];
+    for (size_t i = 0; i < n; ++i)
+      nr += u[i] * u[i];
     nr = sqrt(nr);
-    if (!(nr > 0.0) || !hd_isfinite(nr)) return 0;
+    if (!(nr > 0.0) || !hd_isfinite(nr))
+      return 0;
     lg[k] = log(nr);
-    for (size_t i = 0; i < n; ++i) u[i] /= nr;
+    for (size_t i = 0; i < n; ++i)
+      u[i] /= nr;
   }
   for (int k = 0; k < m; ++k)
     for (size_t i = 0; i < n; ++i)
@@ -542,8 +587,8 @@ static int orthonormalise(size_t n, int m, const double *scale, double *V, doubl
   return 1;
 }
 
-static void finish_fail(hd_lyap_result *res, int rc, double t, const double *x, size_t n,
-                        long k, const hd_solver *s) {
+static void finish_fail(hd_lyap_result *res, int rc, double t, const double *x, size_t n, long k,
+                        const hd_solver *s) {
   res->status = rc;
   res->t_end = t;
   memcpy(res->x_end, x, n * sizeof *x);
@@ -551,12 +596,14 @@ static void finish_fail(hd_lyap_result *res, int rc, double t, const double *x, 
   hd_solver_get_stats(s, &res->stats);
 }
 
-int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o,
-                    long k0, const double *x0, hd_lyap_result *res) {
-  if (!res) return HD_EINVAL;
+int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o, long k0,
+                    const double *x0, hd_lyap_result *res) {
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->status = HD_EINVAL;
-  if (!check_common(w, sys, o, x0) || o->m < 1 || o->m > w->m) return HD_EINVAL;
+  if (!check_common(w, sys, o, x0) || o->m < 1 || o->m > w->m)
+    return HD_EINVAL;
   const size_t n = w->n;
   const int m = o->m;
   const hd_ode *b = sys->ode;
@@ -571,8 +618,8 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   c.m = m;
   c.used = n + n * (size_t)m;
   c.tau = o->interval;
-  c.detect = o->saltation && b->nguard > 0 && hd_step_type_is_adaptive(cfg->method) &&
-             cfg->locate_events;
+  c.detect =
+      o->saltation && b->nguard > 0 && hd_step_type_is_adaptive(cfg->method) && cfg->locate_events;
   c.rtol = cfg->rtol;
   c.atol = cfg->atol;
 
@@ -593,7 +640,8 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   memset(X, 0, sizeof X);
   memcpy(X, x0, n * sizeof *X);
   /* initial tangent vectors: the first m coordinate directions, unit in the scaled norm */
-  for (int k = 0; k < m; ++k) X[n + (size_t)k * n + (size_t)k] = sys->scale ? sys->scale[k] : 1.0;
+  for (int k = 0; k < m; ++k)
+    X[n + (size_t)k * n + (size_t)k] = sys->scale ? sys->scale[k] : 1.0;
   c.itr = aug.dim - 1;
 
   hd_solver_reset(s);
@@ -606,7 +654,8 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   const long restart_cap = cfg->max_steps_segment;
   for (long k = 0; k < total; ++k) {
     long j = k - o->n_transient;
-    if (j >= 0 && o->state_out) memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
+    if (j >= 0 && o->state_out)
+      memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
     double t_target = interval_end(o, k0 + k + 1);
     X[c.itr] = 0.0;
     c.logdet = 0.0;
@@ -684,7 +733,8 @@ static double ben_next_stop(void *vc) {
 
 static int ben_valid(void *vc, double t, const double *X) {
   ben_ctx *c = vc;
-  if (!c->b->valid) return 1;
+  if (!c->b->valid)
+    return 1;
   return c->b->valid(c->b->ctx, t, X) && c->b->valid(c->b->ctx, t, X + c->n);
 }
 
@@ -707,9 +757,10 @@ static double scaled_norm(size_t n, const double *d, const double *scale) {
   return sqrt(a);
 }
 
-int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o,
-                    long k0, const double *x0, hd_lyap_result *res) {
-  if (!res) return HD_EINVAL;
+int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o, long k0,
+                    const double *x0, hd_lyap_result *res) {
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->status = HD_EINVAL;
   if (!check_common(w, sys, o, x0) || !(o->d0 > 0.0) || !hd_isfinite(o->d0))
@@ -743,14 +794,16 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   const long total = o->n_transient + o->n_record;
   for (long k = 0; k < total; ++k) {
     long j = k - o->n_transient;
-    if (j >= 0 && o->state_out) memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
+    if (j >= 0 && o->state_out)
+      memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
     int rc = hd_solver_run(s, &aug, &t, X, interval_end(o, k0 + k + 1));
     if (rc) {
       finish_fail(res, rc, t, X, n, k0 + k, s);
       return rc;
     }
     double d[HD_LYAP_MAX_DIM];
-    for (size_t i = 0; i < n; ++i) d[i] = X[n + i] - X[i];
+    for (size_t i = 0; i < n; ++i)
+      d[i] = X[n + i] - X[i];
     double dn = scaled_norm(n, d, sys->scale);
     if (!(dn > 0.0) || !hd_isfinite(dn)) {
       finish_fail(res, HD_EDIVERGED, t, X, n, k0 + k + 1, s);
@@ -758,8 +811,10 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
       return HD_EDIVERGED;
     }
     double lg = log(dn / o->d0);
-    for (size_t i = 0; i < n; ++i) X[n + i] = X[i] + d[i] * (o->d0 / dn);
-    if (j >= 0) stats_add(&st, j, &lg, o->running_out ? o->running_out + j : NULL);
+    for (size_t i = 0; i < n; ++i)
+      X[n + i] = X[i] + d[i] * (o->d0 / dn);
+    if (j >= 0)
+      stats_add(&st, j, &lg, o->running_out ? o->running_out + j : NULL);
   }
   stats_finish(&st, res);
   res->status = HD_OK;
@@ -805,7 +860,8 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
   double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
   double keff = (K0 > 0.0 && kz0 > 0.0) ? K0 * kz0 / (K0 + kz0) : p->k1;
   double om = sqrt(keff / p->ms);
-  if (!(om > 0.0) || !hd_isfinite(om)) om = 2.0 * HD_PI / m->road.period;
+  if (!(om > 0.0) || !hd_isfinite(om))
+    om = 2.0 * HD_PI / m->road.period;
   ml->scale[0] = X;
   ml->scale[1] = X * om;
   ml->scale[2] = X;
@@ -815,8 +871,7 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
 
 /* Base integration over the transient: x at t = (transient + theta) T. */
 static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                           long transient, double theta, double x[4], double *t,
-                           const char **why) {
+                           long transient, double theta, double x[4], double *t, const char **why) {
   hd_model_ode_ctx bc;
   hd_ode bode;
   hd_model_ode(m, &bc, 0.0, &bode);
@@ -829,17 +884,16 @@ static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double
   return rc;
 }
 
-typedef int (*lyap_fn)(hd_lyap_workspace *, const hd_lyap_system *, const hd_lyap_opts *,
-                       long, const double *, hd_lyap_result *);
+typedef int (*lyap_fn)(hd_lyap_workspace *, const hd_lyap_system *, const hd_lyap_opts *, long,
+                       const double *, hd_lyap_result *);
 
 static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                     long transient, double theta, const hd_lyap_opts *o,
-                     hd_lyap_result *res) {
-  if (!res) return HD_EINVAL;
+                     long transient, double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->status = HD_EINVAL;
-  if (!w || !m || !x0 || !o || w->n != 4 || transient < 0 || !(theta >= 0.0) ||
-      !(theta < 1.0))
+  if (!w || !m || !x0 || !o || w->n != 4 || transient < 0 || !(theta >= 0.0) || !(theta < 1.0))
     return HD_EINVAL;
   double x[4], t;
   const char *why = NULL;
@@ -858,18 +912,17 @@ static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const 
   oo.interval = m->road.period;
   oo.phase = theta;
   rc = fn(w, &ml.sys, &oo, transient, x, res);
-  if (rc == HD_EDIVERGED && !res->why) res->why = ml.ctx.why;
+  if (rc == HD_EDIVERGED && !res->why)
+    res->why = ml.ctx.why;
   return rc;
 }
 
-int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                      long transient, double theta, const hd_lyap_opts *o,
-                      hd_lyap_result *res) {
+int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+                      double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
   return model_run(hd_lyapunov_ode, w, m, x0, transient, theta, o, res);
 }
 
-int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                      long transient, double theta, const hd_lyap_opts *o,
-                      hd_lyap_result *res) {
+int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+                      double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
   return model_run(hd_benettin_ode, w, m, x0, transient, theta, o, res);
 }

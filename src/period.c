@@ -57,31 +57,37 @@ static double scaled_dist(const double *a, const double *b, size_t dim, const do
   double d = 0.0;
   for (size_t i = 0; i < dim; ++i) {
     double r = fabs(a[i] - b[i]) / tol[i];
-    if (!(r <= d)) d = r; /* NaN propagates as +inf below */
+    if (!(r <= d))
+      d = r; /* NaN propagates as +inf below */
   }
   return hd_isfinite(d) ? d : INFINITY;
 }
 
 static int tol_ok(const double *tol, size_t dim) {
   for (size_t i = 0; i < dim; ++i)
-    if (!(tol[i] > 0.0)) return 0;
+    if (!(tol[i] > 0.0))
+      return 0;
   return 1;
 }
 
-int hd_detect_period(const double *samples, size_t n, size_t dim, int max_period,
-                     const double *tol, hd_period_result *res) {
-  if (!res) return HD_EINVAL;
+int hd_detect_period(const double *samples, size_t n, size_t dim, int max_period, const double *tol,
+                     hd_period_result *res) {
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->residual = INFINITY;
-  if (!samples || !tol || dim == 0 || max_period < 1 || !tol_ok(tol, dim)) return HD_EINVAL;
+  if (!samples || !tol || dim == 0 || max_period < 1 || !tol_ok(tol, dim))
+    return HD_EINVAL;
   double best = INFINITY;
   for (int N = 1; N <= max_period && (size_t)(2 * N) <= n; ++N) {
     res->max_tried = N;
     double worst = 0.0;
     for (size_t k = (size_t)N; k < n; ++k) {
       double d = scaled_dist(samples + k * dim, samples + (k - (size_t)N) * dim, dim, tol);
-      if (d > worst) worst = d;
-      if (worst > best && worst > 1.0) break; /* cannot beat the best, nor be periodic */
+      if (d > worst)
+        worst = d;
+      if (worst > best && worst > 1.0)
+        break; /* cannot beat the best, nor be periodic */
     }
     if (worst < best) {
       best = worst;
@@ -104,7 +110,8 @@ void hd_period_tolerance(const double *samples, size_t n, size_t dim, double rel
     double mx = 0.0;
     for (size_t k = 0; k < n; ++k) {
       double a = fabs(samples[k * dim + i]);
-      if (a > mx && hd_isfinite(a)) mx = a;
+      if (a > mx && hd_isfinite(a))
+        mx = a;
     }
     double f = floor ? floor[i] : 0.0;
     tol[i] = fmax(rel * mx, f);
@@ -123,9 +130,11 @@ static int fit_decay(const double *samples, size_t n, size_t dim, const double *
     double D = 0.0;
     for (size_t j = j0; j < j0 + B; ++j) {
       double d = scaled_dist(samples + j * dim, samples + (j - (size_t)N) * dim, dim, tol);
-      if (d > D) D = d;
+      if (d > D)
+        D = d;
     }
-    if (!(D > 1.0) || !hd_isfinite(D)) continue;
+    if (!(D > 1.0) || !hd_isfinite(D))
+      continue;
     double x = (double)j0 + 0.5 * (double)(B - 1), y = log(D);
     sx += x;
     sy += y;
@@ -135,12 +144,13 @@ static int fit_decay(const double *samples, size_t n, size_t dim, const double *
     ++cnt;
   }
   if (n > (size_t)N)
-    *d_last = scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - (size_t)N) * dim, dim,
-                          tol);
-  if (cnt < FIT_MIN) return cnt;
+    *d_last = scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - (size_t)N) * dim, dim, tol);
+  if (cnt < FIT_MIN)
+    return cnt;
   double c = (double)cnt;
   double vx = sxx - sx * sx / c, vy = syy - sy * sy / c, cxy = sxy - sx * sy / c;
-  if (!(vx > 0.0)) return 0;
+  if (!(vx > 0.0))
+    return 0;
   *b = cxy / vx;
   *a = (sy - *b * sx) / c;
   *r = vy > 0.0 ? cxy / sqrt(vx * vy) : 0.0;
@@ -149,12 +159,14 @@ static int fit_decay(const double *samples, size_t n, size_t dim, const double *
 
 int hd_contraction_estimate(const double *samples, size_t n, size_t dim, int max_period,
                             const double *tol, int period, hd_contraction *res) {
-  if (!res) return HD_EINVAL;
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->rate = NAN;
   res->fit_r = NAN;
   res->periods_needed = -1;
-  if (!samples || !tol || dim == 0 || max_period < 1 || !tol_ok(tol, dim)) return HD_EINVAL;
+  if (!samples || !tol || dim == 0 || max_period < 1 || !tol_ok(tol, dim))
+    return HD_EINVAL;
   res->period = period > 0 ? period : 1;
   /* 1. Late period: the smallest M (below the detected period, if any) with the last
    * half of the window M-periodic. Then the window's start is still transient. */
@@ -173,17 +185,19 @@ int hd_contraction_estimate(const double *samples, size_t n, size_t dim, int max
         jlast = (long)j;
       }
     }
-    if (!late_ok || jlast < 0) continue;
+    if (!late_ok || jlast < 0)
+      continue;
     res->period = M;
     res->decaying = 1;
-    res->d_last = scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - (size_t)M) * dim,
-                              dim, tol);
+    res->d_last =
+        scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - (size_t)M) * dim, dim, tol);
     res->remaining = 0.0;
     /* shift the window so that its first pair comes after jlast */
     res->periods_needed = jlast + 1 - M > 1 ? jlast + 1 - M : 1;
     double a = 0, b = 0, r = 0, dl = 0;
     size_t B = (n - (size_t)M) / BLOCKS;
-    if (B < BLOCK_MIN) B = BLOCK_MIN;
+    if (B < BLOCK_MIN)
+      B = BLOCK_MIN;
     if (fit_decay(samples, n, dim, tol, M, B, &a, &b, &r, &dl) >= FIT_MIN && b < 0.0) {
       res->rate = exp(b);
       res->fit_r = r;
@@ -200,25 +214,28 @@ int hd_contraction_estimate(const double *samples, size_t n, size_t dim, int max
   int nc = 0;
   for (int N = 1; N <= max_period && N <= CAND_MAX; ++N) {
     size_t B = (n - (size_t)N) / BLOCKS;
-    if (B < BLOCK_MIN) B = BLOCK_MIN;
-    if ((size_t)N + FIT_MIN * B > n) break;
+    if (B < BLOCK_MIN)
+      B = BLOCK_MIN;
+    if ((size_t)N + FIT_MIN * B > n)
+      break;
     double a = 0, b = 0, r = 0, dl = 0;
     int cnt = fit_decay(samples, n, dim, tol, N, B, &a, &b, &r, &dl);
-    if (cnt < FIT_MIN || !(b < 0.0) || !(r <= DECAY_R_MAX)) continue;
+    if (cnt < FIT_MIN || !(b < 0.0) || !(r <= DECAY_R_MAX))
+      continue;
     cand[nc].N = N;
     cand[nc].a = a;
     cand[nc].b = b;
     cand[nc].r = r;
     cand[nc].dl = dl;
     ++nc;
-    if (b < best_b) best_b = b;
+    if (b < best_b)
+      best_b = b;
   }
   if (nc == 0) {
     /* No geometric decay: nothing suggests the window is still approaching an orbit. */
     size_t N = (size_t)res->period;
-    res->d_last = n > N ? scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - N) * dim,
-                                      dim, tol)
-                        : 0.0;
+    res->d_last =
+        n > N ? scaled_dist(samples + (n - 1) * dim, samples + (n - 1 - N) * dim, dim, tol) : 0.0;
     res->remaining = 0.0;
     res->periods_needed = 0;
     res->settled = 1;
@@ -241,8 +258,10 @@ int hd_contraction_estimate(const double *samples, size_t n, size_t dim, int max
    * first pair j = N) must lie beyond it. */
   double j1 = -cand[pick].a / cand[pick].b;
   double need = ceil(j1 - (double)cand[pick].N) + 1.0;
-  if (!(need >= 1.0)) need = 1.0;
-  if (need > 1e9) need = 1e9;
+  if (!(need >= 1.0))
+    need = 1.0;
+  if (need > 1e9)
+    need = 1e9;
   res->periods_needed = (long)need;
   res->settled = 0;
   return HD_OK;

@@ -43,9 +43,11 @@ void hd_zero_one_opts_default(hd_zero_one_opts *o) {
 }
 
 hd_zero_one_workspace *hd_zero_one_alloc(size_t nmax, int nc) {
-  if (nmax < 1 || nc < 1) return NULL;
+  if (nmax < 1 || nc < 1)
+    return NULL;
   hd_zero_one_workspace *w = calloc(1, sizeof *w);
-  if (!w) return NULL;
+  if (!w)
+    return NULL;
   w->nmax = nmax;
   w->nc = nc;
   w->p = malloc((nmax + 1) * sizeof *w->p);
@@ -59,7 +61,8 @@ hd_zero_one_workspace *hd_zero_one_alloc(size_t nmax, int nc) {
 }
 
 void hd_zero_one_free(hd_zero_one_workspace *w) {
-  if (!w) return;
+  if (!w)
+    return;
   free(w->p);
   free(w->q);
   free(w->kc);
@@ -113,7 +116,8 @@ static double k_of_c(hd_zero_one_workspace *w, const double *phi, size_t N, size
   }
   double m = (double)ncut;
   double vx = sxx - sx * sx / m, vy = syy - sy * sy / m, cxy = sxy - sx * sy / m;
-  if (!(vy > 0.0) || !(vx > 0.0)) return 0.0;
+  if (!(vy > 0.0) || !(vx > 0.0))
+    return 0.0;
   double r = cxy / sqrt(vx * vy);
   return r > 1.0 ? 1.0 : (r < -1.0 ? -1.0 : r);
 }
@@ -125,20 +129,25 @@ int hd_zero_one_test(hd_zero_one_workspace *w, const double *series, size_t n,
     hd_zero_one_opts_default(&def);
     opts = &def;
   }
-  if (!res) return HD_EINVAL;
+  if (!res)
+    return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->K = res->K_mean = res->K_min = res->K_max = NAN;
   if (!w || !series || n < 20 || n > w->nmax || opts->nc < 1 || opts->nc > w->nc ||
       !(opts->c_lo > 0.0) || !(opts->c_hi > opts->c_lo) || !(opts->c_hi < HD_PI))
     return HD_EINVAL;
   size_t ncut = opts->ncut ? opts->ncut : n / 10;
-  if (ncut < 2 || ncut >= n) return HD_EINVAL;
+  if (ncut < 2 || ncut >= n)
+    return HD_EINVAL;
   res->ncut = ncut;
   double lo = INFINITY, hi = -INFINITY, sum = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    if (!hd_isfinite(series[i])) return HD_EINVAL;
-    if (series[i] < lo) lo = series[i];
-    if (series[i] > hi) hi = series[i];
+    if (!hd_isfinite(series[i]))
+      return HD_EINVAL;
+    if (series[i] < lo)
+      lo = series[i];
+    if (series[i] > hi)
+      hi = series[i];
     sum += series[i];
   }
   if (hi - lo <= opts->const_tol) {
@@ -168,7 +177,8 @@ double hd_zero_one_K(const double *series, size_t n, unsigned long seed) {
   hd_zero_one_opts_default(&o);
   o.seed = seed;
   hd_zero_one_workspace *w = hd_zero_one_alloc(n ? n : 1, o.nc);
-  if (!w) return NAN;
+  if (!w)
+    return NAN;
   hd_zero_one_result r;
   int rc = hd_zero_one_test(w, series, n, &o, &r);
   hd_zero_one_free(w);

@@ -110,8 +110,8 @@ static void test_spectrum_liouville(void **state) {
   o.running_out = run;
   hd_lyap_result r;
   assert_int_equal(hd_lyapunov_model(w, &m, x0, 500, 0.0, &o, &r), HD_OK);
-  print_message("58.6 km/h spectrum %.4f %.4f %.4f %.4f 1/s, sum %.6f, <tr J> %.6f\n",
-                r.lambda[0], r.lambda[1], r.lambda[2], r.lambda[3], r.sum, r.trace_avg);
+  print_message("58.6 km/h spectrum %.4f %.4f %.4f %.4f 1/s, sum %.6f, <tr J> %.6f\n", r.lambda[0],
+                r.lambda[1], r.lambda[2], r.lambda[3], r.sum, r.trace_avg);
   assert_true(fabs(r.sum - r.trace_avg) < 1e-9 * fabs(r.sum));
   /* two complex Floquet pairs: body (~ -1.1 1/s) and wheel hop (~ -24 1/s) */
   assert_true(fabs(r.lambda[0] - r.lambda[1]) < 0.02 * fabs(r.lambda[0]));
@@ -146,8 +146,8 @@ static void test_small_excitation_linear_limit(void **state) {
   o.n_record = 300;
   hd_lyap_result r;
   assert_int_equal(hd_lyapunov_model(w, &m, x0, 300, 0.0, &o, &r), HD_OK);
-  print_message("H = 1 mm: lambda1 %.4f 1/s, linear body-mode estimate %.4f 1/s\n",
-                r.lambda[0], -decay);
+  print_message("H = 1 mm: lambda1 %.4f 1/s, linear body-mode estimate %.4f 1/s\n", r.lambda[0],
+                -decay);
   assert_true(fabs(r.lambda[0] + decay) < 0.1 * decay);
   hd_lyap_free(w);
 }
@@ -215,8 +215,7 @@ static void test_liftoff_cascade_and_chaos(void **state) {
   assert_int_equal(hd_benettin_model(lw, &m, x0, 1000, 0.0, &lo, &b), HD_OK);
   print_message("lift-off 100 mm 12.5 km/h: variational %.4f (sem %.2g), Benettin %.4f 1/s; "
                 "crossings %ld (near-side %ld) of %ld located, max|S-I| %.3g\n",
-                a.lambda[0], a.sem, b.lambda[0], a.ncross, a.nnudge, a.stats.nevents,
-                a.salt_dev);
+                a.lambda[0], a.sem, b.lambda[0], a.ncross, a.nnudge, a.stats.nevents, a.salt_dev);
   assert_true(a.lambda[0] > 0.5 && b.lambda[0] > 0.5);
   assert_true(fabs(a.lambda[0] - b.lambda[0]) < 0.05 * b.lambda[0]);
   assert_true(a.salt_dev > 0.1);
@@ -270,7 +269,8 @@ static void test_diverged_unsettled_auto(void **state) {
   assert_non_null(r.why);
   assert_non_null(strstr(r.why, "dissipative"));
   assert_true(r.t_final > 0.0 && r.t_final < 500.0 * r.T);
-  for (int i = 0; i < 4; ++i) assert_true(isfinite(r.x_final[i]));
+  for (int i = 0; i < 4; ++i)
+    assert_true(isfinite(r.x_final[i]));
   /* 140 km/h: 500 periods are only 12.9 s, the transient (lambda1 = -1.2 1/s) is not
    * below the 1e-9 m tolerance yet */
   model(&m, 140.0, 5.0, HD_XR_IMPULSE);
@@ -320,8 +320,8 @@ static void test_rk4_convergence_check(void **state) {
   model(&m, 58.6, 5.0, HD_XR_IMPULSE);
   hd_classify_result r;
   assert_int_equal(hd_classify_model(&m, &cfg, &o, NULL, 1, &r), HD_OK);
-  print_message("rk4 58.6 km/h: %s period %d lambda1 %.4f converged %d\n",
-                hd_motion_name(r.motion), r.period, r.ev.lambda1, r.converged);
+  print_message("rk4 58.6 km/h: %s period %d lambda1 %.4f converged %d\n", hd_motion_name(r.motion),
+                r.period, r.ev.lambda1, r.converged);
   assert_int_equal(r.motion, HD_MOTION_PERIODIC);
   assert_int_equal(r.converged, 1);
   assert_true(isnan(r.ev.lambda1_benettin));

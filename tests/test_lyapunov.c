@@ -170,8 +170,8 @@ static void test_linear_oscillator(void **state) {
     hd_lyap_result r;
     assert_int_equal(hd_lyapunov_ode(w, &sys, &o, 0, x0, &r), HD_OK);
     double exact = -c.zeta * c.w;
-    print_message("linear oscillator zeta %.2f w %.1f: lambda = %.6f %.6f, exact %.6f\n",
-                  c.zeta, c.w, r.lambda[0], r.lambda[1], exact);
+    print_message("linear oscillator zeta %.2f w %.1f: lambda = %.6f %.6f, exact %.6f\n", c.zeta,
+                  c.w, r.lambda[0], r.lambda[1], exact);
     assert_true(fabs(r.lambda[0] - exact) < 1e-3);
     assert_true(fabs(r.lambda[1] - exact) < 1e-3);
     assert_true(fabs(r.sum - 2.0 * exact) < 1e-6);
@@ -377,7 +377,8 @@ static void duffing_run(double gamma, double a, double kappa, long rec, duff_out
   out->jump_dev = r.jump_dev;
   /* 0-1 test on the first 2000 Poincare samples of x (plenty for K; keeps it fast) */
   long nk = rec < 2000 ? rec : 2000;
-  for (long i = 0; i < nk; ++i) xs[i] = st[2 * i];
+  for (long i = 0; i < nk; ++i)
+    xs[i] = st[2 * i];
   out->K = hd_zero_one_K(xs, (size_t)nk, 1);
   o.state_out = NULL;
   c.k = 0, c.sgn = 1;
@@ -413,8 +414,8 @@ static void test_duffing_square_wave_chaos(void **state) {
   assert_true(d.K > 0.9);
   /* state-dependent kicks v+ = v- + 0.1 x at t = kT: jump matrix [[1,0],[0.1,1]] */
   duffing_run(0.3, 0.0, 0.1, 6000, &d);
-  print_message("Duffing sq + kicks: var %.4f ben %.4f K %.3f jump_dev %.3g\n", d.var, d.ben,
-                d.K, d.jump_dev);
+  print_message("Duffing sq + kicks: var %.4f ben %.4f K %.3f jump_dev %.3g\n", d.var, d.ben, d.K,
+                d.jump_dev);
   assert_true(fabs(d.jump_dev - 0.1) < 1e-6);
   assert_true(d.var > 0.1 && agree(d.var, d.ben, 0.05));
   assert_true(d.K > 0.9);
@@ -510,8 +511,8 @@ static void test_errors(void **state) {
   char err[200];
   assert_null(hd_lyap_alloc(&cfg, 0, 1, err, sizeof err));
   assert_null(hd_lyap_alloc(&cfg, 3, 4, err, sizeof err)); /* m > n */
-  assert_null(hd_lyap_alloc(&cfg, 9, 1, err, sizeof err));  /* n too large */
-  assert_null(hd_lyap_alloc(&cfg, 8, 8, err, sizeof err));  /* n + n m + 1 > 64 */
+  assert_null(hd_lyap_alloc(&cfg, 9, 1, err, sizeof err)); /* n too large */
+  assert_null(hd_lyap_alloc(&cfg, 8, 8, err, sizeof err)); /* n + n m + 1 > 64 */
   hd_lyap_free(NULL);
   lorenz c = {10.0, 28.0, 8.0 / 3.0};
   hd_ode ode;

@@ -48,7 +48,8 @@ static void orbit(int N, size_t n, double eps, unsigned long seed) {
     X[4 * k + 1] = 5e-2 * sin(ph);
     X[4 * k + 2] = 1e-4 * cos(2.0 * ph + 0.1);
     X[4 * k + 3] = 1e-2 * sin(ph + 0.7);
-    for (int i = 0; i < 4; ++i) X[4 * k + (size_t)i] += eps * TOL[i] * noise(&s);
+    for (int i = 0; i < 4; ++i)
+      X[4 * k + (size_t)i] += eps * TOL[i] * noise(&s);
   }
 }
 
@@ -186,7 +187,7 @@ static void test_tolerance_and_errors(void **state) {
   double s[8] = {1.0, -3.0, 0.0, 0.0, -2.0, 1.0, 0.0, 1e-20};
   double fl[4] = {0.1, 0.1, 1e-9, 0.0}, tol[4];
   hd_period_tolerance(s, 2, 4, 0.01, fl, tol);
-  assert_true(tol[0] == 0.1);           /* max(0.01 * 2, 0.1) */
+  assert_true(tol[0] == 0.1);              /* max(0.01 * 2, 0.1) */
   assert_true(fabs(tol[1] - 0.1) < 1e-15); /* max(0.01 * 3, 0.1) */
   assert_true(tol[2] == 1e-9);
   assert_true(tol[3] == 0.01 * 1e-20);

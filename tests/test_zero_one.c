@@ -34,7 +34,8 @@ static double K_of(const double *x, size_t n) {
 
 static void logistic(double r, double x0, size_t skip, double *out, size_t n) {
   double x = x0;
-  for (size_t i = 0; i < skip; ++i) x = r * x * (1.0 - x);
+  for (size_t i = 0; i < skip; ++i)
+    x = r * x * (1.0 - x);
   for (size_t i = 0; i < n; ++i) {
     x = r * x * (1.0 - x);
     out[i] = x;
@@ -78,13 +79,15 @@ static void test_periodic_and_quasiperiodic_signals(void **state) {
   print_message("period-7 signal: K = %.4f\n", K);
   assert_true(K < 0.1);
   /* quasi-periodic: two incommensurate frequencies (1 and sqrt 2, radians per sample) */
-  for (size_t i = 0; i < N; ++i) S[i] = sin((double)i) + sin(sqrt(2.0) * (double)i);
+  for (size_t i = 0; i < N; ++i)
+    S[i] = sin((double)i) + sin(sqrt(2.0) * (double)i);
   K = K_of(S, N);
   print_message("quasi-periodic sin(n) + sin(sqrt(2) n): K = %.4f\n", K);
   assert_true(K < 0.1);
   /* and a torus sampled stroboscopically: golden-mean rotation */
   const double g = 0.5 * (sqrt(5.0) - 1.0);
-  for (size_t i = 0; i < N; ++i) S[i] = cos(2.0 * PI * g * (double)i) + 0.3 * cos(4.0 * PI * g * (double)i);
+  for (size_t i = 0; i < N; ++i)
+    S[i] = cos(2.0 * PI * g * (double)i) + 0.3 * cos(4.0 * PI * g * (double)i);
   K = K_of(S, N);
   print_message("quasi-periodic golden rotation: K = %.4f\n", K);
   assert_true(K < 0.1);
@@ -147,12 +150,14 @@ static void test_reproducible_and_degenerate(void **state) {
   assert_true(c.K > 0.8); /* another set of c: still chaotic */
   assert_true(c.K != a.K);
   /* constant series: K = 0 by convention */
-  for (size_t i = 0; i < 100; ++i) S[i] = 3.0;
+  for (size_t i = 0; i < 100; ++i)
+    S[i] = 3.0;
   assert_int_equal(hd_zero_one_test(w, S, 100, &o, &a), HD_OK);
   assert_int_equal(a.degenerate, 1);
   assert_true(a.K == 0.0);
   /* constant within const_tol */
-  for (size_t i = 0; i < 100; ++i) S[i] = 3.0 + 1e-12 * sin((double)i);
+  for (size_t i = 0; i < 100; ++i)
+    S[i] = 3.0 + 1e-12 * sin((double)i);
   o.const_tol = 1e-9;
   assert_int_equal(hd_zero_one_test(w, S, 100, &o, &a), HD_OK);
   assert_int_equal(a.degenerate, 1);
@@ -171,7 +176,7 @@ static void test_errors(void **state) {
   hd_zero_one_result r;
   logistic(4.0, 0.3, 100, S, 200);
   o.nc = 10;
-  assert_int_equal(hd_zero_one_test(w, S, 19, &o, &r), HD_EINVAL);  /* too short */
+  assert_int_equal(hd_zero_one_test(w, S, 19, &o, &r), HD_EINVAL); /* too short */
   assert_true(isnan(r.K));
   assert_int_equal(hd_zero_one_test(w, S, 101, &o, &r), HD_EINVAL); /* beyond the workspace */
   o.nc = 11;

@@ -57,8 +57,8 @@ typedef struct hd_period_result {
  * @return HD_OK (also when no period is found: res->period = 0); HD_EINVAL for NULL
  *         pointers, dim 0, max_period < 1 or a tolerance that is not > 0.
  */
-int hd_detect_period(const double *samples, size_t n, size_t dim, int max_period,
-                     const double *tol, hd_period_result *res);
+int hd_detect_period(const double *samples, size_t n, size_t dim, int max_period, const double *tol,
+                     hd_period_result *res);
 
 /**
  * Tolerances for hd_detect_period() scaled to the solver's accuracy:
@@ -117,11 +117,11 @@ int hd_contraction_estimate(const double *samples, size_t n, size_t dim, int max
 
 /** Options of the 0-1 test. */
 typedef struct hd_zero_one_opts {
-  int nc;              /**< number of random frequencies c (default 100) */
-  double c_lo, c_hi;   /**< c drawn uniformly in (c_lo, c_hi) (default pi/5, 4 pi/5) */
-  size_t ncut;         /**< largest lag n of the mean-square displacement (0: N/10) */
-  unsigned long seed;  /**< seed of the deterministic generator (splitmix64), default 1 */
-  double const_tol;    /**< a series whose range (max - min) is <= const_tol is constant:
+  int nc;             /**< number of random frequencies c (default 100) */
+  double c_lo, c_hi;  /**< c drawn uniformly in (c_lo, c_hi) (default pi/5, 4 pi/5) */
+  size_t ncut;        /**< largest lag n of the mean-square displacement (0: N/10) */
+  unsigned long seed; /**< seed of the deterministic generator (splitmix64), default 1 */
+  double const_tol;   /**< a series whose range (max - min) is <= const_tol is constant:
                             K = 0 and degenerate = 1 (default 0: only an exactly constant
                             series). Pass the period tolerance for Poincare samples. */
 } hd_zero_one_opts;
@@ -131,11 +131,11 @@ void hd_zero_one_opts_default(hd_zero_one_opts *o);
 
 /** Outcome of the 0-1 test. */
 typedef struct hd_zero_one_result {
-  double K;        /**< median of K_c over the c: ~0 regular, ~1 chaotic */
-  double K_mean;   /**< mean of K_c */
+  double K;      /**< median of K_c over the c: ~0 regular, ~1 chaotic */
+  double K_mean; /**< mean of K_c */
   double K_min, K_max;
-  int degenerate;  /**< 1: constant series (K = 0 by convention) */
-  size_t ncut;     /**< lag range used */
+  int degenerate; /**< 1: constant series (K = 0 by convention) */
+  size_t ncut;    /**< lag range used */
 } hd_zero_one_result;
 
 typedef struct hd_zero_one_workspace hd_zero_one_workspace;
@@ -169,8 +169,7 @@ double hd_zero_one_K(const double *series, size_t n, unsigned long seed);
 #define HD_LYAP_MAX_DIM 8
 
 /** Jacobian d f_i / d x_j of the base field in the frozen @p mode, row-major n x n. */
-typedef void (*hd_jacobian_fn)(void *ctx, double t, const double *x, unsigned mode,
-                               double *J);
+typedef void (*hd_jacobian_fn)(void *ctx, double t, const double *x, unsigned mode, double *J);
 
 /**
  * A base system for the Lyapunov analyses: an hd_ode plus its Jacobian and, when it has
@@ -201,16 +200,16 @@ typedef struct hd_lyap_system {
 
 /** Options of a Lyapunov run. */
 typedef struct hd_lyap_opts {
-  int m;             /**< tangent vectors 1..n (1: lambda1; n: the spectrum). Default 1 */
-  double interval;   /**< renormalisation interval tau, s (> 0). Default 1 */
-  double phase;      /**< interval ends at t_k = (k + phase) tau, phase in [0, 1). Default 0 */
-  long n_transient;  /**< intervals integrated and renormalised, not averaged (tangent
+  int m;            /**< tangent vectors 1..n (1: lambda1; n: the spectrum). Default 1 */
+  double interval;  /**< renormalisation interval tau, s (> 0). Default 1 */
+  double phase;     /**< interval ends at t_k = (k + phase) tau, phase in [0, 1). Default 0 */
+  long n_transient; /**< intervals integrated and renormalised, not averaged (tangent
                           alignment). Default 0 */
-  long n_record;     /**< intervals averaged (>= 2). Default 100 */
-  int saltation;     /**< 1: apply the saltation matrix at located guard crossings
+  long n_record;    /**< intervals averaged (>= 2). Default 100 */
+  int saltation;    /**< 1: apply the saltation matrix at located guard crossings
                           (adaptive methods with locate_events; fixed-step rk4 locates no
                           crossing and none is applied). Default 1 */
-  double d0;         /**< Benettin: separation in the scaled norm (default 1e-8) */
+  double d0;        /**< Benettin: separation in the scaled norm (default 1e-8) */
   /** Optional caller array [n_record * m]: running estimates lambda_i (1/s) after each
    *  averaged interval, row-major by interval. NULL: not stored. */
   double *running_out;
@@ -224,12 +223,12 @@ void hd_lyap_opts_default(hd_lyap_opts *o);
 
 /** Outcome of a Lyapunov run (variational or Benettin). */
 typedef struct hd_lyap_result {
-  int status;                       /**< HD_OK or the error that stopped the run */
-  int m;                            /**< exponents computed */
-  double lambda[HD_LYAP_MAX_DIM];   /**< 1/s, in Gram-Schmidt order (lambda_1 first) */
-  double sum;                       /**< sum of the m exponents, 1/s */
-  double spread;    /**< 1/s: max - min of the running lambda_1 over the last half */
-  double sem;       /**< 1/s: batch-means standard error of lambda_1 (10 batches) */
+  int status;                     /**< HD_OK or the error that stopped the run */
+  int m;                          /**< exponents computed */
+  double lambda[HD_LYAP_MAX_DIM]; /**< 1/s, in Gram-Schmidt order (lambda_1 first) */
+  double sum;                     /**< sum of the m exponents, 1/s */
+  double spread;                  /**< 1/s: max - min of the running lambda_1 over the last half */
+  double sem;                     /**< 1/s: batch-means standard error of lambda_1 (10 batches) */
   double trace_avg; /**< 1/s (variational): time average over the record of tr J plus the
                          log|det S| of the jumps and crossings; equals `sum` when m = n
                          (Liouville), a check of the spectrum */
@@ -241,11 +240,11 @@ typedef struct hd_lyap_result {
   double salt_dev;  /**< max |S - I| over the crossings (0 when the field is continuous) */
   long njump;       /**< stops at which a jump matrix was applied */
   double jump_dev;  /**< max |S - I| over the stops */
-  double t_end;                     /**< s: time reached */
-  double x_end[HD_LYAP_MAX_DIM];    /**< base state at t_end (left limit) */
-  long k_end;                       /**< interval index reached: t_end = (k_end + phase) tau */
-  const char *why;                  /**< reason on HD_EDIVERGED (from the model), else NULL */
-  hd_solver_stats stats;            /**< solver counters of this run */
+  double t_end;     /**< s: time reached */
+  double x_end[HD_LYAP_MAX_DIM]; /**< base state at t_end (left limit) */
+  long k_end;                    /**< interval index reached: t_end = (k_end + phase) tau */
+  const char *why;               /**< reason on HD_EDIVERGED (from the model), else NULL */
+  hd_solver_stats stats;         /**< solver counters of this run */
 } hd_lyap_result;
 
 typedef struct hd_lyap_workspace hd_lyap_workspace;
@@ -279,8 +278,8 @@ void hd_lyap_free(hd_lyap_workspace *w);
  * @return HD_OK, HD_EINVAL (bad options or dimensions for this workspace), or the
  *         solver's error (HD_EDIVERGED with res->why, HD_ESTEPSIZE, HD_EMAXSTEPS, ...).
  */
-int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o,
-                    long k0, const double *x0, hd_lyap_result *res);
+int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o, long k0,
+                    const double *x0, hd_lyap_result *res);
 
 /**
  * Two-trajectory (Benettin) estimate of lambda_1: the state and a copy displaced by d0
@@ -290,8 +289,8 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
  * is measured and rescaled to d0. Same timing, transient and record as hd_lyapunov_ode().
  * res->m = 1; trace_avg, ncross are 0.
  */
-int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o,
-                    long k0, const double *x0, hd_lyap_result *res);
+int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o, long k0,
+                    const double *x0, hd_lyap_result *res);
 
 /* ---- the saltation matrices, exposed for tests and other analyses ----------------- */
 
@@ -310,10 +309,8 @@ int hd_saltation_surface(size_t n, const double *fm, const double *fp, const dou
  * h_j = cbrt(DBL_EPSILON) * max(|x_j|, scale_j) (error O(h^2) + O(eps/h)).
  * @param scale n positive magnitudes or NULL (1).
  */
-void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *xm,
-                                             double *xp),
-                         void *ctx, double t, const double *xm, const double *scale,
-                         double *S);
+void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *xm, double *xp),
+                         void *ctx, double t, const double *xm, const double *scale, double *S);
 
 /* ---- the vehicle model --------------------------------------------------------------- */
 
@@ -322,7 +319,7 @@ typedef struct hd_model_lyap {
   hd_model_ode_ctx ctx; /**< the model's ode context (first: the callbacks cast to it) */
   hd_ode ode;
   hd_lyap_system sys;
-  double scale[4];      /**< norm scales: X, X w_b, X, X w_b with X = max(H, delta_u/10)
+  double scale[4]; /**< norm scales: X, X w_b, X, X w_b with X = max(H, delta_u/10)
                              m and w_b (1/s) the body-mode frequency linearised at the
                              static equilibrium */
 } hd_model_lyap;
@@ -342,14 +339,12 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml);
  * tau = T, phase theta, k0 = transient (o->interval and o->phase are replaced by T and
  * @p theta). The workspace must have n = 4.
  */
-int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                      long transient, double theta, const hd_lyap_opts *o,
-                      hd_lyap_result *res);
+int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+                      double theta, const hd_lyap_opts *o, hd_lyap_result *res);
 
 /** The same with hd_benettin_ode. */
-int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                      long transient, double theta, const hd_lyap_opts *o,
-                      hd_lyap_result *res);
+int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+                      double theta, const hd_lyap_opts *o, hd_lyap_result *res);
 
 /* ====================================================================================
  * Classification of a parameter point
@@ -371,28 +366,28 @@ int hd_motion_from_name(const char *name, hd_motion *m);
 
 /** Options of the classification. */
 typedef struct hd_classify_opts {
-  long transient;       /**< excitation periods discarded (default 500) */
-  int transient_auto;   /**< 1: extend the transient until settled or transient_cap */
-  long transient_chunk; /**< auto: smallest extension, periods (default 100) */
-  long transient_cap;   /**< auto: largest total transient, periods (default 20000) */
-  long settle_window;   /**< auto: Poincare samples per settling check (0: default
+  long transient;         /**< excitation periods discarded (default 500) */
+  int transient_auto;     /**< 1: extend the transient until settled or transient_cap */
+  long transient_chunk;   /**< auto: smallest extension, periods (default 100) */
+  long transient_cap;     /**< auto: largest total transient, periods (default 20000) */
+  long settle_window;     /**< auto: Poincare samples per settling check (0: default
                              max(record, 2 max_period + 8)) */
-  long record;          /**< periods recorded (default 500; the 0-1 test wants >= 200) */
+  long record;            /**< periods recorded (default 500; the 0-1 test wants >= 200) */
   long tangent_transient; /**< periods of tangent alignment taken from the end of the
                                transient (default 20) */
-  double theta;         /**< Poincare section phase in [0, 1) (default 0) */
-  int max_period;       /**< default HD_MAX_PERIOD_DEFAULT */
-  double tol_factor;    /**< period tolerance rel = tol_factor * rtol (default 1e3) */
-  double tol_floor;     /**< m, displacement floor of the tolerance (default 1e-9); the
+  double theta;           /**< Poincare section phase in [0, 1) (default 0) */
+  int max_period;         /**< default HD_MAX_PERIOD_DEFAULT */
+  double tol_factor;      /**< period tolerance rel = tol_factor * rtol (default 1e3) */
+  double tol_floor;       /**< m, displacement floor of the tolerance (default 1e-9); the
                              velocities' floor is tol_floor * 2 pi / T */
-  double lambda_zero;   /**< per excitation period: |lambda1| T below this (and below
+  double lambda_zero;     /**< per excitation period: |lambda1| T below this (and below
                              3 x its uncertainty) is "zero" (default 0.01) */
-  double k_chaos;       /**< K above this supports chaos (default 0.5) */
-  double k_regular;     /**< K below this supports regular motion (default 0.3) */
-  int benettin;         /**< 1: also the two-trajectory lambda1 (default 1) */
-  double benettin_rel;  /**< relative agreement wanted of the two lambda1 (default 0.05) */
-  unsigned long seed;   /**< 0-1 test seed (default 1) */
-  int k01_nc;           /**< 0-1 test frequencies (default 100) */
+  double k_chaos;         /**< K above this supports chaos (default 0.5) */
+  double k_regular;       /**< K below this supports regular motion (default 0.3) */
+  int benettin;           /**< 1: also the two-trajectory lambda1 (default 1) */
+  double benettin_rel;    /**< relative agreement wanted of the two lambda1 (default 0.05) */
+  unsigned long seed;     /**< 0-1 test seed (default 1) */
+  int k01_nc;             /**< 0-1 test frequencies (default 100) */
 } hd_classify_opts;
 
 /** Defaults as documented in hd_classify_opts. */
@@ -400,57 +395,57 @@ void hd_classify_opts_default(hd_classify_opts *o);
 
 /** Everything the verdict rests on. */
 typedef struct hd_chaos_evidence {
-  int period;              /**< detected period N (0: none <= max_period) */
-  double period_residual;  /**< scaled residual of the period test (<= 1: periodic) */
-  double lambda1;          /**< lambda1, 1/s: variational (lambda1_source 0), or the
+  int period;                 /**< detected period N (0: none <= max_period) */
+  double period_residual;     /**< scaled residual of the period test (<= 1: periodic) */
+  double lambda1;             /**< lambda1, 1/s: variational (lambda1_source 0), or the
                                 two-trajectory one when the variational run failed */
-  int lambda1_source;      /**< 0 variational; 1 two-trajectory (fallback, below) */
-  int variational_status;  /**< the variational run's status: HD_OK, or HD_ESTEPSIZE /
+  int lambda1_source;         /**< 0 variational; 1 two-trajectory (fallback, below) */
+  int variational_status;     /**< the variational run's status: HD_OK, or HD_ESTEPSIZE /
                                 HD_EMAXSTEPS (the tangent equation is only Hoelder-
                                 continuous at tire contact, |z|^0.2, and can hit the
                                 step-size floor at tight tolerances where the state does
                                 not); then lambda1 and the samples come from the
                                 two-trajectory run (benettin must be on) */
-  double lambda1_per_period; /**< lambda1 T */
-  double lambda1_unc;      /**< 1/s: max(spread / 2, 2 sem), the rule's uncertainty */
-  double lambda1_spread;   /**< 1/s: spread of the running estimate over the last half */
-  double lambda1_sem;      /**< 1/s: batch-means standard error of lambda1 */
-  double lambda1_benettin; /**< 1/s; NaN when not computed */
-  int lambda_agree;        /**< 1: the two lambda1 agree (relative benettin_rel, or
+  double lambda1_per_period;  /**< lambda1 T */
+  double lambda1_unc;         /**< 1/s: max(spread / 2, 2 sem), the rule's uncertainty */
+  double lambda1_spread;      /**< 1/s: spread of the running estimate over the last half */
+  double lambda1_sem;         /**< 1/s: batch-means standard error of lambda1 */
+  double lambda1_benettin;    /**< 1/s; NaN when not computed */
+  int lambda_agree;           /**< 1: the two lambda1 agree (relative benettin_rel, or
                                 within lambda1_unc); -1 not computed */
-  double k01;              /**< 0-1 test K of the x_s samples */
-  int k01_degenerate;      /**< 1: samples constant within the period tolerance */
+  double k01;                 /**< 0-1 test K of the x_s samples */
+  int k01_degenerate;         /**< 1: samples constant within the period tolerance */
   hd_contraction contraction; /**< transient diagnosis of the record window */
-  int settled;             /**< copy of contraction.settled */
-  long transient_used;     /**< periods discarded (auto may extend them) */
-  long record;             /**< periods recorded */
-  double tol[4];           /**< period tolerances used (m, m/s, m, m/s) */
-  long ncross;             /**< saltation matrices applied in the record */
-  double salt_dev;         /**< max |S - I| of those (0 for this model: continuous field) */
-  double jump_dev;         /**< max |S - I| of the hump edges' jump matrices */
-  const char *reason;      /**< static one-line explanation of the verdict */
+  int settled;                /**< copy of contraction.settled */
+  long transient_used;        /**< periods discarded (auto may extend them) */
+  long record;                /**< periods recorded */
+  double tol[4];              /**< period tolerances used (m, m/s, m, m/s) */
+  long ncross;                /**< saltation matrices applied in the record */
+  double salt_dev;            /**< max |S - I| of those (0 for this model: continuous field) */
+  double jump_dev;            /**< max |S - I| of the hump edges' jump matrices */
+  const char *reason;         /**< static one-line explanation of the verdict */
 } hd_chaos_evidence;
 
 /** Outcome of a classification. */
 typedef struct hd_classify_result {
-  int status;             /**< HD_OK (a divergence is a verdict: motion = diverged, with
+  int status; /**< HD_OK (a divergence is a verdict: motion = diverged, with
                                why and t_final), or a solver error (HD_ESTEPSIZE,
                                HD_EMAXSTEPS, ...: no verdict) */
   hd_motion motion;
-  int period;             /**< N for periodic, else 0 */
+  int period; /**< N for periodic, else 0 */
   hd_chaos_evidence ev;
-  int converged;          /**< -1 not checked; 1 same verdict (motion and period) with
+  int converged;            /**< -1 not checked; 1 same verdict (motion and period) with
                                half step (rk4) or rtol/100, atol/100 (adaptive); 0 not */
   int refined_status;       /**< the refined run's status (when checked); an error there
                                  (e.g. HD_ESTEPSIZE at rtol/100) leaves converged = 0 */
   hd_motion refined_motion; /**< the refined run's verdict (when checked) */
   int refined_period;
-  double refined_lambda1;   /**< 1/s */
-  double t_final;           /**< s: end of the record (or divergence time) */
-  double x_final[4];        /**< state there (left limit), for follow-mode sweeps */
-  const char *why;          /**< divergence reason, else NULL */
-  double T;                 /**< excitation period used, s */
-  hd_solver_stats stats;    /**< solver counters summed over the runs */
+  double refined_lambda1; /**< 1/s */
+  double t_final;         /**< s: end of the record (or divergence time) */
+  double x_final[4];      /**< state there (left limit), for follow-mode sweeps */
+  const char *why;        /**< divergence reason, else NULL */
+  double T;               /**< excitation period used, s */
+  hd_solver_stats stats;  /**< solver counters summed over the runs */
 } hd_classify_result;
 
 typedef struct hd_classify_workspace hd_classify_workspace;
@@ -460,9 +455,8 @@ typedef struct hd_classify_workspace hd_classify_workspace;
  * convergence check), sample buffers for opts->record periods, a 0-1 workspace.
  * The options are copied. Returns NULL on error (message in @p err).
  */
-hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg,
-                                         const hd_classify_opts *opts, char *err,
-                                         size_t errlen);
+hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_classify_opts *opts,
+                                         char *err, size_t errlen);
 /** Free; NULL is a no-op. */
 void hd_classify_free(hd_classify_workspace *w);
 
@@ -477,8 +471,7 @@ void hd_classify_free(hd_classify_workspace *w);
  * @return HD_OK or the solver's error (HD_EDIVERGED: res_why receives the reason).
  */
 int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double x0[4],
-                       double x_out[4], long *transient_used, int *settled,
-                       const char **why);
+                       double x_out[4], long *transient_used, int *settled, const char **why);
 
 /**
  * Classify the motion at one parameter point from @p x0 (NULL: the paper's initial
@@ -522,9 +515,8 @@ int hd_classify_check(hd_classify_workspace *w, const hd_model *m, const double 
  * One-shot: allocate, hd_classify_check (if @p check) or hd_classify_run, free.
  * @p opts NULL: defaults. @return res->status, or HD_EINVAL/HD_ENOMEM from allocation.
  */
-int hd_classify_model(const hd_model *m, const hd_solver_config *cfg,
-                      const hd_classify_opts *opts, const double *x0, int check,
-                      hd_classify_result *res);
+int hd_classify_model(const hd_model *m, const hd_solver_config *cfg, const hd_classify_opts *opts,
+                      const double *x0, int check, hd_classify_result *res);
 
 /** The refined configuration used by the convergence check (see hd_classify_check). */
 void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine);

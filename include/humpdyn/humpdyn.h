@@ -21,6 +21,8 @@
 #include "humpdyn/sim.h"
 #include "humpdyn/comfort.h"
 #include "humpdyn/sweep.h"
+#include "humpdyn/chaos.h"
+#include "humpdyn/design.h"
 
 #ifdef __cplusplus
 extern "C" {
