@@ -6,6 +6,7 @@
 #   humpdyn_cli   executable ${CMAKE_BINARY_DIR}/humpdyn from cli/*.c
 #   tests         tests/test_*.c, tests/cli/*.sh, examples/*.ini, examples/*.c (ctest)
 #   bench         builds and runs bench/*.c (never part of ctest)
+#   fuzz/         harnesses; libFuzzer targets with HUMPDYN_FUZZ=ON (fuzz/CMakeLists.txt)
 #
 # Options: HUMPDYN_WERROR, HUMPDYN_SANITIZE=address,undefined, HUMPDYN_NATIVE,
 #          HUMPDYN_MPI (CLI only), HUMPDYN_TEST_TIMEOUT, BUILD_TESTING.
@@ -110,6 +111,13 @@ target_include_directories(humpdyn_core
   PRIVATE "${CMAKE_SOURCE_DIR}/src")
 target_link_libraries(humpdyn_core PRIVATE OpenMP::OpenMP_C ${MATH_LIBRARY})
 hd_target_defaults(humpdyn_core)
+# The batched kernels (src/batch_kernel.c, with its template src/batch_kern.h) must give the
+# same bits in every instruction-set variant and whatever the dialect or -march: no
+# contraction of a*b+c into fma behind the code's back (it writes fma() where it fuses).
+# -fno-trapping-math (no FP traps are ever enabled) lets GCC if-convert, hence vectorise,
+# the bookkeeping kernels; it permits no value-changing transformation.
+set_source_files_properties("${CMAKE_SOURCE_DIR}/src/batch_kernel.c"
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
 
 # I/O library: CSV, JSON, INI config, figures. Uses the public headers only.
 file(GLOB HD_IO_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/io/*.c")
@@ -144,7 +152,10 @@ endif()
 
 # ----------------------------------------------------------------------------- tests
 set(HD_CLI_PATH "${CMAKE_BINARY_DIR}/humpdyn")
-set(HD_TEST_ENV "HUMPDYN=${HD_CLI_PATH}" "HD_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data")
+# LSAN_OPTIONS: under ASan, fontconfig's font cache and PLplot's loaded drivers outlive
+# the process by design (tests/cli/lsan.supp); without ASan the variable is ignored.
+set(HD_TEST_ENV "HUMPDYN=${HD_CLI_PATH}" "HD_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data"
+    "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/cli/lsan.supp")
 
 # hd_add_test(NAME WORKDIR COMMAND...): one ctest entry with the common environment.
 function(hd_add_test name workdir)
@@ -261,6 +272,11 @@ if(BUILD_TESTING)
     add_dependencies(bench ${HD_BENCH_TARGETS})
   endif()
 endif()
+
+# ---------------------------------------------------------------------------- fuzzing
+# fuzz/: the harnesses (also replayed by tests/test_fuzz_regressions.c) and, with
+# -DHUMPDYN_FUZZ=ON under clang, the libFuzzer targets (make fuzz).
+add_subdirectory(fuzz)
 
 # --------------------------------------------------------------------------- install
 install(TARGETS humpdyn_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -4,6 +4,8 @@
 #   make test       install, build (Release), run ctest
 #   make asan       ASan+UBSan Debug build in build-asan and its ctest; make ubsan likewise
 #   make bench      build and run bench/*.c
+#   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, each run FUZZ_SECONDS
+#                   (default 60; FUZZ_PARALLEL=1 runs them at once)
 #   make format | lint | leakcheck | clean
 #
 # Extra CMake options go in CMAKE_FLAGS, e.g. make test CMAKE_FLAGS=-DHUMPDYN_WERROR=ON
@@ -19,7 +21,7 @@ SAN_C_FLAGS := -g -O1
 CTEST := ctest --output-on-failure -j$(CTEST_JOBS)
 SRC_DIRS := $(wildcard include src cli tests bench examples)
 
-.PHONY: all deps build test run bench asan ubsan format lint leakcheck clean
+.PHONY: all deps build test run bench asan ubsan fuzz format lint leakcheck clean
 
 all: build
 
@@ -54,6 +56,19 @@ ubsan: deps
 	cmake --build build-ubsan -j$(NPROC)
 	$(CTEST) --test-dir build-ubsan
 
+# Fuzzing (fuzz/README.md): the libraries get coverage instrumentation (fuzzer-no-link), the
+# targets libFuzzer's main; fuzz/run.sh runs each for FUZZ_SECONDS with -timeout=5 and
+# -rss_limit_mb=2048 and fails on the first crash, leak, hang or UB report.
+FUZZ_SECONDS ?= 60
+FUZZ_PARALLEL ?= 0
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=Debug \
+	  -DCMAKE_C_FLAGS_DEBUG="$(SAN_C_FLAGS) -fsanitize=fuzzer-no-link" \
+	  -DHUMPDYN_SANITIZE=address,undefined -DHUMPDYN_FUZZ=ON -DHUMPDYN_MPI=OFF \
+	  -DBUILD_TESTING=OFF $(CMAKE_FLAGS)
+	cmake --build build-fuzz -j$(NPROC) --target fuzz_ini fuzz_args fuzz_params
+	FUZZ_PARALLEL=$(FUZZ_PARALLEL) bash fuzz/run.sh $(FUZZ_SECONDS)
+
 format:
 	@files=$$(find $(SRC_DIRS) -name '*.[ch]' 2>/dev/null | sort); \
 	if [ -n "$$files" ]; then clang-format -i $$files; fi
@@ -68,4 +83,4 @@ leakcheck: build
 	valgrind --error-exitcode=1 --leak-check=full ./$(BUILD)/humpdyn info
 
 clean:
-	rm -rf $(BUILD) build-asan build-ubsan
+	rm -rf $(BUILD) build-asan build-ubsan build-fuzz

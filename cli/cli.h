@@ -3,8 +3,8 @@
  * exit codes.
  *
  * Exit codes (INTERFACE.md): 0 done; 1 a failure while running (I/O, solver, diverged);
- * 2 bad usage or bad input; 130 interrupted (SIGINT/SIGTERM). Every error is one stderr
- * line starting "humpdyn: error: ".
+ * 2 bad usage or bad input; 128 + the signal when interrupted (130 SIGINT, 143 SIGTERM).
+ * Every error is one stderr line starting "humpdyn: error: ".
  */
 #ifndef HUMPDYN_CLI_H
 #define HUMPDYN_CLI_H
@@ -21,13 +21,26 @@ enum {
 
 /* Option groups a command accepts (bits). */
 enum {
-  CLI_G_PARAM = 1u << 0,   /* the common parameters of INTERFACE.md */
-  CLI_G_OUT = 1u << 1,     /* --out */
-  CLI_G_JSON = 1u << 2,    /* --json */
-  CLI_G_PLOT = 1u << 3,    /* --plot */
-  CLI_G_SAMPLES = 1u << 4, /* --samples-per-period */
-  CLI_G_QUIET = 1u << 5    /* --quiet */
+  CLI_G_PARAM = 1u << 0,       /* the common parameters of INTERFACE.md */
+  CLI_G_OUT = 1u << 1,         /* --out */
+  CLI_G_JSON = 1u << 2,        /* --json */
+  CLI_G_PLOT = 1u << 3,        /* --plot */
+  CLI_G_SAMPLES = 1u << 4,     /* --samples-per-period */
+  CLI_G_QUIET = 1u << 5,       /* --quiet */
+  CLI_G_SWEEP = 1u << 6,       /* --param --from --to --points */
+  CLI_G_FOLLOW = 1u << 7,      /* --mode --direction */
+  CLI_G_SWEEP2 = 1u << 8,      /* --param2 --from2 --to2 --points2 (map) */
+  CLI_G_SUMMARY = 1u << 9,     /* --summary (bifurcation) */
+  CLI_G_COMPARE = 1u << 10,    /* --compare */
+  CLI_G_RESUME = 1u << 11,     /* --resume */
+  CLI_G_CLASSIFY = 1u << 12,   /* classifying commands: --max-period, --transient auto and a
+                                default --record of CLI_CLASSIFY_RECORD */
+  CLI_G_RESOLUTION = 1u << 13, /* --resolution (regions) */
+  CLI_G_SPECTRUM = 1u << 14    /* --spectrum (lyapunov) */
 };
+
+/* --record default of the CLI_G_CLASSIFY commands (the 0-1 test wants >= 200 samples). */
+#define CLI_CLASSIFY_RECORD 500
 
 typedef struct cli_command cli_command;
 
@@ -43,6 +56,9 @@ struct cli_command {
   int (*main)(const cli_command *cmd, int argc, char **argv);
 };
 
+/** The command named @p name in the table of humpdyn.c, or NULL. */
+const cli_command *cli_find_command(const char *name);
+
 /** Print "humpdyn: error: MSG\n" to stderr. */
 void cli_error(const char *fmt, ...)
 #if defined(__GNUC__)
@@ -56,5 +72,13 @@ int cmd_simulate(const cli_command *cmd, int argc, char **argv);
 int cmd_poincare(const cli_command *cmd, int argc, char **argv);
 int cmd_phase(const cli_command *cmd, int argc, char **argv);
 int cmd_psp(const cli_command *cmd, int argc, char **argv);
+int cmd_paper(const cli_command *cmd, int argc, char **argv);
+int cmd_design(const cli_command *cmd, int argc, char **argv);
+int cmd_bifurcation(const cli_command *cmd, int argc, char **argv);
+int cmd_comfort(const cli_command *cmd, int argc, char **argv);
+int cmd_classify(const cli_command *cmd, int argc, char **argv);
+int cmd_lyapunov(const cli_command *cmd, int argc, char **argv);
+int cmd_regions(const cli_command *cmd, int argc, char **argv);
+int cmd_map(const cli_command *cmd, int argc, char **argv);
 
 #endif

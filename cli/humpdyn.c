@@ -43,16 +43,131 @@ static const cli_command commands[] = {
      "For each recorded period k, PSP_k = max x_s - min x_s over [t_k, t_k+1), taken from\n"
      "the integrated solution (extrema located on the dense output), not from samples.",
      "k,psp", RUN_GROUPS, 0, "PSP_k against k", cmd_psp},
+    {"comfort", "vibration strength at one point, or against a parameter",
+     "Vibration strength (SPEC 4 'VS') of the body acceleration a_s over the recorded window,\n"
+     "sampled at M f >= 2000 Hz (M samples per excitation period): a_rms = RMS of a_s (m/s^2),\n"
+     "vs_db = 20 log10(a_rms / 1e-6 m/s^2) (dB), a_w = RMS of the ISO 2631-1 Wk-weighted a_s\n"
+     "(m/s^2), vdv = vibration dose value (m/s^1.75), crest = max|a_w(t)| / a_w; also\n"
+     "peak_w (m/s^2), fs_hz, samples, duration_s. Rows key,value at one point.\n"
+     "With --param/--from/--to/--points it is a sweep: one row per point,\n"
+     "value,a_rms,vs_db,a_w,vdv,crest (value in the parameter's unit: km/h, mm, percent, SI),\n"
+     "empty fields for a point that diverged; follow mode with --direction both adds a\n"
+     "direction column (up, down), --compare a config column (0 the base run, 1.. the\n"
+     "--compare specs in order).",
+     "key,value (one point) | value,a_rms,vs_db,a_w,vdv,crest (sweep)",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE, 0,
+     "VS (RMS of a_s, m/s^2) against the swept parameter, one curve per configuration (sweep "
+     "only)",
+     cmd_comfort},
+    {"classify", "motion type at one point (periodic, quasiperiodic, chaotic, ...)",
+     "Classify the motion from the paper's initial condition (SPEC 4, 5): after --transient\n"
+     "periods (--transient auto: extended until the Poincare samples stop contracting, at\n"
+     "most 20000), --record periods (500 here by default) of Poincare samples, the largest\n"
+     "Lyapunov exponent (variational, with the hump edges' jumps and saltation; and the\n"
+     "two-trajectory Benettin estimate) and the 0-1 test decide: periodic (with its period N\n"
+     "<= --max-period), quasiperiodic, chaotic, unsettled (the transient has not died out, or\n"
+     "the evidence disagrees: see reason) or diverged. The run is repeated at rtol/100 and\n"
+     "atol/100 (rk4: twice the steps): converged is true when both give the same motion and\n"
+     "period. Rows key,value: motion, period, lyapunov (1/s), k01, converged, then the\n"
+     "evidence: lyapunov_per_period, lambda1_benettin (1/s), lambda1_unc (1/s), settled,\n"
+     "transient_used, record, period_residual, refined_motion, refined_period,\n"
+     "refined_lyapunov, reason (empty values where there is none).",
+     "key,value (motion, period, lyapunov, k01, converged, evidence)",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_CLASSIFY, 0, NULL, cmd_classify},
+    {"lyapunov", "largest Lyapunov exponent at one point (--spectrum: all four)",
+     "The largest Lyapunov exponent from the paper's initial condition: --transient periods\n"
+     "(the last 20 align the tangent vector), then the variational equations over --record\n"
+     "periods (500 here by default), renormalised once per excitation period, with the hump\n"
+     "edges' jump matrices and saltation at the tire's switching surface; and the\n"
+     "two-trajectory (Benettin) estimate over the same window. Rows key,value:\n"
+     "lyapunov_per_s (1/s), lyapunov_per_period (lambda T), lyapunov_benettin_per_s,\n"
+     "uncertainty_per_s (max(spread/2, 2 standard errors) of the running estimate), spread_per_s,\n"
+     "sem_per_s; with --spectrum also lambda_1..lambda_4 (1/s), sum (1/s) and trace_avg (1/s,\n"
+     "the time average of the divergence: equals sum, a check).",
+     "key,value (lyapunov_per_s, lyapunov_per_period, ...)",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_SPECTRUM, 0, NULL, cmd_lyapunov},
+    {"bifurcation", "sweep of one parameter: Poincare samples against it",
+     "Sweep --param from --from to --to over --points evenly spaced values (in the parameter's\n"
+     "unit: speed km/h, height/width/gap mm, duty percent, vehicle keys SI; a width or gap\n"
+     "sweep keeps the other, a duty sweep follows --keep). --mode fresh starts every point\n"
+     "from the paper's initial condition; --mode follow starts each from the previous point's\n"
+     "final state, --direction up, down, or both (up, then down from where the up sweep\n"
+     "ended: a hysteresis loop). Each point runs --transient + --record periods and writes its\n"
+     "--record Poincare samples: value,k,x_s,v_s,x_u,v_u, value in the parameter's unit as\n"
+     "above, the state SI. Follow + both adds a direction column (up, down); --compare a\n"
+     "config column (0 the base run, 1.. the --compare specs in order). A diverged point has\n"
+     "no rows (a warning says how many). --summary FILE: one row per point,\n"
+     "value,motion,period,lyapunov,psp_mean,vs_rms (lyapunov 1/s, psp_mean m, vs_rms m/s^2;\n"
+     "same extra columns), the motion classified from the point's final state over\n"
+     "max(--record, 200) more periods (with --phase != 0: from the initial condition);\n"
+     "empty fields where there is no value. Rows are the same for any --threads.",
+     "value,k,x_s,v_s,x_u,v_u [,direction] [,config]",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_SUMMARY | CLI_G_COMPARE | CLI_G_RESUME, 0,
+     "x_s Poincare samples (mm) against the swept parameter, dots; with --compare one colour "
+     "per configuration",
+     cmd_bifurcation},
+    {"regions", "sweep merged into intervals of one motion type",
+     "Classify the motion (as 'classify' does, without the convergence rerun) at --points\n"
+     "evenly spaced values of --param, then locate every change of class (motion type and\n"
+     "period) by bisection between neighbouring values of different class, classifying each\n"
+     "midpoint, until the bracket is at most --resolution wide (in the parameter's unit).\n"
+     "Rows from,to,motion,period: maximal intervals of one class in increasing value,\n"
+     "contiguous (each to is the next from, a boundary the middle of its last bracket) and\n"
+     "covering the range; period 0 unless periodic. --record is 500 here by default.\n"
+     "A class between two grid values can only be found if bisection meets it.",
+     "from,to,motion,period",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_CLASSIFY | CLI_G_RESOLUTION | CLI_G_RESUME, 0,
+     "the intervals as bars in a strip at the bottom and, above, the largest Lyapunov exponent "
+     "(1/s) of every classified value, both coloured by class",
+     cmd_regions},
+    {"map", "two-parameter sweep: motion type over a grid",
+     "Classify the motion (as 'regions' does) on the grid of --param (--from, --to, --points)\n"
+     "and --param2 (--from2, --to2, --points2; height 3..15 mm in 13 values by default).\n"
+     "Rows value1,value2,motion,period,lyapunov (values in their parameters' units, lyapunov\n"
+     "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.",
+     "value1,value2,motion,period,lyapunov",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
+     "the map of classes (motion type and period), one colour each, with a legend", cmd_map},
+    {"paper", "reproduces the source paper's figures and writes a report",
+     "Compute every figure of the source paper with its parameters (Figs. 3-10), classify\n"
+     "the motion at every point from numbers (period, Lyapunov exponent, 0-1 test), judge\n"
+     "the paper's claims one by one, search hump designs without chaos in 50-70 km/h, and\n"
+     "write PNG + SVG figures, CSV data, report.md and a self-contained report.html into\n"
+     "--out-dir. `make run` runs it with the defaults.",
+     "(files in --out-dir)", CLI_G_PARAM | CLI_G_QUIET, 0, NULL, cmd_paper},
+    {"design", "hump designs with no chaos inside a speed window",
+     "For every candidate hump design on a grid of width S, duty cycle phi (S0 = S/phi - S)\n"
+     "and height H: classify the motion at speeds across the speed-limit window (any\n"
+     "chaotic, quasi-periodic, unsettled or diverged motion makes it infeasible), the worst\n"
+     "ISO 2631-1 weighted acceleration a_w inside the window, and the speed-control effect:\n"
+     "a_rms just above the window over the mean a_rms inside. One row per candidate.",
+     "width_mm,duty_pct,gap_mm,height_mm,feasible,...", CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET, 0,
+     "feasibility maps over S x duty, one per height", cmd_design},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
+/* The message goes out as one line whatever the user typed: control characters (a
+ * newline inside an option's value, say) are written as C escapes. */
 void cli_error(const char *fmt, ...) {
+  char msg[4096];
   va_list ap;
-  fputs("humpdyn: error: ", stderr);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
+  fputs("humpdyn: error: ", stderr);
+  for (const unsigned char *p = (const unsigned char *)msg; *p; p++) {
+    if (*p == '\n')
+      fputs("\\n", stderr);
+    else if (*p == '\r')
+      fputs("\\r", stderr);
+    else if (*p == '\t')
+      fputs("\\t", stderr);
+    else if (*p < 0x20 || *p == 0x7f)
+      fprintf(stderr, "\\x%02x", (unsigned)*p);
+    else
+      fputc(*p, stderr);
+  }
   fputc('\n', stderr);
 }
 
@@ -62,14 +177,14 @@ static void print_help(FILE *fp) {
               "Nonlinear dynamics of a 2-DOF quarter car driven over rows of speed humps.\n\n"
               "Commands:\n");
   for (size_t i = 0; i < NCOMMANDS; i++)
-    fprintf(fp, "  %-10s  %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "  %-11s  %s\n", commands[i].name, commands[i].summary);
   fprintf(fp, "\nData goes to --out FILE (CSV; '-' or none: stdout); --json FILE writes a\n"
               "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
               "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
               "2 bad usage or input.\n");
 }
 
-static const cli_command *find_command(const char *name) {
+const cli_command *cli_find_command(const char *name) {
   for (size_t i = 0; i < NCOMMANDS; i++)
     if (strcmp(commands[i].name, name) == 0)
       return &commands[i];
@@ -91,7 +206,7 @@ int main(int argc, char **argv) {
     printf("humpdyn %s\n", hd_version());
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
   }
-  cmd = find_command(argv[1]);
+  cmd = cli_find_command(argv[1]);
   if (!cmd) {
     if (argv[1][0] == '-')
       cli_error("unknown option '%s' before the command (try 'humpdyn --help')", argv[1]);

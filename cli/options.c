@@ -23,6 +23,11 @@ typedef enum opt_kind {
   K_JSON,
   K_PLOT,
   K_QUIET,
+  K_FORCE,
+  K_SUMMARY,
+  K_COMPARE,
+  K_RESUME,
+  K_SPECTRUM,
   K_HELP
 } opt_kind;
 
@@ -47,7 +52,8 @@ static const cli_option options[] = {
     KEY("--keep", "width|period", "road", "keep", CLI_G_PARAM),
     KEY("--xr-rate", "impulse|ignore", "road", "xr_rate", CLI_G_PARAM),
     {"--config", "FILE", K_CONFIG, NULL, NULL, CLI_G_PARAM,
-     "INI file, sections [vehicle] [road] [solver] [run] (repeatable, read in order)"},
+     "INI file, sections [vehicle] [road] [solver] [run] [sweep] [chaos] (repeatable, read "
+     "in order)"},
     {"--set", "SECTION.KEY=VALUE", K_SET, NULL, NULL, CLI_G_PARAM,
      "override one key of the config (repeatable), e.g. --set vehicle.ms=300"},
     KEY("--method", "rk4|dopri5|dop853", "solver", "method", CLI_G_PARAM),
@@ -59,11 +65,34 @@ static const cli_option options[] = {
     KEY("--phase", "THETA", "run", "phase", CLI_G_PARAM),
     KEY("--threads", "N", "run", "threads", CLI_G_PARAM),
     KEY("--samples-per-period", "N", "run", "samples_per_period", CLI_G_SAMPLES),
+    KEY("--param", "NAME", "sweep", "param", CLI_G_SWEEP),
+    KEY("--from", "A", "sweep", "from", CLI_G_SWEEP),
+    KEY("--to", "B", "sweep", "to", CLI_G_SWEEP),
+    KEY("--points", "N", "sweep", "points", CLI_G_SWEEP),
+    KEY("--mode", "fresh|follow", "sweep", "mode", CLI_G_FOLLOW),
+    KEY("--direction", "up|down|both", "sweep", "direction", CLI_G_FOLLOW),
+    KEY("--param2", "NAME", "sweep", "param2", CLI_G_SWEEP2),
+    KEY("--from2", "A", "sweep", "from2", CLI_G_SWEEP2),
+    KEY("--to2", "B", "sweep", "to2", CLI_G_SWEEP2),
+    KEY("--points2", "N", "sweep", "points2", CLI_G_SWEEP2),
+    KEY("--resolution", "X", "sweep", "resolution", CLI_G_RESOLUTION),
+    KEY("--max-period", "N", "chaos", "max_period", CLI_G_CLASSIFY | CLI_G_SUMMARY),
+    {"--compare", "SPEC", K_COMPARE, NULL, NULL, CLI_G_COMPARE,
+     "one more configuration run the same way, e.g. \"width=650,height=8\" (option names "
+     "without --, or SECTION.KEY; repeatable, at most 8)"},
+    {"--spectrum", NULL, K_SPECTRUM, NULL, NULL, CLI_G_SPECTRUM,
+     "all four Lyapunov exponents, not only the largest"},
     {"--out", "FILE", K_OUT, NULL, NULL, CLI_G_OUT, "CSV output ('-': stdout)"},
+    {"--summary", "FILE", K_SUMMARY, NULL, NULL, CLI_G_SUMMARY,
+     "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms (CSV)"},
+    {"--resume", NULL, K_RESUME, NULL, NULL, CLI_G_RESUME,
+     "continue the run that was writing the same --out (refused if its settings differ)"},
     {"--json", "FILE", K_JSON, NULL, NULL, CLI_G_JSON,
      "machine-readable summary: parameters, derived quantities, results, solver"},
     {"--plot", "FILE", K_PLOT, NULL, NULL, CLI_G_PLOT, "the command's figure: .png, .svg or .pdf"},
     {"--quiet", NULL, K_QUIET, NULL, NULL, CLI_G_QUIET, "no progress bar on stderr"},
+    {"--force", NULL, K_FORCE, NULL, NULL, 0,
+     "run even when --out would exceed the size limit (" CLI_MAX_OUT_TEXT ")"},
     {"--help", NULL, K_HELP, NULL, NULL, 0, "this help"},
 };
 
@@ -143,6 +172,25 @@ typedef struct pending {
   const char *value;
 } pending;
 
+/* Limits on repeated options: each --config file is read and each --set applied in turn,
+ * so an argument list built by a runaway script is refused rather than worked through. */
+static int check_counts(const pending *list, size_t n, char *err, size_t errlen) {
+  size_t nset = 0, nconfig = 0;
+  for (size_t i = 0; i < n; i++) {
+    nset += list[i].o->kind == K_SET;
+    nconfig += list[i].o->kind == K_CONFIG;
+  }
+  if (nset > CLI_MAX_SETS) {
+    snprintf(err, errlen, "--set given %zu times: at most %d", nset, CLI_MAX_SETS);
+    return CLI_EXIT_USAGE;
+  }
+  if (nconfig > CLI_MAX_CONFIGS) {
+    snprintf(err, errlen, "--config given %zu times: at most %d", nconfig, CLI_MAX_CONFIGS);
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
 /* Pass 1: check and collect. Returns CLI_CONTINUE or CLI_EXIT_USAGE. */
 static int collect(const cli_command *cmd, int argc, char **argv, pending *list, size_t *n,
                    char *err, size_t errlen) {
@@ -179,7 +227,7 @@ static int collect(const cli_command *cmd, int argc, char **argv, pending *list,
     }
     (*n)++;
   }
-  return CLI_CONTINUE;
+  return check_counts(list, *n, err, errlen);
 }
 
 static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind kind, char *err,
@@ -193,7 +241,10 @@ static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind ki
       rc = hd_settings_load_ini(s, list[i].value, err, errlen);
     if (kind == K_SET)
       rc = hd_settings_apply_set(s, list[i].value, err, errlen);
-    if (kind == K_KEY)
+    if (kind == K_KEY && strcmp(o->key, "transient") == 0 && strcmp(list[i].value, "auto") == 0)
+      rc = hd_settings_set(s, hd_settings_find_key("chaos", "transient_auto"), "true",
+                           HD_SRC_OPTION, o->name, err, errlen);
+    else if (kind == K_KEY)
       rc = hd_settings_set(s, hd_settings_find_key(o->section, o->key), list[i].value,
                            HD_SRC_OPTION, o->name, err, errlen);
     if (kind == K_OUT)
@@ -204,8 +255,36 @@ static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind ki
       s->plot_path = list[i].value;
     if (kind == K_QUIET)
       s->quiet = 1;
+    if (kind == K_FORCE)
+      s->force = 1;
+    if (kind == K_SUMMARY)
+      s->summary_path = list[i].value;
+    if (kind == K_RESUME)
+      s->resume = 1;
+    if (kind == K_SPECTRUM)
+      s->spectrum = 1;
+    if (kind == K_COMPARE) {
+      if (s->ncompare >= HD_SETTINGS_MAX_COMPARE) {
+        snprintf(err, errlen, "--compare given more than %d times", HD_SETTINGS_MAX_COMPARE);
+        return CLI_EXIT_USAGE;
+      }
+      s->compare[s->ncompare++] = list[i].value;
+    }
     if (rc != HD_OK)
       return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+/* --transient auto: only where a classification can extend the transient. */
+static int check_auto(const cli_command *cmd, const hd_settings *s, char *err, size_t errlen) {
+  const hd_key *k = hd_settings_find_key("chaos", "transient_auto");
+  if (s->chaos.transient_auto && s->source[hd_settings_key_index(k)] == HD_SRC_OPTION &&
+      !(cmd->groups & (CLI_G_CLASSIFY | CLI_G_SUMMARY))) {
+    snprintf(err, errlen,
+             "--transient auto: only for the commands that classify the motion (classify, "
+             "regions, map, bifurcation --summary); give a number of periods");
+    return CLI_EXIT_USAGE;
   }
   return CLI_CONTINUE;
 }
@@ -221,6 +300,10 @@ static int check_paths(const hd_settings *s, char *err, size_t errlen) {
   }
   if (s->out_path && !s->out_path[0]) {
     snprintf(err, errlen, "--out: empty file name");
+    return CLI_EXIT_USAGE;
+  }
+  if (s->summary_path && !s->summary_path[0]) {
+    snprintf(err, errlen, "--summary: empty file name");
     return CLI_EXIT_USAGE;
   }
   return CLI_CONTINUE;
@@ -239,11 +322,14 @@ void cli_command_defaults(const cli_command *cmd, hd_settings *s) {
   s->run.threads = cores < 1 ? 1 : (cores > 1024 ? 1024 : cores);
   if (cmd->default_samples > 0)
     s->run.samples_per_period = cmd->default_samples;
+  if (cmd->groups & (CLI_G_CLASSIFY | CLI_G_SPECTRUM))
+    s->run.record = CLI_CLASSIFY_RECORD;
 }
 
 int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings *s, int *help,
                       char *err, size_t errlen) {
-  static const opt_kind order[] = {K_CONFIG, K_SET, K_KEY, K_OUT, K_JSON, K_PLOT, K_QUIET};
+  static const opt_kind order[] = {K_CONFIG, K_SET,   K_KEY,     K_OUT,     K_JSON,   K_PLOT,
+                                   K_QUIET,  K_FORCE, K_SUMMARY, K_COMPARE, K_RESUME, K_SPECTRUM};
   pending *list;
   size_t n = 0;
   int rc;
@@ -260,7 +346,22 @@ int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings
   for (size_t k = 0; k < sizeof order / sizeof order[0] && rc == CLI_CONTINUE; k++)
     rc = apply_kind(s, list, n, order[k], err, errlen);
   free(list);
+  if (rc == CLI_CONTINUE)
+    rc = check_auto(cmd, s, err, errlen);
   return rc == CLI_CONTINUE ? check_paths(s, err, errlen) : rc;
+}
+
+const char *cli_param_option_key(const char *name, const char **section) {
+  for (size_t i = 0; i < NOPTIONS; i++) {
+    const cli_option *o = &options[i];
+    if (o->kind == K_KEY && o->group == CLI_G_PARAM && strncmp(o->name, "--", 2) == 0 &&
+        strcmp(o->name + 2, name) == 0) {
+      if (section)
+        *section = o->section;
+      return o->key;
+    }
+  }
+  return NULL;
 }
 
 /* ---- help ------------------------------------------------------------------------- */
@@ -278,6 +379,12 @@ static void option_text(const cli_option *o, const hd_settings *d, char *buf, si
     snprintf(def, sizeof def, "from width and gap");
   if (strcmp(o->key, "threads") == 0)
     snprintf(def, sizeof def, "all cores, %ld here", d->run.threads);
+  if (strcmp(o->section, "sweep") == 0 &&
+      (strcmp(o->key, "from") == 0 || strcmp(o->key, "to") == 0))
+    snprintf(def + strlen(def), sizeof def - strlen(def), " km/h, for speed");
+  if (strcmp(o->section, "sweep") == 0 &&
+      (strcmp(o->key, "from2") == 0 || strcmp(o->key, "to2") == 0))
+    snprintf(def + strlen(def), sizeof def - strlen(def), " mm, for height");
   snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
            def);
 }
@@ -292,6 +399,11 @@ static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp
     snprintf(lhs, sizeof lhs, "%s%s%s", o->name, o->metavar ? " " : "",
              o->metavar ? o->metavar : "");
     option_text(o, d, text, sizeof text);
+    if (o->kind == K_KEY && strcmp(o->key, "transient") == 0 &&
+        (cmd->groups & (CLI_G_CLASSIFY | CLI_G_SUMMARY)))
+      snprintf(text + strlen(text), sizeof text - strlen(text),
+               "; or auto: the classification extends it until the motion settles (at "
+               "most 20000)");
     if (strlen(lhs) > 26)
       fprintf(fp, "  %s\n  %-26s  %s\n", lhs, "", text);
     else

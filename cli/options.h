@@ -18,6 +18,14 @@
 #include "cli.h"
 #include "humpdyn/io.h"
 
+/** Limits on repeated options (exit 2 beyond them). */
+#define CLI_MAX_SETS 256
+#define CLI_MAX_CONFIGS 64
+
+/** Largest --out a command writes without --force, bytes, and the same in words. */
+#define CLI_MAX_OUT_BYTES (2.0 * 1024 * 1024 * 1024)
+#define CLI_MAX_OUT_TEXT "2 GiB"
+
 /**
  * Parse argv[1..argc-1] (argv[0] is the command name) into @p s.
  * @param help  set to 1 when --help / -h was given: nothing is applied then, and the
@@ -33,6 +41,13 @@ void cli_command_defaults(const cli_command *cmd, hd_settings *s);
 
 /** Print `humpdyn CMD --help` to @p fp. */
 void cli_print_command_help(const cli_command *cmd, FILE *fp);
+
+/**
+ * The settings key of the common-parameter option "--NAME" (NAME without the dashes, e.g.
+ * "width" -> road.width_mm), with its section in @p section; NULL if NAME is not one
+ * (sweep, output and flag options are not). For --compare specs.
+ */
+const char *cli_param_option_key(const char *name, const char **section);
 
 /** Levenshtein distance of two short strings (capped at 64 characters). */
 size_t cli_edit_distance(const char *a, const char *b);

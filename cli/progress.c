@@ -1,6 +1,7 @@
 /*
- * progress.c - the stderr progress bar: "[#####.....]  123/600 periods  20%  ETA 0:12".
- * The ETA is the elapsed time scaled by the work left over the work done.
+ * progress.c - the stderr progress bar: "[#####.....] 123/600 periods  20%  61.5/s  ETA 0:07"
+ * (done, total, percent, rate). The ETA is the elapsed time scaled by the work left over the
+ * work done.
  */
 #include "progress.h"
 
@@ -40,8 +41,8 @@ static void draw(const cli_progress *p, double done, double elapsed) {
   for (int i = 0; i < PROGRESS_WIDTH; i++)
     bar[i] = i < fill ? '#' : '.';
   bar[PROGRESS_WIDTH] = '\0';
-  fprintf(stderr, "\r[%s] %.0f/%.0f %s %3d%%  ETA %ld:%02ld ", bar, done, p->total, p->unit,
-          (int)(100 * frac), eta / 60, eta % 60);
+  fprintf(stderr, "\r[%s] %.0f/%.0f %s %3d%%  %.3g/s  ETA %ld:%02ld ", bar, done, p->total, p->unit,
+          (int)(100 * frac), elapsed > 0 ? done / elapsed : 0.0, eta / 60, eta % 60);
   fflush(stderr);
 }
 
@@ -59,7 +60,7 @@ void cli_progress_update(cli_progress *p, double done) {
 
 void cli_progress_finish(cli_progress *p) {
   if (p->shown) {
-    fprintf(stderr, "\r%*s\r", PROGRESS_WIDTH + 48, "");
+    fprintf(stderr, "\r%*s\r", PROGRESS_WIDTH + 60, "");
     fflush(stderr);
   }
   p->shown = 0;

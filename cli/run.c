@@ -21,12 +21,13 @@
 
 static volatile sig_atomic_t interrupted = 0;
 
-static void on_signal(int sig) {
-  (void)sig;
-  interrupted = 1;
-}
+static void on_signal(int sig) { interrupted = sig; }
 
-static void install_signals(void) {
+int cli_interrupted(void) { return interrupted; }
+
+int cli_interrupt_exit(void) { return interrupted ? 128 + interrupted : CLI_EXIT_INTERRUPTED; }
+
+void cli_install_signals(void) {
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
@@ -65,6 +66,41 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
   return CLI_CONTINUE;
 }
 
+/* Characters one number takes in a CSV row: "%.17g" gives at most 24, with the sign and
+ * the comma about 22 is typical of the state values. */
+#define CLI_BYTES_PER_NUMBER 22.0
+
+/* The --out size a command will write, estimated from the settings before the run
+ * (bytes; 0: not estimated). poincare and psp write one short row per recorded period,
+ * at most 1e7 rows: they stay below the limit and are not listed. */
+static double out_estimate(const cli_run *r, double *rows, int *cols) {
+  const hd_run_user *u = &r->set.run;
+  double spp = (double)u->samples_per_period;
+  *rows = 0;
+  *cols = 0;
+  if (strcmp(r->cmd->name, "simulate") == 0) {
+    *rows = (double)(u->transient + u->record) * spp + 1;
+    *cols = 7;
+  } else if (strcmp(r->cmd->name, "phase") == 0) {
+    *rows = (double)u->record * spp + 1;
+    *cols = 5;
+  }
+  return *rows * *cols * CLI_BYTES_PER_NUMBER;
+}
+
+/* Refuse (exit 2) a run whose --out would exceed CLI_MAX_OUT_BYTES, unless --force. */
+static int check_out_size(const cli_run *r) {
+  double rows;
+  int cols;
+  double bytes = out_estimate(r, &rows, &cols);
+  if (r->set.force || !(bytes > CLI_MAX_OUT_BYTES))
+    return CLI_CONTINUE;
+  cli_error("%s would write about %.3g GB to --out (%.0f rows of %d columns), more than the "
+            "limit of %s: lower --transient, --record or --samples-per-period, or give --force",
+            r->cmd->name, bytes / 1e9, rows, cols, CLI_MAX_OUT_TEXT);
+  return CLI_EXIT_USAGE;
+}
+
 int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv) {
   hd_solver_config sc;
   int rc = cli_setup_model(r, cmd, argc, argv);
@@ -78,7 +114,15 @@ int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     cli_error("%s", r->err[0] ? r->err : "cannot set up the solver");
     return CLI_EXIT_USAGE;
   }
-  return CLI_CONTINUE;
+  return check_out_size(r);
+}
+
+int cli_check_only(const cli_command *cmd, int argc, char **argv) {
+  cli_run r;
+  int rc = cmd->main == cmd_info ? cli_setup_model(&r, cmd, argc, argv)
+                                 : cli_setup_run(&r, cmd, argc, argv);
+  cli_cleanup(&r);
+  return rc == CLI_CONTINUE ? CLI_EXIT_OK : rc;
 }
 
 static void abort_outputs(cli_run *r) {
@@ -155,7 +199,7 @@ static int sink_failed(cli_run *r) {
   switch (r->sink_failure) {
   case HD_EINTERRUPTED:
     cli_error("interrupted; no output written");
-    return CLI_EXIT_INTERRUPTED;
+    return cli_interrupt_exit();
   case HD_EINVAL:
     cli_error("a non-finite value at t = %.9g s; no output written", r->sink_t);
     return CLI_EXIT_FAIL;
@@ -186,7 +230,7 @@ static int run_failed(cli_run *r, const hd_run_result *res) {
 int cli_execute(cli_run *r, hd_sinks *sinks, hd_run_result *res) {
   double x0[4];
   int rc;
-  install_signals();
+  cli_install_signals();
   cli_progress_start(&r->prog, r->set.quiet, (double)(r->spec.transient + r->spec.record),
                      "periods");
   hd_model_initial_state(&r->model, x0);

@@ -39,8 +39,17 @@ typedef struct cli_run {
  */
 int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv);
 
-/** cli_setup_model, then the solver and the run spec. Same returns. */
+/** cli_setup_model, then the solver and the run spec, and the --out size limit
+ *  (CLI_MAX_OUT_BYTES unless --force: exit 2). Same returns. */
 int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv);
+
+/**
+ * Parse and validate @p argv exactly as command @p cmd does before it runs (options,
+ * config files, road, model, solver, size limits), printing the same error line, but
+ * open no file and run nothing: the entry point of the argument fuzzer
+ * (fuzz/fuzz_args.c). @return 0 when the command would run, else its exit code.
+ */
+int cli_check_only(const cli_command *cmd, int argc, char **argv);
 
 /**
  * Check --plot's path, open --json and --out (temporaries), write the CSV header: every
@@ -77,6 +86,16 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
 
 /** Start the figure series when --plot is given. @return CLI_CONTINUE or CLI_EXIT_FAIL. */
 int cli_plot_begin(cli_run *r);
+
+/** Catch SIGINT and SIGTERM: they set the flag cli_interrupted() reads (a second one kills at
+ *  once). cli_execute installs them itself. */
+void cli_install_signals(void);
+
+/** The signal caught since cli_install_signals(), or 0. */
+int cli_interrupted(void);
+
+/** Exit status after an interrupt: 128 + the signal (130 SIGINT, 143 SIGTERM). */
+int cli_interrupt_exit(void);
 
 /** Release everything (discarding an --out still open). */
 void cli_cleanup(cli_run *r);

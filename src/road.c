@@ -10,6 +10,7 @@
  * Paper form: H/2 (square(2 pi f t, 100 phi) + 1), MATLAB's square() being +1 on the
  * first phi of each period.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -85,6 +86,11 @@ int hd_road_init(hd_road *r, const hd_road_type *type, const hd_road_params *p, 
   r->duty = p->width / r->period_len;
   if (!(r->duty > 0.0 && r->duty < 1.0) || !hd_isfinite(r->period) || !(r->period > 0.0))
     return hd_fail(err, errlen, HD_EINVAL, "road: duty cycle %g must be in (0, 1)", r->duty);
+  /* T and f = 1/T must both be normal numbers: a subnormal T has lost its precision and
+   * its f overflows to inf (found by fuzz/fuzz_params). */
+  if (!(r->period >= DBL_MIN) || !hd_isfinite(r->freq) || !(r->freq >= DBL_MIN))
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "road: excitation period T = (S + S0) / V = %g s is out of range", r->period);
   return HD_OK;
 }
 

@@ -103,7 +103,10 @@ int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t
     return hd_fail(err, errlen, HD_EROOTS, "vehicle: Newton on eq. (5) did not converge");
   v->delta_s = dn;
   v->delta_u = hd_static_deflection_tire(p);
-  if (!(v->delta_s > 0.0) || !(v->delta_u > 0.0) || !hd_isfinite(v->delta_u))
+  /* delta_s finite, and x_bound = 10 (delta_s + delta_u) below too: a cubic with a tiny k3
+   * has its one positive root near k2/k3, which can overflow (found by fuzz/fuzz_params). */
+  if (!(v->delta_s > 0.0) || !(v->delta_u > 0.0) || !hd_isfinite(v->delta_u) ||
+      !hd_isfinite(10.0 * (v->delta_s + v->delta_u)))
     return hd_fail(err, errlen, HD_EROOTS, "vehicle: no positive static deflection");
 
   /* Dissipative range of the suspension damper: F_cs w > 0. */

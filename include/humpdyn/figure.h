@@ -155,7 +155,9 @@ int hd_fig_psp_bifurcation(const char *path, const hd_fig_opts *o, const double 
  * colour; the legend names the categories. Cell edges are halfway between neighbouring
  * values (grids need not be uniform). Known motion names get fixed colours: periodic blue,
  * quasiperiodic green, chaotic vermillion, unsettled yellow, diverged black, unknown and
- * invalid grey; other names take the palette in order.
+ * invalid grey, and the classes of periodic motion "period 1" blue, "period 2" sky blue,
+ * "period 3" reddish purple, "period 4" orange, "period > 4" dark blue; other names take
+ * the palette in order.
  */
 int hd_fig_map(const char *path, const hd_fig_opts *o, const double *x, size_t nx, const double *y,
                size_t ny, const int *cat, const char *const *names, size_t ncat, char *err,

@@ -17,6 +17,8 @@
  *   [road]    height_mm width_mm gap_mm duty_pct keep xr_rate
  *   [solver]  method rtol atol steps_per_period
  *   [run]     speed_kmh transient record phase samples_per_period threads
+ *   [sweep]   param from to points mode direction param2 from2 to2 points2 resolution
+ *   [chaos]   max_period transient_auto
  *
  * Precedence: defaults < config file < --set < explicit options; each key remembers the
  * source (hd_source) that set it last, which decides road conflicts (see
@@ -104,20 +106,69 @@ typedef struct hd_run_user {
   long threads;            /**< worker threads, in [1, 1024] (the caller sets all cores) */
 } hd_run_user;
 
+/** Start modes and directions of a sweep, by index (as hd_sweep_mode / hd_sweep_dir - 1:
+ *  names "fresh", "follow" and "up", "down", "both"). */
+typedef enum hd_sweep_mode_user {
+  HD_SWEEP_USER_FRESH = 0,
+  HD_SWEEP_USER_FOLLOW = 1
+} hd_sweep_mode_user;
+typedef enum hd_sweep_dir_user {
+  HD_SWEEP_USER_UP = 0,
+  HD_SWEEP_USER_DOWN = 1,
+  HD_SWEEP_USER_BOTH = 2
+} hd_sweep_dir_user;
+
+/** A sweep as given ([sweep]): values in the user unit of the swept parameter (km/h for
+ *  speed, mm for height/width/gap, percent for duty, SI for the vehicle keys). */
+typedef struct hd_sweep_user {
+  int param;         /**< index into hd_sweep_param_names (speed) */
+  double from, to;   /**< first and last value (40, 70; the defaults suit speed only) */
+  long points;       /**< values, in [1, 1e7] (31) */
+  int mode;          /**< hd_sweep_mode_user (fresh) */
+  int direction;     /**< hd_sweep_dir_user, follow mode (up) */
+  int param2;        /**< second axis of a map (height) */
+  double from2, to2; /**< its range (3, 15; the defaults suit height only) */
+  long points2;      /**< its values, in [1, 1e5] (13) */
+  double resolution; /**< regions: boundaries located to this, swept unit, > 0 (0.05) */
+} hd_sweep_user;
+
+/** Motion classification as given ([chaos]). */
+typedef struct hd_chaos_user {
+  long max_period;    /**< largest period N tried, in [1, 10000] (64) */
+  int transient_auto; /**< 1: extend the transient until settled (`--transient auto`) */
+} hd_chaos_user;
+
+/** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */
+extern const char *const hd_sweep_param_names[];
+/** Names of hd_sweep_mode_user and hd_sweep_dir_user values (NULL-terminated lists). */
+extern const char *const hd_sweep_mode_names[];
+extern const char *const hd_sweep_dir_names[];
+
+/** Most --compare configurations a command takes. */
+#define HD_SETTINGS_MAX_COMPARE 8
+
 /** Upper bound on the number of keys in the table (checked at compile time). */
-#define HD_SETTINGS_MAX_KEYS 40
+#define HD_SETTINGS_MAX_KEYS 64
 
 /** Everything one run needs. Fill with hd_settings_default(); no globals anywhere. */
 typedef struct hd_settings {
-  hd_vehicle_params vehicle;                  /**< [vehicle], SI */
-  hd_road_user road;                          /**< [road] */
-  hd_solver_user solver;                      /**< [solver] */
-  hd_run_user run;                            /**< [run] */
-  unsigned char source[HD_SETTINGS_MAX_KEYS]; /**< hd_source of each key, table order */
-  int quiet;                                  /**< 1: no progress output */
-  const char *out_path;                       /**< CSV output; NULL or "-": stdout (not owned) */
-  const char *json_path;                      /**< JSON summary; NULL: none (not owned) */
-  const char *plot_path;                      /**< figure; NULL: none (not owned) */
+  hd_vehicle_params vehicle;                    /**< [vehicle], SI */
+  hd_road_user road;                            /**< [road] */
+  hd_solver_user solver;                        /**< [solver] */
+  hd_run_user run;                              /**< [run] */
+  hd_sweep_user sweep;                          /**< [sweep] */
+  hd_chaos_user chaos;                          /**< [chaos] */
+  unsigned char source[HD_SETTINGS_MAX_KEYS];   /**< hd_source of each key, table order */
+  int quiet;                                    /**< 1: no progress output */
+  int force;                                    /**< 1: --force, run past the CLI's size limits */
+  const char *out_path;                         /**< CSV output; NULL or "-": stdout (not owned) */
+  const char *json_path;                        /**< JSON summary; NULL: none (not owned) */
+  const char *plot_path;                        /**< figure; NULL: none (not owned) */
+  const char *summary_path;                     /**< sweep summary CSV; NULL: none (not owned) */
+  const char *compare[HD_SETTINGS_MAX_COMPARE]; /**< --compare specs (not owned) */
+  int ncompare;                                 /**< of them */
+  int resume;                                   /**< 1: --resume */
+  int spectrum;                                 /**< 1: --spectrum (all Lyapunov exponents) */
 } hd_settings;
 
 /** Value type of a key. */
@@ -130,7 +181,7 @@ typedef enum hd_key_type {
 
 /** One settings key: the single place where it is named, typed, bounded, documented. */
 typedef struct hd_key {
-  const char *section; /**< "vehicle", "road", "solver", "run" */
+  const char *section; /**< "vehicle", "road", "solver", "run", "sweep", "chaos" */
   const char *name;    /**< key inside the section */
   hd_key_type type;
   size_t offset;              /**< of the value inside hd_settings */
@@ -170,12 +221,19 @@ int hd_settings_set(hd_settings *s, const hd_key *k, const char *value, hd_sourc
  */
 int hd_settings_apply_set(hd_settings *s, const char *assignment, char *err, size_t errlen);
 
+/** Limits on an INI file: a line of at most HD_INI_MAX_LINE characters (without its
+ *  newline; a longer one must also fit inih's line buffer once its comment is cut), at
+ *  most HD_INI_MAX_BYTES bytes in all, no NUL byte. */
+#define HD_INI_MAX_LINE 4096
+#define HD_INI_MAX_BYTES (1L << 20)
+
 /**
  * Read an INI file (sections [vehicle] [road] [solver] [run]) into @p s with source
  * HD_SRC_CONFIG. Stops at the first problem.
  * @return HD_OK; HD_EIO if the file cannot be opened or read (message names it);
  *         HD_EINVAL for a syntax error (with the line number), an unknown section or
- *         key, or a bad value (with the line number).
+ *         key, a bad value (with the line number), or a file over the limits above
+ *         (too large, a line too long, a NUL byte); HD_ENOMEM.
  */
 int hd_settings_load_ini(hd_settings *s, const char *path, char *err, size_t errlen);
 
@@ -227,7 +285,9 @@ void hd_settings_to_params(const hd_settings *s, hd_vehicle_params *vp, hd_road_
 /**
  * An output file written under a temporary name `<path>.tmp.<pid>` in the same
  * directory and renamed onto @p path only on success, so that a failed or interrupted
- * run leaves no half-written file. Path NULL or "-" writes to stdout directly.
+ * run leaves no half-written file. Path NULL or "-" writes to stdout directly. An existing
+ * path that is not a regular file (/dev/null, a FIFO) is written in place (renaming onto
+ * it would replace the device node); a symbolic link is followed (its target is replaced).
  */
 typedef struct hd_outfile {
   FILE *fp;      /**< where to write */

@@ -1135,10 +1135,19 @@ static int motion_rgb(const char *name, int rgb[3]) {
   static const struct {
     const char *name;
     int r, g, b;
-  } known[] = {{"periodic", 0, 114, 178}, {"quasiperiodic", 0, 158, 115},
-               {"chaotic", 213, 94, 0},   {"unsettled", 240, 228, 66},
-               {"diverged", 0, 0, 0},     {"unknown", 170, 170, 170},
-               {"invalid", 220, 220, 220}};
+  } known[] = {{"periodic", 0, 114, 178},
+               {"quasiperiodic", 0, 158, 115},
+               {"chaotic", 213, 94, 0},
+               {"unsettled", 240, 228, 66},
+               {"diverged", 0, 0, 0},
+               {"unknown", 170, 170, 170},
+               {"invalid", 220, 220, 220},
+               /* classes of periodic motion by period (cli regions / map) */
+               {"period 1", 0, 114, 178},
+               {"period 2", 86, 180, 233},
+               {"period 3", 204, 121, 167},
+               {"period 4", 230, 159, 0},
+               {"period > 4", 0, 60, 110}};
   for (size_t i = 0; name && i < sizeof known / sizeof known[0]; i++)
     if (strcmp(name, known[i].name) == 0) {
       rgb[0] = known[i].r;

@@ -5,9 +5,16 @@
  * one file system and is atomic), is flushed and fsync'ed, and only then renamed onto
  * the final name. A failed or aborted run unlinks the temporary: no half-written file
  * is ever left under the final name. "-" (or no path) writes straight to stdout.
+ * An existing path that is not a regular file (a device such as /dev/null, a FIFO) is
+ * written directly: renaming a temporary onto it would replace the device node itself.
+ * A symbolic link is followed: the temporary goes beside the file it names, which is
+ * replaced; the link stays.
  */
 #ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 200809L
+#endif
+#ifndef _XOPEN_SOURCE
+#define _XOPEN_SOURCE 700 /* realpath */
 #endif
 
 #include <errno.h>
@@ -35,20 +42,43 @@ static int open_stdout(hd_outfile *f) {
   return HD_OK;
 }
 
+/* A device, FIFO or socket: written in place, no temporary (f->tmp stays NULL). */
+static int open_direct(hd_outfile *f, const char *path, const char *what, char *err,
+                       size_t errlen) {
+  f->path = dup_text(path);
+  f->fp = f->path ? fopen(path, "w") : NULL;
+  if (!f->fp) {
+    int e = f->path ? errno : ENOMEM;
+    free(f->path);
+    f->path = NULL;
+    if (err)
+      snprintf(err, errlen, "%s %s: cannot open: %s", what, path, strerror(e));
+    return HD_EIO;
+  }
+  return HD_OK;
+}
+
 int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err, size_t errlen) {
-  struct stat st;
+  struct stat st, lst;
   size_t n;
   int fd;
+  char *real = NULL;
   memset(f, 0, sizeof *f);
   if (!path || strcmp(path, "-") == 0)
     return open_stdout(f);
-  if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-    if (err)
-      snprintf(err, errlen, "%s %s: is a directory", what, path);
-    return HD_EIO;
+  if (stat(path, &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      if (err)
+        snprintf(err, errlen, "%s %s: is a directory", what, path);
+      return HD_EIO;
+    }
+    if (!S_ISREG(st.st_mode))
+      return open_direct(f, path, what, err, errlen);
+    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode))
+      real = realpath(path, NULL);
   }
-  n = strlen(path) + 32;
-  f->path = dup_text(path);
+  n = strlen(real ? real : path) + 32;
+  f->path = real ? real : dup_text(path); /* realpath's buffer is malloc'ed: owned now */
   f->tmp = malloc(n);
   if (!f->path || !f->tmp) {
     hd_outfile_abort(f);
@@ -56,7 +86,7 @@ int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err
       snprintf(err, errlen, "%s %s: out of memory", what, path);
     return HD_ENOMEM;
   }
-  snprintf(f->tmp, n, "%s.tmp.%ld", path, (long)getpid());
+  snprintf(f->tmp, n, "%s.tmp.%ld", f->path, (long)getpid());
   fd = open(f->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
   if (fd >= 0)
     f->fp = fdopen(fd, "w");
@@ -97,6 +127,17 @@ int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen)
   }
   if (!f->fp)
     return HD_EIO;
+  if (!f->tmp) { /* written in place (a device or FIFO): nothing to sync or rename */
+    if (fflush(f->fp) != 0 || ferror(f->fp))
+      e = errno ? errno : EIO;
+    if (fclose(f->fp) != 0 && !e)
+      e = errno ? errno : EIO;
+    f->fp = NULL;
+    if (e && err)
+      snprintf(err, errlen, "%s %s: write failed: %s", what, f->path, strerror(e));
+    release(f);
+    return e ? HD_EIO : HD_OK;
+  }
   if (fflush(f->fp) != 0 || ferror(f->fp) || fsync(fileno(f->fp)) != 0)
     e = errno ? errno : EIO;
   if (fclose(f->fp) != 0 && !e)

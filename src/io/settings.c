@@ -20,6 +20,13 @@
 const char *const hd_method_names[] = {"rk4", "dopri5", "dop853", NULL};
 const char *const hd_keep_names[] = {"width", "period", NULL};
 const char *const hd_xr_rate_names[] = {"impulse", "ignore", NULL};
+/* In hd_param_id order (sweep.h), as the help lists them; the CLI maps a name to its id
+ * with hd_param_by_name. */
+const char *const hd_sweep_param_names[] = {"speed", "height", "width", "gap", "duty", "ms",
+                                            "mu",    "k1",     "k2",    "k3",  "ku",   "c1",
+                                            "c2",    "c3",     "c4",    "n",   "g",    NULL};
+const char *const hd_sweep_mode_names[] = {"fresh", "follow", NULL};
+const char *const hd_sweep_dir_names[] = {"up", "down", "both", NULL};
 
 #define OFF(field) offsetof(hd_settings, field)
 #define NOLO (-HUGE_VAL)
@@ -85,6 +92,32 @@ static const hd_key keys[] = {
     {"run", "samples_per_period", HD_KEY_LONG, OFF(run.samples_per_period), 1, 1e5, 0, 0, NULL, "",
      "output samples per excitation period"},
     {"run", "threads", HD_KEY_LONG, OFF(run.threads), 1, 1024, 0, 0, NULL, "", "worker threads"},
+    {"sweep", "param", HD_KEY_ENUM, OFF(sweep.param), 0, 0, 0, 0, hd_sweep_param_names, "",
+     "swept parameter"},
+    {"sweep", "from", HD_KEY_DOUBLE, OFF(sweep.from), NOLO, NOHI, 0, 0, NULL, "",
+     "first value, in the parameter's unit (km/h, mm, percent, SI)"},
+    {"sweep", "to", HD_KEY_DOUBLE, OFF(sweep.to), NOLO, NOHI, 0, 0, NULL, "",
+     "last value, in the parameter's unit"},
+    {"sweep", "points", HD_KEY_LONG, OFF(sweep.points), 1, 1e7, 0, 0, NULL, "",
+     "number of values, evenly spaced from..to"},
+    {"sweep", "mode", HD_KEY_ENUM, OFF(sweep.mode), 0, 0, 0, 0, hd_sweep_mode_names, "",
+     "start of each point: the initial condition, or the previous point's final state"},
+    {"sweep", "direction", HD_KEY_ENUM, OFF(sweep.direction), 0, 0, 0, 0, hd_sweep_dir_names, "",
+     "order of a follow sweep (both: up, then down)"},
+    {"sweep", "param2", HD_KEY_ENUM, OFF(sweep.param2), 0, 0, 0, 0, hd_sweep_param_names, "",
+     "second parameter of a map"},
+    {"sweep", "from2", HD_KEY_DOUBLE, OFF(sweep.from2), NOLO, NOHI, 0, 0, NULL, "",
+     "first value of the second parameter"},
+    {"sweep", "to2", HD_KEY_DOUBLE, OFF(sweep.to2), NOLO, NOHI, 0, 0, NULL, "",
+     "last value of the second parameter"},
+    {"sweep", "points2", HD_KEY_LONG, OFF(sweep.points2), 1, 1e5, 0, 0, NULL, "",
+     "number of values of the second parameter"},
+    {"sweep", "resolution", HD_KEY_DOUBLE, OFF(sweep.resolution), 0, NOHI, 1, 0, NULL, "",
+     "regions: boundaries located to this, in the swept unit"},
+    {"chaos", "max_period", HD_KEY_LONG, OFF(chaos.max_period), 1, 10000, 0, 0, NULL, "",
+     "largest period N tried by the classification"},
+    {"chaos", "transient_auto", HD_KEY_BOOL, OFF(chaos.transient_auto), 0, 1, 0, 0, NULL, "",
+     "extend the transient until the motion settles (--transient auto)"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -124,6 +157,19 @@ void hd_settings_default(hd_settings *s) {
   s->run.phase = 0;
   s->run.samples_per_period = 50;
   s->run.threads = 1;
+  s->sweep.param = 0; /* speed */
+  s->sweep.from = 40;
+  s->sweep.to = 70;
+  s->sweep.points = 31;
+  s->sweep.mode = HD_SWEEP_USER_FRESH;
+  s->sweep.direction = HD_SWEEP_USER_UP;
+  s->sweep.param2 = 1; /* height */
+  s->sweep.from2 = 3;
+  s->sweep.to2 = 15;
+  s->sweep.points2 = 13;
+  s->sweep.resolution = 0.05;
+  s->chaos.max_period = 64;
+  s->chaos.transient_auto = 0;
 }
 
 /* ---- message subjects ------------------------------------------------------------- */

@@ -13,12 +13,13 @@
 #include <errno.h>
 #include <ini.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "humpdyn/io.h"
 #include "humpdyn/status.h"
 
-static const char *const sections[] = {"vehicle", "road", "solver", "run", NULL};
+static const char *const sections[] = {"vehicle", "road", "solver", "run", "sweep", "chaos", NULL};
 
 static int known_section(const char *name) {
   for (size_t i = 0; sections[i]; i++)
@@ -47,7 +48,8 @@ static const hd_key *find_or_explain(const char *section, const char *name, char
   char known[256];
   const hd_key *k;
   if (!known_section(section)) {
-    snprintf(why, len, "unknown section [%s] (sections: vehicle, road, solver, run)", section);
+    snprintf(why, len, "unknown section [%s] (sections: vehicle, road, solver, run, sweep, chaos)",
+             section);
     return NULL;
   }
   k = hd_settings_find_key(section, name);
@@ -92,25 +94,98 @@ typedef struct ini_ctx {
   hd_settings *s;
   FILE *fp;
   const char *path;
-  int line; /* line being parsed (1-based) */
-  int at_line_start;
-  int failed;    /* a handler error was recorded ... */
+  int line;      /* line being parsed (1-based) */
+  long bytes;    /* bytes read so far */
+  int failed;    /* a handler or reader error was recorded ... */
   int fail_line; /* ... at this line */
   char *err;
   size_t errlen;
+  char buf[HD_INI_MAX_LINE + 2]; /* one physical line, its newline and a NUL */
 } ini_ctx;
 
+/* Record a reader error (message already in c->err) and end the input. */
+static char *reader_stop(ini_ctx *c) {
+  c->failed = 1;
+  c->fail_line = c->line;
+  return NULL;
+}
+
+/* Where a comment starts in an over-long line, by inih's rules: the whole line when its
+ * first non-blank is ';' or '#', else the first ';' after a blank (NULL: none). */
+static char *comment_start(char *p) {
+  char *q = p;
+  while (*q == ' ' || *q == '\t')
+    q++;
+  if (*q == ';' || *q == '#')
+    return p;
+  for (q = p + 1; *q; q++)
+    if (*q == ';' && (q[-1] == ' ' || q[-1] == '\t'))
+      return q;
+  return NULL;
+}
+
+/* inih's reader: exactly one physical line per call (so inih's line numbers and ours
+ * agree), with the limits of io.h: HD_INI_MAX_BYTES for the file, HD_INI_MAX_LINE per
+ * line, no NUL byte. inih's own buffer (@p num, INI_MAX_LINE of the installed library,
+ * 200 in Debian's) is smaller: inih would parse the rest of a longer line as a line of
+ * its own (a comment's tail as a key), so a longer line must fit once its comment and
+ * trailing blanks are cut, else it is an error. Returns NULL at the end or on error. */
 static char *counting_reader(char *str, int num, void *stream) {
   ini_ctx *c = stream;
-  char *r;
-  if (c->at_line_start)
-    c->line++;
-  r = fgets(str, num, c->fp);
-  if (r) {
-    size_t n = strlen(r);
-    c->at_line_start = n > 0 && r[n - 1] == '\n';
+  size_t n = 0, room = num > 1 ? (size_t)num - 2 : 0;
+  int ch = EOF, has_nul = 0;
+  if (c->failed)
+    return NULL; /* the first error is the one reported: stop reading */
+  while ((ch = getc(c->fp)) != EOF) {
+    if (++c->bytes > HD_INI_MAX_BYTES) {
+      c->line++;
+      if (c->err)
+        snprintf(c->err, c->errlen, "--config %s: larger than %ld bytes (1 MiB): not a config file?",
+                 c->path, (long)HD_INI_MAX_BYTES);
+      return reader_stop(c);
+    }
+    if (ch == '\n')
+      break;
+    if (ch == '\0')
+      has_nul = 1;
+    if (n == HD_INI_MAX_LINE) {
+      c->line++;
+      if (c->err)
+        snprintf(c->err, c->errlen, "%s:%d: line longer than %d characters", c->path, c->line,
+                 HD_INI_MAX_LINE);
+      return reader_stop(c);
+    }
+    c->buf[n++] = (char)ch;
   }
-  return r;
+  if (n == 0 && ch == EOF)
+    return NULL;
+  c->line++;
+  c->buf[n] = '\0';
+  if (has_nul) {
+    if (c->err)
+      snprintf(c->err, c->errlen, "%s:%d: a NUL byte in the line: not a text file?", c->path,
+               c->line);
+    return reader_stop(c);
+  }
+  if (n > room) {
+    char *cut = comment_start(c->buf);
+    if (cut)
+      *cut = '\0';
+    n = strlen(c->buf);
+    while (n > 0 && (c->buf[n - 1] == ' ' || c->buf[n - 1] == '\t' || c->buf[n - 1] == '\r'))
+      c->buf[--n] = '\0';
+    if (n > room) {
+      if (c->err)
+        snprintf(c->err, c->errlen,
+                 "%s:%d: line of %zu characters without its comment: at most %zu are read",
+                 c->path, c->line, n, room);
+      return reader_stop(c);
+    }
+  }
+  memcpy(str, c->buf, n);
+  str[n] = '\n';
+  str[n + 1] = '\0';
+  return str;
 }
 
 static int on_key(void *user, const char *section, const char *name, const char *value) {
@@ -125,7 +200,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (c->err)
       snprintf(c->err, c->errlen,
                "%s: key '%s' outside any section (sections: vehicle, road, "
-               "solver, run)",
+               "solver, run, sweep, chaos)",
                where, name);
     c->failed = 1;
     return 0;
@@ -145,35 +220,44 @@ static int on_key(void *user, const char *section, const char *name, const char 
 }
 
 int hd_settings_load_ini(hd_settings *s, const char *path, char *err, size_t errlen) {
-  ini_ctx c;
-  int rc;
-  memset(&c, 0, sizeof c);
-  c.s = s;
-  c.path = path;
-  c.at_line_start = 1;
-  c.err = err;
-  c.errlen = errlen;
-  c.fp = fopen(path, "r");
-  if (!c.fp) {
+  ini_ctx *c = malloc(sizeof *c);
+  int rc, failed, fail_line;
+  if (!c) {
+    if (err)
+      snprintf(err, errlen, "--config %s: out of memory", path);
+    return HD_ENOMEM;
+  }
+  memset(c, 0, sizeof *c);
+  c->s = s;
+  c->path = path;
+  c->err = err;
+  c->errlen = errlen;
+  c->fp = fopen(path, "r");
+  if (!c->fp) {
     if (err)
       snprintf(err, errlen, "--config %s: cannot open: %s", path, strerror(errno));
+    free(c);
     return HD_EIO;
   }
-  rc = ini_parse_stream(counting_reader, &c, on_key, &c);
-  if (ferror(c.fp)) {
+  rc = ini_parse_stream(counting_reader, c, on_key, c);
+  if (ferror(c->fp)) {
     if (err)
       snprintf(err, errlen, "--config %s: read error: %s", path, strerror(errno));
-    fclose(c.fp);
+    fclose(c->fp);
+    free(c);
     return HD_EIO;
   }
-  fclose(c.fp);
-  if (rc == 0)
+  fclose(c->fp);
+  failed = c->failed;
+  fail_line = c->fail_line;
+  free(c);
+  if (rc == 0 && !failed)
     return HD_OK;
-  if ((!c.failed || rc < c.fail_line) && err) {
+  if ((!failed || (rc > 0 && rc < fail_line)) && err) {
     if (rc > 0)
       snprintf(err, errlen, "%s:%d: syntax error (expected [section] or key = value)", path, rc);
     else
       snprintf(err, errlen, "--config %s: cannot parse (out of memory)", path);
   }
-  return rc > 0 ? HD_EINVAL : HD_ENOMEM;
+  return rc >= 0 || failed ? HD_EINVAL : HD_ENOMEM;
 }

@@ -1,0 +1,309 @@
+/*
+ * cmd_bifurcation.c - `humpdyn bifurcation`: a one-parameter sweep (SPEC §4). For every
+ * point, the Poincare samples of the recorded periods, `value,k,x_s,v_s,x_u,v_u`, value in
+ * the swept parameter's user unit (km/h, mm, percent, SI for the vehicle keys) exactly as
+ * the sweep computed it from --from/--to; follow mode with --direction both adds a
+ * `direction` column (up, down), --compare a `config` column (0 the base run, 1.. the
+ * --compare specs in order). A point that diverged has no rows (a warning counts them).
+ *
+ * --summary FILE: one row per point, `value,motion,period,lyapunov,psp_mean,vs_rms`
+ * (lyapunov 1/s, psp_mean m, vs_rms m/s^2; + direction, config as above). The motion is
+ * classified (hd_classify_run, in the sweep's worker threads) from the point's final
+ * state, recording max(--record, 200) further periods; empty fields where there is no
+ * value (a diverged point).
+ *
+ * Figure: the x_s samples against the swept value, as dots; with --compare one colour per
+ * configuration, with a legend.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "humpdyn/figure.h"
+#include "sweep_run.h"
+
+/* Samples kept for the figure over the whole run (it draws one dot per pixel anyway). */
+#define BIF_PLOT_CAP 2000000L
+/* Periods the --summary classification records at least (the 0-1 test wants >= 200). */
+#define BIF_SUMMARY_RECORD 200L
+
+typedef struct plot_data {
+  double *x, *y;
+  size_t n, cap;
+} plot_data;
+
+typedef struct bif_state {
+  cli_sweep_cmd *c;
+  int k;          /* configuration being run */
+  int both;       /* direction column */
+  int compare;    /* config column */
+  hd_outfile sum; /* --summary */
+  int sum_open;
+  long rows, points, diverged, undecided;
+  double first_diverged;
+  long kmax, pstride, pcount; /* figure: samples per point, every pstride-th point */
+  plot_data plot[1 + HD_SETTINGS_MAX_COMPARE];
+  int plot_failed;
+} bif_state;
+
+static int plot_push(plot_data *p, double x, double y) {
+  if (p->n == p->cap) {
+    size_t cap = p->cap ? 2 * p->cap : 4096;
+    double *nx = realloc(p->x, cap * sizeof *nx);
+    if (!nx)
+      return -1;
+    p->x = nx;
+    double *ny = realloc(p->y, cap * sizeof *ny);
+    if (!ny)
+      return -1;
+    p->y = ny;
+    p->cap = cap;
+  }
+  p->x[p->n] = x;
+  p->y[p->n] = y;
+  p->n++;
+  return 0;
+}
+
+static void tail_fields(bif_state *st, cli_csv *csv, const hd_point_result *p) {
+  if (st->both)
+    cli_csv_text(csv, p->direction == HD_DIR_DOWN ? "down" : "up");
+  if (st->compare)
+    cli_csv_long(csv, st->k);
+}
+
+static int summary_row(bif_state *st, const hd_point_result *p) {
+  cli_csv csv;
+  int ok = p->status == HD_OK;
+  cli_csv_begin(&csv, st->sum.fp);
+  cli_csv_value(&csv, p->value);
+  cli_csv_text(&csv, ok ? p->summary.motion : "diverged");
+  cli_csv_long(&csv, ok ? p->summary.period : 0);
+  cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
+  cli_csv_num(&csv, ok ? p->psp_mean : NAN);
+  cli_csv_num(&csv, ok ? p->comfort.a_rms : NAN);
+  tail_fields(st, &csv, p);
+  return cli_csv_end(&csv);
+}
+
+static int on_point(void *ctx, const hd_point_result *p) {
+  bif_state *st = ctx;
+  cli_run *r = &st->c->r;
+  long idx = st->pcount++;
+  st->points++;
+  if (p->status != HD_OK) {
+    if (st->diverged++ == 0)
+      st->first_diverged = p->value;
+  } else {
+    if (cli_summary_undecided(&p->summary))
+      st->undecided++;
+    for (long k = 0; k < p->nsec; k++) {
+      const double *x = p->poincare + 4 * k;
+      cli_csv csv;
+      cli_csv_begin(&csv, r->out.fp);
+      cli_csv_value(&csv, p->value);
+      cli_csv_long(&csv, k);
+      for (int j = 0; j < 4; j++)
+        cli_csv_num(&csv, x[j]);
+      tail_fields(st, &csv, p);
+      if (cli_csv_end(&csv) != 0)
+        return cli_write_failed(r, "--out", r->set.out_path);
+      st->rows++;
+      if (r->set.plot_path && !st->plot_failed && idx % st->pstride == 0 && k < st->kmax &&
+          plot_push(&st->plot[st->k], p->value, x[0]) != 0)
+        st->plot_failed = 1;
+    }
+  }
+  if (st->sum_open && summary_row(st, p) != 0)
+    return cli_write_failed(r, "--summary", r->set.summary_path);
+  return 0;
+}
+
+static int add_results(hd_summary *j, void *ctx) {
+  const bif_state *st = ctx;
+  const cli_sweep_cmd *c = st->c;
+  char key[32];
+  int rc = hd_summary_result_text(j, "param", c->info->name);
+  if (rc == HD_OK)
+    rc = hd_summary_result_text(j, "value_unit", c->info->user_unit);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "points", st->points);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "rows", st->rows);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  for (int k = 1; rc == HD_OK && k < c->nconfig; k++) {
+    snprintf(key, sizeof key, "config_%d", k);
+    rc = hd_summary_result_text(j, key, c->cfg[k].compare);
+  }
+  return rc;
+}
+
+static int draw(bif_state *st) {
+  cli_sweep_cmd *c = st->c;
+  cli_run *r = &c->r;
+  char sub[512], title[160], err[1024];
+  hd_fig_opts o;
+  hd_fig_series s[1 + HD_SETTINGS_MAX_COMPARE];
+  size_t ns = 0;
+  int rc;
+  if (st->plot_failed) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  hd_fig_opts_default(&o);
+  snprintf(title, sizeof title, "humpdyn bifurcation: Poincar\xc3\xa9 samples against %s",
+           c->info->name);
+  o.title = title;
+  o.subtitle = cli_sweep_describe(c, 0, sub, sizeof sub);
+  o.xlabel = c->info->label;
+  o.ylabel = "x#ds#u (mm)";
+  for (int k = 0; k < c->nconfig; k++) {
+    plot_data *p = &st->plot[k];
+    for (size_t i = 0; i < p->n; i++)
+      p->y[i] *= 1e3;
+    if (!p->n)
+      continue;
+    memset(&s[ns], 0, sizeof s[ns]);
+    s[ns].name = c->nconfig > 1 ? c->cfg[k].label : NULL;
+    s[ns].x = p->x;
+    s[ns].y = p->y;
+    s[ns].n = p->n;
+    s[ns].style = HD_FIG_DOTS;
+    s[ns].color = k;
+    /* few parameter values: bigger dots, so that a sparse diagram still reads */
+    s[ns].size =
+        st->points / c->nconfig <= 100 ? 2.0 : (st->points / c->nconfig <= 400 ? 1.4 : 1.0);
+    ns++;
+  }
+  if (ns == 0) {
+    cli_error("--plot %s: nothing to draw (every point diverged)", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  rc = hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err);
+  if (rc != HD_OK) {
+    cli_error("%s", err);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+static int run_all(bif_state *st, cli_sweeper *sp) {
+  cli_sweep_cmd *c = st->c;
+  int summary = c->r.set.summary_path != NULL, rc = CLI_CONTINUE;
+  for (int k = 0; k < c->nconfig && rc == CLI_CONTINUE; k++) {
+    cli_classify_hook hook;
+    hd_sweep *sw = cli_sweep_make(c, k, summary, summary, 0.0);
+    if (!sw)
+      return CLI_EXIT_FAIL;
+    if (summary) {
+      cli_classify_hook_init(&hook, &c->cfg[k], 1, BIF_SUMMARY_RECORD);
+      cli_classify_hook_install(&hook, sw);
+    }
+    st->k = k;
+    rc = cli_sweep_execute(sp, sw, on_point, st);
+    hd_sweep_free(sw);
+  }
+  return rc;
+}
+
+static int open_summary(bif_state *st) {
+  static const char *const base[] = {"value",    "motion", "period",    "lyapunov",
+                                     "psp_mean", "vs_rms", "direction", "config"};
+  cli_run *r = &st->c->r;
+  const char *cols[8];
+  size_t n = 0;
+  if (!r->set.summary_path)
+    return CLI_CONTINUE;
+  for (size_t i = 0; i < 6; i++)
+    cols[n++] = base[i];
+  if (st->both)
+    cols[n++] = base[6];
+  if (st->compare)
+    cols[n++] = base[7];
+  if (hd_outfile_open(&st->sum, r->set.summary_path, "--summary", r->err, sizeof r->err) != HD_OK) {
+    cli_error("%s", r->err);
+    return CLI_EXIT_FAIL;
+  }
+  st->sum_open = 1;
+  if (hd_csv_header(st->sum.fp, cols, n) != HD_OK)
+    return cli_write_failed(r, "--summary", r->set.summary_path);
+  return CLI_CONTINUE;
+}
+
+int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
+  static const char *const base_cols[] = {"value", "k",   "x_s",       "v_s",
+                                          "x_u",   "v_u", "direction", "config"};
+  cli_sweep_cmd *c = calloc(1, sizeof *c);
+  bif_state st;
+  cli_sweeper sp;
+  const char *cols[8];
+  size_t ncols = 0;
+  int rc;
+  if (!c) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  memset(&st, 0, sizeof st);
+  st.c = c;
+  rc = cli_sweep_setup(c, cmd, argc, argv, CLI_SW_REQUIRED);
+  if (rc == CLI_CONTINUE) {
+    const hd_settings *s = &c->r.set;
+    long per =
+        s->sweep.points *
+        (s->sweep.mode == HD_SWEEP_USER_FOLLOW && s->sweep.direction == HD_SWEEP_USER_BOTH ? 2 : 1);
+    long total = per * c->nconfig;
+    st.both = per == 2 * s->sweep.points;
+    st.compare = c->nconfig > 1;
+    st.pstride = total > BIF_PLOT_CAP ? total / BIF_PLOT_CAP + 1 : 1;
+    st.kmax = BIF_PLOT_CAP / (total / st.pstride + 1);
+    if (st.kmax < 1)
+      st.kmax = 1;
+    for (size_t i = 0; i < 6; i++)
+      cols[ncols++] = base_cols[i];
+    if (st.both)
+      cols[ncols++] = base_cols[6];
+    if (st.compare)
+      cols[ncols++] = base_cols[7];
+    rc = cli_open_out(&c->r, cols, ncols);
+    if (rc == CLI_CONTINUE)
+      rc = open_summary(&st);
+    if (rc == CLI_CONTINUE) {
+      cli_sweeper_start(&sp, &c->r, total);
+      rc = run_all(&st, &sp);
+      cli_sweeper_finish(&sp);
+    }
+  }
+  if (rc == CLI_CONTINUE && st.diverged)
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points diverged (the first at %s = %.6g %s): they "
+            "have no rows%s\n",
+            st.diverged, st.points, c->info->name, st.first_diverged, c->info->user_unit,
+            st.sum_open ? " (motion diverged in --summary)" : "");
+  if (rc == CLI_CONTINUE && st.undecided)
+    fprintf(stderr,
+            "humpdyn: warning: the classification of %ld points hit a solver error: "
+            "motion unsettled in --summary\n",
+            st.undecided);
+  if (rc == CLI_CONTINUE && c->r.set.plot_path)
+    rc = draw(&st);
+  if (rc == CLI_CONTINUE && st.sum_open) {
+    st.sum_open = 0;
+    if (hd_outfile_commit(&st.sum, "--summary", c->r.err, sizeof c->r.err) != HD_OK) {
+      cli_error("%s", c->r.err);
+      rc = CLI_EXIT_FAIL;
+    }
+  }
+  if (rc == CLI_CONTINUE)
+    rc = cli_finish(&c->r, NULL, add_results, &st, NULL);
+  if (st.sum_open)
+    hd_outfile_abort(&st.sum);
+  for (int k = 0; k <= HD_SETTINGS_MAX_COMPARE; k++) {
+    free(st.plot[k].x);
+    free(st.plot[k].y);
+  }
+  cli_sweep_cleanup(c);
+  free(c);
+  return rc;
+}

@@ -1,0 +1,92 @@
+/*
+ * design_out.c - CSV rows, ranking and feasibility maps of hump design candidates.
+ */
+#include "design_out.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "humpdyn/figure.h"
+
+void design_csv_header(FILE *fp) {
+  fputs("width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,n_quasiperiodic,"
+        "n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,control,objective,"
+        "lambda_max\n",
+        fp);
+}
+
+static void field(FILE *fp, double v) {
+  if (isfinite(v)) fprintf(fp, ",%.17g", v);
+  else fputc(',', fp);
+}
+
+void design_csv_row(FILE *fp, const hd_design_candidate *c) {
+  fprintf(fp, "%.17g,%.17g,%.17g,%.17g,%d,%d,%d,%d,%d,%d,%d", c->width_mm, c->duty_pct, c->gap_mm,
+          c->height_mm, c->feasible, c->n_periodic, c->n_chaotic, c->n_quasi, c->n_unsettled,
+          c->n_diverged, c->max_period);
+  field(fp, c->aw_worst);
+  field(fp, c->arms_inside);
+  field(fp, c->arms_above);
+  field(fp, c->control);
+  field(fp, c->objective);
+  field(fp, c->lambda_max);
+  fputc('\n', fp);
+}
+
+int design_rank_cmp(const void *x, const void *y) {
+  const hd_design_candidate *a = x, *b = y;
+  if (a->feasible != b->feasible) return b->feasible - a->feasible;
+  double oa = isfinite(a->objective) ? a->objective : -1.0;
+  double ob = isfinite(b->objective) ? b->objective : -1.0;
+  if (oa != ob) return oa < ob ? 1 : -1;
+  return (a->index > b->index) - (a->index < b->index);
+}
+
+int design_maps(const char *prefix, const char *const *exts, size_t next,
+                const hd_design_config *dc, const hd_design_candidate *c, char *err,
+                size_t errlen) {
+  long ns = dc->s_points, nd = dc->duty_points, nh = dc->h_points;
+  double *xs = malloc((size_t)ns * sizeof *xs), *ys = malloc((size_t)nd * sizeof *ys);
+  double *z = malloc((size_t)(ns * nd) * sizeof *z);
+  int rc = 0;
+  if (!xs || !ys || !z) {
+    snprintf(err, errlen, "design: out of memory");
+    rc = -1;
+  }
+  for (long ih = 0; ih < nh && rc == 0; ++ih) {
+    double hmm = 0.0;
+    for (long j = 0; j < nd; ++j)
+      for (long i = 0; i < ns; ++i) {
+        const hd_design_candidate *k = &c[ih * ns * nd + j * ns + i];
+        xs[i] = k->width_mm;
+        ys[j] = k->duty_pct;
+        z[j * ns + i] = k->feasible ? k->objective : NAN;
+        hmm = k->height_mm;
+      }
+    for (size_t fmt = 0; fmt < next && rc == 0; ++fmt) {
+      char path[1024], title[160];
+      snprintf(path, sizeof path, "%s_H%g.%s", prefix, hmm, exts[fmt]);
+      snprintf(title, sizeof title, "Hump designs at H = %g mm: feasible (S, phi), white: chaos "
+                                    "or undecided in %g-%g km/h",
+               hmm, dc->v_lo, dc->v_hi);
+      char sub[200];
+      snprintf(sub, sizeof sub, "colour: objective = (a_rms at %g km/h / mean a_rms inside) / "
+                                "worst a_w inside",
+               dc->v_above);
+      hd_fig_opts fo;
+      hd_fig_opts_default(&fo);
+      fo.title = title;
+      fo.subtitle = sub;
+      fo.xlabel = "hump width S (mm)";
+      fo.ylabel = "duty cycle phi (%)";
+      if (hd_fig_map_values(path, &fo, xs, (size_t)ns, ys, (size_t)nd, z,
+                            "objective (s#u2#d/m)", err, errlen) != 0)
+        rc = -1;
+    }
+  }
+  free(xs);
+  free(ys);
+  free(z);
+  return rc;
+}

@@ -1,0 +1,1241 @@
+/*
+ * paper.c - `humpdyn paper`: every figure of the source paper from its parameters, the
+ * motion classified at every point from numbers (period, lambda1, 0-1 test), the paper's
+ * claims judged one by one, and report.md / report.html.
+ *
+ * Stages: Fig. 3 (bifurcation 40-70 km/h), Figs. 4-6 (phase plane, Poincare map, PSP at
+ * 50.60, 58.60, 66.98 km/h), Fig. 7 (S = 650 mm, 50-80 km/h), Fig. 8 (duty 42.4 %, both
+ * readings of SPEC §2), Fig. 9 (PSP bifurcation of the configurations overlaid),
+ * Fig. 10 (vibration strength overlaid), the `ignore` road-rate treatment, what a short
+ * transient or a loose tolerance would show, and (optionally) the design search.
+ * Every verdict is computed from the results with the rule printed beside it; nothing
+ * is tuned to agree with the paper.
+ */
+#include "paper.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "humpdyn/chaos.h"
+#include "humpdyn/design.h"
+#include "humpdyn/figure.h"
+#include "humpdyn/io.h"
+#include "humpdyn/report.h"
+#include "design_out.h"
+
+/* ---- small utilities ----------------------------------------------------------------- */
+
+typedef struct paper {
+  const paper_opts *o;
+  hd_report *rep;
+  hd_run_spec spec;
+  hd_classify_opts copts; /* classification of sweep points (from their final state) */
+  char *err;
+  size_t errlen;
+  double t0;
+  int stage, nstages;
+} paper;
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void stage(paper *p, const char *fmt, ...) {
+  if (p->o->quiet) return;
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "humpdyn paper: [%d/%d %5.1f s] ", ++p->stage, p->nstages, now() - p->t0);
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+}
+
+static int fail(paper *p, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(p->err, p->errlen, fmt, ap);
+  va_end(ap);
+  return 1;
+}
+
+static char *path_in(const paper *p, const char *name, char *buf, size_t len) {
+  snprintf(buf, len, "%s/%s", p->o->out_dir, name);
+  return buf;
+}
+
+/* "%.6g" or "-" for a non-finite value */
+static const char *num(char *buf, size_t len, const char *fmt, double v) {
+  if (!isfinite(v)) snprintf(buf, len, "-");
+  else snprintf(buf, len, fmt, v);
+  return buf;
+}
+
+/* ---- one sweep's data ------------------------------------------------------------------ */
+
+typedef struct sweep_data {
+  const char *name;      /* file stem, e.g. "fig03" */
+  const char *label;     /* legend / report label */
+  hd_road_params rp;
+  long n;                /* points */
+  double *v;             /* km/h */
+  double *pv, *px;       /* Poincare pairs (value, x_s) */
+  size_t npx;
+  double *qv, *qpsp;     /* PSP pairs (value, PSP_k) */
+  size_t npsp;
+  double *psp_mean, *psp_spread, *xs_spread, *arms, *aw, *lyap, *k01;
+  const char **motion;
+  int *period, *status;
+  hd_outfile csv;
+  long record;
+} sweep_data;
+
+static void sweep_data_free(sweep_data *d) {
+  free(d->v);
+  free(d->pv);
+  free(d->px);
+  free(d->qv);
+  free(d->qpsp);
+  free(d->psp_mean);
+  free(d->psp_spread);
+  free(d->xs_spread);
+  free(d->arms);
+  free(d->aw);
+  free(d->lyap);
+  free(d->k01);
+  free(d->motion);
+  free(d->period);
+  free(d->status);
+  memset(d, 0, sizeof *d);
+}
+
+static int sweep_data_alloc(sweep_data *d, long n, long record) {
+  size_t N = (size_t)n, R = (size_t)record;
+  d->n = n;
+  d->record = record;
+  d->v = calloc(N, sizeof *d->v);
+  d->pv = calloc(N * R, sizeof *d->pv);
+  d->px = calloc(N * R, sizeof *d->px);
+  d->qv = calloc(N * R, sizeof *d->qv);
+  d->qpsp = calloc(N * R, sizeof *d->qpsp);
+  d->psp_mean = calloc(N, sizeof(double));
+  d->psp_spread = calloc(N, sizeof(double));
+  d->xs_spread = calloc(N, sizeof(double));
+  d->arms = calloc(N, sizeof(double));
+  d->aw = calloc(N, sizeof(double));
+  d->lyap = calloc(N, sizeof(double));
+  d->k01 = calloc(N, sizeof(double));
+  d->motion = calloc(N, sizeof *d->motion);
+  d->period = calloc(N, sizeof(int));
+  d->status = calloc(N, sizeof(int));
+  return d->v && d->pv && d->px && d->qv && d->qpsp && d->psp_mean && d->psp_spread &&
+                 d->xs_spread && d->arms && d->aw && d->lyap && d->k01 && d->motion &&
+                 d->period && d->status
+             ? 0
+             : -1;
+}
+
+static int on_point(void *ctx, const hd_point_result *r) {
+  sweep_data *d = ctx;
+  long i = r->index;
+  d->v[i] = r->value;
+  d->status[i] = r->status;
+  d->motion[i] = r->summary.motion;
+  d->period[i] = r->summary.period;
+  d->lyap[i] = r->summary.lyapunov;
+  d->k01[i] = r->summary.k01;
+  d->psp_mean[i] = r->psp_mean;
+  d->arms[i] = r->comfort.a_rms;
+  d->aw[i] = r->comfort.a_w;
+  double lo = INFINITY, hi = -INFINITY, plo = INFINITY, phi = -INFINITY;
+  for (long k = 0; k < r->nsec; ++k) {
+    double xs = r->poincare[4 * k];
+    d->pv[d->npx] = r->value;
+    d->px[d->npx++] = xs;
+    lo = fmin(lo, xs);
+    hi = fmax(hi, xs);
+    double row[6] = {r->value, (double)k, xs, r->poincare[4 * k + 1], r->poincare[4 * k + 2],
+                     r->poincare[4 * k + 3]};
+    if (hd_csv_row(d->csv.fp, row, 6) != HD_OK) return -1;
+  }
+  for (long k = 0; k < r->npsp; ++k) {
+    d->qv[d->npsp] = r->value;
+    d->qpsp[d->npsp++] = r->psp[k];
+    plo = fmin(plo, r->psp[k]);
+    phi = fmax(phi, r->psp[k]);
+  }
+  d->xs_spread[i] = r->nsec ? hi - lo : NAN;
+  d->psp_spread[i] = r->npsp ? phi - plo : NAN;
+  return 0;
+}
+
+/* Run a speed sweep with classification; write <name>.csv and <name>_summary.csv. */
+static int run_sweep(paper *p, sweep_data *d, const char *name, const char *label,
+                     const hd_road_params *rp, double from, double to, long points,
+                     const hd_run_spec *spec, const hd_solver_config *sc, int classify) {
+  char path[1024], fn[256];
+  memset(d, 0, sizeof *d);
+  d->name = name;
+  d->label = label;
+  d->rp = *rp;
+  if (sweep_data_alloc(d, points, spec->record)) return fail(p, "paper: out of memory");
+  hd_sweep_config cfg;
+  hd_sweep_config_default(&cfg);
+  cfg.param = HD_PARAM_SPEED;
+  cfg.unit_div = hd_param_info_get(HD_PARAM_SPEED)->user_div;
+  cfg.from = from;
+  cfg.to = to;
+  cfg.points = points;
+  cfg.threads = p->o->threads;
+  hd_sweep *sw = hd_sweep_alloc(&cfg, &p->o->vp, rp, sc, spec, p->err, p->errlen);
+  if (!sw) return 1;
+  hd_classify_hook_ctx hctx;
+  hd_sweep_hook hook;
+  if (classify) {
+    hd_classify_hook_init(&hook, &hctx, sc, &p->copts, 0);
+    hd_sweep_set_hook(sw, &hook);
+  }
+  snprintf(fn, sizeof fn, "%s.csv", name);
+  if (hd_outfile_open(&d->csv, path_in(p, fn, path, sizeof path), "paper", p->err,
+                      p->errlen) != HD_OK) {
+    hd_sweep_free(sw);
+    return 1;
+  }
+  static const char *const cols[] = {"value", "k", "x_s", "v_s", "x_u", "v_u"};
+  hd_csv_header(d->csv.fp, cols, 6);
+  hd_sweep_sinks sinks = {d, on_point, NULL};
+  int rc = hd_sweep_run(sw, &sinks, NULL);
+  hd_sweep_free(sw);
+  if (rc != HD_OK) {
+    hd_outfile_abort(&d->csv);
+    return fail(p, "paper: sweep %s failed: %s", name, hd_strerror(rc));
+  }
+  if (hd_outfile_commit(&d->csv, "paper", p->err, p->errlen) != HD_OK) return 1;
+
+  /* summary: value,motion,period,lyapunov,psp_mean,vs_rms (empty field: not known) */
+  hd_outfile s;
+  snprintf(fn, sizeof fn, "%s_summary.csv", name);
+  if (hd_outfile_open(&s, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
+    return 1;
+  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread\n");
+  for (long i = 0; i < d->n; ++i) {
+    char a[32], b[32], c[32], e[32], f[32];
+    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s\n", d->v[i], d->motion[i] ? d->motion[i] : "",
+            d->period[i], isfinite(d->lyap[i]) ? (snprintf(a, 32, "%.17g", d->lyap[i]), a) : "",
+            isfinite(d->psp_mean[i]) ? (snprintf(b, 32, "%.17g", d->psp_mean[i]), b) : "",
+            isfinite(d->arms[i]) ? (snprintf(c, 32, "%.17g", d->arms[i]), c) : "",
+            isfinite(d->k01[i]) ? (snprintf(e, 32, "%.17g", d->k01[i]), e) : "",
+            isfinite(d->xs_spread[i]) ? (snprintf(f, 32, "%.17g", d->xs_spread[i]), f) : "");
+  }
+  return hd_outfile_commit(&s, "paper", p->err, p->errlen) == HD_OK ? 0 : 1;
+}
+
+/* ---- figures ------------------------------------------------------------------------ */
+
+static int both_formats(paper *p, const char *stem,
+                        int (*draw)(paper *, const char *, void *), void *ctx) {
+  char path[1024], fn[256];
+  snprintf(fn, sizeof fn, "%s.png", stem);
+  if (draw(p, path_in(p, fn, path, sizeof path), ctx)) return 1;
+  snprintf(fn, sizeof fn, "%s.svg", stem);
+  return draw(p, path_in(p, fn, path, sizeof path), ctx);
+}
+
+typedef struct bif_fig {
+  const sweep_data *d;
+  const char *title;
+} bif_fig;
+
+static void fig_opts(const paper *p, hd_fig_opts *fo, const char *title, const hd_road_params *rp,
+                     char *sub, size_t sublen) {
+  hd_fig_opts_default(fo);
+  fo->title = title;
+  fo->subtitle = hd_fig_describe(sub, sublen, rp, 0, &p->o->sc, &p->spec);
+}
+
+static int draw_bif(paper *p, const char *path, void *vctx) {
+  bif_fig *b = vctx;
+  hd_fig_opts fo;
+  char sub[512];
+  fig_opts(p, &fo, b->title, &b->d->rp, sub, sizeof sub);
+  fo.xlabel = "speed V (km/h)";
+  return hd_fig_bifurcation(path, &fo, b->d->pv, b->d->px, b->d->npx, 0, p->err, p->errlen) !=
+         HD_OK;
+}
+
+/* ---- regions --------------------------------------------------------------------------- */
+
+typedef struct region {
+  double from, to;
+  const char *motion;
+  int period;
+} region;
+
+static int same_class(const char *m1, int p1, const char *m2, int p2) {
+  return m1 && m2 && strcmp(m1, m2) == 0 && p1 == p2;
+}
+
+/* Classify one speed like a sweep point: a 1-point sweep with the hook. */
+typedef struct one_point {
+  const char *motion;
+  int period;
+} one_point;
+
+static int on_one(void *ctx, const hd_point_result *r) {
+  one_point *o = ctx;
+  o->motion = r->status == HD_OK ? r->summary.motion : "diverged";
+  o->period = r->summary.period;
+  return 0;
+}
+
+static int classify_speed(paper *p, const hd_road_params *rp, double kmh, one_point *out) {
+  hd_sweep_config cfg;
+  hd_sweep_config_default(&cfg);
+  cfg.param = HD_PARAM_SPEED;
+  cfg.unit_div = hd_param_info_get(HD_PARAM_SPEED)->user_div;
+  cfg.from = cfg.to = kmh;
+  cfg.points = 1;
+  cfg.psp = 0;
+  cfg.comfort = 0;
+  cfg.threads = 1;
+  hd_sweep *sw = hd_sweep_alloc(&cfg, &p->o->vp, rp, &p->o->sc, &p->spec, p->err, p->errlen);
+  if (!sw) return 1;
+  hd_classify_hook_ctx hctx;
+  hd_sweep_hook hook;
+  hd_classify_hook_init(&hook, &hctx, &p->o->sc, &p->copts, 0);
+  hd_sweep_set_hook(sw, &hook);
+  hd_sweep_sinks sinks = {out, on_one, NULL};
+  int rc = hd_sweep_run(sw, &sinks, NULL);
+  hd_sweep_free(sw);
+  return rc != HD_OK ? fail(p, "paper: classification at %g km/h failed", kmh) : 0;
+}
+
+/* Merge the sweep into maximal intervals of one (motion, period); each boundary between
+ * two differing neighbours is located by bisection to p->o->resolution. */
+static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, int max) {
+  int n = 0;
+  for (long i = 0; i < d->n; ++i) {
+    const char *m = d->motion[i] ? d->motion[i] : "unknown";
+    if (n > 0 && same_class(out[n - 1].motion, out[n - 1].period, m, d->period[i])) {
+      out[n - 1].to = d->v[i];
+      continue;
+    }
+    if (n == max) break;
+    double start = d->v[i];
+    if (n > 0) {
+      /* bisection between d->v[i-1] (class of region n-1) and d->v[i] */
+      double a = d->v[i - 1], b = d->v[i];
+      while (b - a > p->o->resolution) {
+        double mid = 0.5 * (a + b);
+        one_point op;
+        if (classify_speed(p, &d->rp, mid, &op)) return 1;
+        if (same_class(op.motion, op.period, out[n - 1].motion, out[n - 1].period)) a = mid;
+        else b = mid;
+      }
+      out[n - 1].to = a;
+      start = b;
+    }
+    out[n].from = start;
+    out[n].to = d->v[i];
+    out[n].motion = m;
+    out[n].period = d->period[i];
+    ++n;
+  }
+  *nout = n;
+  return 0;
+}
+
+static void region_text(const region *r, int n, char *buf, size_t len) {
+  size_t used = 0;
+  buf[0] = 0;
+  for (int i = 0; i < n && used + 80 < len; ++i) {
+    char cls[48];
+    if (strcmp(r[i].motion, "periodic") == 0) snprintf(cls, sizeof cls, "period-%d", r[i].period);
+    else snprintf(cls, sizeof cls, "%s", r[i].motion);
+    used += (size_t)snprintf(buf + used, len - used, "%s%.2f-%.2f km/h %s", i ? "; " : "",
+                             r[i].from, r[i].to, cls);
+  }
+}
+
+/* counts of motion classes among points with v in [lo, hi] */
+typedef struct counts {
+  int total, periodic, chaotic, quasi, unsettled, diverged, other, p1, maxper;
+} counts;
+
+static counts count_in(const sweep_data *d, double lo, double hi) {
+  counts c;
+  memset(&c, 0, sizeof c);
+  for (long i = 0; i < d->n; ++i) {
+    if (d->v[i] < lo - 1e-9 || d->v[i] > hi + 1e-9) continue;
+    const char *m = d->motion[i] ? d->motion[i] : "unknown";
+    c.total++;
+    if (d->status[i] != HD_OK || strcmp(m, "diverged") == 0) c.diverged++;
+    else if (strcmp(m, "periodic") == 0) {
+      c.periodic++;
+      if (d->period[i] == 1) c.p1++;
+      if (d->period[i] > c.maxper) c.maxper = d->period[i];
+    } else if (strcmp(m, "chaotic") == 0) c.chaotic++;
+    else if (strcmp(m, "quasiperiodic") == 0) c.quasi++;
+    else if (strcmp(m, "unsettled") == 0) c.unsettled++;
+    else c.other++;
+  }
+  return c;
+}
+
+static void counts_text(const counts *c, char *buf, size_t len) {
+  snprintf(buf, len,
+           "%d points: %d periodic (%d period-1, longest period %d), %d chaotic, %d "
+           "quasi-periodic, %d unsettled, %d diverged",
+           c->total, c->periodic, c->p1, c->maxper, c->chaotic, c->quasi, c->unsettled,
+           c->diverged);
+}
+
+static double mean_in(const sweep_data *d, const double *a, double lo, double hi) {
+  double s = 0.0;
+  long n = 0;
+  for (long i = 0; i < d->n; ++i)
+    if (d->v[i] >= lo - 1e-9 && d->v[i] <= hi + 1e-9 && isfinite(a[i])) s += a[i], ++n;
+  return n ? s / (double)n : NAN;
+}
+
+static double value_at(const sweep_data *d, const double *a, double v) {
+  long best = 0;
+  for (long i = 1; i < d->n; ++i)
+    if (fabs(d->v[i] - v) < fabs(d->v[best] - v)) best = i;
+  return a[best];
+}
+
+/* ---- claims ------------------------------------------------------------------------ */
+
+typedef struct claim {
+  const char *id, *paper, *verdict;
+  char computed[4096];
+} claim;
+
+static const char *V_YES = "confirmed";
+static const char *V_NO = "not confirmed";
+static const char *V_DEP = "depends on a choice the paper does not state";
+
+/* ---- the speeds of Figs. 4-6 ----------------------------------------------------------- */
+
+typedef struct speed_run {
+  double kmh;
+  double *grid; /* record window, rows of 4 */
+  size_t ngrid, capgrid;
+  double sec[4 * 4096];
+  long nsec;
+  double psp[4096];
+  long npsp;
+} speed_run;
+
+static int sr_grid(void *ctx, double t, const double x[4], double xr, double a) {
+  speed_run *s = ctx;
+  (void)t;
+  (void)xr;
+  (void)a;
+  if (s->ngrid < s->capgrid) memcpy(s->grid + 4 * s->ngrid++, x, 4 * sizeof *x);
+  return 0;
+}
+static int sr_sec(void *ctx, long k, double t, const double x[4]) {
+  speed_run *s = ctx;
+  (void)t;
+  if (k < 4096) memcpy(s->sec + 4 * k, x, 4 * sizeof *x), s->nsec = k + 1;
+  return 0;
+}
+static int sr_psp(void *ctx, long k, double t0, double lo, double hi) {
+  speed_run *s = ctx;
+  (void)t0;
+  if (k < 4096) s->psp[k] = hi - lo, s->npsp = k + 1;
+  return 0;
+}
+
+typedef struct speed_verdict {
+  hd_classify_result res[2]; /* [impulse, ignore] */
+} speed_verdict;
+
+static const char *motion_text(const hd_classify_result *r, char *buf, size_t len) {
+  if (r->motion == HD_MOTION_PERIODIC)
+    snprintf(buf, len, "period-%d", r->period);
+  else
+    snprintf(buf, len, "%s", hd_motion_name(r->motion));
+  return buf;
+}
+
+static int draw_speed_figs(paper *p, speed_run *s, const char *stem, int fignum) {
+  char path[1024], fn[256], sub[512], title[256];
+  hd_road_params rp = p->o->rp;
+  rp.speed = s->kmh / 3.6;
+  for (int fmt = 0; fmt < 2; ++fmt) {
+    const char *ext = fmt ? "svg" : "png";
+    hd_fig_opts fo;
+    hd_fig_opts_default(&fo);
+    fo.subtitle = hd_fig_describe(sub, sizeof sub, &rp, 1, &p->o->sc, &p->spec);
+    snprintf(title, sizeof title, "Fig. %d(a): phase plane at V = %.2f km/h", fignum, s->kmh);
+    fo.title = title;
+    snprintf(fn, sizeof fn, "%s_phase.%s", stem, ext);
+    if (hd_fig_phase(path_in(p, fn, path, sizeof path), &fo, s->grid, s->ngrid, 1, p->err,
+                     p->errlen))
+      return 1;
+    snprintf(title, sizeof title, "Fig. %d(b): Poincare map at V = %.2f km/h", fignum, s->kmh);
+    snprintf(fn, sizeof fn, "%s_poincare.%s", stem, ext);
+    if (hd_fig_poincare(path_in(p, fn, path, sizeof path), &fo, s->sec, (size_t)s->nsec, p->err,
+                        p->errlen))
+      return 1;
+    snprintf(title, sizeof title, "Fig. %d(c): PSP diagram at V = %.2f km/h", fignum, s->kmh);
+    snprintf(fn, sizeof fn, "%s_psp.%s", stem, ext);
+    if (hd_fig_psp(path_in(p, fn, path, sizeof path), &fo, s->psp, (size_t)s->npsp, p->err,
+                   p->errlen))
+      return 1;
+  }
+  return 0;
+}
+
+static int write_speed_csv(paper *p, const speed_run *s, const char *stem) {
+  char path[1024], fn[256];
+  hd_outfile f;
+  snprintf(fn, sizeof fn, "%s_poincare.csv", stem);
+  if (hd_outfile_open(&f, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
+    return 1;
+  static const char *const cols[] = {"k", "x_s", "v_s", "x_u", "v_u", "psp"};
+  hd_csv_header(f.fp, cols, 6);
+  for (long k = 0; k < s->nsec; ++k) {
+    double row[6] = {(double)k, s->sec[4 * k], s->sec[4 * k + 1], s->sec[4 * k + 2],
+                     s->sec[4 * k + 3], k < s->npsp ? s->psp[k] : 0.0};
+    hd_csv_row(f.fp, row, 6);
+  }
+  if (hd_outfile_commit(&f, "paper", p->err, p->errlen)) return 1;
+  snprintf(fn, sizeof fn, "%s_phase.csv", stem);
+  if (hd_outfile_open(&f, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
+    return 1;
+  static const char *const pc[] = {"x_s", "v_s", "x_u", "v_u"};
+  hd_csv_header(f.fp, pc, 4);
+  for (size_t i = 0; i < s->ngrid; ++i) hd_csv_row(f.fp, s->grid + 4 * i, 4);
+  return hd_outfile_commit(&f, "paper", p->err, p->errlen) ? 1 : 0;
+}
+
+static int run_speed(paper *p, speed_run *s, speed_verdict *sv, const char *stem, int fignum) {
+  hd_model m;
+  hd_road_params rp = p->o->rp;
+  rp.speed = s->kmh / 3.6;
+  if (hd_model_init(&m, &p->o->vp, &rp, p->err, p->errlen)) return 1;
+  hd_solver_config sc = p->o->sc;
+  hd_model_solver_config(&m, &sc);
+  hd_solver *solver = hd_solver_alloc(&sc, 4, p->err, p->errlen);
+  if (!solver) return 1;
+  hd_run_spec spec = p->spec;
+  spec.samples_per_period = 200;
+  spec.psp = 1;
+  s->capgrid = (size_t)(spec.record * spec.samples_per_period + 1);
+  s->grid = malloc(4 * s->capgrid * sizeof *s->grid);
+  if (!s->grid) {
+    hd_solver_free(solver);
+    return fail(p, "paper: out of memory");
+  }
+  hd_sinks sk = {0};
+  sk.ctx = s;
+  sk.grid = sr_grid;
+  sk.section = sr_sec;
+  sk.psp = sr_psp;
+  double x0[4];
+  hd_model_initial_state(&m, x0);
+  hd_run_result res;
+  int rc = hd_trajectory_run(&m, solver, x0, &spec, &sk, &res);
+  hd_solver_free(solver);
+  if (rc != HD_OK) return fail(p, "paper: run at %.2f km/h: %s", s->kmh, hd_strerror(rc));
+  if (write_speed_csv(p, s, stem) || draw_speed_figs(p, s, stem, fignum)) return 1;
+  /* classification with the convergence check, from the paper's initial condition, for
+   * both road-rate treatments */
+  hd_classify_opts co;
+  hd_classify_opts_default(&co);
+  co.transient = p->o->transient;
+  for (int t = 0; t < 2; ++t) {
+    hd_road_params r2 = rp;
+    r2.xr_rate = t ? HD_XR_IGNORE : HD_XR_IMPULSE;
+    hd_model m2;
+    if (hd_model_init(&m2, &p->o->vp, &r2, p->err, p->errlen)) return 1;
+    hd_classify_model(&m2, &p->o->sc, &co, NULL, 1, &sv->res[t]);
+  }
+  return 0;
+}
+
+/* ---- overlays (Figs. 9, 10) -------------------------------------------------------------- */
+
+typedef struct overlay {
+  const sweep_data *d[4];
+  int n;
+  int vs; /* 0: PSP, 1: VS */
+} overlay;
+
+static int draw_overlay(paper *p, const char *path, void *vctx) {
+  overlay *ov = vctx;
+  hd_fig_series s[8];
+  double *scaled[4] = {0};
+  size_t ns = 0;
+  static const char *const psp_names[] = {"PSP_0 (paper: S = 500, S0 = 500 mm)",
+                                          "PSP_1 (S = 650 mm)", "PSP_2 (phi 42.4 %, S kept)",
+                                          "PSP_2' (phi 42.4 %, L kept)"};
+  static const char *const vs_names[] = {"VS_0 (paper: S = 500, S0 = 500 mm)", "VS_1 (S = 650 mm)",
+                                         "VS_2 (phi 42.4 %, S kept)",
+                                         "VS_2' (phi 42.4 %, L kept)"};
+  for (int i = 0; i < ov->n; ++i) {
+    const sweep_data *d = ov->d[i];
+    scaled[i] = malloc((size_t)d->n * sizeof(double));
+    if (!scaled[i]) break;
+    for (long j = 0; j < d->n; ++j)
+      scaled[i][j] = ov->vs ? d->arms[j] : 1e3 * d->psp_mean[j];
+    memset(&s[ns], 0, sizeof s[ns]);
+    s[ns].name = ov->vs ? vs_names[i] : psp_names[i];
+    s[ns].x = d->v;
+    s[ns].y = scaled[i];
+    s[ns].n = (size_t)d->n;
+    s[ns].style = HD_FIG_LINE;
+    s[ns].color = i;
+    s[ns].dashed = i == 3;
+    ++ns;
+  }
+  hd_fig_opts fo;
+  hd_fig_opts_default(&fo);
+  char sub[256];
+  snprintf(sub, sizeof sub, "H = %g mm; %s rtol %g, transient %ld, record %ld; legend: hump geometry",
+           p->o->rp.height * 1e3, hd_step_type_name(p->o->sc.method), p->o->sc.rtol,
+           p->spec.transient, p->spec.record);
+  fo.title = ov->vs ? "Fig. 10: vibration strength VS (RMS body acceleration) against speed"
+                    : "Fig. 9: PSP (mean over the recorded periods) against speed";
+  fo.subtitle = sub;
+  fo.xlabel = "speed V (km/h)";
+  fo.ylabel = ov->vs ? "VS = a_rms (m/s#u2#d)" : "PSP (mm)";
+  int rc = hd_fig_xy(path, &fo, s, ns, p->err, p->errlen);
+  for (int i = 0; i < 4; ++i) free(scaled[i]);
+  return rc != HD_OK;
+}
+
+/* ---- design ------------------------------------------------------------------------------ */
+
+typedef struct design_acc {
+  paper *p;
+  hd_outfile csv;
+  hd_design_candidate *c;
+  long n, cap;
+} design_acc;
+
+static int on_candidate(void *ctx, const hd_design_candidate *c, const hd_point_result *w) {
+  design_acc *a = ctx;
+  (void)w;
+  if (a->n < a->cap) a->c[a->n++] = *c;
+  design_csv_row(a->csv.fp, c);
+  if (!a->p->o->quiet && isatty(fileno(stderr)))
+    fprintf(stderr, "humpdyn paper:   design candidate %ld/%ld\r", a->n, a->cap);
+  return 0;
+}
+
+static int run_design(paper *p, hd_design_config *dc, design_acc *acc) {
+  char path[1024];
+  hd_design_config_default(dc);
+  dc->s_points = dc->duty_points = p->o->design_points;
+  dc->threads = p->o->threads;
+  acc->p = p;
+  acc->cap = hd_design_count(dc);
+  acc->c = calloc((size_t)acc->cap, sizeof *acc->c);
+  if (!acc->c) return fail(p, "paper: out of memory");
+  if (hd_outfile_open(&acc->csv, path_in(p, "design.csv", path, sizeof path), "paper", p->err,
+                      p->errlen))
+    return 1;
+  design_csv_header(acc->csv.fp);
+  int rc = hd_design_run(dc, &p->o->vp, &p->o->rp, &p->o->sc, &p->spec, &p->copts, on_candidate,
+                         acc, p->err, p->errlen);
+  if (!p->o->quiet && isatty(fileno(stderr))) fputc('\n', stderr);
+  if (rc != HD_OK) {
+    hd_outfile_abort(&acc->csv);
+    return 1;
+  }
+  if (hd_outfile_commit(&acc->csv, "paper", p->err, p->errlen)) return 1;
+  static const char *const exts[] = {"png", "svg"};
+  return design_maps(path_in(p, "design", path, sizeof path), exts, 2, dc, acc->c, p->err,
+                     p->errlen)
+             ? 1
+             : 0;
+}
+
+/* ---- the report ---------------------------------------------------------------------------- */
+
+static void add_claims_table(hd_report *r, const claim *c, int n) {
+  const char *h[] = {"claim", "the paper says", "humpdyn computes", "verdict"};
+  hd_report_table(r, 4, h);
+  for (int i = 0; i < n; ++i) {
+    const char *row[] = {c[i].id, c[i].paper, c[i].computed, c[i].verdict};
+    hd_report_row(r, row);
+  }
+}
+
+static void add_sweep_table(hd_report *r, const char *label, const region *rg, int nr) {
+  const char *h[] = {"from (km/h)", "to (km/h)", "motion", "period"};
+  hd_report_para(r, "%s", label);
+  hd_report_table(r, 4, h);
+  for (int i = 0; i < nr; ++i) {
+    char a[32], b[32], c[16];
+    snprintf(a, sizeof a, "%.2f", rg[i].from);
+    snprintf(b, sizeof b, "%.2f", rg[i].to);
+    snprintf(c, sizeof c, "%d", rg[i].period);
+    const char *row[] = {a, b, rg[i].motion, c};
+    hd_report_row(r, row);
+  }
+}
+
+/* ---- main flow --------------------------------------------------------------------------- */
+
+void paper_opts_default(paper_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->out_dir = "results/paper";
+  o->points = 301;
+  o->transient = 500;
+  o->record = 100;
+  o->resolution = 0.05;
+  o->design = 1;
+  o->design_points = 5;
+  hd_solver_config_default(&o->sc);
+  hd_vehicle_params_default(&o->vp);
+  hd_road_params_default(&o->rp);
+}
+
+static int mkdir_p(const char *dir) {
+  char buf[1024];
+  size_t n = strlen(dir);
+  if (n == 0 || n >= sizeof buf) return -1;
+  memcpy(buf, dir, n + 1);
+  for (size_t i = 1; i <= n; ++i) {
+    if (buf[i] == '/' || buf[i] == 0) {
+      char c = buf[i];
+      buf[i] = 0;
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+      buf[i] = c;
+    }
+  }
+  struct stat st;
+  return stat(dir, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+int paper_run(const paper_opts *o, char *err, size_t errlen) {
+  paper P;
+  memset(&P, 0, sizeof P);
+  paper *p = &P;
+  p->o = o;
+  p->err = err;
+  p->errlen = errlen;
+  p->t0 = now();
+  p->nstages = o->design ? 9 : 8;
+  if (mkdir_p(o->out_dir))
+    return fail(p, "paper: --out-dir %s: cannot create the directory: %s", o->out_dir,
+                strerror(errno));
+  hd_run_spec_default(&p->spec);
+  p->spec.transient = o->transient;
+  p->spec.record = o->record;
+  hd_classify_opts_default(&p->copts);
+  /* Sweep points are classified from their final state, after the sweep's transient:
+   * a further 100 periods of settling, then the record of the classifier. */
+  p->copts.transient = 100;
+  /* 200 recorded periods are what the 0-1 test needs; the two-trajectory cross-check of
+   * lambda1 is done at the three speeds of Figs. 4-6, not at every sweep point. */
+  p->copts.record = 200;
+  p->copts.benettin = 0;
+
+  int rc = 0;
+  sweep_data f3 = {0}, f3i = {0}, f7 = {0}, f8w = {0}, f8p = {0}, f3s = {0}, f3l = {0};
+  speed_run sr[3];
+  speed_verdict sv[3];
+  memset(sr, 0, sizeof sr);
+  memset(sv, 0, sizeof sv);
+  region rg3[256], rg3i[256], rg7[256], rg8w[256], rg8p[256];
+  int nrg3 = 0, nrg3i = 0, nrg7 = 0, nrg8w = 0, nrg8p = 0;
+  design_acc dacc;
+  memset(&dacc, 0, sizeof dacc);
+  hd_design_config dc;
+  claim cl[20];
+  int ncl = 0;
+  memset(cl, 0, sizeof cl);
+  char buf[4096], path[1024];
+  const long pts = o->points;
+  const long pts80 = pts; /* 50-80 km/h: the same 30 km/h span */
+
+  hd_road_params base = o->rp;
+  hd_road_params wide = base, dutyw = base, dutyp = base, ign = base;
+  wide.width = 0.650;
+  dutyw.gap = dutyw.width / 0.424 - dutyw.width; /* S kept: S0 = S/phi - S */
+  {
+    double L = base.width + base.gap;            /* L kept: S = phi L */
+    dutyp.width = 0.424 * L;
+    dutyp.gap = L - dutyp.width;
+  }
+  ign.xr_rate = HD_XR_IGNORE;
+
+  stage(p, "Fig. 3: bifurcation 40-70 km/h, %ld speeds, classified", pts);
+  if ((rc = run_sweep(p, &f3, "fig03_bifurcation", "paper", &base, 40, 70, pts, &p->spec, &o->sc,
+                      1)))
+    goto done;
+  if ((rc = find_regions(p, &f3, rg3, &nrg3, 256))) goto done;
+  bif_fig b3 = {&f3, "Fig. 3: bifurcation diagram of x_s against V (paper's parameters)"};
+  if ((rc = both_formats(p, "fig03_bifurcation", draw_bif, &b3))) goto done;
+
+  stage(p, "Figs. 4-6: phase plane, Poincare map and PSP at 50.60, 58.60, 66.98 km/h");
+  const double kmhs[3] = {50.60, 58.60, 66.98};
+  const char *stems[3] = {"fig04_50.60", "fig05_58.60", "fig06_66.98"};
+  for (int i = 0; i < 3; ++i) {
+    sr[i].kmh = kmhs[i];
+    if ((rc = run_speed(p, &sr[i], &sv[i], stems[i], 4 + i))) goto done;
+  }
+
+  stage(p, "Fig. 7: S = 650 mm, bifurcation 50-80 km/h");
+  if ((rc = run_sweep(p, &f7, "fig07_width650", "S = 650 mm", &wide, 50, 80, pts80, &p->spec,
+                      &o->sc, 1)))
+    goto done;
+  if ((rc = find_regions(p, &f7, rg7, &nrg7, 256))) goto done;
+  bif_fig b7 = {&f7, "Fig. 7: bifurcation of x_s against V, S = 650 mm"};
+  if ((rc = both_formats(p, "fig07_width650", draw_bif, &b7))) goto done;
+
+  stage(p, "Fig. 8: duty 42.4 %%, both readings (S kept; L kept), 50-80 km/h");
+  if ((rc = run_sweep(p, &f8w, "fig08a_duty42.4_keepwidth", "phi = 42.4 %, S kept", &dutyw, 50,
+                      80, pts80, &p->spec, &o->sc, 1)))
+    goto done;
+  if ((rc = find_regions(p, &f8w, rg8w, &nrg8w, 256))) goto done;
+  bif_fig b8w = {&f8w, "Fig. 8 (reading 1): phi = 42.4 %, S = 500 mm kept, S0 = 679.2 mm"};
+  if ((rc = both_formats(p, "fig08a_duty42.4_keepwidth", draw_bif, &b8w))) goto done;
+  if ((rc = run_sweep(p, &f8p, "fig08b_duty42.4_keepperiod", "phi = 42.4 %, L kept", &dutyp, 50,
+                      80, pts80, &p->spec, &o->sc, 1)))
+    goto done;
+  if ((rc = find_regions(p, &f8p, rg8p, &nrg8p, 256))) goto done;
+  bif_fig b8p = {&f8p, "Fig. 8 (reading 2): phi = 42.4 %, L = 1000 mm kept, S = 424 mm"};
+  if ((rc = both_formats(p, "fig08b_duty42.4_keepperiod", draw_bif, &b8p))) goto done;
+
+  stage(p, "Figs. 9-10: PSP and vibration strength of the configurations, 50-80 km/h");
+  /* the original configuration over 50-80 km/h (Figs. 9, 10 span 50-80) */
+  sweep_data f0 = {0};
+  if ((rc = run_sweep(p, &f0, "fig09_10_original_50_80", "paper", &base, 50, 80, pts80, &p->spec,
+                      &o->sc, 0)))
+    goto done;
+  overlay ov = {{&f0, &f7, &f8w, &f8p}, 4, 0};
+  if ((rc = both_formats(p, "fig09_psp", draw_overlay, &ov))) goto done;
+  ov.vs = 1;
+  if ((rc = both_formats(p, "fig10_vs", draw_overlay, &ov))) goto done;
+
+  stage(p, "Road-rate treatment 'ignore': Fig. 3 again");
+  if ((rc = run_sweep(p, &f3i, "fig03_ignore", "ignore", &ign, 40, 70, pts, &p->spec, &o->sc, 1)))
+    goto done;
+  if ((rc = find_regions(p, &f3i, rg3i, &nrg3i, 256))) goto done;
+  bif_fig b3i = {&f3i, "Fig. 3 with the road rate ignored at the edges (xr-rate ignore)"};
+  if ((rc = both_formats(p, "fig03_ignore", draw_bif, &b3i))) goto done;
+
+  stage(p, "What would produce a scattered Fig. 3: a short transient, a loose tolerance");
+  hd_run_spec short_spec = p->spec;
+  short_spec.transient = 5;
+  if ((rc = run_sweep(p, &f3s, "figS1_short_transient", "transient 5", &base, 40, 70, pts,
+                      &short_spec, &o->sc, 0)))
+    goto done;
+  {
+    hd_run_spec keep = p->spec;
+    p->spec = short_spec; /* for the subtitle */
+    bif_fig bs = {&f3s, "NOT THE PAPER'S MODEL SETTINGS: Fig. 3 with only 5 transient periods"};
+    rc = both_formats(p, "figS1_short_transient", draw_bif, &bs);
+    p->spec = keep;
+    if (rc) goto done;
+  }
+  hd_solver_config loose;
+  hd_solver_config_default(&loose);
+  loose.method = hd_step_dopri5;
+  loose.rtol = 1e-3; /* MATLAB ode45's default tolerances */
+  loose.atol = 1e-6;
+  if ((rc = run_sweep(p, &f3l, "figS2_loose_tolerance", "rtol 1e-3", &base, 40, 70, pts,
+                      &p->spec, &loose, 0)))
+    goto done;
+  {
+    hd_fig_opts fo;
+    char sub[512];
+    fig_opts(p, &fo, "NOT CONVERGED: Fig. 3 with dopri5 at rtol 1e-3, atol 1e-6 (ode45's "
+                     "defaults)",
+             &base, sub, sizeof sub);
+    hd_fig_describe(sub, sizeof sub, &base, 0, &loose, &p->spec);
+    fo.xlabel = "speed V (km/h)";
+    for (int fmt = 0; fmt < 2 && !rc; ++fmt)
+      rc = hd_fig_bifurcation(path_in(p, fmt ? "figS2_loose_tolerance.svg"
+                                             : "figS2_loose_tolerance.png",
+                                      path, sizeof path),
+                              &fo, f3l.pv, f3l.px, f3l.npx, 0, err, errlen) != HD_OK;
+    if (rc) goto done;
+  }
+
+  if (o->design) {
+    stage(p, "Design: %ld candidates (S x duty x H), window 50-70 km/h",
+          o->design_points * o->design_points * 3);
+    if ((rc = run_design(p, &dc, &dacc))) goto done;
+  }
+
+  stage(p, "Judging the claims and writing the report");
+  /* ---------- claims ---------- */
+  {
+    counts A = count_in(&f3, 40, 54.6), B = count_in(&f3, 54.6, 63.8), C = count_in(&f3, 63.8, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C1 (Fig. 3)";
+    c->paper = "40-70 km/h splits into region A 40-54.6 (period-N, mainly period-1), B "
+               "54.6-63.8 (chaotic), C 63.8-70 (period-N, mainly period-1)";
+    char ta[256], tb[256], tc[256], rt[1024];
+    counts_text(&A, ta, sizeof ta);
+    counts_text(&B, tb, sizeof tb);
+    counts_text(&C, tc, sizeof tc);
+    region_text(rg3, nrg3, rt, sizeof rt);
+    snprintf(c->computed, sizeof c->computed, "A: %s. B: %s. C: %s. Regions found: %s.", ta, tb,
+             tc, rt);
+    /* rule: B mostly chaotic (>= half its points) and A, C mostly periodic (>= 80 %) */
+    int ok = B.total && 2 * B.chaotic >= B.total && A.total && 5 * A.periodic >= 4 * A.total &&
+             C.total && 5 * C.periodic >= 4 * C.total;
+    c->verdict = ok ? V_YES : V_NO;
+  }
+  const char *sp_claims[3] = {"period-1 motion", "chaotic motion", "period-N motion with N = 8"};
+  const char *ids[3] = {"C2 (Fig. 4)", "C3 (Fig. 5)", "C4 (Fig. 6)"};
+  for (int i = 0; i < 3; ++i) {
+    claim *c = &cl[ncl++];
+    c->id = ids[i];
+    c->paper = sp_claims[i];
+    const hd_classify_result *a = &sv[i].res[0], *b = &sv[i].res[1];
+    char ma[64], mb[64];
+    snprintf(c->computed, sizeof c->computed,
+             "%.2f km/h, impulse: %s, lambda1 = %.4g 1/s (Benettin %.4g), K = %.3g, converged = "
+             "%s; ignore: %s, lambda1 = %.4g 1/s, converged = %s",
+             kmhs[i], motion_text(a, ma, sizeof ma), a->ev.lambda1, a->ev.lambda1_benettin,
+             a->ev.k01, a->converged == 1 ? "true" : "false", motion_text(b, mb, sizeof mb),
+             b->ev.lambda1, b->converged == 1 ? "true" : "false");
+    int ya, yb;
+    if (i == 0) {
+      ya = a->motion == HD_MOTION_PERIODIC && a->period == 1;
+      yb = b->motion == HD_MOTION_PERIODIC && b->period == 1;
+    } else if (i == 1) {
+      ya = a->motion == HD_MOTION_CHAOTIC;
+      yb = b->motion == HD_MOTION_CHAOTIC;
+    } else {
+      ya = a->motion == HD_MOTION_PERIODIC && a->period == 8;
+      yb = b->motion == HD_MOTION_PERIODIC && b->period == 8;
+    }
+    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
+  }
+  {
+    counts W = count_in(&f3, 50, 70), Wi = count_in(&f3i, 50, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C5 (Fig. 3)";
+    c->paper = "with the original humps chaotic vibration occurs inside the 50-70 km/h window";
+    char tw[256], twi[256];
+    counts_text(&W, tw, sizeof tw);
+    counts_text(&Wi, twi, sizeof twi);
+    snprintf(c->computed, sizeof c->computed, "impulse: %s; ignore: %s", tw, twi);
+    int ya = W.chaotic > 0, yb = Wi.chaotic > 0;
+    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
+  }
+  {
+    counts W = count_in(&f7, 50, 70), U = count_in(&f7, 70, 80);
+    char tw[256], tu[256], rt[1024];
+    counts_text(&W, tw, sizeof tw);
+    counts_text(&U, tu, sizeof tu);
+    region_text(rg7, nrg7, rt, sizeof rt);
+    claim *c = &cl[ncl++];
+    c->id = "C6a (Fig. 7)";
+    c->paper = "S = 650 mm: period-N (mainly period-1) motion throughout 50-70 km/h";
+    snprintf(c->computed, sizeof c->computed, "50-70 km/h: %s. Regions: %s.", tw, rt);
+    c->verdict = (W.total > 0 && W.periodic == W.total) ? V_YES : V_NO;
+    c = &cl[ncl++];
+    c->id = "C6b (Fig. 7)";
+    c->paper = "S = 650 mm: chaotic vibration exists in region B, above the 70 km/h limit";
+    snprintf(c->computed, sizeof c->computed, "70-80 km/h: %s.", tu);
+    c->verdict = U.chaotic > 0 ? V_YES : V_NO;
+  }
+  {
+    counts Ww = count_in(&f8w, 50, 70), Wp = count_in(&f8p, 50, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C7 (Fig. 8)";
+    c->paper = "phi = 42.4 %: period-N (mainly period-1) motion in 50-70 km/h, no chaos";
+    char tw[256], tp[256];
+    counts_text(&Ww, tw, sizeof tw);
+    counts_text(&Wp, tp, sizeof tp);
+    snprintf(c->computed, sizeof c->computed, "S kept (S0 = 679.2 mm): %s. L kept (S = 424 mm): %s.",
+             tw, tp);
+    int ya = Ww.periodic == Ww.total && Ww.total > 0, yb = Wp.periodic == Wp.total && Wp.total > 0;
+    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
+  }
+  {
+    /* "more stable": the spread of PSP_k over the recorded periods (0 for a periodic
+     * orbit whose period divides the record), averaged over 50-70 km/h */
+    double s0 = mean_in(&f0, f0.psp_spread, 50, 70), s1 = mean_in(&f7, f7.psp_spread, 50, 70),
+           s2 = mean_in(&f8w, f8w.psp_spread, 50, 70), s3 = mean_in(&f8p, f8p.psp_spread, 50, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C8 (Fig. 9)";
+    c->paper = "after adjusting S or phi the PSP is slightly more stable than before";
+    snprintf(c->computed, sizeof c->computed,
+             "mean spread of PSP_k over the record, 50-70 km/h (rule: adjusted < original and "
+             "original above 1e-9 m): original %.3g m, S = 650 mm %.3g m, phi S kept %.3g m, phi L "
+             "kept %.3g m",
+             s0, s1, s2, s3);
+    int ok = s0 > 1e-9 && s1 < s0 && s2 < s0 && s3 < s0;
+    c->verdict = ok ? V_YES : V_NO;
+  }
+  {
+    double v0 = mean_in(&f0, f0.arms, 50, 70), v1 = mean_in(&f7, f7.arms, 50, 70),
+           v2 = mean_in(&f8w, f8w.arms, 50, 70), v3 = mean_in(&f8p, f8p.arms, 50, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C9 (Fig. 10)";
+    c->paper = "after adjustment the vibration strength inside 50-70 km/h is much lower than before";
+    snprintf(c->computed, sizeof c->computed,
+             "mean a_rms in 50-70 km/h (rule: 'much lower' = at least 3 dB, a ratio <= 0.708, for "
+             "both adjustments): original %.4g, S = 650 mm %.4g (ratio %.3f), phi S kept %.4g "
+             "(%.3f), phi L kept %.4g (%.3f) m/s^2",
+             v0, v1, v1 / v0, v2, v2 / v0, v3, v3 / v0);
+    int y1 = v1 / v0 <= 0.708, y2 = v2 / v0 <= 0.708, y3 = v3 / v0 <= 0.708;
+    c->verdict = y1 && y2 && y3 ? V_YES : (y1 && (y2 != y3) ? V_DEP : V_NO);
+  }
+  {
+    /* above 70 km/h the vibration increases rapidly: mean slope of a_rms in 70-80 km/h at
+     * least twice its mean slope in 50-70 km/h, and positive */
+    claim *c = &cl[ncl++];
+    c->id = "C10 (Fig. 10)";
+    c->paper = "above the 70 km/h limit the vibration increases rapidly";
+    const sweep_data *ds[4] = {&f0, &f7, &f8w, &f8p};
+    const char *nm[4] = {"original", "S = 650 mm", "phi S kept", "phi L kept"};
+    size_t used = 0;
+    int all = 1;
+    used += (size_t)snprintf(c->computed + used, sizeof c->computed - used,
+                             "slope of a_rms (m/s^2 per km/h), rule: slope above >= 2 x slope "
+                             "inside and > 0: ");
+    for (int i = 0; i < 4; ++i) {
+      double a50 = value_at(ds[i], ds[i]->arms, 50), a70 = value_at(ds[i], ds[i]->arms, 70),
+             a80 = value_at(ds[i], ds[i]->arms, 80);
+      double in = (a70 - a50) / 20.0, up = (a80 - a70) / 10.0;
+      int ok = up > 0 && up >= 2.0 * in;
+      all &= ok;
+      used += (size_t)snprintf(c->computed + used, sizeof c->computed - used,
+                               "%s%s: inside %.3g, above %.3g", i ? "; " : "", nm[i], in, up);
+    }
+    c->verdict = all ? V_YES : V_NO;
+  }
+  {
+    counts W0 = count_in(&f3, 50, 70), W7 = count_in(&f7, 50, 70), W8 = count_in(&f8w, 50, 70),
+           W8p = count_in(&f8p, 50, 70);
+    claim *c = &cl[ncl++];
+    c->id = "C11 (conclusion)";
+    c->paper = "chaotic vibration in the speed-limit window is suppressed by adjusting S or phi";
+    snprintf(c->computed, sizeof c->computed,
+             "chaotic points in 50-70 km/h: original %d of %d, S = 650 mm %d, phi S kept %d, phi L "
+             "kept %d (rule: original > 0 and every adjustment 0)",
+             W0.chaotic, W0.total, W7.chaotic, W8.chaotic, W8p.chaotic);
+    c->verdict = (W0.chaotic > 0 && W7.chaotic == 0 && W8.chaotic == 0 && W8p.chaotic == 0)
+                     ? V_YES
+                     : V_NO;
+  }
+
+  /* ---------- report ---------- */
+  p->rep = hd_report_alloc("humpdyn: the paper's claims against the equations");
+  hd_report *r = p->rep;
+  if (!r) {
+    rc = fail(p, "paper: out of memory");
+    goto done;
+  }
+  hd_report_para(r, "Source: \"The influence of parameters of consecutive speed control humps "
+                    "on the chaotic vibration of a 2-DOF nonlinear vehicle model\". Every number "
+                    "below was computed by humpdyn %s from the paper's equations (1)-(8) with its "
+                    "parameters (corrected eq. 7: delta_s = 0.0800438 m). The paper's claims are "
+                    "hypotheses: each verdict follows from the rule stated beside it.",
+                 hd_version());
+  {
+    /* the overall finding, from all classified sweeps */
+    const sweep_data *all[5] = {&f3, &f3i, &f7, &f8w, &f8p};
+    long npts = 0, nper = 0, np1 = 0, nch = 0, nqp = 0, nun = 0, ndv = 0;
+    double lmin = INFINITY, lmax = -INFINITY;
+    char m8[64];
+    for (int i = 0; i < 5; ++i) {
+      counts c = count_in(all[i], -1e300, 1e300);
+      npts += c.total, nper += c.periodic, np1 += c.p1, nch += c.chaotic, nqp += c.quasi;
+      nun += c.unsettled, ndv += c.diverged;
+      for (long j = 0; j < all[i]->n; ++j)
+        if (isfinite(all[i]->lyap[j])) {
+          lmin = fmin(lmin, all[i]->lyap[j]);
+          lmax = fmax(lmax, all[i]->lyap[j]);
+        }
+    }
+    hd_report_heading(r, 2, "In short");
+    hd_report_para(r,
+                   "Over the %ld classified points of Figs. 3, 7 and 8 (both road-rate "
+                   "treatments for Fig. 3): %ld periodic (%ld of them period-1), %ld chaotic, %ld "
+                   "quasi-periodic, %ld unsettled, %ld diverged. The largest Lyapunov exponent "
+                   "lies between %.4g and %.4g 1/s. With the paper's own equations and parameters "
+                   "its chaotic region is %s, and the motion at 66.98 km/h is %s (the paper: "
+                   "period-8). A bifurcation diagram that keeps the decaying transient of the "
+                   "initial condition (Fig. S1) looks scattered.",
+                   npts, nper, np1, nch, nqp, nun, ndv, lmin, lmax,
+                   nch == 0 ? "not reproduced" : "reproduced in part (see the verdicts)",
+                   motion_text(&sv[2].res[0], m8, sizeof m8));
+  }
+  hd_report_heading(r, 2, "Verdicts");
+  add_claims_table(r, cl, ncl);
+  hd_report_heading(r, 2, "Numerical evidence");
+  hd_report_para(r,
+                 "Integrator %s, rtol %g, atol %g (rk4: %d steps per period), exact stops at "
+                 "every hump edge, guard crossings (tire damper switch, tire contact) located. "
+                 "Every sweep point: %ld transient + %ld recorded excitation periods from the "
+                 "paper's initial condition [-delta_s, 0, -delta_u, 0]; then the classifier "
+                 "continues from the point's final state: %ld more periods, %ld recorded for "
+                 "the period test, the variational Lyapunov exponent (saltation at every "
+                 "switching, Gram-Schmidt every period) and the 0-1 test; at the three speeds "
+                 "of Figs. 4-6 also a Benettin two-trajectory estimate. The three speeds of Figs. 4-6 were also checked with rtol/100 "
+                 "(converged = the same verdict). Region boundaries were located by bisection to "
+                 "%.3g km/h. Road rate: impulse (SPEC §2) unless stated; the ignore treatment is "
+                 "reported beside it.",
+                 hd_step_type_name(o->sc.method), o->sc.rtol, o->sc.atol, o->sc.steps_per_period,
+                 o->transient, o->record, p->copts.transient, p->copts.record, o->resolution);
+  hd_report_para(r, "Command: %s", o->command ? o->command : "humpdyn paper");
+
+  hd_report_heading(r, 2, "Fig. 3: bifurcation diagram, 40-70 km/h");
+  hd_report_figure(r, "fig03_bifurcation.png", "fig03_bifurcation.svg",
+                   "Fig. 3: Poincare samples of x_s against the speed (impulse road rate)");
+  add_sweep_table(r, "Regions (impulse):", rg3, nrg3);
+  hd_report_figure(r, "fig03_ignore.png", "fig03_ignore.svg",
+                   "Fig. 3 with the road rate ignored at the edges");
+  add_sweep_table(r, "Regions (ignore):", rg3i, nrg3i);
+
+  hd_report_heading(r, 2, "Figs. 4-6: the three speeds");
+  for (int i = 0; i < 3; ++i) {
+    char a[256], b[256], c[256], ma[64];
+    snprintf(a, sizeof a, "%s_phase.png", stems[i]);
+    snprintf(b, sizeof b, "%s_poincare.png", stems[i]);
+    snprintf(c, sizeof c, "%s_psp.png", stems[i]);
+    const hd_classify_result *res = &sv[i].res[0];
+    hd_report_heading(r, 3, "V = %.2f km/h: %s (the paper: %s)", kmhs[i],
+                      motion_text(res, ma, sizeof ma), sp_claims[i]);
+    hd_report_para(r,
+                   "lambda1 = %.5g 1/s (%.4g per period; Benettin %.5g 1/s), K = %.3g, period "
+                   "residual %.3g, settled = %d, transient used %ld periods, converged = %s "
+                   "(refined verdict: %s, period %d). Reason: %s.",
+                   res->ev.lambda1, res->ev.lambda1_per_period, res->ev.lambda1_benettin,
+                   res->ev.k01, res->ev.period_residual, res->ev.settled, res->ev.transient_used,
+                   res->converged == 1 ? "true" : "false", hd_motion_name(res->refined_motion),
+                   res->refined_period, res->ev.reason ? res->ev.reason : "-");
+    char sa[512], sb[512], sc2[512];
+    snprintf(sa, sizeof sa, "%s_phase.svg", stems[i]);
+    snprintf(sb, sizeof sb, "%s_poincare.svg", stems[i]);
+    snprintf(sc2, sizeof sc2, "%s_psp.svg", stems[i]);
+    hd_report_figure(r, a, sa, "phase plane of the recorded window (body, wheel)");
+    hd_report_figure(r, b, sb, "Poincare map (one sample per excitation period)");
+    hd_report_figure(r, c, sc2, "PSP diagram (peak-to-peak of x_s per period)");
+  }
+
+  hd_report_heading(r, 2, "Fig. 7: hump width S = 650 mm");
+  hd_report_figure(r, "fig07_width650.png", "fig07_width650.svg",
+                   "Fig. 7: bifurcation of x_s, S = 650 mm, S0 = 500 mm");
+  add_sweep_table(r, "Regions:", rg7, nrg7);
+  hd_report_heading(r, 2, "Fig. 8: duty cycle 42.4 %%, both readings");
+  hd_report_para(r, "The paper does not say what is kept when the duty cycle changes. Reading 1 "
+                    "keeps the width S = 500 mm (S0 = S/phi - S = 679.2 mm, L = 1179.2 mm); "
+                    "reading 2 keeps the period L = 1000 mm (S = 424 mm, S0 = 576 mm).");
+  hd_report_figure(r, "fig08a_duty42.4_keepwidth.png", "fig08a_duty42.4_keepwidth.svg",
+                   "Fig. 8, reading 1 (S kept)");
+  add_sweep_table(r, "Regions (S kept):", rg8w, nrg8w);
+  hd_report_figure(r, "fig08b_duty42.4_keepperiod.png", "fig08b_duty42.4_keepperiod.svg",
+                   "Fig. 8, reading 2 (L kept)");
+  add_sweep_table(r, "Regions (L kept):", rg8p, nrg8p);
+  hd_report_heading(r, 2, "Figs. 9 and 10: PSP and vibration strength");
+  hd_report_para(r, "VS is not defined in the paper; here it is the RMS body acceleration over "
+                    "the recorded window (m/s^2); vs_rms in the *_summary.csv files. The ISO 2631-1 "
+                    "Wk-weighted a_w enters the design search below.");
+  hd_report_figure(r, "fig09_psp.png", "fig09_psp.svg", "Fig. 9: PSP against speed, overlaid");
+  hd_report_figure(r, "fig10_vs.png", "fig10_vs.svg", "Fig. 10: VS against speed, overlaid");
+
+  hd_report_heading(r, 2, "What would make Fig. 3 look scattered");
+  {
+    double m_short = mean_in(&f3s, f3s.xs_spread, 40, 70),
+           m_loose = mean_in(&f3l, f3l.xs_spread, 40, 70),
+           m_ok = mean_in(&f3, f3.xs_spread, 40, 70);
+    hd_report_para(r,
+                   "These figures are NOT the model's answer. Mean spread of the recorded x_s "
+                   "samples per speed: converged settings %.3g m; with only 5 transient periods "
+                   "%.3g m; with dopri5 at rtol 1e-3 (MATLAB ode45's default) %.3g m. A spread "
+                   "well above the converged one means the picture shows a transient or solver "
+                   "error, not an attractor.",
+                   m_ok, m_short, m_loose);
+  }
+  hd_report_figure(r, "figS1_short_transient.png", "figS1_short_transient.svg",
+                   "NOT CONVERGED: 5 transient periods only (the initial condition's transient)");
+  hd_report_figure(r, "figS2_loose_tolerance.png", "figS2_loose_tolerance.svg",
+                   "NOT CONVERGED: loose tolerance rtol 1e-3");
+
+  if (o->design) {
+    hd_report_heading(r, 2, "Hump design: no chaos inside 50-70 km/h");
+    long nf = 0;
+    for (long i = 0; i < dacc.n; ++i) nf += dacc.c[i].feasible;
+    hd_report_para(r,
+                   "Grid: S %g-%g mm x duty %g-%g %% x H %g-%g mm (%ld x %ld x %ld), classified "
+                   "at %ld speeds in %g-%g km/h; the speed-control effect is a_rms at %g km/h over "
+                   "the mean a_rms inside. Feasible (every window speed periodic): %ld of %ld. "
+                   "Objective = control / worst a_w inside. All candidates: design.csv.",
+                   dc.s_from, dc.s_to, dc.duty_from, dc.duty_to, dc.h_from, dc.h_to, dc.s_points,
+                   dc.duty_points, dc.h_points, dc.v_points, dc.v_lo, dc.v_hi, dc.v_above, nf,
+                   dacc.n);
+    hd_design_candidate *sorted = malloc((size_t)dacc.n * sizeof *sorted);
+    if (sorted) {
+      memcpy(sorted, dacc.c, (size_t)dacc.n * sizeof *sorted);
+      qsort(sorted, (size_t)dacc.n, sizeof *sorted, design_rank_cmp);
+      const char *h[] = {"rank", "S (mm)", "duty (%)", "S0 (mm)", "H (mm)", "feasible",
+                         "worst a_w (m/s^2)", "control", "objective"};
+      hd_report_table(r, 9, h);
+      for (long i = 0; i < dacc.n && i < 10; ++i) {
+        char c0[16], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
+        snprintf(c0, 16, "%ld", i + 1);
+        snprintf(c1, 32, "%g", sorted[i].width_mm);
+        snprintf(c2, 32, "%g", sorted[i].duty_pct);
+        snprintf(c3, 32, "%.1f", sorted[i].gap_mm);
+        snprintf(c4, 32, "%g", sorted[i].height_mm);
+        const char *row[] = {c0, c1, c2, c3, c4, sorted[i].feasible ? "yes" : "no",
+                             num(c6, 32, "%.4g", sorted[i].aw_worst),
+                             num(c7, 32, "%.4g", sorted[i].control),
+                             num(c8, 32, "%.4g", sorted[i].objective)};
+        hd_report_row(r, row);
+      }
+      free(sorted);
+    }
+    for (long ih = 0; ih < dc.h_points; ++ih) {
+      double hmm = dc.h_points > 1 ? dc.h_from + (double)ih * (dc.h_to - dc.h_from) /
+                                                     (double)(dc.h_points - 1)
+                                   : dc.h_from;
+      char a[64], b[64], c[128];
+      snprintf(a, sizeof a, "design_H%g.png", hmm);
+      snprintf(b, sizeof b, "design_H%g.svg", hmm);
+      snprintf(c, sizeof c, "Design map at H = %g mm", hmm);
+      hd_report_figure(r, a, b, c);
+    }
+  }
+  hd_report_heading(r, 2, "Files");
+  hd_report_para(r, "Each figure is written as PNG and SVG with its CSV data beside it: "
+                    "<stem>.csv (value,k,x_s,v_s,x_u,v_u), <stem>_summary.csv "
+                    "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread).");
+  if (hd_report_write(r, o->out_dir, "report.md", "report.html", err, errlen)) {
+    rc = 1;
+    goto done;
+  }
+  snprintf(buf, sizeof buf, "%s/report.html", o->out_dir);
+  if (!o->quiet)
+    fprintf(stderr, "humpdyn paper: done in %.1f s; report: %s/report.md and %s\n", now() - p->t0,
+            o->out_dir, buf);
+  sweep_data_free(&f0);
+
+done:
+  hd_report_free(p->rep);
+  sweep_data_free(&f3);
+  sweep_data_free(&f3i);
+  sweep_data_free(&f7);
+  sweep_data_free(&f8w);
+  sweep_data_free(&f8p);
+  sweep_data_free(&f3s);
+  sweep_data_free(&f3l);
+  for (int i = 0; i < 3; ++i) free(sr[i].grid);
+  free(dacc.c);
+  return rc;
+}

@@ -1,0 +1,785 @@
+/*
+ * sweep_run.c - the shared frame of the sweep commands (see sweep_run.h): configurations
+ * and their checks, the hd_sweep of each, the one place where points are driven
+ * (progress, order, interrupts), the classification hook, classes and CSV fields.
+ *
+ * Values: the user gives --from/--to in the unit of the swept parameter (km/h, mm,
+ * percent, SI for the vehicle keys); the sweep divides by hd_param_info.user_div, as the
+ * settings layer converts, so that a swept 58.6 km/h is bit-identical to --speed 58.6.
+ */
+#include "sweep_run.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "humpdyn/status.h"
+#include "options.h"
+
+/* Source level of a --compare assignment: above every input of the base run, so that the
+ * road derivation (hd_settings_resolve) lets it override them (e.g. duty=42.4 over an
+ * explicit --width and --gap keeps the width and derives the gap). */
+#define CLI_SRC_COMPARE 4
+
+/* Points whose models are all checked before a run; a longer sweep checks a spread of them
+ * (the parameter ranges are intervals: the endpoints decide, the rest is a safeguard). */
+#define CLI_CHECK_ALL_POINTS 100000L
+#define CLI_CHECK_SOME_POINTS 1000L
+
+/* ---- parameters and their settings keys ----------------------------------------------- */
+
+/* The settings key that holds parameter @p id's base value (in the same user unit). */
+static const hd_key *param_key(int id) {
+  static const char *const road[] = {"height_mm", "width_mm", "gap_mm", "duty_pct"};
+  if (id == HD_PARAM_SPEED)
+    return hd_settings_find_key("run", "speed_kmh");
+  if (id >= HD_PARAM_HEIGHT && id <= HD_PARAM_DUTY)
+    return hd_settings_find_key("road", road[id - HD_PARAM_HEIGHT]);
+  return hd_settings_find_key("vehicle", hd_param_info_get(id)->name);
+}
+
+/* The shortest "%.{15,16,17}g" of v that reads back exactly. */
+static void fmt_value(char *buf, size_t len, double v) {
+  for (int prec = 15; prec <= 17; prec++) {
+    snprintf(buf, len, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v)
+      return;
+  }
+}
+
+/* --from/--to (or --from2/--to2) in the range of the parameter's own key. */
+static int check_value(const hd_settings *base, int id, double v, const char *opt,
+                       const char *opt_param) {
+  hd_settings scratch = *base;
+  char text[40], err[512];
+  fmt_value(text, sizeof text, v);
+  if (hd_settings_set(&scratch, param_key(id), text, HD_SRC_OPTION, opt, err, sizeof err) !=
+      HD_OK) {
+    cli_error("%s (the range of %s %s)", err, opt_param, hd_param_info_get(id)->name);
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+static unsigned char source_of(const hd_settings *s, const char *section, const char *name) {
+  return s->source[hd_settings_key_index(hd_settings_find_key(section, name))];
+}
+
+/* One axis: the parameter's id, and --from/--to given unless the defaults fit it. */
+static int check_axis(const hd_settings *s, int which, int *id, const hd_param_info **info) {
+  const char *pname = hd_sweep_param_names[which ? s->sweep.param2 : s->sweep.param];
+  const char *opt_param = which ? "--param2" : "--param";
+  const char *opt_from = which ? "--from2" : "--from", *opt_to = which ? "--to2" : "--to";
+  int def_id = which ? HD_PARAM_HEIGHT : HD_PARAM_SPEED;
+  *id = hd_param_by_name(pname);
+  *info = hd_param_info_get(*id);
+  if (!*info) {
+    cli_error("%s %s: not a sweepable parameter", opt_param, pname);
+    return CLI_EXIT_USAGE;
+  }
+  if (*id != def_id && (source_of(s, "sweep", which ? "from2" : "from") == HD_SRC_DEFAULT ||
+                        source_of(s, "sweep", which ? "to2" : "to") == HD_SRC_DEFAULT)) {
+    cli_error("%s %s: give %s and %s (in %s; the defaults are for %s)", opt_param, pname, opt_from,
+              opt_to, (*info)->user_unit, hd_param_info_get(def_id)->name);
+    return CLI_EXIT_USAGE;
+  }
+  double from = which ? s->sweep.from2 : s->sweep.from, to = which ? s->sweep.to2 : s->sweep.to;
+  int rc = check_value(s, *id, from, opt_from, opt_param);
+  if (rc == CLI_CONTINUE)
+    rc = check_value(s, *id, to, opt_to, opt_param);
+  return rc;
+}
+
+/* ---- --compare ------------------------------------------------------------------------ */
+
+static int compare_syntax(const char *spec) {
+  cli_error("--compare '%s': expected NAME=VALUE[,NAME=VALUE...], NAME an option without its "
+            "dashes or SECTION.KEY (e.g. --compare width=650,height=8)",
+            spec);
+  return CLI_EXIT_USAGE;
+}
+
+/* "width 650 mm" of key @p k in @p s, appended to @p buf. */
+static void label_add(char *buf, size_t len, const hd_settings *s, const hd_key *k) {
+  char v[64];
+  size_t used = strlen(buf);
+  const char *unit = strcmp(k->unit, "percent") == 0 ? "%" : k->unit;
+  const char *name = k->name;
+  if (strcmp(k->section, "road") == 0 || strcmp(k->section, "run") == 0) {
+    /* the option's name without its unit suffix: width_mm -> width */
+    static const char *const short_names[][2] = {{"height_mm", "height"},
+                                                 {"width_mm", "width"},
+                                                 {"gap_mm", "gap"},
+                                                 {"duty_pct", "duty"},
+                                                 {"speed_kmh", "speed"}};
+    for (size_t i = 0; i < sizeof short_names / sizeof short_names[0]; i++)
+      if (strcmp(name, short_names[i][0]) == 0)
+        name = short_names[i][1];
+  }
+  hd_settings_format(s, k, v, sizeof v);
+  if (used < len)
+    snprintf(buf + used, len - used, "%s%s %s%s%s", used ? ", " : "", name, v, unit[0] ? " " : "",
+             unit);
+}
+
+/* Apply one NAME=VALUE of a --compare spec to @p s. */
+static int compare_item(cli_sweep_cmd *c, cli_config *cfg, const char *spec, char *item) {
+  hd_settings *s = &cfg->set;
+  char *eq = strchr(item, '='), prefix[300], err[700];
+  const hd_key *k = NULL;
+  const char *name = item, *value, *section = NULL, *key;
+  if (!eq || eq == item || !eq[1])
+    return compare_syntax(spec);
+  *eq = '\0';
+  value = eq + 1;
+  if (strchr(name, '.')) {
+    char sec[32];
+    const char *dot = strchr(name, '.');
+    size_t ls = (size_t)(dot - name);
+    if (ls < sizeof sec) {
+      memcpy(sec, name, ls);
+      sec[ls] = '\0';
+      if (strcmp(sec, "vehicle") == 0 || strcmp(sec, "road") == 0 || strcmp(sec, "solver") == 0 ||
+          strcmp(sec, "run") == 0)
+        k = hd_settings_find_key(sec, dot + 1);
+    }
+    if (!k) {
+      cli_error("--compare '%s': unknown key '%s' (SECTION.KEY of [vehicle] [road] [solver] "
+                "[run]; see 'humpdyn %s --help')",
+                spec, name, c->r.cmd->name);
+      return CLI_EXIT_USAGE;
+    }
+  } else {
+    key = cli_param_option_key(name, &section);
+    if (key)
+      k = hd_settings_find_key(section, key);
+    if (!k) {
+      cli_error("--compare '%s': '%s' is not a parameter option (use speed, height, width, "
+                "gap, duty, keep, xr-rate, method, rtol, atol, steps-per-period, transient, "
+                "record, phase, or SECTION.KEY such as vehicle.ms)",
+                spec, name);
+      return CLI_EXIT_USAGE;
+    }
+  }
+  if (strcmp(k->section, "run") == 0 && strcmp(k->name, "threads") == 0) {
+    cli_error("--compare '%s': threads is the same for every configuration", spec);
+    return CLI_EXIT_USAGE;
+  }
+  if (c->sweeping && k == param_key(c->param)) {
+    cli_error("--compare '%s': %s is the swept parameter", spec, c->info->name);
+    return CLI_EXIT_USAGE;
+  }
+  if ((c->r.cmd->groups & CLI_G_SWEEP2) && k == param_key(c->param2)) {
+    cli_error("--compare '%s': %s is the second swept parameter", spec, c->info2->name);
+    return CLI_EXIT_USAGE;
+  }
+  snprintf(prefix, sizeof prefix, "--compare '%s'", spec);
+  if (hd_settings_set(s, k, value, (hd_source)CLI_SRC_COMPARE, prefix, err, sizeof err) != HD_OK) {
+    cli_error("%s", err);
+    return CLI_EXIT_USAGE;
+  }
+  label_add(cfg->label, sizeof cfg->label, s, k);
+  int seen = 0;
+  for (int i = 0; i < c->ntouched; i++)
+    seen |= c->touched[i] == k;
+  if (!seen && c->ntouched < (int)(sizeof c->touched / sizeof c->touched[0]))
+    c->touched[c->ntouched++] = k;
+  return CLI_CONTINUE;
+}
+
+static int build_config(cli_config *cfg, const char *what, char *err, size_t errlen) {
+  char e[1024];
+  e[0] = '\0';
+  if (hd_settings_resolve(&cfg->set, e, sizeof e) != HD_OK) {
+    snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", e);
+    return CLI_EXIT_USAGE;
+  }
+  hd_settings_to_params(&cfg->set, &cfg->vp, &cfg->rp, &cfg->sc, &cfg->spec);
+  int rc = hd_model_init(&cfg->model, &cfg->vp, &cfg->rp, e, sizeof e);
+  if (rc != HD_OK) {
+    snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", e[0] ? e : hd_strerror(rc));
+    return CLI_EXIT_USAGE;
+  }
+  hd_model_solver_config(&cfg->model, &cfg->sc);
+  return CLI_CONTINUE;
+}
+
+static int parse_compare(cli_sweep_cmd *c, int k, const char *spec) {
+  cli_config *cfg = &c->cfg[k];
+  char buf[512], err[1200];
+  int rc = CLI_CONTINUE;
+  if (!spec[0] || strlen(spec) >= sizeof buf)
+    return compare_syntax(spec);
+  *cfg = c->cfg[0];
+  cfg->label[0] = '\0';
+  cfg->compare = spec;
+  snprintf(buf, sizeof buf, "%s", spec);
+  for (char *item = buf, *next; item && rc == CLI_CONTINUE; item = next) {
+    next = strchr(item, ',');
+    if (next)
+      *next++ = '\0';
+    rc = compare_item(c, cfg, spec, item);
+  }
+  if (rc != CLI_CONTINUE)
+    return rc;
+  snprintf(buf, sizeof buf, "--compare '%s'", spec);
+  rc = build_config(cfg, buf, err, sizeof err);
+  if (rc != CLI_CONTINUE)
+    cli_error("%s", err);
+  return rc;
+}
+
+/* ---- setup ---------------------------------------------------------------------------- */
+
+/* 1 when any sweep option (--param --from --to --points) was given. */
+static int sweep_given(const hd_settings *s) {
+  static const char *const keys[] = {"param", "from", "to", "points"};
+  for (size_t i = 0; i < 4; i++)
+    if (source_of(s, "sweep", keys[i]) != HD_SRC_DEFAULT)
+      return 1;
+  return 0;
+}
+
+/* Every point's model (or a spread of them) of every configuration. */
+static int check_points(const cli_sweep_cmd *c, unsigned flags) {
+  const hd_settings *s = &c->r.set;
+  long P = s->sweep.points, P2 = (flags & CLI_SW_MAP) ? s->sweep.points2 : 1;
+  long step = P <= CLI_CHECK_ALL_POINTS ? 1 : P / CLI_CHECK_SOME_POINTS;
+  long step2 = P2 <= 100 ? 1 : P2 / 100;
+  for (int k = 0; k < c->nconfig; k++)
+    for (long j = 0; j < P2; j = (j + step2 < P2 || j == P2 - 1) ? j + step2 : P2 - 1) {
+      double v2 = (flags & CLI_SW_MAP) ? cli_axis_value(s->sweep.from2, s->sweep.to2, P2, j) : 0;
+      hd_sweep *sw = cli_sweep_make(c, k, 0, 0, v2);
+      if (!sw)
+        return CLI_EXIT_USAGE;
+      long n = c->sweeping ? P : 1;
+      for (long i = 0; i < n; i = (i + step < n || i == n - 1) ? i + step : n - 1) {
+        hd_model m;
+        char err[512];
+        err[0] = '\0';
+        if (hd_sweep_point_model(sw, i, &m, err, sizeof err) != HD_OK) {
+          char v[40];
+          fmt_value(v, sizeof v, hd_sweep_value(sw, i));
+          cli_error("%s%s%s = %s %s%s: %s", k ? c->cfg[k].label : "", k ? ": " : "", c->info->name,
+                    v, c->info->user_unit, (flags & CLI_SW_MAP) ? " (and the --param2 value)" : "",
+                    err);
+          hd_sweep_free(sw);
+          return CLI_EXIT_USAGE;
+        }
+        if (i == n - 1)
+          break;
+      }
+      hd_sweep_free(sw);
+      if (j == P2 - 1)
+        break;
+    }
+  return CLI_CONTINUE;
+}
+
+int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
+                    unsigned flags) {
+  int rc;
+  memset(c, 0, sizeof *c);
+  rc = cli_setup_run(&c->r, cmd, argc, argv);
+  if (rc != CLI_CONTINUE)
+    return rc;
+  const hd_settings *s = &c->r.set;
+  c->sweeping = (flags & CLI_SW_REQUIRED) || sweep_given(s);
+  c->param = HD_PARAM_SPEED;
+  c->info = hd_param_info_get(HD_PARAM_SPEED);
+  if (c->sweeping && (rc = check_axis(s, 0, &c->param, &c->info)) != CLI_CONTINUE)
+    return rc;
+  if ((flags & CLI_SW_MAP) && (rc = check_axis(s, 1, &c->param2, &c->info2)) != CLI_CONTINUE)
+    return rc;
+  if (flags & CLI_SW_MAP) {
+    int a = c->param, b = c->param2;
+    int road_a = a >= HD_PARAM_WIDTH && a <= HD_PARAM_DUTY,
+        road_b = b >= HD_PARAM_WIDTH && b <= HD_PARAM_DUTY;
+    if (a == b) {
+      cli_error("--param and --param2 are both %s: a map needs two different parameters",
+                c->info->name);
+      return CLI_EXIT_USAGE;
+    }
+    if (road_a && road_b && (a == HD_PARAM_DUTY || b == HD_PARAM_DUTY)) {
+      cli_error("--param %s with --param2 %s: the duty cycle is set by the width and the gap; "
+                "map two of width, gap or one of them with height",
+                c->info->name, c->info2->name);
+      return CLI_EXIT_USAGE;
+    }
+  }
+  if ((flags & CLI_SW_MIN2) && s->sweep.points < 2) {
+    cli_error("--points %ld: %s needs at least 2 points", s->sweep.points, cmd->name);
+    return CLI_EXIT_USAGE;
+  }
+  if (s->sweep.mode == HD_SWEEP_USER_FRESH && s->sweep.direction != HD_SWEEP_USER_UP &&
+      source_of(s, "sweep", "direction") != HD_SRC_DEFAULT) {
+    cli_error("--direction %s: only with --mode follow (a fresh sweep starts every point from "
+              "the initial condition, in index order)",
+              hd_sweep_dir_names[s->sweep.direction]);
+    return CLI_EXIT_USAGE;
+  }
+  if ((cmd->groups & CLI_G_CLASSIFY) && s->run.record < 20) {
+    cli_error("--record %ld: the classification needs at least 20 recorded periods (500 by "
+              "default; the 0-1 test wants >= 200)",
+              s->run.record);
+    return CLI_EXIT_USAGE;
+  }
+  if (s->summary_path && s->summary_path[0] == '-' && !s->summary_path[1] &&
+      (!s->out_path || strcmp(s->out_path, "-") == 0)) {
+    cli_error("--summary -: stdout already takes --out; give --out FILE or --summary FILE");
+    return CLI_EXIT_USAGE;
+  }
+  /* configuration 0: the base run, as cli_setup_run resolved it */
+  cli_config *base = &c->cfg[0];
+  base->set = c->r.set;
+  snprintf(base->label, sizeof base->label, "base");
+  hd_settings_to_params(&base->set, &base->vp, &base->rp, &base->sc, &base->spec);
+  base->model = c->r.model;
+  hd_model_solver_config(&base->model, &base->sc);
+  c->nconfig = 1;
+  for (int k = 0; k < s->ncompare; k++) {
+    rc = parse_compare(c, 1 + k, s->compare[k]);
+    if (rc != CLI_CONTINUE)
+      return rc;
+    c->nconfig++;
+  }
+  if (c->ntouched) {
+    base->label[0] = '\0';
+    for (int i = 0; i < c->ntouched; i++)
+      label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
+  }
+  return check_points(c, flags);
+}
+
+hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, double value2) {
+  const cli_config *cfg = &c->cfg[k];
+  const hd_settings *s = &cfg->set;
+  hd_sweep_config sc;
+  hd_vehicle_params vp = cfg->vp;
+  hd_road_params rp = cfg->rp;
+  char err[512];
+  hd_sweep_config_default(&sc);
+  sc.param = c->param;
+  sc.unit_div = c->info->user_div;
+  if (c->sweeping) {
+    sc.from = s->sweep.from;
+    sc.to = s->sweep.to;
+    sc.points = s->sweep.points;
+    sc.mode = s->sweep.mode == HD_SWEEP_USER_FOLLOW ? HD_SWEEP_FOLLOW : HD_SWEEP_FRESH;
+    sc.direction = s->sweep.direction + 1; /* hd_sweep_dir: up 1, down 2, both 3 */
+  } else {
+    sc.from = sc.to = s->run.speed_kmh;
+    sc.points = 1;
+  }
+  sc.down_from_start = 0; /* both: the down sweep continues from the up sweep's end */
+  sc.keep = s->road.keep;
+  sc.threads = (int)s->run.threads;
+  sc.psp = psp;
+  sc.comfort = comfort;
+  if (c->r.cmd->groups & CLI_G_SWEEP2)
+    hd_param_apply(c->param2, value2 / c->info2->user_div, s->road.keep, &vp, &rp);
+  err[0] = '\0';
+  hd_sweep *sw = hd_sweep_alloc(&sc, &vp, &rp, &cfg->sc, &cfg->spec, err, sizeof err);
+  if (!sw)
+    cli_error("%s", err[0] ? err : "cannot set up the sweep");
+  return sw;
+}
+
+int cli_sweep_point_model(const cli_sweep_cmd *c, int k, double value, hd_model *m, char *err,
+                          size_t errlen) {
+  hd_vehicle_params vp = c->cfg[k].vp;
+  hd_road_params rp = c->cfg[k].rp;
+  hd_param_apply(c->param, value / c->info->user_div, c->cfg[k].set.road.keep, &vp, &rp);
+  return hd_model_init(m, &vp, &rp, err, errlen);
+}
+
+void cli_sweep_cleanup(cli_sweep_cmd *c) { cli_cleanup(&c->r); }
+
+/* Whether the description leaves quantity q out: it varies over the run. */
+static int varies(const cli_sweep_cmd *c, int q) {
+  int a = c->sweeping ? c->param : -1;
+  int b = (c->r.cmd->groups & CLI_G_SWEEP2) ? c->param2 : -1;
+  int keep_period = c->cfg[0].set.road.keep == HD_KEEP_PERIOD;
+  for (int i = 0; i < 2; i++) {
+    int p = i ? b : a;
+    if (p == q)
+      return 1;
+    if (p == HD_PARAM_WIDTH || p == HD_PARAM_GAP)
+      if (q == HD_PARAM_DUTY)
+        return 1;
+    if (p == HD_PARAM_DUTY && (q == HD_PARAM_GAP || (keep_period && q == HD_PARAM_WIDTH)))
+      return 1;
+  }
+  return 0;
+}
+
+char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len) {
+  const hd_settings *s = &c->cfg[k].set;
+  const hd_road_user *u = &s->road;
+  size_t used = 0;
+  buf[0] = '\0';
+#define PUT(...)                                                                                   \
+  do {                                                                                             \
+    if (used < len) {                                                                              \
+      int k_ = snprintf(buf + used, len - used, __VA_ARGS__);                                      \
+      if (k_ > 0)                                                                                  \
+        used += (size_t)k_;                                                                        \
+    }                                                                                              \
+  } while (0)
+  if (!varies(c, HD_PARAM_HEIGHT))
+    PUT("H = %.4g mm", u->height_mm);
+  if (!varies(c, HD_PARAM_WIDTH))
+    PUT("%sS = %.4g mm", used ? ", " : "", u->width_mm);
+  if (!varies(c, HD_PARAM_GAP))
+    PUT("%sS#d0#u = %.4g mm", used ? ", " : "", u->gap_mm);
+  if (!varies(c, HD_PARAM_DUTY))
+    PUT("%s#gf = %.4g %%", used ? ", " : "", u->duty_pct);
+  if (!varies(c, HD_PARAM_SPEED))
+    PUT("%sV = %.4g km/h", used ? ", " : "", s->run.speed_kmh);
+  if (s->solver.method == HD_METHOD_RK4)
+    PUT("%srk4 %ld steps/period", used ? "; " : "", s->solver.steps_per_period);
+  else
+    PUT("%s%s rtol %.0e", used ? "; " : "", hd_method_names[s->solver.method], s->solver.rtol);
+  if (s->chaos.transient_auto && (c->r.cmd->groups & CLI_G_CLASSIFY))
+    PUT(", transient auto (from %ld), record %ld", s->run.transient, s->run.record);
+  else
+    PUT(", transient %ld, record %ld", s->run.transient, s->run.record);
+#undef PUT
+  if (used >= len)
+    buf[len - 1] = '\0';
+  return buf;
+}
+
+/* ---- driving points ------------------------------------------------------------------- */
+
+void cli_sweeper_start(cli_sweeper *sp, cli_run *r, long total) {
+  memset(sp, 0, sizeof *sp);
+  sp->r = r;
+  sp->total = total;
+  sp->resume = r->set.resume;
+  cli_install_signals();
+  if (sp->resume)
+    fprintf(stderr, "humpdyn: warning: --resume: checkpoints are not implemented yet; the "
+                    "run starts from the beginning\n");
+  cli_progress_start(&r->prog, r->set.quiet, (double)total, "points");
+}
+
+void cli_sweeper_finish(cli_sweeper *sp) { cli_progress_finish(&sp->r->prog); }
+
+typedef struct exec_ctx {
+  cli_sweeper *sp;
+  cli_rows_fn rows;
+  void *ctx;
+  long base;
+} exec_ctx;
+
+static int on_point(void *v, const hd_point_result *p) {
+  exec_ctx *e = v;
+  int rc;
+  if (cli_interrupted())
+    return 1;
+  if (p->status != HD_OK && p->status != HD_EINVAL && p->status != HD_EROOTS)
+    e->sp->diverged++;
+  rc = e->rows(e->ctx, p);
+  if (rc) {
+    e->sp->exit_code = rc;
+    return -1;
+  }
+  return 0;
+}
+
+static int on_progress(void *v, long done, long total) {
+  exec_ctx *e = v;
+  (void)total;
+  e->sp->done = e->base + done;
+  cli_progress_update(&e->sp->r->prog, (double)e->sp->done);
+  return cli_interrupted() ? 1 : 0;
+}
+
+/* The exit code of a driver's status (HD_OK: CLI_CONTINUE). */
+static int driver_status(cli_sweeper *sp, int rc) {
+  if (rc == HD_OK && !cli_interrupted())
+    return CLI_CONTINUE;
+  cli_progress_finish(&sp->r->prog);
+  if (cli_interrupted()) {
+    cli_error("interrupted after %ld of %ld points; no output written", sp->done, sp->total);
+    return cli_interrupt_exit();
+  }
+  if (rc == HD_ESINK && sp->exit_code)
+    return sp->exit_code;
+  if (rc == HD_ENOMEM) {
+    cli_error("out of memory (try fewer --threads or a shorter --record)");
+    return CLI_EXIT_FAIL;
+  }
+  cli_error("the sweep failed: %s", hd_strerror(rc));
+  return CLI_EXIT_FAIL;
+}
+
+int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx) {
+  exec_ctx e = {sp, rows, ctx, sp->done};
+  hd_sweep_sinks sinks = {&e, on_point, on_progress};
+  hd_sweep_stats st;
+  int rc;
+  sp->exit_code = 0;
+  /* Journal seam: replay journalled results through on_point here, then continue with
+   * hd_sweep_run_range from the first missing position. */
+  rc = hd_sweep_run(sw, &sinks, &st);
+  sp->done = e.base + st.emitted;
+  return driver_status(sp, rc);
+}
+
+static int thread_id(void) {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+int cli_points_execute(cli_sweeper *sp, long n, int threads, void *ctx, void *(*walloc)(void *ctx),
+                       void (*wfree)(void *ctx, void *wstate),
+                       int (*compute)(void *ctx, void *wstate, long i),
+                       int (*done)(void *ctx, long i)) {
+  int nt = threads < 1 ? 1 : threads;
+  long block = 4L * nt;
+  void **ws;
+  int rc = HD_OK;
+  if (n <= 0)
+    return CLI_CONTINUE;
+  if ((long)nt > n)
+    nt = (int)n;
+  ws = calloc((size_t)nt, sizeof *ws);
+  if (!ws)
+    rc = HD_ENOMEM;
+  for (int t = 0; rc == HD_OK && walloc && t < nt; t++)
+    if (!(ws[t] = walloc(ctx)))
+      rc = HD_ENOMEM;
+  sp->exit_code = 0;
+  for (long b0 = 0; rc == HD_OK && b0 < n; b0 += block) {
+    long nb = n - b0 < block ? n - b0 : block;
+    int brc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+#endif
+    for (long j = 0; j < nb; j++) {
+      int prc = compute(ctx, ws[thread_id()], b0 + j);
+      if (prc != HD_OK) {
+#ifdef _OPENMP
+#pragma omp critical(cli_points_err)
+#endif
+        {
+          if (brc == HD_OK)
+            brc = prc;
+        }
+      }
+    }
+    rc = brc;
+    for (long j = 0; rc == HD_OK && j < nb; j++) {
+      int drc = done(ctx, b0 + j);
+      if (drc) {
+        sp->exit_code = drc;
+        rc = HD_ESINK;
+      }
+      sp->done++;
+      cli_progress_update(&sp->r->prog, (double)sp->done);
+    }
+    if (rc == HD_OK && cli_interrupted())
+      rc = HD_STOPPED;
+  }
+  for (int t = 0; ws && wfree && t < nt; t++)
+    if (ws[t])
+      wfree(ctx, ws[t]);
+  free(ws);
+  return driver_status(sp, rc);
+}
+
+/* ---- classification ------------------------------------------------------------------- */
+
+/* A classification that could not be done (solver error): reported as unsettled. */
+static const char motion_undecided[] = "unsettled";
+
+void cli_classify_opts(const hd_settings *s, hd_classify_opts *o) {
+  hd_classify_opts_default(o);
+  o->transient = s->run.transient;
+  o->transient_auto = s->chaos.transient_auto;
+  if (o->transient_cap < o->transient)
+    o->transient_cap = o->transient;
+  o->record = s->run.record;
+  o->theta = s->run.phase;
+  o->max_period = (int)s->chaos.max_period;
+}
+
+void cli_classify_hook_init(cli_classify_hook *h, const cli_config *cfg, int from_final,
+                            long min_record) {
+  memset(h, 0, sizeof *h);
+  h->sc = cfg->sc;
+  cli_classify_opts(&cfg->set, &h->opts);
+  if (h->opts.record < min_record)
+    h->opts.record = min_record;
+  /* The final state is at t = (transient + record + theta) T: at the road's phase 0 only
+   * for theta = 0. */
+  h->from_final = from_final && cfg->set.run.phase == 0.0;
+  if (h->from_final)
+    h->opts.transient = h->opts.tangent_transient;
+}
+
+static void *hook_alloc(void *ctx) {
+  cli_classify_hook *h = ctx;
+  return hd_classify_alloc(&h->sc, &h->opts, NULL, 0);
+}
+
+static void hook_free(void *ctx, void *ws) {
+  (void)ctx;
+  hd_classify_free(ws);
+}
+
+int cli_summary_undecided(const hd_point_summary *s) { return s->motion == motion_undecided; }
+
+void cli_summary_from(hd_point_summary *s, const hd_classify_result *res) {
+  if (res->status != HD_OK) {
+    s->motion = motion_undecided;
+    s->period = 0;
+    s->lyapunov = NAN;
+    s->k01 = NAN;
+    s->converged = -1;
+    return;
+  }
+  s->motion = hd_motion_name(res->motion);
+  s->period = res->motion == HD_MOTION_PERIODIC ? res->period : 0;
+  s->lyapunov = res->motion == HD_MOTION_DIVERGED ? NAN : res->ev.lambda1;
+  s->k01 = res->motion == HD_MOTION_DIVERGED ? NAN : res->ev.k01;
+  s->converged = res->converged;
+}
+
+static int hook_summary(void *ctx, void *ws, const hd_model *m, hd_solver *s,
+                        const hd_run_spec *spec, hd_point_result *r) {
+  cli_classify_hook *h = ctx;
+  hd_classify_result res;
+  (void)s;
+  (void)spec;
+  hd_classify_run(ws, m, h->from_final ? r->x_final : NULL, &res);
+  cli_summary_from(&r->summary, &res);
+  return HD_OK;
+}
+
+void cli_classify_hook_install(cli_classify_hook *h, hd_sweep *sw) {
+  hd_sweep_hook hook = {h, hook_alloc, hook_free, hook_summary};
+  hd_sweep_set_hook(sw, &hook);
+}
+
+/* ---- classes -------------------------------------------------------------------------- */
+
+const char *cli_class_label(const char *motion, int period, char *buf, size_t len) {
+  if (strcmp(motion, "periodic") == 0 && period > 4)
+    snprintf(buf, len, "period > 4");
+  else if (strcmp(motion, "periodic") == 0 && period > 0)
+    snprintf(buf, len, "period %d", period);
+  else
+    snprintf(buf, len, "%s", motion);
+  return buf;
+}
+
+double cli_axis_value(double from, double to, long n, long i) {
+  if (n <= 1 || i <= 0)
+    return from;
+  if (i >= n - 1)
+    return to;
+  return from + (double)i * (to - from) / (double)(n - 1);
+}
+
+int cli_class_color(const char *motion, int period) {
+  static const int periodic[4] = {0, 5, 4, 3}; /* blue, sky blue, purple, orange */
+  if (strcmp(motion, "periodic") == 0)
+    return period >= 1 && period <= 4 ? periodic[period - 1] : 6;
+  if (strcmp(motion, "chaotic") == 0)
+    return 1;
+  if (strcmp(motion, "quasiperiodic") == 0)
+    return 2;
+  if (strcmp(motion, "unsettled") == 0)
+    return 7;
+  return 6;
+}
+
+/* ---- CSV fields ----------------------------------------------------------------------- */
+
+void cli_csv_begin(cli_csv *c, FILE *fp) {
+  c->fp = fp;
+  c->n = 0;
+  c->bad = 0;
+}
+
+static void sep(cli_csv *c) {
+  if (c->n++ && fputc(',', c->fp) == EOF)
+    c->bad = 1;
+}
+
+void cli_csv_num(cli_csv *c, double v) {
+  sep(c);
+  if (isfinite(v) && fprintf(c->fp, "%.17g", v) < 0)
+    c->bad = 1;
+}
+
+void cli_csv_value(cli_csv *c, double v) {
+  char buf[40];
+  sep(c);
+  if (!isfinite(v))
+    return;
+  fmt_value(buf, sizeof buf, v);
+  if (fputs(buf, c->fp) == EOF)
+    c->bad = 1;
+}
+
+void cli_csv_long(cli_csv *c, long v) {
+  sep(c);
+  if (fprintf(c->fp, "%ld", v) < 0)
+    c->bad = 1;
+}
+
+void cli_csv_text(cli_csv *c, const char *s) {
+  sep(c);
+  if (!strpbrk(s, ",\"\n\r")) {
+    if (fputs(s, c->fp) == EOF)
+      c->bad = 1;
+    return;
+  }
+  if (fputc('"', c->fp) == EOF)
+    c->bad = 1;
+  for (const char *p = s; *p; p++)
+    if ((*p == '"' && fputc('"', c->fp) == EOF) || fputc(*p, c->fp) == EOF)
+      c->bad = 1;
+  if (fputc('"', c->fp) == EOF)
+    c->bad = 1;
+}
+
+int cli_csv_end(cli_csv *c) {
+  if (fputc('\n', c->fp) == EOF)
+    c->bad = 1;
+  c->n = 0;
+  return c->bad ? -1 : 0;
+}
+
+int cli_kv_num(FILE *fp, const char *key, double v) {
+  cli_csv c;
+  cli_csv_begin(&c, fp);
+  cli_csv_text(&c, key);
+  cli_csv_num(&c, v);
+  return cli_csv_end(&c);
+}
+
+int cli_kv_text(FILE *fp, const char *key, const char *v) {
+  cli_csv c;
+  cli_csv_begin(&c, fp);
+  cli_csv_text(&c, key);
+  cli_csv_text(&c, v);
+  return cli_csv_end(&c);
+}
+
+int cli_write_failed(const cli_run *r, const char *what, const char *path) {
+  (void)r;
+  cli_error("%s %s: write failed: %s", what, path ? path : "-", strerror(errno));
+  return CLI_EXIT_FAIL;
+}

@@ -1,0 +1,219 @@
+/*
+ * sweep_run.h - the shared frame of the sweep commands (bifurcation, comfort, regions, map):
+ * the configurations of a run (the base settings and each --compare variant), the hd_sweep
+ * of each, the motion classification hook, and the one place where points are driven.
+ *
+ * THE SEAM. Every parameter point a command computes goes through one of two functions:
+ *   cli_sweep_execute()  the points of a linear sweep (hd_sweep_run: OpenMP blocks inside
+ *                        the library, results emitted in index order), and
+ *   cli_points_execute() a list of values computed independently (the bisection points of
+ *                        `regions`), in parallel, handed back in list order.
+ * Both hand each result to the command's callback in a fixed order, drive the progress bar
+ * and stop cleanly on SIGINT/SIGTERM (the command's outputs are discarded, exit 128 + the
+ * signal). The commands never call hd_sweep_run themselves: what they see is an ordered
+ * stream of results, the same whoever computed them. That is where the planned pieces go,
+ * without touching the commands:
+ *  - checkpoint/resume: a journal beside --out of the results emitted so far, keyed by the
+ *    settings (cli_config.set: every key, all --compare specs); `--resume` replays the
+ *    journalled results through the same callback and continues with hd_sweep_run_range()
+ *    from the first missing position (follow mode: from the journalled final state), or
+ *    refuses (exit 2) when the journal's settings differ. Today --resume is accepted and
+ *    recorded (cli_sweeper.resume) but no journal exists: the run starts from the
+ *    beginning, with a warning.
+ *  - MPI distribution: ranks compute parts of the range (hd_sweep_run_range, fresh mode)
+ *    and rank 0 merges them in order into the callback.
+ * cli_sweeper counts the results across all the calls of one command run (several
+ * configurations, map rows, bisection rounds): a journal position is (call, position).
+ */
+#ifndef HUMPDYN_CLI_SWEEP_RUN_H
+#define HUMPDYN_CLI_SWEEP_RUN_H
+
+#include <stdio.h>
+
+#include "humpdyn/chaos.h"
+#include "humpdyn/sweep.h"
+#include "run.h"
+
+/** One configuration of a sweep command: the base run or one --compare variant. */
+typedef struct cli_config {
+  hd_settings set;      /* resolved */
+  hd_vehicle_params vp; /* base parameters (the swept one is replaced per point) */
+  hd_road_params rp;
+  hd_solver_config sc;
+  hd_run_spec spec;
+  hd_model model;      /* of the base parameters */
+  char label[128];     /* for legends: "width 650 mm, height 8 mm"; the base run shows
+                            its values of the keys the --compare specs change */
+  const char *compare; /* the --compare spec as given (NULL for the base run) */
+} cli_config;
+
+/** Flags of cli_sweep_setup. */
+enum {
+  CLI_SW_REQUIRED = 1u << 0, /* the command always sweeps (else only with --param etc.) */
+  CLI_SW_MAP = 1u << 1,      /* a second axis (--param2 ...) */
+  CLI_SW_MIN2 = 1u << 2      /* at least 2 points (regions) */
+};
+
+/** A sweep command's state. */
+typedef struct cli_sweep_cmd {
+  cli_run r;    /* the base run: options, outputs, progress */
+  int sweeping; /* 1: a sweep (comfort without --param etc.: one point) */
+  int param;    /* hd_param_id of --param */
+  const hd_param_info *info;
+  int param2; /* map: hd_param_id of --param2 */
+  const hd_param_info *info2;
+  int nconfig;               /* 1 + number of --compare */
+  const hd_key *touched[16]; /* keys the --compare specs set (for the base's label) */
+  int ntouched;
+  cli_config cfg[1 + HD_SETTINGS_MAX_COMPARE];
+} cli_sweep_cmd;
+
+/**
+ * Parse and check everything before the run: cli_setup_run, then the sweep options (an
+ * unknown --param lists the names; --from/--to must be given for a parameter other than
+ * speed and lie in the parameter's range; --direction down|both needs --mode follow), the
+ * --compare specs (each a configuration: NAME=VALUE[,NAME=VALUE...] with NAME an option
+ * without its dashes, e.g. width, or SECTION.KEY) and the model of every point.
+ * @return CLI_CONTINUE, or the exit code after printing the error (0 after --help).
+ */
+int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
+                    unsigned flags);
+
+/**
+ * The hd_sweep of configuration @p k over --param (with @p psp / @p comfort figures), and
+ * for a map row, the second parameter set to @p value2 (user unit; ignored unless
+ * CLI_SW_MAP). Prints the error. @return the sweep or NULL.
+ */
+hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, double value2);
+
+/** The model of configuration @p k at @p value (user unit of --param). HD_OK or an error. */
+int cli_sweep_point_model(const cli_sweep_cmd *c, int k, double value, hd_model *m, char *err,
+                          size_t errlen);
+
+/** Value @p i of @p n evenly spaced from @p from to @p to, as hd_sweep_value computes it
+ *  (the last one is @p to exactly). */
+double cli_axis_value(double from, double to, long n, long i);
+
+/**
+ * A one-line description of configuration @p k for figure subtitles (PLplot escapes): the
+ * road and speed without what the run varies, the solver, transient and record. Returns
+ * @p buf.
+ */
+char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len);
+
+/** Release everything of @p c (and its run). */
+void cli_sweep_cleanup(cli_sweep_cmd *c);
+
+/* ---- driving points ------------------------------------------------------------------ */
+
+/**
+ * Called with each result, in order. @return 0 to go on, or an exit code (the callback has
+ * printed the error): the run stops and the command returns that code.
+ */
+typedef int (*cli_rows_fn)(void *ctx, const hd_point_result *p);
+
+/** Progress and stop state over all the calls of one command run. */
+typedef struct cli_sweeper {
+  cli_run *r;
+  long done, total; /* results handed over so far, and expected in all */
+  int exit_code;    /* what a callback returned to stop, else 0 */
+  int resume;       /* --resume given (no journal yet) */
+  long diverged;    /* results with a solver failure */
+} cli_sweeper;
+
+/** Start: signals, the progress bar over @p total results. */
+void cli_sweeper_start(cli_sweeper *sp, cli_run *r, long total);
+
+/** Clear the progress bar. */
+void cli_sweeper_finish(cli_sweeper *sp);
+
+/**
+ * Run @p sw and hand every result to @p rows in order (index order; follow: the order of
+ * the direction, up then down for both). @return CLI_CONTINUE, or the exit code after the
+ * error was printed and the outputs discarded: a callback's code, 128 + signal when
+ * interrupted, 1 out of memory.
+ */
+int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx);
+
+/**
+ * Compute @p n independent points in parallel (@p threads workers) and hand them to
+ * @p done in list order. @p compute(ctx, wstate, i) fills the command's slot i and returns
+ * HD_OK or an error; @p wstate comes from @p walloc (once per worker; may be NULL) and is
+ * released with @p wfree. @return as cli_sweep_execute.
+ */
+int cli_points_execute(cli_sweeper *sp, long n, int threads, void *ctx, void *(*walloc)(void *ctx),
+                       void (*wfree)(void *ctx, void *wstate),
+                       int (*compute)(void *ctx, void *wstate, long i),
+                       int (*done)(void *ctx, long i));
+
+/* ---- motion classification ----------------------------------------------------------- */
+
+/** The classification options of the settings: transient, record, phase, max period,
+ *  transient auto. */
+void cli_classify_opts(const hd_settings *s, hd_classify_opts *o);
+
+/** A summary hook that classifies each point (hd_classify_run), per-worker workspaces. */
+typedef struct cli_classify_hook {
+  hd_solver_config sc;
+  hd_classify_opts opts;
+  int from_final; /* 1: from the point's final state (after its own run), else from the
+                     initial condition with the full transient */
+  long failures;  /* (read after the run) classifications that hit a solver error */
+} cli_classify_hook;
+
+/**
+ * Fill @p h for configuration @p cfg. @p from_final 1: each point is classified from the
+ * final state of its sweep run with a short transient (tangent alignment only; with
+ * --phase != 0 the final state is not at the road's phase 0, so the full transient from
+ * the initial condition is used instead); 0: from the initial condition, as `classify`.
+ * @p min_record: the classification records at least this many periods.
+ */
+void cli_classify_hook_init(cli_classify_hook *h, const cli_config *cfg, int from_final,
+                            long min_record);
+
+/** Install @p h on @p sw (hd_sweep_set_hook). @p h must outlive the run. */
+void cli_classify_hook_install(cli_classify_hook *h, hd_sweep *sw);
+
+/** Fill a point summary from a classification result. */
+void cli_summary_from(hd_point_summary *s, const hd_classify_result *res);
+
+/** 1 when the summary is "unsettled" because the classification hit a solver error. */
+int cli_summary_undecided(const hd_point_summary *s);
+
+/* ---- classes: a motion type and its period ------------------------------------------- */
+
+/** Text of a class for figures: "period 2", "period > 4", "chaotic", ... (into @p buf). */
+const char *cli_class_label(const char *motion, int period, char *buf, size_t len);
+
+/** Palette index (figure.h) of a class: periods 1..4 blue, sky blue, purple, orange;
+ *  chaotic vermillion, quasiperiodic green, unsettled yellow, the rest black. */
+int cli_class_color(const char *motion, int period);
+
+/* ---- CSV fields that may be empty ---------------------------------------------------- */
+
+/** A CSV row built field by field; a non-finite number is an empty field. */
+typedef struct cli_csv {
+  FILE *fp;
+  int n;   /* fields written in this row */
+  int bad; /* a write failed */
+} cli_csv;
+
+void cli_csv_begin(cli_csv *c, FILE *fp);
+void cli_csv_num(cli_csv *c, double v); /* "%.17g", empty when not finite */
+/* A parameter value: the shortest of %.15g %.16g %.17g that reads back exactly ("58.6",
+ * not "58.600000000000001"), empty when not finite. */
+void cli_csv_value(cli_csv *c, double v);
+void cli_csv_long(cli_csv *c, long v);
+void cli_csv_text(cli_csv *c, const char *s); /* quoted when it holds , " or a newline */
+/** End the row. @return 0, or -1 when a write failed (errno says why). */
+int cli_csv_end(cli_csv *c);
+
+/** A key,value row with a number (empty when not finite). @return 0 or -1. */
+int cli_kv_num(FILE *fp, const char *key, double v);
+/** A key,value row with text. @return 0 or -1. */
+int cli_kv_text(FILE *fp, const char *key, const char *v);
+
+/** Print the error of a failed --out write and return CLI_EXIT_FAIL. */
+int cli_write_failed(const cli_run *r, const char *what, const char *path);
+
+#endif
