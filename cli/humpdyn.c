@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "humpdyn/humpdyn.h"
 #include "options.h"
+#include "mpi_run.h"
 
 #define RUN_GROUPS (CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET)
 
@@ -55,7 +56,7 @@ static const cli_command commands[] = {
      "direction column (up, down), --compare a config column (0 the base run, 1.. the\n"
      "--compare specs in order).",
      "key,value (one point) | value,a_rms,vs_db,a_w,vdv,crest (sweep)",
-     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE, 0,
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE | CLI_G_RESUME, 0,
      "VS (RMS of a_s, m/s^2) against the swept parameter, one curve per configuration (sweep "
      "only)",
      cmd_comfort},
@@ -214,5 +215,9 @@ int main(int argc, char **argv) {
       cli_error("unknown command '%s' (try 'humpdyn --help')", argv[1]);
     return CLI_EXIT_USAGE;
   }
-  return cmd->main(cmd, argc - 1, argv + 1);
+  /* under mpirun: the sweep commands share their points out (mpi_run.h) */
+  cli_mpi_init(&argc, &argv, cmd->name);
+  if (cli_mpi_worker() && !cli_mpi_distributed(cmd->name))
+    return cli_mpi_finish(CLI_EXIT_OK);
+  return cli_mpi_finish(cmd->main(cmd, argc - 1, argv + 1));
 }

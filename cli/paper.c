@@ -680,7 +680,7 @@ static void add_sweep_table(hd_report *r, const char *label, const region *rg, i
   hd_report_para(r, "%s", label);
   hd_report_table(r, 4, h);
   for (int i = 0; i < nr; ++i) {
-    char a[32], b[32], c[16];
+    char a[32], b[32], c[32];
     snprintf(a, sizeof a, "%.2f", rg[i].from);
     snprintf(b, sizeof b, "%.2f", rg[i].to);
     snprintf(c, sizeof c, "%d", rg[i].period);
@@ -1187,8 +1187,8 @@ int paper_run(const paper_opts *o, char *err, size_t errlen) {
                          "worst a_w (m/s^2)", "control", "objective"};
       hd_report_table(r, 9, h);
       for (long i = 0; i < dacc.n && i < 10; ++i) {
-        char c0[16], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
-        snprintf(c0, 16, "%ld", i + 1);
+        char c0[32], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
+        snprintf(c0, sizeof c0, "%ld", i + 1);
         snprintf(c1, 32, "%g", sorted[i].width_mm);
         snprintf(c2, 32, "%g", sorted[i].duty_pct);
         snprintf(c3, 32, "%.1f", sorted[i].gap_mm);

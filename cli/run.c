@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "options.h"
+#include "humpdyn/journal.h"
 
 /* Room kept for a figure: enough for a smooth curve, bounded whatever the run length. */
 #define CLI_PLOT_POINTS 200000
@@ -293,11 +294,16 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
       return CLI_EXIT_FAIL;
     }
   }
+  /* the run is complete: its checkpoint journal has served */
+  hd_journal_remove(r->journal);
+  r->journal = NULL;
   return CLI_EXIT_OK;
 }
 
 void cli_cleanup(cli_run *r) {
   abort_outputs(r);
+  hd_journal_close(r->journal); /* kept for --resume */
+  r->journal = NULL;
   hd_solver_free(r->solver);
   r->solver = NULL;
   hd_series_free(&r->series);

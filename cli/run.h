@@ -30,6 +30,8 @@ typedef struct cli_run {
   double sink_t;    /* time of the sample that failed, s */
   long rows;        /* CSV rows written */
   hd_series series; /* figure data (allocated only with --plot) */
+  struct hd_journal *journal; /* sweeps: the checkpoint journal beside --out (sweep_run.c),
+                                 removed by cli_finish on success, kept by cli_cleanup */
   char err[1024];
 } cli_run;
 

@@ -17,7 +17,12 @@
 #include <omp.h>
 #endif
 
+#include <sys/stat.h>
+
+#include "humpdyn/humpdyn.h"
+#include "humpdyn/journal.h"
 #include "humpdyn/status.h"
+#include "mpi_run.h"
 #include "options.h"
 
 /* Source level of a --compare assignment: above every input of the base run, so that the
@@ -191,17 +196,23 @@ static int compare_item(cli_sweep_cmd *c, cli_config *cfg, const char *spec, cha
   return CLI_CONTINUE;
 }
 
+/* "WHAT: MSG" into err (cut to errlen; a cut message is still one line). */
+static void prefixed(char *err, size_t errlen, const char *what, const char *msg) {
+  int n = snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", msg);
+  if (n < 0 && errlen) err[0] = '\0';
+}
+
 static int build_config(cli_config *cfg, const char *what, char *err, size_t errlen) {
   char e[1024];
   e[0] = '\0';
   if (hd_settings_resolve(&cfg->set, e, sizeof e) != HD_OK) {
-    snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", e);
+    prefixed(err, errlen, what, e);
     return CLI_EXIT_USAGE;
   }
   hd_settings_to_params(&cfg->set, &cfg->vp, &cfg->rp, &cfg->sc, &cfg->spec);
   int rc = hd_model_init(&cfg->model, &cfg->vp, &cfg->rp, e, sizeof e);
   if (rc != HD_OK) {
-    snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", e[0] ? e : hd_strerror(rc));
+    prefixed(err, errlen, what, e[0] ? e : hd_strerror(rc));
     return CLI_EXIT_USAGE;
   }
   hd_model_solver_config(&cfg->model, &cfg->sc);
@@ -352,6 +363,7 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
     for (int i = 0; i < c->ntouched; i++)
       label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
   }
+  cli_mpi_worker_settings(&c->r.set); /* an MPI worker writes nothing (mpi_run.h) */
   return check_points(c, flags);
 }
 
@@ -456,15 +468,108 @@ char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len) {
 
 /* ---- driving points ------------------------------------------------------------------- */
 
+/* A classification that could not be done (solver error): reported as unsettled. */
+static const char motion_undecided[] = "unsettled";
+
+/* Journal flag of a result: its motion is motion_undecided (compared by pointer). */
+#define CLI_JF_UNDECIDED 1u
+
+/* Append "key=value\n" to the growing text *t. @return 0 or -1 (out of memory). */
+static int text_add(hd_bytes *t, const char *key1, const char *key2, const char *value) {
+  size_t n = strlen(key1) + strlen(key2) + strlen(value) + 3;
+  if (t->len + n + 1 > t->cap) {
+    size_t cap = t->cap ? t->cap : 4096;
+    while (cap < t->len + n + 1)
+      cap *= 2;
+    unsigned char *d = realloc(t->data, cap);
+    if (!d)
+      return -1;
+    t->data = d;
+    t->cap = cap;
+  }
+  t->len +=
+      (size_t)snprintf((char *)t->data + t->len, t->cap - t->len, "%s%s=%s\n", key1, key2, value);
+  return 0;
+}
+
+/* The journal's header: every setting that decides the results, one per line. --threads
+ * is left out (the results are the same for any thread count), and so are the output
+ * paths (the journal is replayed through the command, which writes them afresh). */
+static char *journal_header(const cli_sweep_cmd *c) {
+  hd_bytes t = {0};
+  size_t nkeys;
+  const hd_key *keys = hd_settings_keys(&nkeys);
+  const hd_key *threads = hd_settings_find_key("run", "threads");
+  char pre[32], key[96], val[128];
+  int bad = text_add(&t, "journal", "", "humpdyn sweep results 1");
+  bad |= text_add(&t, "command", "", c->r.cmd->name);
+  bad |= text_add(&t, "version", "", hd_version());
+  bad |= text_add(&t, "summary", "", c->r.set.summary_path ? "yes" : "no");
+  bad |= text_add(&t, "spectrum", "", c->r.set.spectrum ? "yes" : "no");
+  snprintf(val, sizeof val, "%d", c->nconfig);
+  bad |= text_add(&t, "configs", "", val);
+  for (int k = 0; k < c->nconfig; k++) {
+    snprintf(pre, sizeof pre, "config%d.", k);
+    bad |= text_add(&t, pre, "compare", c->cfg[k].compare ? c->cfg[k].compare : "(base)");
+    for (size_t i = 0; i < nkeys; i++) {
+      if (&keys[i] == threads)
+        continue;
+      snprintf(key, sizeof key, "%s.%s", keys[i].section, keys[i].name);
+      hd_settings_format(&c->cfg[k].set, &keys[i], val, sizeof val);
+      bad |= text_add(&t, pre, key, val);
+    }
+  }
+  if (bad || !t.data) {
+    free(t.data);
+    return NULL;
+  }
+  return (char *)t.data;
+}
+
+/* Open the journal beside --out: a new one, or with --resume the old one, checked. */
+static int journal_start(cli_sweeper *sp) {
+  cli_run *r = sp->r;
+  const cli_sweep_cmd *c = (const cli_sweep_cmd *)(const void *)r; /* r is c->r, its first member */
+  const char *out = r->set.out_path;
+  struct stat st;
+  char *path, *header;
+  int rc;
+  if (!out || strcmp(out, "-") == 0 || (stat(out, &st) == 0 && !S_ISREG(st.st_mode))) {
+    if (r->set.resume) {
+      cli_error("--resume needs --out FILE: the checkpoint journal lives beside it (--out is %s)",
+                out ? out : "stdout");
+      return CLI_EXIT_USAGE;
+    }
+    return CLI_CONTINUE;
+  }
+  path = malloc(strlen(out) + sizeof ".journal");
+  header = journal_header(c);
+  if (!path || !header) {
+    free(path);
+    free(header);
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  sprintf(path, "%s.journal", out);
+  if (r->set.resume)
+    rc = hd_journal_resume(&r->journal, path, header, r->err, sizeof r->err);
+  else
+    rc = hd_journal_create(&r->journal, path, header, r->err, sizeof r->err);
+  free(path);
+  free(header);
+  if (rc == HD_OK)
+    return CLI_CONTINUE;
+  cli_error("%s", r->err);
+  return rc == HD_ENOMEM || !r->set.resume ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+}
+
 void cli_sweeper_start(cli_sweeper *sp, cli_run *r, long total) {
   memset(sp, 0, sizeof *sp);
   sp->r = r;
   sp->total = total;
   sp->resume = r->set.resume;
   cli_install_signals();
-  if (sp->resume)
-    fprintf(stderr, "humpdyn: warning: --resume: checkpoints are not implemented yet; the "
-                    "run starts from the beginning\n");
+  sp->start_rc = journal_start(sp);
   cli_progress_start(&r->prog, r->set.quiet, (double)total, "points");
 }
 
@@ -474,14 +579,15 @@ typedef struct exec_ctx {
   cli_sweeper *sp;
   cli_rows_fn rows;
   void *ctx;
-  long base;
+  long start;    /* sp->done when this call began */
+  long emitted;  /* results of this call handed to rows */
+  int have_last; /* the last result handed over ran (status HD_OK): last_x is its end */
+  double last_x[4];
 } exec_ctx;
 
-static int on_point(void *v, const hd_point_result *p) {
-  exec_ctx *e = v;
+/* Hand one result to the command. @return 0, or -1 (sp->exit_code says why). */
+static int deliver(exec_ctx *e, const hd_point_result *p) {
   int rc;
-  if (cli_interrupted())
-    return 1;
   if (p->status != HD_OK && p->status != HD_EINVAL && p->status != HD_EROOTS)
     e->sp->diverged++;
   rc = e->rows(e->ctx, p);
@@ -489,13 +595,34 @@ static int on_point(void *v, const hd_point_result *p) {
     e->sp->exit_code = rc;
     return -1;
   }
+  e->emitted++;
+  e->have_last = p->status == HD_OK;
+  if (e->have_last)
+    memcpy(e->last_x, p->x_final, sizeof e->last_x);
+  return 0;
+}
+
+static int on_point(void *v, const hd_point_result *p) {
+  exec_ctx *e = v;
+  hd_journal *j = e->sp->r->journal;
+  if (cli_interrupted())
+    return 1;
+  if (deliver(e, p))
+    return -1;
+  if (j && hd_journal_append(j, p, p->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) !=
+               HD_OK) {
+    cli_error("journal %s: write failed: %s", hd_journal_path(j), strerror(errno));
+    e->sp->exit_code = CLI_EXIT_FAIL;
+    return -1;
+  }
   return 0;
 }
 
 static int on_progress(void *v, long done, long total) {
   exec_ctx *e = v;
+  (void)done;
   (void)total;
-  e->sp->done = e->base + done;
+  e->sp->done = e->start + e->emitted;
   cli_progress_update(&e->sp->r->prog, (double)e->sp->done);
   return cli_interrupted() ? 1 : 0;
 }
@@ -506,7 +633,12 @@ static int driver_status(cli_sweeper *sp, int rc) {
     return CLI_CONTINUE;
   cli_progress_finish(&sp->r->prog);
   if (cli_interrupted()) {
-    cli_error("interrupted after %ld of %ld points; no output written", sp->done, sp->total);
+    if (sp->r->journal) {
+      (void)hd_journal_sync(sp->r->journal);
+      fprintf(stderr, "humpdyn: interrupted; resume with the same command and --resume\n");
+    } else {
+      cli_error("interrupted after %ld of %ld points; no output written", sp->done, sp->total);
+    }
     return cli_interrupt_exit();
   }
   if (rc == HD_ESINK && sp->exit_code)
@@ -519,16 +651,163 @@ static int driver_status(cli_sweeper *sp, int rc) {
   return CLI_EXIT_FAIL;
 }
 
+/* Position @p pos of a run of @p sw in emission order: its index and direction. */
+static void position_of(const hd_sweep_config *cfg, long pos, long *index, int *dir) {
+  long P = cfg->points;
+  if (cfg->mode == HD_SWEEP_FRESH) {
+    *dir = HD_DIR_UP;
+    *index = pos;
+    return;
+  }
+  if (cfg->direction == HD_DIR_BOTH) {
+    *dir = pos < P ? HD_DIR_UP : HD_DIR_DOWN;
+    pos = pos < P ? pos : pos - P;
+  } else {
+    *dir = cfg->direction;
+  }
+  *index = *dir == HD_DIR_DOWN ? P - 1 - pos : pos;
+}
+
+/* Replay the journalled results of this call (as many as it has, at most @p total).
+ * @return CLI_CONTINUE or the exit code (printed). */
+static int replay(exec_ctx *e, const hd_sweep *sw, long total) {
+  hd_journal *j = e->sp->r->journal;
+  const hd_sweep_config *cfg = hd_sweep_get_config(sw);
+  long n = hd_journal_pending(j) < total ? hd_journal_pending(j) : total;
+  hd_point_result r;
+  char err[700];
+  int rc = CLI_CONTINUE;
+  if (hd_point_result_init(&r, sw) != HD_OK) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  for (long pos = 0; pos < n && !cli_interrupted(); pos++) {
+    unsigned fl = 0;
+    long index;
+    int dir;
+    int jrc = hd_journal_read(j, &r, &fl, err, sizeof err);
+    position_of(cfg, pos, &index, &dir);
+    if (jrc == HD_OK && (r.index != index || r.direction != dir)) {
+      snprintf(err, sizeof err,
+               "--resume: journal %s: corrupt (result %ld is point %ld, expected point %ld)",
+               hd_journal_path(j), hd_journal_count(j) - 1, r.index, index);
+      jrc = HD_EINVAL;
+    }
+    if (jrc != HD_OK) {
+      cli_error("%s", err);
+      rc = jrc == HD_EIO ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+      break;
+    }
+    if (fl & CLI_JF_UNDECIDED)
+      r.summary.motion = motion_undecided;
+    if (deliver(e, &r)) {
+      rc = e->sp->exit_code;
+      break;
+    }
+    e->sp->done = e->start + e->emitted;
+    cli_progress_update(&e->sp->r->prog, (double)e->sp->done);
+  }
+  hd_point_result_free(&r);
+  return rc;
+}
+
+/* Compute what the journal did not hold: from position e->emitted of the run on. */
+static int run_rest(const hd_sweep *sw, exec_ctx *e, const hd_sweep_sinks *sinks) {
+  const hd_sweep_config *cfg = hd_sweep_get_config(sw);
+  long P = cfg->points, done = e->emitted;
+  hd_sweep_stats st;
+  int rc = HD_OK;
+  if (cfg->mode == HD_SWEEP_FRESH)
+    return done < P ? hd_sweep_run_range(sw, HD_DIR_UP, done, P - done, NULL, sinks, &st) : HD_OK;
+  if (cfg->direction != HD_DIR_BOTH)
+    return done < P ? hd_sweep_run_range(sw, cfg->direction, done, P - done,
+                                         e->have_last ? e->last_x : NULL, sinks, &st)
+                    : HD_OK;
+  /* both: up, then down from the up sweep's last state (down_from_start is 0 here) */
+  if (done < P) {
+    rc = hd_sweep_run_range(sw, HD_DIR_UP, done, P - done, e->have_last ? e->last_x : NULL, sinks,
+                            &st);
+    if (rc == HD_OK)
+      rc = hd_sweep_run_range(sw, HD_DIR_DOWN, 0, P, e->have_last ? e->last_x : NULL, sinks, &st);
+  } else if (done < 2 * P) {
+    rc = hd_sweep_run_range(sw, HD_DIR_DOWN, done - P, 2 * P - done,
+                            e->have_last ? e->last_x : NULL, sinks, &st);
+  }
+  return rc;
+}
+
+/* MPI worker: a result as the master decodes it. */
+static int worker_encode(hd_bytes *b, const hd_point_result *r) {
+  return hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0);
+}
+
+typedef struct mpi_emit_ctx {
+  exec_ctx *e;
+  hd_point_result r;
+} mpi_emit_ctx;
+
+/* MPI master: one serialized result from a worker, in order. */
+static int mpi_emit(void *v, const unsigned char *p, size_t n) {
+  mpi_emit_ctx *m = v;
+  unsigned fl = 0;
+  int rc;
+  if (hd_result_decode(p, n, &m->r, &fl) != HD_OK) {
+    cli_error("MPI: a worker sent a malformed result");
+    m->e->sp->exit_code = CLI_EXIT_FAIL;
+    return -1;
+  }
+  if (fl & CLI_JF_UNDECIDED)
+    m->r.summary.motion = motion_undecided;
+  rc = on_point(m->e, &m->r);
+  if (rc == 0) {
+    m->e->sp->done = m->e->start + m->e->emitted;
+    cli_progress_update(&m->e->sp->r->prog, (double)m->e->sp->done);
+  }
+  return rc;
+}
+
 int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx) {
-  exec_ctx e = {sp, rows, ctx, sp->done};
+  exec_ctx e;
   hd_sweep_sinks sinks = {&e, on_point, on_progress};
   hd_sweep_stats st;
   int rc;
+  memset(&e, 0, sizeof e);
+  e.sp = sp;
+  e.rows = rows;
+  e.ctx = ctx;
+  e.start = sp->done;
   sp->exit_code = 0;
-  /* Journal seam: replay journalled results through on_point here, then continue with
-   * hd_sweep_run_range from the first missing position. */
-  rc = hd_sweep_run(sw, &sinks, &st);
-  sp->done = e.base + st.emitted;
+  if (sp->start_rc != CLI_CONTINUE) {
+    cli_progress_finish(&sp->r->prog);
+    return sp->start_rc;
+  }
+  if (cli_mpi_worker()) { /* compute what the master hands out; it writes */
+    cli_mpi_serve(sw, worker_encode);
+    return CLI_CONTINUE;
+  }
+  if (sp->r->journal && hd_journal_pending(sp->r->journal) > 0) {
+    rc = replay(&e, sw, hd_sweep_total(sw));
+    if (rc != CLI_CONTINUE) {
+      cli_progress_finish(&sp->r->prog);
+      return rc;
+    }
+    rc = cli_interrupted() ? HD_STOPPED : run_rest(sw, &e, &sinks);
+    cli_mpi_end_call();
+  } else if (cli_mpi_master() && hd_sweep_get_config(sw)->mode == HD_SWEEP_FRESH) {
+    mpi_emit_ctx m;
+    m.e = &e;
+    if (hd_point_result_init(&m.r, sw) != HD_OK) {
+      cli_mpi_end_call();
+      rc = HD_ENOMEM;
+    } else {
+      rc = cli_mpi_run(sw, (int)sp->r->set.run.threads, mpi_emit, &m);
+      hd_point_result_free(&m.r);
+    }
+  } else {
+    rc = hd_sweep_run(sw, &sinks, &st);
+    cli_mpi_end_call();
+  }
+  sp->done = e.start + e.emitted;
   return driver_status(sp, rc);
 }
 
@@ -548,6 +827,8 @@ int cli_points_execute(cli_sweeper *sp, long n, int threads, void *ctx, void *(*
   long block = 4L * nt;
   void **ws;
   int rc = HD_OK;
+  if (sp->start_rc != CLI_CONTINUE)
+    return sp->start_rc;
   if (n <= 0)
     return CLI_CONTINUE;
   if ((long)nt > n)
@@ -598,9 +879,6 @@ int cli_points_execute(cli_sweeper *sp, long n, int threads, void *ctx, void *(*
 }
 
 /* ---- classification ------------------------------------------------------------------- */
-
-/* A classification that could not be done (solver error): reported as unsettled. */
-static const char motion_undecided[] = "unsettled";
 
 void cli_classify_opts(const hd_settings *s, hd_classify_opts *o) {
   hd_classify_opts_default(o);

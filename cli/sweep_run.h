@@ -13,13 +13,18 @@
  * signal). The commands never call hd_sweep_run themselves: what they see is an ordered
  * stream of results, the same whoever computed them. That is where the planned pieces go,
  * without touching the commands:
- *  - checkpoint/resume: a journal beside --out of the results emitted so far, keyed by the
- *    settings (cli_config.set: every key, all --compare specs); `--resume` replays the
- *    journalled results through the same callback and continues with hd_sweep_run_range()
- *    from the first missing position (follow mode: from the journalled final state), or
- *    refuses (exit 2) when the journal's settings differ. Today --resume is accepted and
- *    recorded (cli_sweeper.resume) but no journal exists: the run starts from the
- *    beginning, with a warning.
+ *  - checkpoint/resume (done: journal.h): cli_sweeper_start opens `<--out>.journal` (none
+ *    for --out stdout or a device), keyed by a header text of the settings (the command,
+ *    the program version, whether --summary is given, every key of every configuration
+ *    but run.threads, all --compare specs). Every result cli_sweep_execute hands to the
+ *    callback is appended to it, serialized whole (hd_result_encode: bit-exact doubles), so
+ *    `--resume` replays the journalled results through the same callback (the outputs,
+ *    the figure data and the counters come out as in one uninterrupted run) and continues
+ *    with hd_sweep_run_range() from the first missing position (follow mode: from the
+ *    last journalled result's final state), or refuses (exit 2) when there is no journal,
+ *    it is corrupt, or its settings differ. cli_finish removes the journal once --out is
+ *    committed; an interrupted or failed run keeps it. The points of cli_points_execute
+ *    (the bisection of `regions`) are not journalled: a resume recomputes them.
  *  - MPI distribution: ranks compute parts of the range (hd_sweep_run_range, fresh mode)
  *    and rank 0 merges them in order into the callback.
  * cli_sweeper counts the results across all the calls of one command run (several
@@ -117,11 +122,14 @@ typedef struct cli_sweeper {
   cli_run *r;
   long done, total; /* results handed over so far, and expected in all */
   int exit_code;    /* what a callback returned to stop, else 0 */
-  int resume;       /* --resume given (no journal yet) */
+  int resume;       /* --resume given */
   long diverged;    /* results with a solver failure */
+  int start_rc;     /* CLI_CONTINUE, or the exit code of a journal that could not be set up
+                       (printed; the first execute call returns it) */
 } cli_sweeper;
 
-/** Start: signals, the progress bar over @p total results. */
+/** Start: signals, the checkpoint journal (new, or with --resume the old one checked),
+ *  the progress bar over @p total results. @p r must be the `r` of a cli_sweep_cmd. */
 void cli_sweeper_start(cli_sweeper *sp, cli_run *r, long total);
 
 /** Clear the progress bar. */

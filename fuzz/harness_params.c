@@ -17,6 +17,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "harness.h"
@@ -235,8 +236,11 @@ int hd_fuzz_params(const uint8_t *data, size_t size) {
     sc.steps_per_period = 1000;
   if (sc.method != hd_step_rk4 && sc.max_steps_segment > 5000)
     sc.max_steps_segment = 5000;
-  if (sc.method == hd_step_rk4 && sc.max_steps_segment > 100000)
-    sc.max_steps_segment = 100000;
+  /* rk4's driver allows 4 x max_steps_segment event-split sub-steps per segment; an input
+   * where it makes no progress (regressions/params/rk4-no-progress-at-damper-guard) then
+   * costs all of them: keep that under a second. */
+  if (sc.method == hd_step_rk4 && sc.max_steps_segment > 10000)
+    sc.max_steps_segment = 10000;
   hd_model_solver_config(&m, &sc);
   s = hd_solver_alloc(&sc, 4, err, sizeof err);
   if (!s)
@@ -260,6 +264,20 @@ int hd_fuzz_params(const uint8_t *data, size_t size) {
     sinks.psp = on_psp;
     hd_model_initial_state(&m, x0);
     rc = hd_trajectory_run(&m, s, x0, &spec, &sinks, &res);
+    if (getenv("HD_FUZZ_VERBOSE")) /* to see what a slow or failing input decodes to */
+      fprintf(stderr,
+              "vehicle ms %g mu %g k1 %g k2 %g k3 %g ku %g c1 %g c2 %g c3 %g c4 %g n %g g %g "
+              "sym %d lift %d\nroad H %g S %g S0 %g V %g xr %d: T %g\n"
+              "solver %s rtol %g atol %g spp %d hmax %g max_steps %ld locate %d\n"
+              "spec %ld+%ld theta %g samples %d grid_all %d psp %d\n"
+              "status %d t %g nrhs %ld nsteps %ld nreject %ld nevents %ld nstops %ld\n",
+              vp.ms, vp.mu, vp.k1, vp.k2, vp.k3, vp.ku, vp.c1, vp.c2, vp.c3, vp.c4, vp.n, vp.g,
+              vp.symmetric_damper, vp.tire_liftoff, rp.height, rp.width, rp.gap, rp.speed,
+              (int)rp.xr_rate, m.road.period, hd_step_type_name(sc.method), sc.rtol, sc.atol,
+              sc.steps_per_period, sc.h_max_frac, sc.max_steps_segment, sc.locate_events,
+              spec.transient, spec.record, spec.theta, spec.samples_per_period, spec.grid_all,
+              spec.psp, rc, res.t_reached, res.stats.nrhs, res.stats.nsteps, res.stats.nreject,
+              res.stats.nevents, res.stats.nstops);
     if (rc != res.status)
       hd_fuzz_fail("hd_trajectory_run returns a status other than res->status", NULL);
     if (rc == HD_OK) {

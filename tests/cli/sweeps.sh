@@ -137,6 +137,7 @@ kill -TERM "$pid"
 wait "$pid" || rc=$?
 check "SIGTERM: exit 143 (got $rc)" test "$rc" -eq 143
 check "SIGTERM: one error line" test "$(wc -l <"$CASEDIR/err")" -eq 1
-check "SIGTERM: no --out, --summary or temporaries left" test -z "$(ls -A "$CASEDIR" | grep -v '^err$')"
+check "SIGTERM: no --out, --summary or temporaries left (only the --resume journal)" \
+  test -z "$(ls -A "$CASEDIR" | grep -v -e '^err$' -e '^x\.csv\.journal$')"
 
 finish

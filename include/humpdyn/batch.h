@@ -1,0 +1,252 @@
+/**
+ * @file batch.h
+ * @brief Batched lockstep integration of many parameter points ("lanes") at once, for
+ *        sweeps, bifurcation diagrams and parameter maps.
+ *
+ * Idea. In phase time tau = t / T every lane's hump edges sit at the same phases
+ * (tau = k up-edge, tau = k + phi down-edge) when the lanes share the duty cycle phi, and
+ * the Poincare sections at tau = k + theta. Lanes that differ in speed, hump height,
+ * gap/width at the same phi, or any vehicle parameter can then take the same fixed
+ * number of steps between the same phases, each with its own step h_lane = T_lane dtau:
+ * the right-hand side runs in structure-of-arrays form over 8 lanes per SIMD vector.
+ * Lanes are grouped by phi (bitwise equal duty) internally; every group runs lockstep.
+ *
+ * Method (docs/performance.md has the work-precision study that chose it): a fixed-step
+ * explicit Runge-Kutta method, by default the 8th-order propagator of Dormand-Prince 8(5,3)
+ * (12 stages per step, the coefficients of the scalar dop853, first-same-as-last: f at a
+ * step's end is the next step's first stage), with N steps per period distributed over
+ * the smooth segments between stops: a segment of phase length d gets max(1, round(d N))
+ * equal steps, exactly as hd_solver's fixed-step driver does. N is per lane
+ * (hd_batch_lane_steps: at least steps_per_period, more where the period is long against
+ * the wheel-hop mode); lanes are grouped by (phi, N).
+ *
+ * Kinks. The discrete mode (tire damper c3/c4, tire tension, damper sign) is frozen over
+ * each step. When a lane's true mode at the step's end differs from the frozen one (the
+ * field has a kink at v_u = 0, z = 0, and w = 0 with the symmetric damper), or
+ * (hidden_kinks) a guard's cubic Hermite over the step leaves its side and comes back,
+ * that lane alone locates the crossing(s) on the cubic Hermite interpolant of its guard and
+ * redoes the step as two (three) sub-steps, each in the mode of its side, then checks
+ * again; other lanes go on untouched (locate_kinks = 1, the default). With locate_kinks = 0
+ * the true mode is taken at every stage and kinks are not located (cheaper per step, but
+ * the error stalls near 1e-8 m, see the docs). Near z = 0 (the tire at the edge of
+ * tension) |z|^n has unbounded higher derivatives: there a fixed step converges with order
+ * about 2 only (docs/performance.md: the first periods of W1).
+ *
+ * Jumps at the edges are those of the scalar engine: with the `impulse` treatment
+ * v_u += c4 H / Mu at an up-edge and v_u -= c3 H / Mu at a down-edge (hd_vehicle_impulse_dv);
+ * with `ignore` nothing jumps. The tire power |z|^n is evaluated by a vectorised
+ * exp/log of our own (hd_batch_pow), within 2 ulps of libm pow over |z| in [1e-12, 2] m and
+ * n in [1, 3] (tests/test_batch.c measures it).
+ *
+ * Outputs per lane: the Poincare samples at t_k = (k + theta) T for the recorded periods
+ * (left limits, before an edge's jump, as the scalar engine), the PSP per recorded period
+ * (max - min of x_s over [t_k, t_{k+1}) from the step values plus, in every step where
+ * v_s changes sign, the extremum of the septic Hermite interpolant through x_s, v_s, a_s
+ * and the jerk at both ends: within 1e-10 m of dop853's dense output at the paper's
+ * parameters), the final state at (transient + record + theta) T, the status, and
+ * optionally lambda_1 (variational equations integrated with the same steps; the field is
+ * continuous at every kink and the edges are fixed in time, so the saltation matrices are
+ * the identity; the tangent vector and its renormalisation are those of
+ * hd_lyapunov_model, with n_transient = 0 and n_record = record).
+ *
+ * Determinism. Each lane's arithmetic depends only on that lane: no cross-lane
+ * operation, no FMA contraction (the kernels call fma() explicitly where they fuse, so
+ * the generic, AVX2 and AVX-512 variants give the same bits), no reassociation. Results
+ * are bit-identical for any number of lanes per call, any lane order or grouping, any
+ * block size, any thread count and any instruction-set variant (tests/test_batch.c).
+ *
+ * Supported: the rectangular hump train (hd_road_rectangular) with either road-rate
+ * treatment; every vehicle option (symmetric damper, tire lift-off). Lanes with another
+ * road profile run through the scalar twin (hd_trajectory_run with
+ * hd_batch_twin_config_lane(): the same method, steps and kink handling, one lane at a
+ * time; hidden double crossings are not looked for there, as in hd_solver).
+ * lambda_1 is not computed (NaN) for lanes with tire lift-off (the field jumps at z = 0
+ * there and would need a saltation matrix), with locate_kinks = 0, or for fallback lanes.
+ * Not provided: the time grid of hd_trajectory_run (spec->samples_per_period is ignored;
+ * hence no body-acceleration samples for comfort figures) and sink callbacks; results go
+ * to the workspace's arrays.
+ *
+ * Threads and workspaces: hd_batch_run parallelises over blocks of lanes itself (OpenMP,
+ * cfg->threads); call it from one thread, or with threads = 1 from inside a parallel
+ * region. A workspace serves one run at a time.
+ *
+ * Units: SI throughout (m, m/s, s, 1/s).
+ */
+#ifndef HUMPDYN_BATCH_H
+#define HUMPDYN_BATCH_H
+
+#include <stddef.h>
+
+#include "humpdyn/sim.h"
+#include "humpdyn/solver.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/**
+ * Fixed-step methods. DP8 and RK4 have batched kernels; RK6 and CV8 exist as scalar twins
+ * only (hd_batch_twin_method), for the work-precision comparison.
+ */
+typedef enum hd_batch_method {
+  HD_BATCH_DP8 = 0, /**< 8th order, 12 stages: the propagator of Dormand-Prince 8(5,3) */
+  HD_BATCH_RK4 = 1, /**< classical 4th order, 4 stages */
+  HD_BATCH_RK6 = 2, /**< Butcher's 6th order, 7 stages (scalar twin only) */
+  HD_BATCH_CV8 = 3, /**< Cooper-Verner 8th order, 11 stages (scalar twin only) */
+  HD_BATCH_NMETHODS = 4
+} hd_batch_method;
+
+/** Instruction-set variants of the kernels (all give identical results). */
+typedef enum hd_batch_isa {
+  HD_BATCH_ISA_AUTO = 0,    /**< the widest this CPU supports */
+  HD_BATCH_ISA_GENERIC = 1, /**< baseline x86-64 / any CPU (slow where fma() is software) */
+  HD_BATCH_ISA_AVX2 = 2,    /**< AVX2 + FMA */
+  HD_BATCH_ISA_AVX512 = 3   /**< AVX-512 F + DQ */
+} hd_batch_isa;
+
+/** Settings of a batched run. Fill with hd_batch_config_default(). */
+typedef struct hd_batch_config {
+  int method;             /**< hd_batch_method with a kernel: DP8 (default) or RK4 */
+  int steps_per_period;   /**< N >= 1 steps per excitation period (8: about 1e-9 m on the
+                             Poincare samples at the paper's parameters, docs/performance.md) */
+  double steps_per_wheel; /**< >= 0: at least this many steps per period of the wheel-hop
+                             mode (T_u = 2 pi / sqrt((K0 + kz0) / Mu), K0, kz0 the suspension
+                             and tire stiffness at the static equilibrium): a lane takes
+                             N_lane = max(N, ceil(steps_per_wheel T / T_u)) steps per period, so
+                             slow speeds and long periods keep the accuracy (5.3: N_lane = 8
+                             up to T = 1.5 T_u, e.g. 40 km/h over 1 m periods); 0: N for all */
+  int locate_kinks;       /**< 1: per-lane sub-steps at guard crossings (1) */
+  int hidden_kinks;       /**< 1: also a guard that leaves and comes back inside one step
+                             (same sign at both ends; seen on the cubic Hermite of the guard
+                             at u = 1/5 .. 4/5) is located and split around (1). 0: only sign
+                             changes at step ends, as the scalar engine (hd_solver) does */
+  int lyapunov;           /**< 1: also lambda_1 from the variational equations (0) */
+  int threads;            /**< OpenMP threads; 0: omp_get_max_threads() (0) */
+  int isa;                /**< hd_batch_isa (AUTO) */
+  int block_lanes;        /**< lanes per work unit, a multiple of 8 in [8, 512] (64) */
+} hd_batch_config;
+
+/** Defaults: DP8, N = 8, 5.3 steps per wheel period, kinks located (hidden ones too), no
+ * lambda_1, all threads, AUTO, 64 lanes. */
+void hd_batch_config_default(hd_batch_config *c);
+
+/**
+ * Steps per excitation period lane @p m takes under @p cfg: max(N, ceil(steps_per_wheel T /
+ * T_u)) (batch.h, hd_batch_config). Lanes run lockstep in groups of equal duty cycle and
+ * equal steps. @return the count, or 0 for a bad configuration.
+ */
+int hd_batch_lane_steps(const hd_batch_config *cfg, const hd_model *m);
+
+/**
+ * Per-lane results of hd_batch_run(). The arrays belong to the workspace and stay valid
+ * until its next run or its free; lane i's rows are at offset i (times the row length).
+ */
+typedef struct hd_batch_out {
+  size_t nlanes;     /**< lanes of the run */
+  long record;       /**< recorded periods (the run spec's): the row length of psp and,
+                           times 4, of sections */
+  double *sections;  /**< [nlanes][record][4]: x_s, v_s, x_u, v_u at t_k, k = 0..nsec-1
+                           (rows past nsec are 0) */
+  double *psp;       /**< [nlanes][record]: PSP_k = max - min of x_s over period k, m
+                           (past npsp: 0) */
+  double *x_final;   /**< [nlanes][4]: state at t_reached (left limit) */
+  double *t_reached; /**< [nlanes]: s, the end time, or the last valid time if diverged */
+  double *lyapunov;  /**< [nlanes]: lambda_1, 1/s (NaN when not asked for / not available) */
+  int *status;       /**< [nlanes]: HD_OK, HD_EDIVERGED, or the scalar twin's error */
+  const char **why;  /**< [nlanes]: static reason when diverged, else NULL */
+  long *nsec;        /**< [nlanes]: Poincare samples recorded (record unless diverged) */
+  long *npsp;        /**< [nlanes]: PSP values recorded (record unless diverged) */
+  long *nrhs;        /**< [nlanes]: right-hand-side evaluations spent on the lane */
+  long *ncross;      /**< [nlanes]: located guard crossings */
+  int *fallback;     /**< [nlanes]: 1 if the lane ran through the scalar twin */
+} hd_batch_out;
+
+/** Whole-run counters of hd_batch_run(). */
+typedef struct hd_batch_stats {
+  long groups;              /**< groups of lanes sharing a step pattern (distinct phi, N_lane) */
+  int steps_min, steps_max; /**< range of the lanes' steps per period N_lane */
+  long blocks;              /**< work units */
+  long nrhs_lanes;          /**< sum of the lanes' nrhs (useful work) */
+  long nrhs_slots;          /**< RHS evaluations including padding of partial vectors */
+  long nfallback;           /**< lanes run by the scalar twin */
+  const char *isa;          /**< name of the kernel variant used ("avx512", "avx2", "generic") */
+} hd_batch_stats;
+
+typedef struct hd_batch_workspace hd_batch_workspace;
+
+/**
+ * Workspace for up to @p max_lanes lanes per run and @p record recorded periods: output
+ * arrays, per-thread blocks, sort buffers; hd_batch_run() allocates nothing else (except,
+ * once, more per-thread blocks if a run asks for more threads than the workspace was made
+ * for, and the scalar twin's solvers the first time a lane needs the fallback).
+ * @return NULL if max_lanes or record < 1 or out of memory.
+ */
+hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record);
+
+/** Free; NULL is a no-op. */
+void hd_batch_free(hd_batch_workspace *w);
+
+/**
+ * Integrate @p nlanes lanes: lane i is model @p models[i] from state @p x0 + 4 i at t = 0
+ * (x0 NULL: each lane's hd_model_initial_state()), over spec->transient + spec->record
+ * periods, sections at phase spec->theta (spec->psp: also PSP; grid fields ignored).
+ * Models must be initialised (hd_model_init). Results in @p out (pointers into @p w).
+ * A lane that leaves the valid region (hd_vehicle_state_valid with the road's height) is
+ * frozen at its last valid state at the start of the failing step (or, when an edge's
+ * jump takes it out, at the state after the jump, as hd_solver_run reports it) and
+ * reported (status HD_EDIVERGED, t_reached, why, its samples up to then); it never yields
+ * NaN and never disturbs other lanes.
+ * @return HD_OK (per-lane statuses in out->status); HD_EINVAL for NULL pointers,
+ *         nlanes = 0 or > max_lanes, spec->record > the workspace's record, a bad spec
+ *         (transient < 0, record < 1, theta outside [0, 1)) or a bad configuration
+ *         (a method without a batched kernel, steps_per_period < 1, steps_per_wheel < 0
+ *         or not finite, block_lanes, isa unknown or not supported by this CPU);
+ *         HD_ENOMEM. @p st (may be NULL) gets the run's counters.
+ */
+int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlanes,
+                 const hd_model *models, const double *x0, const hd_run_spec *spec,
+                 hd_batch_out *out, hd_batch_stats *st);
+
+/**
+ * The scalar twin of the batched method: fills @p sc (from defaults) so that hd_solver +
+ * hd_trajectory_run integrate one lane with the same fixed-step method, the same steps
+ * per period and the same kink treatment (locate_events = cfg->locate_kinks), through the
+ * reference code path (hd_vehicle_rhs with libm pow). Set sc->ref_period per model
+ * (hd_trajectory_run does). The twin's dense output is the cubic Hermite interpolant, as
+ * the batched engine uses to locate crossings.
+ * @return HD_OK, or HD_EINVAL for a bad method.
+ */
+int hd_batch_twin_config(const hd_batch_config *cfg, hd_solver_config *sc);
+
+/** The same for one lane: steps_per_period = hd_batch_lane_steps(cfg, m). */
+int hd_batch_twin_config_lane(const hd_batch_config *cfg, const hd_model *m, hd_solver_config *sc);
+
+/** Stepper type of the scalar twin of @p method (hd_batch_method), or NULL. */
+const hd_step_type *hd_batch_twin_method(int method);
+
+/** Name of a method ("dp8", "rk4", "rk6", "cv8") or NULL; stages per step into *stages. */
+const char *hd_batch_method_name(int method, int *stages);
+
+/** Whether an instruction-set variant runs on this CPU (AUTO: always 1). */
+int hd_batch_isa_supported(int isa);
+
+/**
+ * The kernels' power a^n for a >= 0 and n in [1, 3] (hd_vehicle_init's range of the tire
+ * exponent): a^floor(n) times exp((n - floor(n)) log a), the logarithm kept in double-
+ * double. Scalar entry point of the same inline code the kernels vectorise (identical
+ * bits). Returns 0 for a = 0; the fractional power is taken of a + 2^-1000, which is a
+ * itself for a >= 2^-946 (below, a^n < 1e-284). Within 2 ulps of libm pow over
+ * a in [1e-12, 2] (tests/test_batch.c).
+ */
+double hd_batch_pow(double a, double n);
+
+/**
+ * The same over arrays with the kernel variant @p isa (for tests and benchmarks):
+ * out[i] = hd_batch_pow(a[i], n[i]), i < len. @return HD_OK or HD_EINVAL (isa unsupported).
+ */
+int hd_batch_pow_array(int isa, const double *a, const double *n, double *out, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

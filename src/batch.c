@@ -1,0 +1,1327 @@
+/*
+ * batch.c - the batched lockstep engine (batch.h): grouping of lanes by step pattern,
+ * work units over OpenMP threads, the phase-time event loop (edges, sections, end),
+ * per-lane kink location by packed sub-steps, PSP, lambda_1, divergence.
+ *
+ * Phase time. Period k of a lane spans tau in [k, k + 1), t = tau T. Its stops, in this
+ * order where they coincide: the section (tau = k + theta, for transient <= k < K with
+ * K = transient + record; a left limit, taken before a jump there), the end of the run
+ * (tau = K + theta), the up-edge (tau = k: v_u += c4 H / Mu) and the down-edge
+ * (tau = k + phi: v_u -= c3 H / Mu). Between stops a smooth segment of phase length d
+ * takes n = max(1, round(d N)) steps of h = (tau_b T - tau_a T) / n, where tau_a, tau_b
+ * are the segment's phases within its period: every period has the same steps, and all
+ * lanes of a group (same phi, same N = hd_batch_lane_steps) step together whatever their T.
+ * Steps are first-same-as-last: the step kernel ends with f(x1) (the next step's first
+ * stage); a segment's start re-evaluates it (after a jump, in the mode of the new state).
+ *
+ * A step (kernel call over all chunks of the block) freezes each lane's mode; the kernel
+ * flags lanes whose true mode at the end differs, or whose guard's cubic Hermite over the
+ * step crosses zero twice (hidden_kinks). Those lanes are packed into fix-up chunks and
+ * resolved together, following the scalar driver's handle_events: locate the earliest
+ * crossing theta* of the guard on its cubic Hermite (the locate kernel: Newton from the
+ * secant; a safeguarded scalar iteration where that does not settle), redo the step to
+ * theta* h in the old mode, flip the mode, take the rest in the new mode (a double
+ * crossing: three pieces, old - new - old), and check again (a further crossing, a start on
+ * the far side: at most FIX_ROUNDS rounds). Then, for each live lane: validity
+ * (hd_vehicle_state_valid's region, in the post_check kernel), PSP (step values and,
+ * where v_s changes sign, the extremum of the septic Hermite interpolant of x_s), commit.
+ *
+ * lambda_1: the tangent vector starts at the first section as the unit vector along x_s in
+ * the norm |v|^2 = sum (v_i / s_i)^2 with the scales of hd_model_lyap_system (chaos.h), and is
+ * renormalised at every later section and at the end; lambda_1 = sum log|v| / (record T),
+ * as hd_lyapunov_model with n_transient = 0, n_record = record.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "batch_internal.h"
+#include "humpdyn/batch.h"
+#include "humpdyn/status.h"
+#include "internal.h"
+
+#define HD_PI 3.14159265358979323846
+/* Rounds of crossing resolution inside one step (a second crossing, a start on the far
+ * side); the scalar driver allows the same chattering guard twice in a row. */
+#define FIX_ROUNDS 8
+#define MAX_STUCK 2
+
+#define MODE_C4 1u
+#define MODE_TENSION 2u
+#define MODE_WNEG 4u
+
+void hd_batch_config_default(hd_batch_config *c) {
+  memset(c, 0, sizeof *c);
+  c->method = HD_BATCH_DP8;
+  c->steps_per_period = 8;
+  c->steps_per_wheel = 5.3;
+  c->locate_kinks = 1;
+  c->hidden_kinks = 1;
+  c->lyapunov = 0;
+  c->threads = 0;
+  c->isa = HD_BATCH_ISA_AUTO;
+  c->block_lanes = 64;
+}
+
+int hd_batch_lane_steps(const hd_batch_config *cfg, const hd_model *m) {
+  if (!cfg || !m || cfg->steps_per_period < 1 || !(cfg->steps_per_wheel >= 0.0) ||
+      !hd_isfinite(cfg->steps_per_wheel))
+    return 0;
+  int n = cfg->steps_per_period;
+  if (cfg->steps_per_wheel > 0.0) {
+    /* wheel-hop mode of the model linearised at the static equilibrium */
+    const hd_vehicle *v = &m->veh;
+    const hd_vehicle_params *p = &v->p;
+    double K0 = p->k1 - 2.0 * p->k2 * v->delta_s + 3.0 * p->k3 * v->delta_s * v->delta_s;
+    double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
+    double om = sqrt((K0 + kz0) / p->mu);
+    if (om > 0.0 && hd_isfinite(om)) {
+      double need = ceil(cfg->steps_per_wheel * m->road.period * om / (2.0 * HD_PI));
+      if (need > (double)n && need < 1e6)
+        n = (int)need;
+    }
+  }
+  return n;
+}
+
+/* ---- workspace -------------------------------------------------------------------------- */
+
+/* Bookkeeping of one slot (lane position) of a block. */
+typedef struct slot {
+  long lane; /* index into the run's lanes; -1: padding */
+  const hd_model *m;
+  int dead;   /* diverged or padding: state frozen, no output (chunk live = 0) */
+  int tan_ok; /* lambda_1 computable for this lane */
+  double T, H, dvu, dvd, xb, wmin, wmax;
+  double c3, c4, du;
+  int sym, lift;
+  double lsum;
+  double scale[4];
+  long nrhs, ncross;
+} slot;
+
+/* One crossing lane in the fix-up pack. */
+typedef struct fixlane {
+  int slot;
+  int active;
+  unsigned mode;
+  int stuck;
+  int action; /* 0 none, 1 split in two, 2 retake, 3 split in three */
+  unsigned flip;
+  double hrem;          /* what is left of the step, s */
+  double h_mid, h_last; /* a double crossing: the pieces after the first */
+} fixlane;
+
+typedef struct thread_ws {
+  hd_bk_chunk *ch; /* block chunks */
+  hd_bk_chunk *fx; /* fix-up chunks */
+  slot *sl;
+  fixlane *fl;
+  int *cross;
+  int cap; /* lanes */
+  hd_solver *twin;
+  long nrhs_slots;
+} thread_ws;
+
+typedef struct lane_key {
+  double phi;
+  int steps; /* N_lane */
+  size_t lane;
+} lane_key;
+
+struct hd_batch_workspace {
+  size_t max_lanes;
+  long record;
+  double *sections, *psp, *x_final, *t_reached, *lyap;
+  int *status, *fallback;
+  const char **why;
+  long *nsec, *npsp, *nrhs, *ncross;
+  lane_key *keys;
+  size_t *blk_first, *blk_count; /* blocks: ranges of keys */
+  int nthr;
+  thread_ws *tw;
+  long stride; /* row length of this run's sections / psp: spec->record */
+};
+
+static void *alloc_aligned(size_t bytes) {
+  size_t a = 64, n = (bytes + a - 1) / a * a;
+  return aligned_alloc(a, n ? n : a);
+}
+
+static void thread_ws_free(thread_ws *t) {
+  free(t->ch);
+  free(t->fx);
+  free(t->sl);
+  free(t->fl);
+  free(t->cross);
+  hd_solver_free(t->twin);
+  memset(t, 0, sizeof *t);
+}
+
+static int thread_ws_init(thread_ws *t, int cap) {
+  memset(t, 0, sizeof *t);
+  size_t nch = (size_t)cap / HD_BK_W;
+  t->ch = alloc_aligned(nch * sizeof *t->ch);
+  t->fx = alloc_aligned(nch * sizeof *t->fx);
+  t->sl = calloc((size_t)cap, sizeof *t->sl);
+  t->fl = calloc((size_t)cap, sizeof *t->fl);
+  t->cross = calloc((size_t)cap, sizeof *t->cross);
+  t->cap = cap;
+  if (!t->ch || !t->fx || !t->sl || !t->fl || !t->cross) {
+    thread_ws_free(t);
+    return HD_ENOMEM;
+  }
+  memset(t->ch, 0, nch * sizeof *t->ch);
+  memset(t->fx, 0, nch * sizeof *t->fx);
+  return HD_OK;
+}
+
+hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
+  if (max_lanes < 1 || record < 1)
+    return NULL;
+  size_t nl = max_lanes, nr = (size_t)record;
+  if (nr > SIZE_MAX / 4 / sizeof(double) / nl)
+    return NULL;
+  hd_batch_workspace *w = calloc(1, sizeof *w);
+  if (!w)
+    return NULL;
+  w->max_lanes = nl;
+  w->record = record;
+  w->sections = malloc(nl * nr * 4 * sizeof(double));
+  w->psp = malloc(nl * nr * sizeof(double));
+  w->x_final = malloc(nl * 4 * sizeof(double));
+  w->t_reached = malloc(nl * sizeof(double));
+  w->lyap = malloc(nl * sizeof(double));
+  w->status = malloc(nl * sizeof(int));
+  w->fallback = malloc(nl * sizeof(int));
+  w->why = malloc(nl * sizeof(const char *));
+  w->nsec = malloc(nl * sizeof(long));
+  w->npsp = malloc(nl * sizeof(long));
+  w->nrhs = malloc(nl * sizeof(long));
+  w->ncross = malloc(nl * sizeof(long));
+  w->keys = malloc(nl * sizeof *w->keys);
+  w->blk_first = malloc(nl * sizeof(size_t));
+  w->blk_count = malloc(nl * sizeof(size_t));
+  if (!w->sections || !w->psp || !w->x_final || !w->t_reached || !w->lyap || !w->status ||
+      !w->fallback || !w->why || !w->nsec || !w->npsp || !w->nrhs || !w->ncross || !w->keys ||
+      !w->blk_first || !w->blk_count) {
+    hd_batch_free(w);
+    return NULL;
+  }
+  int nt = 1;
+#ifdef _OPENMP
+  nt = omp_get_max_threads();
+#endif
+  w->tw = calloc((size_t)nt, sizeof *w->tw);
+  if (!w->tw) {
+    hd_batch_free(w);
+    return NULL;
+  }
+  w->nthr = nt;
+  for (int i = 0; i < nt; ++i)
+    if (thread_ws_init(&w->tw[i], 64) != HD_OK) {
+      hd_batch_free(w);
+      return NULL;
+    }
+  return w;
+}
+
+void hd_batch_free(hd_batch_workspace *w) {
+  if (!w)
+    return;
+  if (w->tw)
+    for (int i = 0; i < w->nthr; ++i)
+      thread_ws_free(&w->tw[i]);
+  free(w->tw);
+  free(w->sections);
+  free(w->psp);
+  free(w->x_final);
+  free(w->t_reached);
+  free(w->lyap);
+  free(w->status);
+  free(w->fallback);
+  free(w->why);
+  free(w->nsec);
+  free(w->npsp);
+  free(w->nrhs);
+  free(w->ncross);
+  free(w->keys);
+  free(w->blk_first);
+  free(w->blk_count);
+  free(w);
+}
+
+/* Make sure there are @p nt thread workspaces of @p cap lanes (outside the hot loop). */
+static int ensure_threads(hd_batch_workspace *w, int nt, int cap) {
+  if (nt > w->nthr) {
+    thread_ws *nw = realloc(w->tw, (size_t)nt * sizeof *nw);
+    if (!nw)
+      return HD_ENOMEM;
+    memset(nw + w->nthr, 0, (size_t)(nt - w->nthr) * sizeof *nw);
+    w->tw = nw;
+    for (int i = w->nthr; i < nt; ++i) {
+      if (thread_ws_init(&w->tw[i], cap) != HD_OK) {
+        w->nthr = i;
+        return HD_ENOMEM;
+      }
+    }
+    w->nthr = nt;
+  }
+  for (int i = 0; i < nt; ++i) {
+    if (w->tw[i].cap < cap) {
+      hd_solver *tw = w->tw[i].twin;
+      w->tw[i].twin = NULL;
+      thread_ws_free(&w->tw[i]);
+      if (thread_ws_init(&w->tw[i], cap) != HD_OK) {
+        hd_solver_free(tw);
+        return HD_ENOMEM;
+      }
+      w->tw[i].twin = tw;
+    }
+  }
+  return HD_OK;
+}
+
+/* ---- per-lane helpers ------------------------------------------------------------------- */
+
+#define CH(t, s) (&(t)->ch[(s) / HD_BK_W])
+#define LN(s) ((s) % HD_BK_W)
+
+/* True mode (hd_vehicle_mode with xdot_r = 0 between edges) of state x at road height xr. */
+static unsigned mode_of(const slot *sl, const double x[4], double xr) {
+  unsigned m = 0;
+  if (x[3] < 0.0)
+    m |= MODE_C4;
+  if (-(x[2] - xr - sl->du) < 0.0)
+    m |= MODE_TENSION;
+  if (sl->sym && x[1] - x[3] < 0.0)
+    m |= MODE_WNEG;
+  return m;
+}
+
+/* Frozen-mode coefficients of the kernel for mode @p m. */
+static void set_mode(hd_bk_chunk *c, int j, const slot *sl, unsigned m) {
+  int ten = (m & MODE_TENSION) != 0;
+  int lifted = ten && sl->lift;
+  c->cu[j] = lifted ? 0.0 : ((m & MODE_C4) ? sl->c4 : sl->c3);
+  c->st[j] = ten ? (lifted ? 0.0 : 1.0) : -1.0;
+  c->ws[j] = (sl->sym && (m & MODE_WNEG)) ? -1.0 : 1.0;
+  c->md[j] = (double)m;
+}
+
+static void get_x(double (*a)[HD_BK_W], int j, double x[4]) {
+  for (int q = 0; q < 4; ++q)
+    x[q] = a[q][j];
+}
+
+static void put_x(double (*a)[HD_BK_W], int j, const double x[4]) {
+  for (int q = 0; q < 4; ++q)
+    a[q][j] = x[q];
+}
+
+/* Body acceleration a_s and jerk j_s = da_s/dt at state x with derivative f (frozen mode,
+ * damper sign ws): a_s = -(F_ks + F_cs)/Ms - g, j_s = -(K w + C (a_s - a_u))/Ms with
+ * K = dF_ks/dy, C = dF_cs/dw (eq. 8). */
+static void body_aj(const slot *sl, const double x[4], const double f[4], double ws, double *a,
+                    double *j) {
+  const hd_vehicle_params *p = &sl->m->veh.p;
+  double y = x[0] - x[2] - sl->m->veh.delta_s, w = x[1] - x[3];
+  double K = (3.0 * p->k3 * y + 2.0 * p->k2) * y + p->k1, C = p->c1 + 2.0 * ws * p->c2 * w;
+  *a = f[1];
+  *j = -(K * w + C * (f[1] - f[3])) / p->ms;
+}
+
+/* Extremum of x_s inside a step where v_s changes sign: the septic Hermite interpolant
+ * p(u), u in [0, 1], through x, h v, h^2 a, h^3 j at both ends (error
+ * h^8 |x_s^(8)| / (4^4 8!), against h^6 |x_s^(6)| / (4^3 6!) for the quintic); p'(u) = 0
+ * by Newton from the linear estimate, kept in the sign-change bracket. */
+/* An error du in the extremum's position changes the value by |a_s| (du h)^2 / 2: below
+ * 1e-21 m for du = 1e-9 (Newton's last step leaves far less). */
+#define PSP_TOL 1e-9
+static double psp_extremum(double h, const double e0[4], const double e1[4]) {
+  const double d0 = h * e0[1], d1 = h * e1[1];
+  const double s0 = h * h * e0[2], s1 = h * h * e1[2];
+  const double r0 = h * h * h * e0[3], r1 = h * h * h * e1[3];
+  double c[8] = {e0[0], d0, 0.5 * s0, r0 / 6.0, 0, 0, 0, 0};
+  const double A = e1[0] - (c[0] + c[1] + c[2] + c[3]), B = d1 - (c[1] + 2.0 * c[2] + 3.0 * c[3]);
+  const double C = s1 - (2.0 * c[2] + 6.0 * c[3]), D = r1 - 6.0 * c[3];
+  c[4] = 35.0 * A - 15.0 * B + 2.5 * C - D / 6.0;
+  c[5] = -84.0 * A + 39.0 * B - 7.0 * C + 0.5 * D;
+  c[6] = 70.0 * A - 34.0 * B + 6.5 * C - 0.5 * D;
+  c[7] = -20.0 * A + 10.0 * B - 2.0 * C + D / 6.0;
+  double lo = 0.0, hi = 1.0;
+  double u = d0 / (d0 - d1);
+  for (int it = 0; it < 60; ++it) {
+    if (!(u > lo && u < hi))
+      u = 0.5 * (lo + hi);
+    double dp = 7.0 * c[7], ddp = 42.0 * c[7];
+    for (int k = 6; k >= 1; --k)
+      dp = dp * u + (double)k * c[k];
+    for (int k = 6; k >= 2; --k)
+      ddp = ddp * u + (double)(k * (k - 1)) * c[k];
+    if (dp == 0.0)
+      break;
+    if ((dp < 0.0) == (d0 < 0.0))
+      lo = u;
+    else
+      hi = u;
+    double un = ddp != 0.0 ? u - dp / ddp : 0.5 * (lo + hi);
+    if (!(un > lo && un < hi))
+      un = 0.5 * (lo + hi);
+    if (fabs(un - u) <= PSP_TOL || hi - lo <= PSP_TOL) {
+      u = un;
+      break;
+    }
+    u = un;
+  }
+  double v = c[7];
+  for (int k = 6; k >= 0; --k)
+    v = v * u + c[k];
+  return v;
+}
+
+/* Guard i of the state (xdot_r = 0): v_u, -(x_u - x_r - delta_u), v_s - v_u. */
+static double guard_val(const slot *sl, unsigned i, const double x[4], double xr) {
+  if (i == 0)
+    return x[3];
+  if (i == 1)
+    return -(x[2] - xr - sl->du);
+  return x[1] - x[3];
+}
+
+static double guard_rate(unsigned i, const double f[4]) {
+  if (i == 0)
+    return f[3];
+  if (i == 1)
+    return -f[2];
+  return f[1] - f[3];
+}
+
+/* Tolerance of the crossing fraction u (of a step) in root_safe (the locate kernel uses
+ * the same bound on its last Newton step). An error du in the switching time perturbs the
+ * state by about |c3 - c4| |a_u| (du h)^2 / (2 Mu): below 1e-19 m/s for du = 1e-9 at the
+ * paper's parameters (and Newton's last step leaves far less than its own size). The
+ * scalar driver's Illinois iteration finds the same root to its time resolution. */
+#define LOC_TOL 1e-9
+
+/* The probe test of the kernels' hidden1 (batch_kern.h), for locate_lane: the first of
+ * u = 1/5 .. 4/5 where the guard's cubic Hermite is on the other side of ga, or 0. */
+static double hidden_probe(double ga, double da, double gb, double db) {
+  if ((ga < 0.0) != (gb < 0.0) || ga == 0.0 || gb == 0.0)
+    return 0.0;
+  const double c2 = 3.0 * (gb - ga) - 2.0 * da - db, c3 = 2.0 * (ga - gb) + da + db;
+  for (int i = 1; i <= 4; ++i) {
+    double u = 0.2 * (double)i;
+    double g = fma(fma(fma(c3, u, c2), u, da), u, ga);
+    if (g != 0.0 && (g < 0.0) != (ga < 0.0))
+      return u;
+  }
+  return 0.0;
+}
+
+/* ---- the block engine ------------------------------------------------------------------- */
+
+typedef struct run_ctx {
+  const hd_batch_config *cfg;
+  const hd_bk_ops *ops;
+  const hd_model *models;
+  const double *x0;
+  const hd_run_spec *spec;
+  hd_batch_workspace *w;
+  int stages;
+  int tangent; /* lambda_1 asked for and possible (kinks located) */
+} run_ctx;
+
+typedef struct block {
+  const run_ctx *rc;
+  thread_ws *t;
+  int nsl; /* slots (multiple of 8) */
+  int nch;
+  double phi;
+  int steps; /* N of the group */
+  long k;    /* current period */
+  int tan_on;
+} block;
+
+/* Whether a step's crossing flag (the step kernel's: 1 mode change at the end, 2 a double
+ * crossing inside) asks for the fix-up. */
+static int needs_fix(double flag, int hidden) {
+  return flag == 1.0 || flag == 3.0 || (hidden && flag == 2.0);
+}
+
+/* The safeguarded scalar root of the cubic Hermite of a guard in (ua, ub] (g(ua), g(ub) of
+ * opposite signs), for lanes where the kernel's fixed Newton iterations did not settle:
+ * Newton from the secant estimate, kept inside the sign-change bracket (bisection when it
+ * would leave it), to |du| <= LOC_TOL. */
+static double root_safe(double ga, double da, double gb, double db, double ua, double ub) {
+  const double c2 = 3.0 * (gb - ga) - 2.0 * da - db, c3 = 2.0 * (ga - gb) + da + db;
+  double lo = ua, hi = ub;
+  double glo = ((c3 * lo + c2) * lo + da) * lo + ga, ghi = ((c3 * hi + c2) * hi + da) * hi + ga;
+  double u = glo != ghi ? lo + (hi - lo) * glo / (glo - ghi) : 0.5 * (lo + hi);
+  for (int it = 0; it < 100; ++it) {
+    if (!(u > lo && u < hi))
+      u = 0.5 * (lo + hi);
+    double g = ((c3 * u + c2) * u + da) * u + ga;
+    double dg = (3.0 * c3 * u + 2.0 * c2) * u + da;
+    if (g == 0.0)
+      return u;
+    if ((g < 0.0) == (glo < 0.0))
+      lo = u;
+    else
+      hi = u;
+    double un = dg != 0.0 ? u - g / dg : 0.5 * (lo + hi);
+    if (!(un > lo && un < hi))
+      un = 0.5 * (lo + hi);
+    if (fabs(un - u) <= LOC_TOL || hi - lo <= LOC_TOL)
+      return un;
+    u = un;
+  }
+  return u;
+}
+
+/* Guard i's values and slopes (per step) of lane j over the step x -> x1 (k[0], f1). */
+static void guard_lane(const hd_bk_chunk *c, int j, const slot *sl, unsigned i, double *ga,
+                       double *da, double *gb, double *db) {
+  double xa[4], xb[4], fa[4], fb[4];
+  for (int q = 0; q < 4; ++q) {
+    xa[q] = c->x[q][j];
+    xb[q] = c->x1[q][j];
+    fa[q] = c->k[0][q][j];
+    fb[q] = c->f1[q][j];
+  }
+  *ga = guard_val(sl, i, xa, c->xr[j]);
+  *gb = guard_val(sl, i, xb, c->xr[j]);
+  *da = c->h[j] * guard_rate(i, fa);
+  *db = c->h[j] * guard_rate(i, fb);
+}
+
+/* The scalar counterpart of the locate kernel for one lane (same decisions: the probes of
+ * hidden1, the earliest guard), with safeguarded roots. */
+static void locate_lane(const hd_bk_chunk *c, int j, const slot *sl, unsigned mode, int hidden,
+                        double *best, double *best2, unsigned *which) {
+  double xa[4], xb[4];
+  for (int q = 0; q < 4; ++q) {
+    xa[q] = c->x[q][j];
+    xb[q] = c->x1[q][j];
+  }
+  const double h = c->h[j];
+  unsigned changed = mode_of(sl, xb, c->xr[j]) ^ mode;
+  *best = 2.0;
+  *best2 = 2.0;
+  *which = 0;
+  for (unsigned i = 0; i < (sl->sym ? 3u : 2u); ++i) {
+    double fa[4], fb[4];
+    for (int q = 0; q < 4; ++q) {
+      fa[q] = c->k[0][q][j];
+      fb[q] = c->f1[q][j];
+    }
+    double ga = guard_val(sl, i, xa, c->xr[j]), gb = guard_val(sl, i, xb, c->xr[j]);
+    double da = h * guard_rate(i, fa), db = h * guard_rate(i, fb);
+    double t1 = 2.0, t2 = 2.0;
+    if (changed & (1u << i)) {
+      t1 = ((ga < 0.0) == (gb < 0.0)) ? 0.0 : root_safe(ga, da, gb, db, 0.0, 1.0);
+    } else if (hidden) {
+      double ue = hidden_probe(ga, da, gb, db);
+      if (ue > 0.0) {
+        t1 = root_safe(ga, da, gb, db, 0.0, ue);
+        t2 = root_safe(ga, da, gb, db, ue, 1.0);
+      }
+    }
+    if (t1 < *best) {
+      *best = t1;
+      *best2 = t2;
+      *which = i;
+    }
+  }
+}
+
+/* Resolve the crossing lanes listed in t->cross[0..ncross) of the step just taken: packed
+ * into the fix-up chunks, located, and re-stepped as 2 (one crossing) or 3 (a double
+ * crossing inside the step) sub-steps, until no crossing is left in the step. */
+static void fixup(block *b, int ncross) {
+  thread_ws *t = b->t;
+  const run_ctx *rc = b->rc;
+  const hd_bk_ops *ops = rc->ops;
+  const int var = b->tan_on ? BK_TANGENT : BK_FROZEN;
+  hd_bk_step_fn step = ops->step[rc->cfg->method][var], stage0 = ops->stage0[var];
+  hd_bk_step_fn fend = b->tan_on ? ops->rhs1_tangent : ops->rhs1;
+  const int hid = rc->cfg->hidden_kinks != 0;
+  const int S = rc->stages;
+  for (int base = 0; base < ncross; base += b->nsl) {
+    int np = ncross - base < b->nsl ? ncross - base : b->nsl;
+    int nfc = (np + HD_BK_W - 1) / HD_BK_W;
+    int npad = nfc * HD_BK_W;
+    /* pack */
+    int any_sym = 0;
+    for (int p = 0; p < np; ++p)
+      any_sym |= t->sl[t->cross[base + p]].sym;
+    for (int p = 0; p < npad; ++p) {
+      int s = t->cross[base + (p < np ? p : 0)];
+      const hd_bk_chunk *src = CH(t, s);
+      int js = LN(s);
+      hd_bk_chunk *dst = &t->fx[p / HD_BK_W];
+      int jd = LN(p);
+      for (int q = 0; q < BK_NPAR; ++q)
+        dst->par[q][jd] = src->par[q][js];
+      dst->h[jd] = src->h[js];
+      dst->xr[jd] = src->xr[js];
+      dst->cu[jd] = src->cu[js];
+      dst->st[jd] = src->st[js];
+      dst->ws[jd] = src->ws[js];
+      dst->md[jd] = src->md[js];
+      dst->live[jd] = p < np ? 1.0 : 0.0;
+      dst->flag[jd] = src->flag[js];
+      for (int q = 0; q < 4; ++q) {
+        dst->x[q][jd] = src->x[q][js];
+        dst->x1[q][jd] = src->x1[q][js];
+        dst->k[0][q][jd] = src->k[0][q][js];
+        dst->f1[q][jd] = src->f1[q][js];
+        dst->v[q][jd] = src->v[q][js];
+        dst->v1[q][jd] = src->v1[q][js];
+        dst->kv[0][q][jd] = src->kv[0][q][js];
+        dst->fv1[q][jd] = src->fv1[q][js];
+      }
+      fixlane *f = &t->fl[p];
+      f->slot = s;
+      f->active = p < np;
+      f->mode = (unsigned)src->md[js];
+      f->stuck = 0;
+      f->hrem = src->h[js];
+    }
+    for (int round = 0; round < FIX_ROUNDS; ++round) {
+      /* flag (of the last step kernel call): still a crossing in the (sub-)step */
+      int nact = 0;
+      for (int p = 0; p < np; ++p) {
+        fixlane *f = &t->fl[p];
+        if (!f->active)
+          continue;
+        hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+        int j = LN(p);
+        if (!needs_fix(c->flag[j], hid)) {
+          f->active = 0;
+          c->live[j] = 0.0;
+        } else {
+          ++nact;
+        }
+      }
+      if (!nact)
+        break;
+      ops->locate[any_sym][hid](t->fx, nfc);
+      int nstep = 0, nretake = 0, nsplit = 0, ntri = 0;
+      for (int p = 0; p < np; ++p) {
+        fixlane *f = &t->fl[p];
+        f->action = 0;
+        if (!f->active)
+          continue;
+        hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+        int j = LN(p);
+        slot *sl = &t->sl[f->slot];
+        double best = c->th[j], best2 = c->th2[j];
+        unsigned which = c->fl[j] == 4.0 ? 2u : (c->fl[j] == 2.0 ? 1u : 0u);
+        if (c->flag[j] != 0.0) {
+          locate_lane(c, j, sl, f->mode, hid, &best, &best2, &which);
+        } else if (best2 < 0.0) { /* a double crossing: its return in (probe, 1] */
+          double ga, da, gb, db;
+          guard_lane(c, j, sl, which, &ga, &da, &gb, &db);
+          best2 = root_safe(ga, da, gb, db, -best2, 1.0);
+        }
+        f->flip = 1u << which;
+        if (best >= 2.0) { /* nothing to locate after all (probe noise): keep the step */
+          f->active = 0;
+          c->live[j] = 0.0;
+        } else if (best <= 0.0) {
+          /* already on the new side at the step's start: flip, retake the step */
+          if (++f->stuck > MAX_STUCK) {
+            f->active = 0;
+            c->live[j] = 0.0;
+            continue;
+          }
+          f->mode ^= f->flip;
+          set_mode(c, j, sl, f->mode);
+          c->h[j] = f->hrem;
+          f->action = 2;
+          sl->ncross++;
+          ++nstep, ++nretake;
+        } else if (best >= 1.0) {
+          /* the far side is the step's end: keep it, flip the mode for what follows */
+          f->mode ^= f->flip;
+          f->active = 0;
+          c->live[j] = 0.0;
+          sl->ncross++;
+        } else if (best2 < 2.0) {
+          /* out and back inside the step: [0, t1] old, [t1, t2] new, [t2, 1] old mode */
+          f->stuck = 0;
+          f->h_mid = f->hrem * best2 - f->hrem * best;
+          f->h_last = f->hrem - f->hrem * best2;
+          c->h[j] = f->hrem * best;
+          f->action = 3;
+          sl->ncross += 2;
+          ++nstep, ++ntri;
+        } else {
+          f->stuck = 0;
+          c->h[j] = f->hrem * best;
+          f->action = 1;
+          sl->ncross++;
+          ++nstep, ++nsplit;
+        }
+      }
+      if (!nstep)
+        continue;
+      /* first piece (retaken lanes: the whole step in the flipped mode) */
+      if (nretake) {
+        stage0(t->fx, nfc);
+        t->nrhs_slots += (long)npad;
+      }
+      step(t->fx, nfc);
+      t->nrhs_slots += (long)npad * S;
+      for (int p = 0; p < np; ++p) {
+        fixlane *f = &t->fl[p];
+        if (f->action == 0)
+          continue;
+        slot *sl = &t->sl[f->slot];
+        sl->nrhs += S + (f->action == 2 ? 1 : 0);
+        if (f->action == 2)
+          continue;
+        hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+        int j = LN(p);
+        for (int q = 0; q < 4; ++q) {
+          c->x[q][j] = c->x1[q][j];
+          c->v[q][j] = c->v1[q][j];
+        }
+        f->mode ^= f->flip;
+        set_mode(c, j, sl, f->mode);
+        f->hrem -= c->h[j];
+        c->h[j] = f->action == 3 ? f->h_mid : f->hrem;
+        sl->nrhs += S + 1;
+      }
+      if (!(nsplit + ntri))
+        continue;
+      /* second piece, in the new mode (other lanes recompute the same values) */
+      stage0(t->fx, nfc);
+      step(t->fx, nfc);
+      t->nrhs_slots += (long)npad * (S + 1);
+      if (!ntri)
+        continue;
+      for (int p = 0; p < np; ++p) {
+        fixlane *f = &t->fl[p];
+        if (f->action != 3)
+          continue;
+        hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+        int j = LN(p);
+        slot *sl = &t->sl[f->slot];
+        for (int q = 0; q < 4; ++q) {
+          c->x[q][j] = c->x1[q][j];
+          c->v[q][j] = c->v1[q][j];
+        }
+        f->mode ^= f->flip;
+        set_mode(c, j, sl, f->mode);
+        f->hrem = f->h_last;
+        c->h[j] = f->h_last;
+        sl->nrhs += S + 1;
+      }
+      /* third piece, back in the old mode */
+      stage0(t->fx, nfc);
+      step(t->fx, nfc);
+      t->nrhs_slots += (long)npad * (S + 1);
+    }
+    /* f(x1) in each lane's final mode (the next step's k_0), then unpack */
+    for (int p = 0; p < np; ++p) {
+      hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+      set_mode(c, LN(p), &t->sl[t->fl[p].slot], t->fl[p].mode);
+    }
+    fend(t->fx, nfc);
+    t->nrhs_slots += (long)npad;
+    for (int p = 0; p < np; ++p) {
+      fixlane *f = &t->fl[p];
+      hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+      int j = LN(p);
+      int s = f->slot;
+      hd_bk_chunk *dst = CH(t, s);
+      int jd = LN(s);
+      t->sl[s].nrhs += 1;
+      for (int q = 0; q < 4; ++q) {
+        dst->x1[q][jd] = c->x1[q][j];
+        dst->f1[q][jd] = c->f1[q][j];
+        dst->v1[q][jd] = c->v1[q][j];
+        dst->fv1[q][jd] = c->fv1[q][j];
+      }
+      set_mode(dst, jd, &t->sl[s], f->mode);
+    }
+  }
+}
+
+/* Zero the rows of lane i past what it recorded (a lane that stopped early). */
+static void clear_tail(hd_batch_workspace *w, size_t i) {
+  size_t r = (size_t)w->stride, ns = (size_t)w->nsec[i], np = (size_t)w->npsp[i];
+  memset(w->sections + (i * r + ns) * 4, 0, (r - ns) * 4 * sizeof(double));
+  memset(w->psp + i * r + np, 0, (r - np) * sizeof(double));
+}
+
+static void diverge(block *b, int s, double t_at, const double x[4], const double *xbad) {
+  const run_ctx *rc = b->rc;
+  slot *sl = &b->t->sl[s];
+  size_t i = (size_t)sl->lane;
+  const char *why = NULL;
+  hd_vehicle_state_valid(&sl->m->veh, xbad, sl->m->road.type->max_height(&sl->m->road), &why);
+  rc->w->status[i] = HD_EDIVERGED;
+  rc->w->why[i] = why;
+  rc->w->t_reached[i] = t_at;
+  memcpy(rc->w->x_final + 4 * i, x, 4 * sizeof *x);
+  rc->w->lyap[i] = NAN;
+  clear_tail(rc->w, i);
+  sl->dead = 1;
+  CH(b->t, s)->live[LN(s)] = 0.0;
+}
+
+/* Integrate the segment [pa, pb] (phases within period b->k). */
+static void segment(block *b, double pa, double pb, int on_hump) {
+  const run_ctx *rc = b->rc;
+  thread_ws *t = b->t;
+  const hd_bk_ops *ops = rc->ops;
+  const int N = b->steps;
+  const int locate_on = rc->cfg->locate_kinks != 0;
+  const int var = !locate_on ? BK_TRUE : (b->tan_on ? BK_TANGENT : BK_FROZEN);
+  hd_bk_step_fn step = ops->step[rc->cfg->method][var];
+  hd_bk_step_fn commit = b->tan_on ? ops->commit_tangent : ops->commit;
+  const int S = rc->stages;
+  double nd = floor((pb - pa) * (double)N + 0.5);
+  long n = nd < 1.0 ? 1 : (long)nd;
+  int nlive = 0;
+  for (int s = 0; s < b->nsl; ++s) {
+    slot *sl = &t->sl[s];
+    hd_bk_chunk *c = CH(t, s);
+    int j = LN(s);
+    c->h[j] = (pb * sl->T - pa * sl->T) / (double)n;
+    c->xr[j] = on_hump ? sl->H : 0.0;
+    nlive += !sl->dead;
+  }
+  ops->mode_set(t->ch, b->nch);
+  ops->stage0[var](t->ch, b->nch); /* k_0 = f(x): then first same as last */
+  t->nrhs_slots += (long)b->nsl;
+  for (int s = 0; s < b->nsl; ++s)
+    t->sl[s].nrhs += !t->sl[s].dead;
+  const int hid = rc->cfg->hidden_kinks != 0;
+  for (long i = 0; i < n && nlive > 0; ++i) {
+    step(t->ch, b->nch);
+    t->nrhs_slots += (long)b->nsl * S;
+    if (locate_on) {
+      int ncross = 0;
+      for (int s = 0; s < b->nsl; ++s)
+        if (needs_fix(CH(t, s)->flag[LN(s)], hid))
+          t->cross[ncross++] = s;
+      if (ncross)
+        fixup(b, ncross);
+    }
+    ops->post_check(t->ch, b->nch);
+    for (int s = 0; s < b->nsl; ++s) {
+      slot *sl = &t->sl[s];
+      if (sl->dead)
+        continue;
+      sl->nrhs += S;
+      hd_bk_chunk *c = CH(t, s);
+      int j = LN(s);
+      double fl = c->flag[j];
+      if (fl == 0.0)
+        continue;
+      double x[4], x1[4];
+      get_x(c->x, j, x);
+      get_x(c->x1, j, x1);
+      if (fl == 1.0) {
+        double t_at = ((double)b->k + pa) * sl->T + (double)i * c->h[j];
+        diverge(b, s, t_at, x, x1);
+        --nlive;
+      } else {
+        /* ends: x_s, v_s, a_s, j_s; f at x1 in the step's final frozen mode */
+        double f0[4], f1[4], e0[4], e1[4];
+        for (int q = 0; q < 4; ++q) {
+          f0[q] = c->k[0][q][j];
+          f1[q] = c->f1[q][j];
+        }
+        e0[0] = x[0], e0[1] = x[1], e1[0] = x1[0], e1[1] = x1[1];
+        body_aj(sl, x, f0, c->ws[j], &e0[2], &e0[3]);
+        body_aj(sl, x1, f1, c->ws[j], &e1[2], &e1[3]);
+        double e = psp_extremum(c->h[j], e0, e1);
+        if (e < c->pmin[j])
+          c->pmin[j] = e;
+        if (e > c->pmax[j])
+          c->pmax[j] = e;
+      }
+    }
+    commit(t->ch, b->nch);
+  }
+}
+
+/* Tangent-vector norm in the scaled norm, and renormalisation. */
+static double tangent_renorm(hd_bk_chunk *c, int j, const slot *sl) {
+  double acc = 0.0;
+  for (int q = 0; q < 4; ++q) {
+    double r = c->v[q][j] / sl->scale[q];
+    acc += r * r;
+  }
+  double nrm = sqrt(acc);
+  if (nrm > 0.0 && hd_isfinite(nrm))
+    for (int q = 0; q < 4; ++q)
+      c->v[q][j] /= nrm;
+  return nrm;
+}
+
+enum {
+  EV_SEC,
+  EV_END,
+  EV_UP,
+  EV_DOWN
+};
+
+static void event(block *b, int type) {
+  const run_ctx *rc = b->rc;
+  thread_ws *t = b->t;
+  hd_batch_workspace *w = rc->w;
+  const long tr = rc->spec->transient, K = tr + rc->spec->record, rec = w->stride;
+  if (type == EV_UP || type == EV_DOWN) {
+    (type == EV_UP ? rc->ops->jump_up : rc->ops->jump_down)(t->ch, b->nch);
+    for (int s = 0; s < b->nsl; ++s) {
+      hd_bk_chunk *c = CH(t, s);
+      int j = LN(s);
+      if (c->flag[j] == 0.0)
+        continue;
+      double x[4];
+      get_x(c->x, j, x);
+      double ph = type == EV_UP ? 0.0 : b->phi;
+      diverge(b, s, ((double)b->k + ph) * t->sl[s].T, x, x);
+    }
+    return;
+  }
+  for (int s = 0; s < b->nsl; ++s) {
+    slot *sl = &t->sl[s];
+    if (sl->dead)
+      continue;
+    hd_bk_chunk *c = CH(t, s);
+    int j = LN(s);
+    size_t i = (size_t)sl->lane;
+    double x[4];
+    get_x(c->x, j, x);
+    long kr = b->k - tr; /* recorded period index of this section */
+    if (c->pon[j] != 0.0) {
+      w->psp[i * (size_t)rec + (size_t)(kr - 1)] = c->pmax[j] - c->pmin[j];
+      w->npsp[i] = kr;
+    }
+    if (rc->tangent) {
+      if (kr == 0) {
+        for (int q = 0; q < 4; ++q)
+          c->v[q][j] = q == 0 ? sl->scale[0] : 0.0;
+        sl->lsum = 0.0;
+      } else {
+        sl->lsum += log(tangent_renorm(c, j, sl));
+      }
+    }
+    if (type == EV_SEC) {
+      memcpy(w->sections + (i * (size_t)rec + (size_t)kr) * 4, x, 4 * sizeof *x);
+      w->nsec[i] = kr + 1;
+      c->pmin[j] = c->pmax[j] = x[0];
+      c->pon[j] = rc->spec->psp ? 1.0 : 0.0;
+    } else {
+      w->t_reached[i] = ((double)K + rc->spec->theta) * sl->T;
+      memcpy(w->x_final + 4 * i, x, 4 * sizeof *x);
+      if (rc->tangent)
+        w->lyap[i] = sl->tan_ok ? sl->lsum / ((double)rc->spec->record * sl->T) : NAN;
+    }
+  }
+  if (type == EV_SEC && rc->tangent && b->k == tr)
+    b->tan_on = 1;
+}
+
+static void fill_slot(block *b, int s, long lane) {
+  const run_ctx *rc = b->rc;
+  thread_ws *t = b->t;
+  slot *sl = &t->sl[s];
+  const hd_model *m = &rc->models[lane];
+  const hd_vehicle *v = &m->veh;
+  const hd_vehicle_params *p = &v->p;
+  memset(sl, 0, sizeof *sl);
+  sl->lane = lane;
+  sl->m = m;
+  sl->T = m->road.period;
+  sl->H = m->road.p.height;
+  int imp = m->road.p.xr_rate == HD_XR_IMPULSE;
+  sl->dvu = imp ? hd_vehicle_impulse_dv(v, sl->H) : 0.0;
+  sl->dvd = imp ? hd_vehicle_impulse_dv(v, -sl->H) : 0.0;
+  sl->xb = v->x_bound + fabs(m->road.type->max_height(&m->road));
+  sl->wmin = v->w_min;
+  sl->wmax = v->w_max;
+  sl->c3 = p->c3;
+  sl->c4 = p->c4;
+  sl->du = v->delta_u;
+  sl->sym = p->symmetric_damper != 0;
+  sl->lift = p->tire_liftoff != 0;
+  sl->tan_ok = !sl->lift;
+  /* norm scales of hd_model_lyap_system (chaos.h) */
+  double X = fmax(m->road.p.height, 0.1 * v->delta_u);
+  double K0 = p->k1 - 2.0 * p->k2 * v->delta_s + 3.0 * p->k3 * v->delta_s * v->delta_s;
+  double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
+  double keff = (K0 > 0.0 && kz0 > 0.0) ? K0 * kz0 / (K0 + kz0) : p->k1;
+  double om = sqrt(keff / p->ms);
+  if (!(om > 0.0) || !hd_isfinite(om))
+    om = 2.0 * HD_PI / m->road.period;
+  sl->scale[0] = X;
+  sl->scale[1] = X * om;
+  sl->scale[2] = X;
+  sl->scale[3] = X * om;
+
+  hd_bk_chunk *c = CH(t, s);
+  int j = LN(s);
+  double e2 = p->n >= 2.0 ? 1.0 : 0.0, e3 = p->n >= 3.0 ? 1.0 : 0.0;
+  c->par[BK_K1][j] = p->k1;
+  c->par[BK_K2][j] = p->k2;
+  c->par[BK_K3][j] = p->k3;
+  c->par[BK_C1][j] = p->c1;
+  c->par[BK_C2][j] = p->c2;
+  c->par[BK_C3][j] = p->c3;
+  c->par[BK_C4][j] = p->c4;
+  c->par[BK_KT][j] = v->kt;
+  c->par[BK_NF][j] = p->n - (1.0 + e2 + e3);
+  c->par[BK_E2][j] = e2;
+  c->par[BK_E3][j] = e3;
+  c->par[BK_N][j] = p->n;
+  c->par[BK_IMS][j] = 1.0 / p->ms;
+  c->par[BK_IMU][j] = 1.0 / p->mu;
+  c->par[BK_G][j] = p->g;
+  c->par[BK_DS][j] = v->delta_s;
+  c->par[BK_DU][j] = v->delta_u;
+  c->par[BK_SYM][j] = sl->sym ? 1.0 : 0.0;
+  c->par[BK_LIFT][j] = sl->lift ? 1.0 : 0.0;
+  double x[4];
+  if (rc->x0)
+    memcpy(x, rc->x0 + 4 * lane, sizeof x);
+  else
+    hd_model_initial_state(m, x);
+  put_x(c->x, j, x);
+  for (int q = 0; q < 4; ++q) {
+    c->v[q][j] = 0.0;
+    c->v1[q][j] = 0.0;
+  }
+  c->live[j] = 1.0;
+  c->pon[j] = 0.0;
+  c->pmin[j] = c->pmax[j] = 0.0;
+  c->xb[j] = sl->xb;
+  c->wmin[j] = sl->wmin;
+  c->wmax[j] = sl->wmax;
+  c->dvu[j] = sl->dvu;
+  c->dvd[j] = sl->dvd;
+  c->md[j] = 0.0;
+}
+
+static void run_block(const run_ctx *rc, thread_ws *t, const lane_key *keys, size_t count) {
+  block b;
+  memset(&b, 0, sizeof b);
+  b.rc = rc;
+  b.t = t;
+  b.nch = (int)((count + HD_BK_W - 1) / HD_BK_W);
+  b.nsl = b.nch * HD_BK_W;
+  b.phi = keys[0].phi;
+  b.steps = keys[0].steps;
+  hd_batch_workspace *w = rc->w;
+  for (int s = 0; s < b.nsl; ++s) {
+    size_t q = (size_t)s < count ? (size_t)s : 0;
+    fill_slot(&b, s, (long)keys[q].lane);
+    if ((size_t)s >= count) { /* padding: a frozen copy of the first lane */
+      t->sl[s].lane = -1;
+      t->sl[s].dead = 1;
+      CH(t, s)->live[LN(s)] = 0.0;
+    } else {
+      size_t i = keys[q].lane;
+      w->status[i] = HD_OK;
+      w->why[i] = NULL;
+      w->nsec[i] = 0;
+      w->npsp[i] = 0;
+      w->lyap[i] = NAN;
+      w->fallback[i] = 0;
+    }
+  }
+  const long tr = rc->spec->transient, K = tr + rc->spec->record;
+  const double th = rc->spec->theta, phi = b.phi;
+  for (b.k = 0; b.k <= K; ++b.k) {
+    /* the period's stops in order: (phase, type) */
+    double ph[4];
+    int ty[4], ne = 0;
+    int sec = b.k >= tr && b.k < K, end = b.k == K;
+    int mark = sec ? EV_SEC : (end ? EV_END : -1);
+    if (th == 0.0) {
+      if (mark >= 0)
+        ph[ne] = 0.0, ty[ne++] = mark;
+      if (!end) {
+        ph[ne] = 0.0, ty[ne++] = EV_UP;
+        ph[ne] = phi, ty[ne++] = EV_DOWN;
+      }
+    } else {
+      ph[ne] = 0.0, ty[ne++] = EV_UP;
+      if (th <= phi) {
+        if (mark >= 0)
+          ph[ne] = th, ty[ne++] = mark;
+        if (!end)
+          ph[ne] = phi, ty[ne++] = EV_DOWN;
+      } else {
+        ph[ne] = phi, ty[ne++] = EV_DOWN;
+        if (mark >= 0)
+          ph[ne] = th, ty[ne++] = mark;
+      }
+    }
+    double pos = 0.0;
+    int done = 0;
+    for (int e = 0; e < ne && !done; ++e) {
+      if (ph[e] > pos) {
+        segment(&b, pos, ph[e], pos < phi);
+        pos = ph[e];
+      }
+      event(&b, ty[e]);
+      if (ty[e] == EV_END)
+        done = 1;
+    }
+    if (done)
+      break;
+    if (pos < 1.0)
+      segment(&b, pos, 1.0, pos < phi);
+    int alive = 0;
+    for (int s = 0; s < b.nsl && !alive; ++s)
+      alive = !t->sl[s].dead;
+    if (!alive)
+      break;
+  }
+  for (size_t s = 0; s < count; ++s) {
+    size_t i = (size_t)t->sl[s].lane;
+    w->nrhs[i] = t->sl[s].nrhs;
+    w->ncross[i] = t->sl[s].ncross;
+  }
+}
+
+/* ---- scalar fallback -------------------------------------------------------------------- */
+
+typedef struct fb_ctx {
+  hd_batch_workspace *w;
+  size_t i;
+} fb_ctx;
+
+static int fb_section(void *vc, long k, double t, const double x[4]) {
+  fb_ctx *c = vc;
+  (void)t;
+  if (k < 0 || k >= c->w->stride)
+    return 0;
+  memcpy(c->w->sections + (c->i * (size_t)c->w->stride + (size_t)k) * 4, x, 4 * sizeof *x);
+  c->w->nsec[c->i] = k + 1;
+  return 0;
+}
+
+static int fb_psp(void *vc, long k, double t0, double xmin, double xmax) {
+  fb_ctx *c = vc;
+  (void)t0;
+  if (k < 0 || k >= c->w->stride)
+    return 0;
+  c->w->psp[c->i * (size_t)c->w->stride + (size_t)k] = xmax - xmin;
+  c->w->npsp[c->i] = k + 1;
+  return 0;
+}
+
+static void run_fallback(const run_ctx *rc, thread_ws *t, size_t i) {
+  hd_batch_workspace *w = rc->w;
+  const hd_model *m = &rc->models[i];
+  double x[4];
+  if (rc->x0)
+    memcpy(x, rc->x0 + 4 * i, sizeof x);
+  else
+    hd_model_initial_state(m, x);
+  hd_run_spec sp = *rc->spec;
+  sp.samples_per_period = 0;
+  fb_ctx fc = {w, i};
+  hd_sinks sk;
+  memset(&sk, 0, sizeof sk);
+  sk.ctx = &fc;
+  sk.section = fb_section;
+  if (sp.psp)
+    sk.psp = fb_psp;
+  w->nsec[i] = w->npsp[i] = 0;
+  hd_run_result res;
+  /* the twin solver was made with steps_per_period N; this lane may need more */
+  hd_solver *tw = t->twin;
+  hd_solver_config lc;
+  if (tw && hd_batch_twin_config_lane(rc->cfg, m, &lc) == HD_OK &&
+      lc.steps_per_period != hd_solver_get_config(tw)->steps_per_period)
+    tw = hd_solver_alloc(&lc, 4, NULL, 0); /* rare: a fallback lane with a long period */
+  int st = tw ? hd_trajectory_run(m, tw, x, &sp, &sk, &res) : HD_ENOMEM;
+  if (tw && tw != t->twin)
+    hd_solver_free(tw);
+  if (!tw)
+    memset(&res, 0, sizeof res);
+  w->status[i] = st;
+  w->why[i] = res.why;
+  w->t_reached[i] = res.t_reached;
+  memcpy(w->x_final + 4 * i, st == HD_ENOMEM ? x : res.x_final, 4 * sizeof *x);
+  w->lyap[i] = NAN;
+  w->nrhs[i] = res.stats.nrhs;
+  w->ncross[i] = res.stats.nevents;
+  w->fallback[i] = 1;
+  clear_tail(w, i);
+}
+
+/* ---- the run ---------------------------------------------------------------------------- */
+
+static int key_cmp(const void *a, const void *b) {
+  const lane_key *x = a, *y = b;
+  if (x->phi < y->phi)
+    return -1;
+  if (x->phi > y->phi)
+    return 1;
+  if (x->steps != y->steps)
+    return x->steps < y->steps ? -1 : 1;
+  return (x->lane > y->lane) - (x->lane < y->lane);
+}
+
+int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlanes,
+                 const hd_model *models, const double *x0, const hd_run_spec *spec,
+                 hd_batch_out *out, hd_batch_stats *st) {
+  if (st)
+    memset(st, 0, sizeof *st);
+  if (!w || !cfg || !models || !spec || !out || nlanes == 0 || nlanes > w->max_lanes)
+    return HD_EINVAL;
+  if (spec->transient < 0 || spec->record < 1 || spec->record > w->record ||
+      !(spec->theta >= 0.0 && spec->theta < 1.0))
+    return HD_EINVAL;
+  int stages = 0;
+  if (!hd_batch_method_name(cfg->method, &stages) || cfg->method >= HD_BK_NKERNEL ||
+      cfg->steps_per_period < 1 || !(cfg->steps_per_wheel >= 0.0) ||
+      !hd_isfinite(cfg->steps_per_wheel) || cfg->block_lanes < HD_BK_W || cfg->block_lanes > 512 ||
+      cfg->block_lanes % HD_BK_W)
+    return HD_EINVAL;
+  const hd_bk_ops *ops = hd_bk_ops_get(cfg->isa);
+  if (!ops)
+    return HD_EINVAL;
+  int nt = cfg->threads;
+#ifdef _OPENMP
+  if (nt <= 0)
+    nt = omp_get_max_threads();
+#else
+  nt = 1;
+#endif
+  if (nt < 1)
+    nt = 1;
+  int rcode = ensure_threads(w, nt, cfg->block_lanes);
+  if (rcode != HD_OK)
+    return rcode;
+  w->stride = spec->record;
+
+  /* keys: rectangular lanes sorted by (phi, index); others to the scalar twin */
+  size_t nk = 0, nfb = 0;
+  for (size_t i = 0; i < nlanes; ++i) {
+    if (models[i].road.type == hd_road_rectangular) {
+      w->keys[nk].phi = models[i].road.duty;
+      w->keys[nk].steps = hd_batch_lane_steps(cfg, &models[i]);
+      w->keys[nk].lane = i;
+      ++nk;
+    }
+  }
+  nfb = nlanes - nk;
+  qsort(w->keys, nk, sizeof *w->keys, key_cmp);
+  size_t nblk = 0;
+  long ngroups = 0;
+  for (size_t a = 0; a < nk;) {
+    size_t e = a;
+    while (e < nk && w->keys[e].phi == w->keys[a].phi && w->keys[e].steps == w->keys[a].steps)
+      ++e;
+    ++ngroups;
+    for (size_t s = a; s < e; s += (size_t)cfg->block_lanes) {
+      w->blk_first[nblk] = s;
+      w->blk_count[nblk] = e - s < (size_t)cfg->block_lanes ? e - s : (size_t)cfg->block_lanes;
+      ++nblk;
+    }
+    a = e;
+  }
+  if (nfb > 0) {
+    hd_solver_config sc;
+    hd_batch_twin_config(cfg, &sc);
+    for (int i = 0; i < nt; ++i) {
+      thread_ws *t = &w->tw[i];
+      if (t->twin && (hd_solver_get_config(t->twin)->method != sc.method ||
+                      hd_solver_get_config(t->twin)->steps_per_period != sc.steps_per_period ||
+                      hd_solver_get_config(t->twin)->locate_events != sc.locate_events)) {
+        hd_solver_free(t->twin);
+        t->twin = NULL;
+      }
+      if (!t->twin && !(t->twin = hd_solver_alloc(&sc, 4, NULL, 0)))
+        return HD_ENOMEM;
+    }
+  }
+  size_t *fbl = w->blk_first + nblk; /* fallback lanes after the blocks (nblk + nfb <= n) */
+  {
+    size_t q = 0;
+    for (size_t i = 0; i < nlanes; ++i)
+      if (models[i].road.type != hd_road_rectangular)
+        fbl[q++] = i;
+  }
+
+  run_ctx rc;
+  memset(&rc, 0, sizeof rc);
+  rc.cfg = cfg;
+  rc.ops = ops;
+  rc.models = models;
+  rc.x0 = x0;
+  rc.spec = spec;
+  rc.w = w;
+  rc.stages = stages;
+  rc.tangent = cfg->lyapunov && cfg->locate_kinks;
+  for (int i = 0; i < nt; ++i)
+    w->tw[i].nrhs_slots = 0;
+
+  const long nwork = (long)(nblk + nfb);
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+#endif
+  for (long u = 0; u < nwork; ++u) {
+    int tid = 0;
+#ifdef _OPENMP
+    tid = omp_get_thread_num();
+#endif
+    thread_ws *t = &w->tw[tid];
+    if ((size_t)u < nblk)
+      run_block(&rc, t, w->keys + w->blk_first[u], w->blk_count[u]);
+    else
+      run_fallback(&rc, t, fbl[(size_t)u - nblk]);
+  }
+
+  memset(out, 0, sizeof *out);
+  out->nlanes = nlanes;
+  out->record = spec->record;
+  out->sections = w->sections;
+  out->psp = w->psp;
+  out->x_final = w->x_final;
+  out->t_reached = w->t_reached;
+  out->lyapunov = w->lyap;
+  out->status = w->status;
+  out->why = w->why;
+  out->nsec = w->nsec;
+  out->npsp = w->npsp;
+  out->nrhs = w->nrhs;
+  out->ncross = w->ncross;
+  out->fallback = w->fallback;
+  if (st) {
+    st->groups = ngroups;
+    st->steps_min = nk ? w->keys[0].steps : 0;
+    st->steps_max = 0;
+    for (size_t q = 0; q < nk; ++q) {
+      if (w->keys[q].steps < st->steps_min)
+        st->steps_min = w->keys[q].steps;
+      if (w->keys[q].steps > st->steps_max)
+        st->steps_max = w->keys[q].steps;
+    }
+    st->blocks = (long)nblk;
+    st->nfallback = (long)nfb;
+    st->isa = ops->name;
+    for (size_t i = 0; i < nlanes; ++i)
+      st->nrhs_lanes += w->nrhs[i];
+    for (int i = 0; i < nt; ++i)
+      st->nrhs_slots += w->tw[i].nrhs_slots;
+  }
+  return HD_OK;
+}

@@ -1,0 +1,128 @@
+/* batch_internal.h - what batch.c and the kernels of batch_kernel.c share (not installed).
+ *
+ * Data layout: lanes are processed in chunks of HD_BK_W = 8 (one AVX-512 vector, two AVX2
+ * vectors), structure of arrays inside a chunk. A work unit (block) is an array of
+ * chunks; a kernel call steps every chunk of the array, stage by stage, so that the
+ * chunks give the out-of-order core independent work while each stage's loop over the 8
+ * lanes of a chunk has a constant trip count (GCC vectorises it at -O2).
+ */
+#ifndef HUMPDYN_BATCH_INTERNAL_H
+#define HUMPDYN_BATCH_INTERNAL_H
+
+#include <stddef.h>
+
+#define HD_BK_W 8      /* lanes per chunk */
+#define HD_BK_MAXST 12 /* most stages of a method (dp8) */
+
+/* Per-lane constants of the right-hand side (index into hd_bk_chunk.par). */
+enum {
+  BK_K1,   /* k1, N/m */
+  BK_K2,   /* k2, N/m^2 */
+  BK_K3,   /* k3, N/m^3 */
+  BK_C1,   /* c1, N s/m */
+  BK_C2,   /* c2, N s^2/m^2 */
+  BK_C3,   /* c3, N s/m */
+  BK_C4,   /* c4, N s/m */
+  BK_KT,   /* 100^(n-1) ku, N/m^n */
+  BK_NF,   /* n - floor(n) */
+  BK_E2,   /* 1 if n >= 2, else 0 */
+  BK_E3,   /* 1 if n >= 3, else 0 */
+  BK_N,    /* n */
+  BK_IMS,  /* 1 / Ms, 1/kg */
+  BK_IMU,  /* 1 / Mu, 1/kg */
+  BK_G,    /* g, m/s^2 */
+  BK_DS,   /* delta_s, m */
+  BK_DU,   /* delta_u, m */
+  BK_SYM,  /* 1: symmetric damper */
+  BK_LIFT, /* 1: tire lift-off */
+  BK_NPAR
+};
+
+/* One chunk of 8 lanes: constants, the frozen-mode coefficients of the current step,
+ * state at the step's start and end, stage derivatives, and the tangent vector. */
+typedef struct hd_bk_chunk {
+  double par[BK_NPAR][HD_BK_W];
+  double h[HD_BK_W];     /* step, s */
+  double xr[HD_BK_W];    /* road height on the current segment, m */
+  double cu[HD_BK_W];    /* frozen mode: tire damping c_u (0 with lift-off in tension), N s/m */
+  double st[HD_BK_W];    /* frozen mode: sign of F_ku = st kt |z|^n: +1 tension, -1, 0 lifted */
+  double ws[HD_BK_W];    /* frozen mode: sign of the c2 w^2 term (-1: symmetric, w < 0) */
+  double x[4][HD_BK_W];  /* state at the step's start */
+  double x1[4][HD_BK_W]; /* state at its end */
+  double f1[4][HD_BK_W]; /* f(x1) in the frozen mode: the next step's k[0] (FSAL) */
+  double k[HD_BK_MAXST][4][HD_BK_W];
+  double v[4][HD_BK_W];  /* tangent vector at the step's start */
+  double v1[4][HD_BK_W]; /* ... and at its end */
+  double kv[HD_BK_MAXST][4][HD_BK_W];
+  double fv1[4][HD_BK_W]; /* J(x1) v1: the next step's kv[0] */
+  /* bookkeeping (the post-step kernels) */
+  double md[HD_BK_W];   /* frozen mode bits as a number 0..7 (hd_vehicle_mode's bits) */
+  double live[HD_BK_W]; /* 1: integrating; 0: diverged or padding (state frozen) */
+  double pon[HD_BK_W];  /* 1: a PSP window is open */
+  double pmin[HD_BK_W], pmax[HD_BK_W]; /* x_s extremes of the open window, m */
+  double xb[HD_BK_W];                  /* validity: |x_s|, |x_u| <= xb, m */
+  double wmin[HD_BK_W], wmax[HD_BK_W]; /* validity: wmin < v_s - v_u < wmax, m/s */
+  double dvu[HD_BK_W], dvd[HD_BK_W];   /* v_u jumps at the up- and down-edge, m/s */
+  double th[HD_BK_W], fl[HD_BK_W];     /* locate: crossing fraction of h, guard bit (1, 2, 4) */
+  double th2[HD_BK_W];                 /* locate: the return of a double crossing (2: none) */
+  double flag[HD_BK_W];                /* post-step result: see hd_bk_ops */
+} hd_bk_chunk;
+
+/* Step variants of a method. */
+enum {
+  BK_FROZEN = 0,  /* mode coefficients from cu/st/ws */
+  BK_TANGENT = 1, /* frozen, with the tangent vector */
+  BK_TRUE = 2,    /* mode from the stage state at every stage (kinks not located) */
+  BK_NVARIANT = 3
+};
+
+typedef void (*hd_bk_step_fn)(hd_bk_chunk *c, int nch);
+
+/* Methods with a batched kernel: hd_batch_method values below this (dp8, rk4); the others
+ * exist as scalar twins only (for the work-precision study). */
+#define HD_BK_NKERNEL 2
+
+/* The kernels of one instruction-set variant. */
+typedef struct hd_bk_ops {
+  const char *name;
+  /* [method][variant]: x, k[0] = f(x), h -> x1, f1 = f(x1) (, v1, fv1); except for BK_TRUE
+   * also flag = live * (1 if the true mode at x1 differs from md, + 2 if a guard's cubic
+   * Hermite crosses zero twice inside the step) */
+  hd_bk_step_fn step[HD_BK_NKERNEL][BK_NVARIANT];
+  hd_bk_step_fn stage0[BK_NVARIANT]; /* k[0] = f(x) (, kv[0] = J(x) v) */
+  hd_bk_step_fn rhs1;                /* f1 = f(x1) in the frozen mode */
+  hd_bk_step_fn rhs1_tangent;        /* ... and fv1 = J(x1) v1 */
+  hd_bk_step_fn mode_set;            /* md = true mode at x; cu, st, ws from it */
+  /* flag = 1 where live and x1 is invalid; 2 where live, valid, a PSP window is open and
+   * v_s changes sign strictly; pmin/pmax updated with x1's x_s where live, valid, open */
+  hd_bk_step_fn post_check;
+  hd_bk_step_fn commit; /* x = x1, k[0] = f1 (and v = v1, kv[0] = fv1) where live */
+  hd_bk_step_fn commit_tangent;
+  /* where live: v_u += dvu (dvd); flag = 1 where live and the state is then invalid */
+  hd_bk_step_fn jump_up, jump_down;
+  /* For a step from x (derivative k[0]) to x1 (f1) of size h in frozen mode md: the
+   * earliest crossing of a guard whose sign differs at x1 from md, on the cubic Hermite
+   * interpolant of the guard: th = fraction of h (0: already on the new side at x; 2: no
+   * guard changed), fl = the guard's mode bit; flag = 1 where the fixed Newton iterations
+   * did not settle (the caller then locates that lane itself). [.][1]: also a guard that
+   * leaves and returns inside the step: th its first crossing, th2 = -(the probe of
+   * hidden1) (the return lies in (-th2, 1]); else th2 = 2. [1][.]: guards v_u, z and w
+   * (symmetric damper); [0][.]: v_u and z. */
+  hd_bk_step_fn locate[2][2];
+  void (*pow)(const double *a, const double *n, double *out, size_t len);
+} hd_bk_ops;
+
+/* The variant for hd_batch_isa @p isa, or NULL if this CPU cannot run it. */
+const hd_bk_ops *hd_bk_ops_get(int isa);
+
+/* The Butcher tableau of a method (shared by the kernels and the scalar twin). */
+typedef struct hd_bk_tableau {
+  const char *name;
+  int stages;
+  const double (*a)[HD_BK_MAXST]; /* a[s][j], j < s */
+  const double *b;
+} hd_bk_tableau;
+
+const hd_bk_tableau *hd_bk_tableau_get(int method);
+
+#endif

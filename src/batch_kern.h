@@ -1,0 +1,621 @@
+/* batch_kern.h - the batched kernels, a template: batch_kernel.c includes it once per
+ * instruction-set variant, with BK_SFX naming the variant (generic, avx2, avx512) under
+ * the matching `#pragma GCC target`. Not a header of its own: no include guard.
+ *
+ * Every loop over the lanes of a chunk has the constant trip count HD_BK_W, so GCC's -O2
+ * vectoriser takes it whole; every stage is expanded with constant indices, so the
+ * tableau's coefficients are compile-time constants and its zeros vanish. Fused
+ * multiply-adds are written as fma() (never left to contraction, which is off under
+ * -std=c11): each variant computes the same correctly rounded operations in the same
+ * order, hence the same bits.
+ *
+ * Right-hand side of one lane (vehicle.c, frozen mode: cu, st, ws from the chunk):
+ *   y = x_s - x_u - delta_s,  w = v_s - v_u,  z = x_u - x_r - delta_u
+ *   F_ks = ((k3 y + k2) y + k1) y,   F_cs = c1 w + ws c2 w^2
+ *   F_ku = st kt |z|^n,              F_cu = cu v_u
+ *   f = [v_s, -(F_ks + F_cs)/Ms - g, v_u, (F_ks + F_cs - F_ku - F_cu)/Mu - g]
+ * Tangent (variational) equations: v' = J v with the frozen-mode Jacobian
+ * (hd_vehicle_jacobian): K = dF_ks/dy, C = dF_cs/dw, kz = dF_ku/dz.
+ */
+
+#define BK_CAT2(a, b) a##_##b
+#define BK_CAT(a, b) BK_CAT2(a, b)
+#define BK(name) BK_CAT(name, BK_SFX)
+#define BK_INLINE static inline __attribute__((always_inline))
+
+BK_INLINE uint64_t BK(bits)(double d) {
+  uint64_t u;
+  memcpy(&u, &d, sizeof u);
+  return u;
+}
+
+BK_INLINE double BK(from_bits)(uint64_t u) {
+  double d;
+  memcpy(&d, &u, sizeof d);
+  return d;
+}
+
+/* a^f = exp(f log a) for a >= 2^-1000 (normal), f in [0, 1).
+ * log a = e ln2 + log m with a = 2^e m, m in [sqrt(1/2), sqrt(2)) (integer arithmetic on
+ * the bits; e converted exactly through the 2^52 magic number, no int64 -> double
+ * instruction needed); log m by fdlibm's e_log.c (s = (m-1)/(m+1), degree-7 polynomial in
+ * s^2, error < 1 ulp); the sum e ln2_hi + (log m + e ln2_lo) kept as a double-double
+ * (Fast2Sum: |e ln2_hi| >= |log m| whenever e != 0), so that y = f log a carries an
+ * absolute error of about f ulp(0.35) instead of f ulp(log a). exp(y): y = k ln2 + r,
+ * |r| <= ln2/2 + tiny, the low part of y added to r; Taylor polynomial of degree 13
+ * (truncation 0.347^14/14! < 5e-18), 2^k built in the exponent bits. */
+BK_INLINE double BK(pow_frac)(double a, double f) {
+  const uint64_t sqrt_half = 0x3fe6a09e667f3bcdULL, one = 0x3ff0000000000000ULL;
+  const uint64_t exp_mask = 0xfff0000000000000ULL, magic_int = 0x4330000000000000ULL;
+  const double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+  const double lg1 = 6.666666666666735130e-01, lg2 = 3.999999999940941908e-01,
+               lg3 = 2.857142874366239149e-01, lg4 = 2.222219843214978396e-01,
+               lg5 = 1.818357216161805012e-01, lg6 = 1.531383769920937332e-01,
+               lg7 = 1.479819860511658591e-01;
+  uint64_t u = BK(bits)(a);
+  uint64_t v = u - sqrt_half + one; /* exponent field = e + 1023 */
+  double kd = (BK(from_bits)((v >> 52) | magic_int) - 0x1p52) - 1023.0;
+  double m = BK(from_bits)(u - (v & exp_mask) + one);
+  double fm = m - 1.0;
+  double s = fm / (2.0 + fm), z = s * s, w = z * z;
+  double t1 = w * fma(w, fma(w, lg6, lg4), lg2);
+  double t2 = z * fma(w, fma(w, fma(w, lg7, lg5), lg3), lg1);
+  double r = t2 + t1, hfsq = 0.5 * fm * fm;
+  double lm = fm - (hfsq - s * (hfsq + r)); /* log m */
+  double c = fma(kd, ln2_lo, lm);
+  double hi0 = kd * ln2_hi; /* exact: ln2_hi has 32 significant bits, |kd| < 2^11 */
+  double lhi = hi0 + c;
+  double llo = c - (lhi - hi0);
+  double yhi = f * lhi;
+  double ylo = fma(f, lhi, -yhi) + f * llo;
+
+  const double inv_ln2 = 1.44269504088896338700e+00, magic = 0x1.8p52;
+  double t = fma(yhi, inv_ln2, magic);
+  double kk = t - magic;
+  double rr = fma(-kk, ln2_hi, yhi);
+  rr = fma(-kk, ln2_lo, rr) + ylo;
+  double p = 1.0 / 6227020800.0;
+  p = fma(p, rr, 1.0 / 479001600.0);
+  p = fma(p, rr, 1.0 / 39916800.0);
+  p = fma(p, rr, 1.0 / 3628800.0);
+  p = fma(p, rr, 1.0 / 362880.0);
+  p = fma(p, rr, 1.0 / 40320.0);
+  p = fma(p, rr, 1.0 / 5040.0);
+  p = fma(p, rr, 1.0 / 720.0);
+  p = fma(p, rr, 1.0 / 120.0);
+  p = fma(p, rr, 1.0 / 24.0);
+  p = fma(p, rr, 1.0 / 6.0);
+  p = fma(p, rr, 0.5);
+  p = fma(p, rr, 1.0);
+  p = fma(p, rr, 1.0);
+  uint64_t ki = BK(bits)(t) - BK(bits)(magic);
+  return p * BK(from_bits)((ki + 1023u) << 52);
+}
+
+/* a^n and a^(n-1) for a >= 0 with n = 1 + e2 + e3 + nf, e2, e3 in {0, 1}, nf in [0, 1); the
+ * fractional power is taken of a + 2^-1000 (= a for a >= 2^-946). */
+BK_INLINE void BK(pow_n)(double a, double nf, double e2, double e3, double *pn, double *pn1) {
+  /* Branch-free (selects of computed values only): under the default -ftrapping-math
+   * GCC if-converts, hence vectorises, no conditionally executed arithmetic. */
+  /* a + 2^-1000 is a itself for a >= 2^-946 and keeps log's argument normal below
+   * (0 included) without a select GCC would turn into a branch. */
+  const double ac = a + 0x1p-1000;
+  const double pf = BK(pow_frac)(ac, nf);
+  /* e2 = [n >= 2], e3 = [n >= 3] in {0, 1}: s = e a + (1 - e) is a or 1 exactly */
+  const double s2 = fma(e2, a, 1.0 - e2), s3 = fma(e3, a, 1.0 - e3);
+  const double k1 = s2 * s3; /* a^(nk-1) */
+  const double k = (a * s2) * s3;
+  *pn = k * pf;
+  if (pn1)
+    *pn1 = k1 * pf;
+}
+
+/* Indicator of a comparison's truth as 0.0 / 1.0 (comparisons are evaluated
+ * unconditionally and combined arithmetically, see pow_n). */
+#define BK_IND(cond) ((cond) ? 1.0 : 0.0)
+
+/* True mode at the state @p y (hd_vehicle_mode, xdot_r = 0 between edges), bits as a
+ * number: 1 c_u = c4 (v_u < 0), 2 tension (z > 0), 4 w < 0 with the symmetric damper. */
+BK_INLINE double BK(mode_at)(const hd_bk_chunk *c, int j, double y1, double y2, double y3) {
+  const double z = y2 - c->xr[j] - c->par[BK_DU][j];
+  return (y3 < 0.0 ? 1.0 : 0.0) + (z > 0.0 ? 2.0 : 0.0) +
+         ((c->par[BK_SYM][j] != 0.0) & (y1 - y3 < 0.0) ? 4.0 : 0.0);
+}
+
+/* The cubic Hermite of a guard on a step, u in [0, 1]: g(u) = ga + da u + c2 u^2 + c3 u^3
+ * from the values ga, gb and slopes da, db (per unit u) at the ends. */
+BK_INLINE double BK(herm)(double ga, double da, double gb, double db, double u) {
+  const double c2 = 3.0 * (gb - ga) - 2.0 * da - db, c3 = 2.0 * (ga - gb) + da + db;
+  return fma(fma(fma(c3, u, c2), u, da), u, ga);
+}
+
+/* A double crossing inside the step, invisible at its ends: ga, gb nonzero on the same
+ * side and the Hermite on the opposite side at one of the probes u = 1/5 .. 4/5. Returns
+ * the first such probe (the end of a bracket of the first crossing), or 0 if none. */
+BK_INLINE double BK(hidden1)(double ga, double da, double gb, double db) {
+  const double sa = ga < 0.0 ? 1.0 : 0.0, sb = gb < 0.0 ? 1.0 : 0.0;
+  const double same = (sa == sb ? 1.0 : 0.0) * (ga != 0.0 ? 1.0 : 0.0) * (gb != 0.0 ? 1.0 : 0.0);
+  double ue = 0.0;
+#pragma GCC unroll 4
+  for (int i = 4; i >= 1; --i) { /* downwards: the smallest probe wins */
+    const double u = 0.2 * (double)i;
+    const double g = BK(herm)(ga, da, gb, db, u);
+    const double opp = ((g < 0.0 ? 1.0 : 0.0) != sa ? 1.0 : 0.0) * (g != 0.0 ? 1.0 : 0.0);
+    ue = opp != 0.0 ? u : ue;
+  }
+  return same != 0.0 ? ue : 0.0;
+}
+
+/* The right-hand side (and the tangent's J v) of lane j at state y (tangent yv), in the
+ * chunk's frozen mode, or in the true mode of y for BK_TRUE. */
+BK_INLINE void BK(rhs_lane)(const hd_bk_chunk *restrict c, int j, const double y[4],
+                            const double yv[4], const int var, double f[4], double fv[4]) {
+  const double k1 = c->par[BK_K1][j], k2 = c->par[BK_K2][j], k3 = c->par[BK_K3][j];
+  const double c1 = c->par[BK_C1][j], c2 = c->par[BK_C2][j];
+  const double ys = y[0] - y[2] - c->par[BK_DS][j];
+  const double w = y[1] - y[3];
+  const double z = y[2] - c->xr[j] - c->par[BK_DU][j];
+  double cu, sgn, ws;
+  if (var == BK_TRUE) {
+    /* indicators in {0, 1} combined by exact arithmetic: no select for GCC to turn
+     * into a branch (see pow_n) */
+    const double dt = z > 0.0 ? 1.0 : 0.0, dv = y[3] < 0.0 ? 1.0 : 0.0;
+    const double dw = w < 0.0 ? 1.0 : 0.0;
+    const double off = 1.0 - dt * c->par[BK_LIFT][j]; /* 0: lifted off */
+    cu = off * (dv * c->par[BK_C4][j] + (1.0 - dv) * c->par[BK_C3][j]);
+    sgn = off * (2.0 * dt - 1.0);
+    ws = 1.0 - 2.0 * (c->par[BK_SYM][j] * dw);
+  } else {
+    cu = c->cu[j];
+    sgn = c->st[j];
+    ws = c->ws[j];
+  }
+  const double fks = fma(fma(k3, ys, k2), ys, k1) * ys;
+  const double qw = ws * ((c2 * w) * w);
+  const double fcs = fma(c1, w, qw);
+  const double az = fabs(z);
+  double pn, pn1;
+  BK(pow_n)
+  (az, c->par[BK_NF][j], c->par[BK_E2][j], c->par[BK_E3][j], &pn, var == BK_TANGENT ? &pn1 : NULL);
+  const double fku = sgn * (c->par[BK_KT][j] * pn);
+  const double fcu = cu * y[3];
+  const double fsum = fks + fcs;
+  f[0] = y[1];
+  f[1] = fma(-fsum, c->par[BK_IMS][j], -c->par[BK_G][j]);
+  f[2] = y[3];
+  f[3] = fma((fsum - fku) - fcu, c->par[BK_IMU][j], -c->par[BK_G][j]);
+  if (var == BK_TANGENT) {
+    const double kk = fma(fma(3.0 * k3, ys, 2.0 * k2), ys, k1);
+    const double cc = fma(2.0 * ws * c2, w, c1);
+    const double sz = copysign(az > 0.0 ? 1.0 : 0.0, z); /* sign(z), 0 at 0 */
+    const double kz = sgn * (c->par[BK_KT][j] * c->par[BK_N][j] * pn1) * sz;
+    const double dy = yv[0] - yv[2], dw = yv[1] - yv[3];
+    const double fs = fma(kk, dy, cc * dw);
+    fv[0] = yv[1];
+    fv[1] = -fs * c->par[BK_IMS][j];
+    fv[2] = yv[3];
+    fv[3] = ((fs - kz * yv[2]) - cu * yv[3]) * c->par[BK_IMU][j];
+  }
+}
+
+/* Stage st >= 1 for every lane of @p nch chunks: y = x + h sum_{r<st} a[r] k_r, then
+ * k_st = f(y) (and the tangent's kv_st = J(y) (v + h sum a[r] kv_r)). k_0 = f(x) is the
+ * previous step's last evaluation (FSAL) or stage0's. */
+BK_INLINE void BK(stage)(hd_bk_chunk *restrict c0, int nch, const int st, const double *restrict a,
+                         const int var) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      double y[4], yv[4] = {0, 0, 0, 0}, f[4], fv[4];
+      const double h = c->h[j];
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        double acc = 0.0, accv = 0.0;
+        int first = 1;
+#pragma GCC unroll 16
+        for (int r = 0; r < st; ++r) {
+          if (a[r] == 0.0)
+            continue;
+          if (first) {
+            acc = a[r] * c->k[r][q][j];
+            if (var == BK_TANGENT)
+              accv = a[r] * c->kv[r][q][j];
+          } else {
+            acc = fma(a[r], c->k[r][q][j], acc);
+            if (var == BK_TANGENT)
+              accv = fma(a[r], c->kv[r][q][j], accv);
+          }
+          first = 0;
+        }
+        y[q] = fma(h, acc, c->x[q][j]);
+        if (var == BK_TANGENT)
+          yv[q] = fma(h, accv, c->v[q][j]);
+      }
+      BK(rhs_lane)(c, j, y, yv, var, f, fv);
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        c->k[st][q][j] = f[q];
+        if (var == BK_TANGENT)
+          c->kv[st][q][j] = fv[q];
+      }
+    }
+  }
+}
+
+/* x1 = x + h sum b_r k_r (and v1), then f1 = f(x1) (and fv1 = J(x1) v1): the first
+ * evaluation of the next step (first same as last). */
+BK_INLINE void BK(finish)(hd_bk_chunk *restrict c0, int nch, const int ns, const double *restrict b,
+                          const int var) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      double y[4], yv[4] = {0, 0, 0, 0}, f[4], fv[4];
+      const double h = c->h[j];
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        double acc = 0.0, accv = 0.0;
+        int first = 1;
+#pragma GCC unroll 16
+        for (int r = 0; r < ns; ++r) {
+          if (b[r] == 0.0)
+            continue;
+          if (first) {
+            acc = b[r] * c->k[r][q][j];
+            if (var == BK_TANGENT)
+              accv = b[r] * c->kv[r][q][j];
+          } else {
+            acc = fma(b[r], c->k[r][q][j], acc);
+            if (var == BK_TANGENT)
+              accv = fma(b[r], c->kv[r][q][j], accv);
+          }
+          first = 0;
+        }
+        y[q] = fma(h, acc, c->x[q][j]);
+        if (var == BK_TANGENT)
+          yv[q] = fma(h, accv, c->v[q][j]);
+      }
+      BK(rhs_lane)(c, j, y, yv, var, f, fv);
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        c->x1[q][j] = y[q];
+        c->f1[q][j] = f[q];
+        if (var == BK_TANGENT) {
+          c->v1[q][j] = yv[q];
+          c->fv1[q][j] = fv[q];
+        }
+      }
+      if (var != BK_TRUE) {
+        /* crossing flag, where live: 1 the true mode at x1 differs from the frozen one,
+         * + 2 a guard's cubic Hermite crosses zero twice inside the step */
+        const double m = BK(mode_at)(c, j, y[1], y[2], y[3]);
+        const double xr = c->xr[j], du = c->par[BK_DU][j];
+        const double hd0 = BK(hidden1)(c->x[3][j], h * c->k[0][3][j], y[3], h * f[3]);
+        const double hd1 =
+            BK(hidden1)(-(c->x[2][j] - xr - du), -h * c->k[0][2][j], -(y[2] - xr - du), -h * f[2]);
+        const double hd2 = c->par[BK_SYM][j] * BK(hidden1)(c->x[1][j] - c->x[3][j],
+                                                           h * (c->k[0][1][j] - c->k[0][3][j]),
+                                                           y[1] - y[3], h * (f[1] - f[3]));
+        const double chg = m != c->md[j] ? 1.0 : 0.0;
+        const double hid = (hd0 + hd1 + hd2) != 0.0 ? 2.0 : 0.0;
+        c->flag[j] = c->live[j] * (chg + hid);
+      }
+    }
+  }
+}
+
+/* Evaluations at a given state: k_0 = f(x) (stage 0 at a segment's start), or
+ * f1 = f(x1) (the end of a step whose mode was changed afterwards). */
+BK_INLINE void BK(eval)(hd_bk_chunk *restrict c0, int nch, const int at_end, const int var) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      double y[4], yv[4] = {0, 0, 0, 0}, f[4], fv[4];
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        y[q] = at_end ? c->x1[q][j] : c->x[q][j];
+        if (var == BK_TANGENT)
+          yv[q] = at_end ? c->v1[q][j] : c->v[q][j];
+      }
+      BK(rhs_lane)(c, j, y, yv, var, f, fv);
+#pragma GCC unroll 4
+      for (int q = 0; q < 4; ++q) {
+        if (at_end)
+          c->f1[q][j] = f[q];
+        else
+          c->k[0][q][j] = f[q];
+        if (var == BK_TANGENT) {
+          if (at_end)
+            c->fv1[q][j] = fv[q];
+          else
+            c->kv[0][q][j] = fv[q];
+        }
+      }
+    }
+  }
+}
+
+#define BK_ST(i) BK(stage)(c, nch, i, TAB_A[i], var)
+
+/* The steps (stages 1.., k_0 given): the stage sequence written out so every index is a
+ * constant. */
+#define TAB_A DP8_A
+BK_INLINE void BK(step_dp8)(hd_bk_chunk *c, int nch, const int var) {
+  BK_ST(1);
+  BK_ST(2);
+  BK_ST(3);
+  BK_ST(4);
+  BK_ST(5);
+  BK_ST(6);
+  BK_ST(7);
+  BK_ST(8);
+  BK_ST(9);
+  BK_ST(10);
+  BK_ST(11);
+  BK(finish)(c, nch, 12, DP8_B, var);
+}
+#undef TAB_A
+#define TAB_A RK4_A
+BK_INLINE void BK(step_rk4)(hd_bk_chunk *c, int nch, const int var) {
+  BK_ST(1);
+  BK_ST(2);
+  BK_ST(3);
+  BK(finish)(c, nch, 4, RK4_B, var);
+}
+#undef TAB_A
+#undef BK_ST
+
+#define BK_WRAP(meth)                                                                              \
+  static void BK(meth##_frozen)(hd_bk_chunk * c, int nch) { BK(step_##meth)(c, nch, BK_FROZEN); }  \
+  static void BK(meth##_tangent)(hd_bk_chunk * c, int nch) {                                       \
+    BK(step_##meth)(c, nch, BK_TANGENT);                                                           \
+  }                                                                                                \
+  static void BK(meth##_true)(hd_bk_chunk * c, int nch) { BK(step_##meth)(c, nch, BK_TRUE); }
+BK_WRAP(dp8)
+BK_WRAP(rk4)
+#undef BK_WRAP
+
+static void BK(stage0_frozen)(hd_bk_chunk *c, int nch) { BK(eval)(c, nch, 0, BK_FROZEN); }
+static void BK(stage0_tangent)(hd_bk_chunk *c, int nch) { BK(eval)(c, nch, 0, BK_TANGENT); }
+static void BK(stage0_true)(hd_bk_chunk *c, int nch) { BK(eval)(c, nch, 0, BK_TRUE); }
+static void BK(rhs1)(hd_bk_chunk *c, int nch) { BK(eval)(c, nch, 1, BK_FROZEN); }
+static void BK(rhs1_tangent)(hd_bk_chunk *c, int nch) { BK(eval)(c, nch, 1, BK_TANGENT); }
+
+static void BK(mode_set)(hd_bk_chunk *c0, int nch) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      const double z = c->x[2][j] - c->xr[j] - c->par[BK_DU][j];
+      const double dt = BK_IND(z > 0.0), dv = BK_IND(c->x[3][j] < 0.0);
+      const double dw = BK_IND(c->x[1][j] - c->x[3][j] < 0.0);
+      const double off = 1.0 - dt * c->par[BK_LIFT][j];
+      c->cu[j] = off * (dv * c->par[BK_C4][j] + (1.0 - dv) * c->par[BK_C3][j]);
+      c->st[j] = off * (2.0 * dt - 1.0);
+      c->ws[j] = 1.0 - 2.0 * (c->par[BK_SYM][j] * dw);
+      c->md[j] = dv + 2.0 * dt + 4.0 * (c->par[BK_SYM][j] * dw);
+    }
+  }
+}
+
+/* Guard values and slopes of lane j over the step x -> x1 (derivatives k[0], f1). */
+BK_INLINE void BK(guards)(const hd_bk_chunk *restrict c, int j, double ga[3], double da[3],
+                          double gb[3], double db[3]) {
+  const double h = c->h[j], xr = c->xr[j], du = c->par[BK_DU][j];
+  ga[0] = c->x[3][j], gb[0] = c->x1[3][j];
+  da[0] = h * c->k[0][3][j], db[0] = h * c->f1[3][j];
+  ga[1] = -(c->x[2][j] - xr - du), gb[1] = -(c->x1[2][j] - xr - du);
+  da[1] = -h * c->k[0][2][j], db[1] = -h * c->f1[2][j];
+  ga[2] = c->x[1][j] - c->x[3][j], gb[2] = c->x1[1][j] - c->x1[3][j];
+  da[2] = h * (c->k[0][1][j] - c->k[0][3][j]), db[2] = h * (c->f1[1][j] - c->f1[3][j]);
+}
+
+/* (Boolean logic on comparison results with & and |: every comparison evaluated, no
+ * short circuit for GCC to turn into branches.) */
+/* The validity test of post_check on state a (hd_vehicle_state_valid's region). */
+BK_INLINE int BK(valid)(const hd_bk_chunk *c, int j, double xs, double vs, double xu, double vu) {
+  const double w = vs - vu;
+  /* x - x == 0 iff x is finite */
+  return (xs - xs == 0.0) & (vs - vs == 0.0) & (xu - xu == 0.0) & (vu - vu == 0.0) &
+         (fabs(xs) <= c->xb[j]) & (fabs(xu) <= c->xb[j]) & (w > c->wmin[j]) & (w < c->wmax[j]);
+}
+
+BK_INLINE void BK(jump)(hd_bk_chunk *c0, int nch, const int up) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      const int live = c->live[j] != 0.0;
+      const double v0 = c->x[3][j];
+      const double vj = v0 + (up ? c->dvu[j] : c->dvd[j]);
+      const double vu = live ? vj : v0;
+      c->x[3][j] = vu;
+      const int ok = BK(valid)(c, j, c->x[0][j], c->x[1][j], c->x[2][j], vu);
+      c->flag[j] = (live & !ok) ? 1.0 : 0.0;
+    }
+  }
+}
+
+/* A root of the cubic g(u) = ga + da u + c2 u^2 + c3 u^3 in (ua, ub], where g(ua) and
+ * g(ub) have opposite signs: four Newton steps from the secant, branch-free; *ok = 1 when
+ * the last step was below 1e-9 and the result inside the bracket (else the caller locates
+ * the lane with the safeguarded scalar iteration). Every boolean a double 0/1 (GCC
+ * vectorises those). */
+BK_INLINE double BK(root)(double ga, double da, double c2, double c3, double ua, double ub,
+                          double *ok) {
+  const double gl = fma(fma(fma(c3, ua, c2), ua, da), ua, ga);
+  const double gu = fma(fma(fma(c3, ub, c2), ub, da), ub, ga);
+  /* plain divisions: a zero denominator gives inf or NaN, which fails the bracket test
+   * below (comparisons with NaN are false), and the lane goes to the scalar root */
+  double u = ua + (ub - ua) * (gl / (gl - gu)), du = 0.0;
+#pragma GCC unroll 4
+  for (int it = 0; it < 4; ++it) {
+    const double g = fma(fma(fma(c3, u, c2), u, da), u, ga);
+    const double dg = fma(fma(3.0 * c3, u, 2.0 * c2), u, da);
+    du = g / dg;
+    u -= du;
+  }
+  *ok = (u > ua ? 1.0 : 0.0) * (u <= ub ? 1.0 : 0.0) * (fabs(du) <= 1e-9 ? 1.0 : 0.0);
+  return u;
+}
+
+/* The next crossing of one guard over the step, from its values ga, gb and slopes da, db
+ * (per unit u) at the ends: changed in {0, 1} says its sign at the end differs from the
+ * frozen mode; use = 0 switches the guard off. Returns t1 in [0, 1] (0: already on the new
+ * side at the start, a changed guard only) or 2 (nothing to do); *ue the probe of a double
+ * crossing inside the step (with @p hidden; the caller locates the return in (ue, 1]),
+ * else 0; *bad = 1: Newton did not settle. */
+BK_INLINE double BK(cross1)(double ga, double da, double gb, double db, double changed, double use,
+                            const int hidden, double *uep, double *bad) {
+  const double c2 = 3.0 * (gb - ga) - 2.0 * da - db, c3 = 2.0 * (ga - gb) + da + db;
+  const double ue = hidden ? BK(hidden1)(ga, da, gb, db) : 0.0;
+  const double hid = use * (1.0 - changed) * (ue > 0.0 ? 1.0 : 0.0);
+  const double chg = use * changed;
+  const double sa = ga < 0.0 ? 1.0 : 0.0, sb = gb < 0.0 ? 1.0 : 0.0;
+  const double newside = sa == sb ? 1.0 : 0.0;
+  double ok1;
+  const double r1 = BK(root)(ga, da, c2, c3, 0.0, hid != 0.0 ? ue : 1.0, &ok1);
+  *bad = (chg * (1.0 - newside) + hid) * (1.0 - ok1);
+  *uep = hid != 0.0 ? ue : 0.0;
+  const double tc = newside != 0.0 ? 0.0 : r1;
+  return chg != 0.0 ? tc : (hid != 0.0 ? r1 : 2.0);
+}
+
+/* The crossings to resolve in lane j's step (x -> x1, derivatives k[0], f1, mode md): for
+ * every guard (v_u, z, and with @p three w) whose sign at x1 differs from md or, with
+ * @p hidden, that leaves and returns inside the step (hidden1), its first crossing on its
+ * cubic Hermite by Newton; the earliest guard (ties to the lowest, as the scalar driver's
+ * loop) gives th (0: a changed guard already on the new side at x; 2: nothing to do), fl
+ * (its mode bit) and th2 = -probe for a double crossing (whose return the caller locates)
+ * or 2; flag = 1 where Newton did not settle. */
+BK_INLINE void BK(locate_v)(hd_bk_chunk *c0, int nch, const int hidden, const int three) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      const double md = c->md[j];
+      /* frozen bits from md in {0..7}: exact arithmetic */
+      const double o2 = md >= 4.0 ? 1.0 : 0.0, rem = md - 4.0 * o2;
+      const double o1 = rem >= 2.0 ? 1.0 : 0.0, o0 = rem - 2.0 * o1;
+      double ga[3], da[3], gb[3], db[3];
+      BK(guards)(c, j, ga, da, gb, db);
+      const double n0 = gb[0] < 0.0 ? 1.0 : 0.0, n1 = gb[1] < 0.0 ? 1.0 : 0.0;
+      double b0, b1, b2 = 0.0, u0, u1, u2 = 0.0, t2 = 2.0;
+      const double t0 =
+          BK(cross1)(ga[0], da[0], gb[0], db[0], n0 != o0 ? 1.0 : 0.0, 1.0, hidden, &u0, &b0);
+      const double t1 =
+          BK(cross1)(ga[1], da[1], gb[1], db[1], n1 != o1 ? 1.0 : 0.0, 1.0, hidden, &u1, &b1);
+      if (three) {
+        const double n2 = gb[2] < 0.0 ? 1.0 : 0.0;
+        t2 = BK(cross1)(ga[2], da[2], gb[2], db[2], n2 != o2 ? 1.0 : 0.0, c->par[BK_SYM][j], hidden,
+                        &u2, &b2);
+      }
+      const double p1 = t1 < t0 ? 1.0 : 0.0;
+      const double t01 = p1 != 0.0 ? t1 : t0, f01 = p1 != 0.0 ? 2.0 : 1.0;
+      const double u01 = p1 != 0.0 ? u1 : u0;
+      const double p2 = t2 < t01 ? 1.0 : 0.0;
+      const double ue = p2 != 0.0 ? u2 : u01;
+      c->th[j] = p2 != 0.0 ? t2 : t01;
+      c->th2[j] = ue > 0.0 ? -ue : 2.0;
+      c->fl[j] = p2 != 0.0 ? 4.0 : f01;
+      c->flag[j] = (b0 + b1 + b2) != 0.0 ? 1.0 : 0.0;
+    }
+  }
+}
+
+static void BK(locate)(hd_bk_chunk *c0, int nch) { BK(locate_v)(c0, nch, 0, 0); }
+static void BK(locate_hidden)(hd_bk_chunk *c0, int nch) { BK(locate_v)(c0, nch, 1, 0); }
+static void BK(locate3)(hd_bk_chunk *c0, int nch) { BK(locate_v)(c0, nch, 0, 1); }
+static void BK(locate3_hidden)(hd_bk_chunk *c0, int nch) { BK(locate_v)(c0, nch, 1, 1); }
+
+static void BK(jump_up)(hd_bk_chunk *c0, int nch) { BK(jump)(c0, nch, 1); }
+static void BK(jump_down)(hd_bk_chunk *c0, int nch) { BK(jump)(c0, nch, 0); }
+
+static void BK(post_check)(hd_bk_chunk *c0, int nch) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    for (int j = 0; j < HD_BK_W; ++j) {
+      const double xs = c->x1[0][j], vs = c->x1[1][j], xu = c->x1[2][j], vu = c->x1[3][j];
+      const double va = c->x[1][j];
+      const int ok = BK(valid)(c, j, xs, vs, xu, vu);
+      const int live = c->live[j] != 0.0;
+      const int open = live & ok & (c->pon[j] != 0.0);
+      const int turn = ((va < 0.0) & (vs > 0.0)) | ((va > 0.0) & (vs < 0.0));
+      const int bad = live & !ok, ext = open & turn;
+      /* single-level selects only (nested ones become branches) */
+      c->flag[j] = (bad ? 1.0 : 0.0) + (ext ? 2.0 : 0.0);
+      const int lo = open & (xs < c->pmin[j]), hi = open & (xs > c->pmax[j]);
+      c->pmin[j] = lo ? xs : c->pmin[j];
+      c->pmax[j] = hi ? xs : c->pmax[j];
+    }
+  }
+}
+
+/* Accept the step where live: x = x1, k_0 = f1 (FSAL) (and v = v1, kv_0 = fv1). */
+static void BK(commit)(hd_bk_chunk *c0, int nch) {
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    double lv[HD_BK_W];
+    for (int j = 0; j < HD_BK_W; ++j)
+      lv[j] = c->live[j];
+    for (int q = 0; q < 4; ++q)
+      for (int j = 0; j < HD_BK_W; ++j)
+        c->x[q][j] = lv[j] != 0.0 ? c->x1[q][j] : c->x[q][j];
+    for (int q = 0; q < 4; ++q)
+      for (int j = 0; j < HD_BK_W; ++j)
+        c->k[0][q][j] = lv[j] != 0.0 ? c->f1[q][j] : c->k[0][q][j];
+  }
+}
+
+static void BK(commit_tangent)(hd_bk_chunk *c0, int nch) {
+  BK(commit)(c0, nch);
+  for (int ci = 0; ci < nch; ++ci) {
+    hd_bk_chunk *restrict c = c0 + ci;
+    double lv[HD_BK_W];
+    for (int j = 0; j < HD_BK_W; ++j)
+      lv[j] = c->live[j];
+    for (int q = 0; q < 4; ++q)
+      for (int j = 0; j < HD_BK_W; ++j)
+        c->v[q][j] = lv[j] != 0.0 ? c->v1[q][j] : c->v[q][j];
+    for (int q = 0; q < 4; ++q)
+      for (int j = 0; j < HD_BK_W; ++j)
+        c->kv[0][q][j] = lv[j] != 0.0 ? c->fv1[q][j] : c->kv[0][q][j];
+  }
+}
+
+/* out[i] = a[i]^n[i] through pow_n, 8 at a time (a tail is padded with 1). */
+static void BK(pow_array)(const double *a, const double *n, double *out, size_t len) {
+  for (size_t i0 = 0; i0 < len; i0 += HD_BK_W) {
+    double av[HD_BK_W], nf[HD_BK_W], e2[HD_BK_W], e3[HD_BK_W], o[HD_BK_W];
+    for (int j = 0; j < HD_BK_W; ++j) {
+      size_t i = i0 + (size_t)j;
+      double aa = i < len ? a[i] : 1.0, nn = i < len ? n[i] : 1.0;
+      av[j] = aa;
+      e2[j] = nn >= 2.0 ? 1.0 : 0.0;
+      e3[j] = nn >= 3.0 ? 1.0 : 0.0;
+      nf[j] = nn - (1.0 + e2[j] + e3[j]);
+    }
+    for (int j = 0; j < HD_BK_W; ++j)
+      BK(pow_n)(av[j], nf[j], e2[j], e3[j], &o[j], NULL);
+    for (int j = 0; j < HD_BK_W; ++j)
+      if (i0 + (size_t)j < len)
+        out[i0 + (size_t)j] = o[j];
+  }
+}
+
+static const hd_bk_ops BK(ops) = {
+    BK_NAME,
+    {{BK(dp8_frozen), BK(dp8_tangent), BK(dp8_true)},
+     {BK(rk4_frozen), BK(rk4_tangent), BK(rk4_true)}},
+    {BK(stage0_frozen), BK(stage0_tangent), BK(stage0_true)},
+    BK(rhs1),
+    BK(rhs1_tangent),
+    BK(mode_set),
+    BK(post_check),
+    BK(commit),
+    BK(commit_tangent),
+    BK(jump_up),
+    BK(jump_down),
+    {{BK(locate), BK(locate_hidden)}, {BK(locate3), BK(locate3_hidden)}},
+    BK(pow_array)};
+
+#undef BK_INLINE
+#undef BK
+#undef BK_CAT
+#undef BK_CAT2
