@@ -142,7 +142,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     rc = CLI_EXIT_OK;
     goto out;
   }
-  if (hd_settings_resolve(&s, err, sizeof err) != HD_OK) {
+  if (hd_settings_resolve(&s, err, sizeof err) != HD_OK ||
+      hd_settings_engine_resolve(&s, 1, err, sizeof err) != HD_OK) {
     cli_error("%s", err);
     goto out;
   }
@@ -157,6 +158,10 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   hd_run_spec spec;
   hd_settings_to_params(&s, &vp, &rp, &sc, &spec);
   dc.threads = (int)s.run.threads;
+  if (s.solver.engine == HD_ENGINE_BATCH) {
+    dc.engine = HD_SWEEP_ENGINE_BATCH;
+    hd_settings_batch_config(&s, &dc.batch);
+  }
   {
     hd_model m;
     if (hd_model_init(&m, &vp, &rp, err, sizeof err) != HD_OK) {

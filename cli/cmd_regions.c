@@ -108,7 +108,18 @@ static int mid_compute(void *ctx, void *ws, long i) {
     x->motion = "invalid";
     return HD_OK;
   }
-  hd_classify_run(ws, &m, NULL, &res);
+  /* the engine of the grid's points: the batched classification (one lane; a lane's result
+   * does not depend on the others), or the scalar one where it cannot classify */
+  int brc = HD_EINVAL;
+  if (st->hook.batched) {
+    hd_batch_config bc = st->hook.batch;
+    bc.threads = 1;
+    brc = hd_classify_batch(&bc, &st->hook.opts, 0, 1, &m, NULL, &res);
+    if (brc == HD_OK && res.status == HD_EINVAL)
+      brc = HD_EINVAL;
+  }
+  if (brc != HD_OK)
+    hd_classify_run(ws, &m, NULL, &res);
   cli_summary_from(&sum, &res);
   x->motion = sum.motion;
   x->period = sum.period;

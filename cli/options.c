@@ -56,6 +56,7 @@ static const cli_option options[] = {
      "in order)"},
     {"--set", "SECTION.KEY=VALUE", K_SET, NULL, NULL, CLI_G_PARAM,
      "override one key of the config (repeatable), e.g. --set vehicle.ms=300"},
+    KEY("--engine", "auto|batch|scalar", "solver", "engine", CLI_G_PARAM),
     KEY("--method", "rk4|dopri5|dop853", "solver", "method", CLI_G_PARAM),
     KEY("--rtol", "X", "solver", "rtol", CLI_G_PARAM),
     KEY("--atol", "X", "solver", "atol", CLI_G_PARAM),

@@ -38,6 +38,14 @@ void cli_install_signals(void) {
   sigaction(SIGTERM, &sa, NULL);
 }
 
+int cli_batch_by_default(const cli_command *cmd) {
+  static const char *const names[] = {"bifurcation", "regions", "map", "design"};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
+    if (strcmp(cmd->name, names[i]) == 0)
+      return 1;
+  return 0;
+}
+
 int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
   hd_vehicle_params vp;
   hd_road_params rp;
@@ -54,6 +62,12 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
   }
   if (hd_settings_resolve(&r->set, r->err, sizeof r->err) != HD_OK) {
+    cli_error("%s", r->err);
+    return CLI_EXIT_USAGE;
+  }
+  r->engine_given = r->set.solver.engine;
+  if (hd_settings_engine_resolve(&r->set, cli_batch_by_default(cmd), r->err, sizeof r->err) !=
+      HD_OK) {
     cli_error("%s", r->err);
     return CLI_EXIT_USAGE;
   }

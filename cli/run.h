@@ -32,8 +32,13 @@ typedef struct cli_run {
   hd_series series; /* figure data (allocated only with --plot) */
   struct hd_journal *journal; /* sweeps: the checkpoint journal beside --out (sweep_run.c),
                                  removed by cli_finish on success, kept by cli_cleanup */
+  int engine_given; /* solver.engine as given (hd_engine_user), before the command decided */
   char err[1024];
 } cli_run;
+
+/** 1 for the commands whose engine `auto` means the batched engine (bifurcation, regions,
+ *  map, design). */
+int cli_batch_by_default(const cli_command *cmd);
 
 /**
  * Parse, resolve the road and build the model (no solver). Prints the command's help

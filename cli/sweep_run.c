@@ -202,10 +202,18 @@ static void prefixed(char *err, size_t errlen, const char *what, const char *msg
   if (n < 0 && errlen) err[0] = '\0';
 }
 
-static int build_config(cli_config *cfg, const char *what, char *err, size_t errlen) {
+static int build_config(const cli_sweep_cmd *c, cli_config *cfg, const char *what, char *err,
+                        size_t errlen) {
   char e[1024];
   e[0] = '\0';
   if (hd_settings_resolve(&cfg->set, e, sizeof e) != HD_OK) {
+    prefixed(err, errlen, what, e);
+    return CLI_EXIT_USAGE;
+  }
+  /* the engine as given, decided again with what this configuration changes */
+  cfg->set.solver.engine = c->r.engine_given;
+  if (hd_settings_engine_resolve(&cfg->set, cli_batch_by_default(c->r.cmd), e, sizeof e) !=
+      HD_OK) {
     prefixed(err, errlen, what, e);
     return CLI_EXIT_USAGE;
   }
@@ -238,7 +246,7 @@ static int parse_compare(cli_sweep_cmd *c, int k, const char *spec) {
   if (rc != CLI_CONTINUE)
     return rc;
   snprintf(buf, sizeof buf, "--compare '%s'", spec);
-  rc = build_config(cfg, buf, err, sizeof err);
+  rc = build_config(c, cfg, buf, err, sizeof err);
   if (rc != CLI_CONTINUE)
     cli_error("%s", err);
   return rc;
@@ -392,6 +400,10 @@ hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, do
   sc.threads = (int)s->run.threads;
   sc.psp = psp;
   sc.comfort = comfort;
+  if (s->solver.engine == HD_ENGINE_BATCH) {
+    sc.engine = HD_SWEEP_ENGINE_BATCH;
+    hd_settings_batch_config(s, &sc.batch);
+  }
   if (c->r.cmd->groups & CLI_G_SWEEP2)
     hd_param_apply(c->param2, value2 / c->info2->user_div, s->road.keep, &vp, &rp);
   err[0] = '\0';
@@ -903,6 +915,9 @@ void cli_classify_hook_init(cli_classify_hook *h, const cli_config *cfg, int fro
   h->from_final = from_final && cfg->set.run.phase == 0.0;
   if (h->from_final)
     h->opts.transient = h->opts.tangent_transient;
+  h->batched = cfg->set.solver.engine == HD_ENGINE_BATCH && !h->opts.transient_auto;
+  if (h->batched)
+    hd_settings_batch_config(&cfg->set, &h->batch);
 }
 
 static void *hook_alloc(void *ctx) {
@@ -944,8 +959,14 @@ static int hook_summary(void *ctx, void *ws, const hd_model *m, hd_solver *s,
   return HD_OK;
 }
 
+static int hook_many(void *ctx, size_t n, const hd_model *models, hd_point_result *const *r,
+                     int threads) {
+  cli_classify_hook *h = ctx;
+  return hd_classify_summaries(&h->batch, &h->opts, 0, h->from_final, n, models, r, threads);
+}
+
 void cli_classify_hook_install(cli_classify_hook *h, hd_sweep *sw) {
-  hd_sweep_hook hook = {h, hook_alloc, hook_free, hook_summary};
+  hd_sweep_hook hook = {h, hook_alloc, hook_free, hook_summary, h->batched ? hook_many : NULL};
   hd_sweep_set_hook(sw, &hook);
 }
 

@@ -167,6 +167,8 @@ typedef struct cli_classify_hook {
   int from_final; /* 1: from the point's final state (after its own run), else from the
                      initial condition with the full transient */
   long failures;  /* (read after the run) classifications that hit a solver error */
+  int batched;    /* 1: the batched engine's classification (hd_classify_summaries) */
+  hd_batch_config batch;
 } cli_classify_hook;
 
 /**

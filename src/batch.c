@@ -32,6 +32,7 @@
  * as hd_lyapunov_model with n_transient = 0, n_record = record.
  */
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -66,6 +67,12 @@ void hd_batch_config_default(hd_batch_config *c) {
   c->threads = 0;
   c->isa = HD_BATCH_ISA_AUTO;
   c->block_lanes = 64;
+}
+
+void hd_batch_config_refined(const hd_batch_config *c, hd_batch_config *fine) {
+  *fine = *c;
+  fine->steps_per_period = c->steps_per_period > INT_MAX / 2 ? INT_MAX : 2 * c->steps_per_period;
+  fine->steps_per_wheel = 2.0 * c->steps_per_wheel;
 }
 
 int hd_batch_lane_steps(const hd_batch_config *cfg, const hd_model *m) {
@@ -137,7 +144,7 @@ typedef struct lane_key {
 struct hd_batch_workspace {
   size_t max_lanes;
   long record;
-  double *sections, *psp, *x_final, *t_reached, *lyap;
+  double *sections, *psp, *x_final, *t_reached, *lyap, *lgrow;
   int *status, *fallback;
   const char **why;
   long *nsec, *npsp, *nrhs, *ncross;
@@ -197,6 +204,7 @@ hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
   w->x_final = malloc(nl * 4 * sizeof(double));
   w->t_reached = malloc(nl * sizeof(double));
   w->lyap = malloc(nl * sizeof(double));
+  w->lgrow = malloc(nl * nr * sizeof(double));
   w->status = malloc(nl * sizeof(int));
   w->fallback = malloc(nl * sizeof(int));
   w->why = malloc(nl * sizeof(const char *));
@@ -207,7 +215,7 @@ hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
   w->keys = malloc(nl * sizeof *w->keys);
   w->blk_first = malloc(nl * sizeof(size_t));
   w->blk_count = malloc(nl * sizeof(size_t));
-  if (!w->sections || !w->psp || !w->x_final || !w->t_reached || !w->lyap || !w->status ||
+  if (!w->sections || !w->psp || !w->x_final || !w->t_reached || !w->lyap || !w->lgrow || !w->status ||
       !w->fallback || !w->why || !w->nsec || !w->npsp || !w->nrhs || !w->ncross || !w->keys ||
       !w->blk_first || !w->blk_count) {
     hd_batch_free(w);
@@ -243,6 +251,7 @@ void hd_batch_free(hd_batch_workspace *w) {
   free(w->x_final);
   free(w->t_reached);
   free(w->lyap);
+  free(w->lgrow);
   free(w->status);
   free(w->fallback);
   free(w->why);
@@ -767,7 +776,10 @@ static void diverge(block *b, int s, double t_at, const double x[4], const doubl
   slot *sl = &b->t->sl[s];
   size_t i = (size_t)sl->lane;
   const char *why = NULL;
-  hd_vehicle_state_valid(&sl->m->veh, xbad, sl->m->road.type->max_height(&sl->m->road), &why);
+  if (hd_vehicle_state_valid(&sl->m->veh, xbad, sl->m->road.type->max_height(&sl->m->road),
+                             &why))
+    why = "suspension velocity w outside the damper's dissipative range inside a step "
+          "(between two valid step ends)";
   rc->w->status[i] = HD_EDIVERGED;
   rc->w->why[i] = why;
   rc->w->t_reached[i] = t_at;
@@ -916,7 +928,10 @@ static void event(block *b, int type) {
           c->v[q][j] = q == 0 ? sl->scale[0] : 0.0;
         sl->lsum = 0.0;
       } else {
-        sl->lsum += log(tangent_renorm(c, j, sl));
+        double g = log(tangent_renorm(c, j, sl));
+        sl->lsum += g;
+        if (sl->tan_ok)
+          w->lgrow[i * (size_t)rec + (size_t)(kr - 1)] = g;
       }
     }
     if (type == EV_SEC) {
@@ -1039,6 +1054,8 @@ static void run_block(const run_ctx *rc, thread_ws *t, const lane_key *keys, siz
       w->nsec[i] = 0;
       w->npsp[i] = 0;
       w->lyap[i] = NAN;
+      for (long k = 0; k < w->stride; ++k)
+        w->lgrow[i * (size_t)w->stride + (size_t)k] = NAN;
       w->fallback[i] = 0;
     }
   }
@@ -1160,6 +1177,8 @@ static void run_fallback(const run_ctx *rc, thread_ws *t, size_t i) {
   w->t_reached[i] = res.t_reached;
   memcpy(w->x_final + 4 * i, st == HD_ENOMEM ? x : res.x_final, 4 * sizeof *x);
   w->lyap[i] = NAN;
+  for (long k = 0; k < w->stride; ++k)
+    w->lgrow[i * (size_t)w->stride + (size_t)k] = NAN;
   w->nrhs[i] = res.stats.nrhs;
   w->ncross[i] = res.stats.nevents;
   w->fallback[i] = 1;
@@ -1298,6 +1317,7 @@ int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlane
   out->x_final = w->x_final;
   out->t_reached = w->t_reached;
   out->lyapunov = w->lyap;
+  out->lgrow = w->lgrow;
   out->status = w->status;
   out->why = w->why;
   out->nsec = w->nsec;

@@ -533,7 +533,16 @@ static void BK(post_check)(hd_bk_chunk *c0, int nch) {
     for (int j = 0; j < HD_BK_W; ++j) {
       const double xs = c->x1[0][j], vs = c->x1[1][j], xu = c->x1[2][j], vu = c->x1[3][j];
       const double va = c->x[1][j];
-      const int ok = BK(valid)(c, j, xs, vs, xu, vu);
+      /* w inside the step as well: its cubic Hermite (ends and slopes) must not leave
+       * (wmin, wmax) between two valid ends (a brief excursion the step ends straddle; the
+       * adaptive scalar engine, with smaller steps, sees it at a step end) */
+      const double h = c->h[j], wa = va - c->x[3][j], wb = vs - vu;
+      const double dwa = h * (c->k[0][1][j] - c->k[0][3][j]), dwb = h * (c->f1[1][j] - c->f1[3][j]);
+      const double wmn = c->wmin[j] - c->wmin[j] == 0.0 ? c->wmin[j] : -1e300;
+      const double wlo = BK(hidden1)(wa - wmn, dwa, wb - wmn, dwb);
+      const double wmx = c->wmax[j] - c->wmax[j] == 0.0 ? c->wmax[j] : 1e300;
+      const double whi = BK(hidden1)(wmx - wa, -dwa, wmx - wb, -dwb);
+      const int ok = BK(valid)(c, j, xs, vs, xu, vu) & (wlo == 0.0) & (whi == 0.0);
       const int live = c->live[j] != 0.0;
       const int open = live & ok & (c->pon[j] != 0.0);
       const int turn = ((va < 0.0) & (vs > 0.0)) | ((va > 0.0) & (vs < 0.0));

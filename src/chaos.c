@@ -12,6 +12,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "humpdyn/batch.h"
 #include "humpdyn/chaos.h"
 #include "humpdyn/status.h"
 #include "internal.h"
@@ -290,6 +295,41 @@ static void decide(const hd_classify_opts *o, double T, hd_classify_result *res)
                  "disagree (longer record?)";
 }
 
+/* Period detection, transient diagnosis and the 0-1 test on the R Poincare samples of the
+ * record window (tolerance rel, see hd_period_tolerance), then the verdict. @p lazy_k01:
+ * the 0-1 test only where the verdict needs it (settled, no period); elsewhere k01 = NaN. */
+static void analyse_window(const hd_classify_opts *o, double rel, double T, const double *samples,
+                           size_t R, double *series, hd_zero_one_workspace *zw, int lazy_k01,
+                           hd_classify_result *res) {
+  hd_chaos_evidence *ev = &res->ev;
+  double f = o->tol_floor, fv = f * 2.0 * HD_PI / T;
+  double floor[4] = {f, fv, f, fv};
+  hd_period_tolerance(samples, R, 4, rel, floor, ev->tol);
+  hd_period_result pr;
+  hd_detect_period(samples, R, 4, o->max_period, ev->tol, &pr);
+  ev->period = pr.period;
+  ev->period_residual = pr.residual;
+  hd_contraction_estimate(samples, R, 4, o->max_period, ev->tol, pr.period, &ev->contraction);
+  ev->settled = ev->contraction.settled;
+  ev->k01 = NAN;
+  if (!lazy_k01 || (ev->settled && ev->period == 0)) {
+    for (size_t k = 0; k < R; ++k)
+      series[k] = samples[4 * k];
+    hd_zero_one_opts zo;
+    hd_zero_one_opts_default(&zo);
+    zo.nc = o->k01_nc;
+    zo.seed = o->seed;
+    zo.const_tol = ev->tol[0];
+    hd_zero_one_result zr;
+    if (hd_zero_one_test(zw, series, R, &zo, &zr) == HD_OK) {
+      ev->k01 = zr.K;
+      ev->k01_degenerate = zr.degenerate;
+    }
+  }
+  decide(o, T, res);
+  res->status = HD_OK;
+}
+
 /* Record `record` periods from (tstart, xstart) = the state at period index k0:
  * variational lambda1 with the Poincare samples, Benettin, period, contraction, 0-1 test,
  * the verdict. Returns HD_OK (verdict in res), or an error; a divergence is a verdict. */
@@ -383,29 +423,8 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   ev->lambda1_unc = unc;
 
   /* period, transient, 0-1 test */
-  const size_t R = (size_t)o->record;
-  tolerances(w, cfg, T, w->samples, R, ev->tol);
-  hd_period_result pr;
-  hd_detect_period(w->samples, R, 4, o->max_period, ev->tol, &pr);
-  ev->period = pr.period;
-  ev->period_residual = pr.residual;
-  hd_contraction_estimate(w->samples, R, 4, o->max_period, ev->tol, pr.period, &ev->contraction);
-  ev->settled = ev->contraction.settled;
-  for (size_t k = 0; k < R; ++k)
-    w->series[k] = w->samples[4 * k];
-  hd_zero_one_opts zo;
-  hd_zero_one_opts_default(&zo);
-  zo.nc = o->k01_nc;
-  zo.seed = o->seed;
-  zo.const_tol = ev->tol[0];
-  hd_zero_one_result zr;
-  ev->k01 = NAN;
-  if (hd_zero_one_test(w->zw, w->series, R, &zo, &zr) == HD_OK) {
-    ev->k01 = zr.K;
-    ev->k01_degenerate = zr.degenerate;
-  }
-  decide(o, T, res);
-  res->status = HD_OK;
+  double rel = hd_step_type_is_adaptive(cfg->method) ? o->tol_factor * cfg->rtol : 0.0;
+  analyse_window(o, rel, T, w->samples, (size_t)o->record, w->series, w->zw, 0, res);
   return HD_OK;
 }
 
@@ -479,6 +498,155 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   hd_solver_get_stats(b.s, &st);
   add_stats(&res->stats, &st);
   res->status = rc;
+  return rc;
+}
+
+/* ---- the batched classification ----------------------------------------------------- */
+
+static void result_clear(hd_classify_result *res, double T) {
+  memset(res, 0, sizeof *res);
+  res->converged = -1;
+  res->ev.lambda1_benettin = NAN;
+  res->ev.lambda_agree = -1;
+  res->ev.k01 = NAN;
+  res->refined_lambda1 = NAN;
+  res->refined_motion = HD_MOTION_UNSETTLED;
+  res->T = T;
+}
+
+/* One pass of hd_classify_batch with configuration @p bc into res[0..n-1]. */
+static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size_t n,
+                      const hd_model *models, const double *x0, hd_classify_result *res) {
+  long ntt = o->tangent_transient, target = o->transient;
+  if (ntt > target)
+    ntt = target;
+  target -= ntt;
+  const long R = o->record, rec = ntt + R;
+  hd_batch_workspace *bw = hd_batch_alloc(n, rec);
+  if (!bw)
+    return HD_ENOMEM;
+  hd_batch_config c = *bc;
+  c.lyapunov = 1;
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = target;
+  spec.record = rec;
+  spec.theta = o->theta;
+  spec.samples_per_period = 0;
+  spec.psp = 0;
+  hd_batch_out out;
+  int rc = hd_batch_run(bw, &c, n, models, x0, &spec, &out, NULL);
+  if (rc != HD_OK) {
+    hd_batch_free(bw);
+    return rc;
+  }
+  int nt = c.threads;
+#ifdef _OPENMP
+  if (nt <= 0)
+    nt = omp_get_max_threads();
+#endif
+  if (nt < 1)
+    nt = 1;
+  int arc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nt)
+#endif
+  {
+    hd_zero_one_workspace *zw = hd_zero_one_alloc((size_t)R, o->k01_nc);
+    double *series = malloc((size_t)R * sizeof *series);
+    if (!zw || !series) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+      arc = HD_ENOMEM;
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 8)
+#endif
+    for (size_t i = 0; i < n; ++i) {
+      hd_classify_result *r = &res[i];
+      const double T = models[i].road.period;
+      result_clear(r, T);
+      r->stats.nrhs = out.nrhs[i];
+      r->stats.nevents = out.ncross[i];
+      r->ev.transient_used = target + ntt;
+      r->ev.record = R;
+      if (out.status[i] == HD_EDIVERGED) {
+        set_diverged(r, out.why[i], out.t_reached[i], out.x_final + 4 * i);
+        continue;
+      }
+      if (out.status[i] != HD_OK) {
+        r->status = out.status[i];
+        continue;
+      }
+      if (out.fallback[i] || !hd_isfinite(out.lyapunov[i]) || !zw || !series) {
+        r->status = HD_EINVAL;
+        r->ev.reason = "not classified by the batched engine (tire lift-off, another road "
+                       "profile, or kinks not located): use hd_classify_run";
+        continue;
+      }
+      hd_chaos_evidence *ev = &r->ev;
+      double lam, spread, sem;
+      hd_lyap_series_stats(out.lgrow + i * (size_t)rec + (size_t)ntt, R, T, &lam, &spread, &sem);
+      double unc = 0.0;
+      if (hd_isfinite(spread))
+        unc = 0.5 * spread;
+      if (hd_isfinite(sem) && 2.0 * sem > unc)
+        unc = 2.0 * sem;
+      ev->lambda1 = lam;
+      ev->lambda1_spread = spread;
+      ev->lambda1_sem = sem;
+      ev->lambda1_source = 0;
+      ev->variational_status = HD_OK;
+      ev->lambda1_per_period = lam * T;
+      ev->lambda1_unc = unc;
+      ev->ncross = out.ncross[i];
+      r->t_final = out.t_reached[i];
+      memcpy(r->x_final, out.x_final + 4 * i, sizeof r->x_final);
+      /* the numerical map of a fixed-step method is autonomous: the floor alone (rel 0) */
+      analyse_window(o, 0.0, T, out.sections + (i * (size_t)rec + (size_t)ntt) * 4, (size_t)R,
+                     series, zw, 1, r);
+    }
+    hd_zero_one_free(zw);
+    free(series);
+  }
+  hd_batch_free(bw);
+  return arc;
+}
+
+int hd_classify_batch(const hd_batch_config *bc, const hd_classify_opts *opts, int check, size_t n,
+                      const hd_model *models, const double *x0, hd_classify_result *res) {
+  hd_classify_opts o;
+  if (opts)
+    o = *opts;
+  else
+    hd_classify_opts_default(&o);
+  if (!bc || !models || !res || opts_valid(&o, NULL, 0) != HD_OK || o.transient_auto)
+    return HD_EINVAL;
+  if (n == 0)
+    return HD_OK;
+  int rc = batch_pass(bc, &o, n, models, x0, res);
+  if (rc != HD_OK || !check)
+    return rc;
+  hd_classify_result *fine = malloc(n * sizeof *fine);
+  if (!fine)
+    return HD_ENOMEM;
+  hd_batch_config bf = *bc;
+  hd_batch_config_refined(bc, &bf);
+  rc = batch_pass(&bf, &o, n, models, x0, fine);
+  for (size_t i = 0; rc == HD_OK && i < n; ++i) {
+    hd_classify_result *r = &res[i];
+    if (r->status != HD_OK)
+      continue;
+    r->refined_status = fine[i].status;
+    r->refined_motion = fine[i].motion;
+    r->refined_period = fine[i].period;
+    r->refined_lambda1 = fine[i].ev.lambda1;
+    r->converged = fine[i].status == HD_OK && fine[i].motion == r->motion &&
+                   fine[i].period == r->period;
+    add_stats(&r->stats, &fine[i].stats);
+  }
+  free(fine);
   return rc;
 }
 

@@ -69,6 +69,52 @@ void hd_classify_hook_init(hd_sweep_hook *hook, hd_classify_hook_ctx *ctx,
   hook->summary = hook_summary;
 }
 
+int hd_classify_summaries(const hd_batch_config *bc, const hd_classify_opts *opts, int check,
+                          int from_final, size_t n, const hd_model *models,
+                          hd_point_result *const *r, int threads) {
+  if (n == 0)
+    return HD_OK;
+  double *x0 = from_final ? calloc(n * 4, sizeof *x0) : NULL;
+  hd_classify_result *res = malloc(n * sizeof *res);
+  if ((from_final && !x0) || !res) {
+    free(x0);
+    free(res);
+    return HD_ENOMEM;
+  }
+  for (size_t i = 0; x0 && i < n; ++i)
+    memcpy(x0 + 4 * i, r[i]->x_final, 4 * sizeof *x0);
+  hd_batch_config c = *bc;
+  c.threads = threads;
+  int rc = hd_classify_batch(&c, opts, check, n, models, x0, res);
+  for (size_t i = 0; rc == HD_OK && i < n; ++i) {
+    if (res[i].status != HD_OK)
+      continue; /* no verdict here: the per-point classification */
+    hd_point_summary *sm = &r[i]->summary;
+    int div = res[i].motion == HD_MOTION_DIVERGED;
+    sm->motion = hd_motion_name(res[i].motion);
+    sm->period = res[i].motion == HD_MOTION_PERIODIC ? res[i].period : 0;
+    sm->lyapunov = div ? NAN : res[i].ev.lambda1;
+    sm->k01 = div ? NAN : res[i].ev.k01;
+    sm->converged = res[i].converged;
+  }
+  free(x0);
+  free(res);
+  return rc;
+}
+
+static int hook_many(void *vctx, size_t n, const hd_model *models, hd_point_result *const *r,
+                     int threads) {
+  hd_classify_hook_ctx *c = vctx;
+  return hd_classify_summaries(&c->batch, &c->opts, c->check, 1, n, models, r, threads);
+}
+
+void hd_classify_hook_batch(hd_sweep_hook *hook, hd_classify_hook_ctx *ctx,
+                            const hd_batch_config *bc) {
+  ctx->batch = *bc;
+  if (!ctx->opts.transient_auto)
+    hook->summary_many = hook_many;
+}
+
 /* ---- design search ------------------------------------------------------------------ */
 
 void hd_design_config_default(hd_design_config *c) {
@@ -86,6 +132,8 @@ void hd_design_config_default(hd_design_config *c) {
   c->h_from = 3.0;
   c->h_to = 15.0;
   c->h_points = 3;
+  c->engine = HD_SWEEP_ENGINE_SCALAR;
+  hd_batch_config_default(&c->batch);
 }
 
 long hd_design_count(const hd_design_config *c) {
@@ -152,6 +200,8 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
   hd_classify_hook_ctx hctx;
   hd_sweep_hook hook;
   hd_classify_hook_init(&hook, &hctx, sc, copts, 0);
+  if (dc->engine == HD_SWEEP_ENGINE_BATCH)
+    hd_classify_hook_batch(&hook, &hctx, &dc->batch);
 
   collect col;
   memset(&col, 0, sizeof col);
@@ -187,6 +237,8 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
       cfg.to = pass ? dc->v_above : dc->v_hi;
       cfg.points = pass ? 1 : dc->v_points;
       cfg.threads = dc->threads;
+      cfg.engine = dc->engine;
+      cfg.batch = dc->batch;
       hd_sweep *sw = hd_sweep_alloc(&cfg, vp, &r, sc, spec, err, errlen);
       if (!sw) {
         rc = HD_EINVAL;

@@ -16,4 +16,10 @@ int hd_fail(char *err, size_t errlen, int status, const char *fmt, ...)
 /* 1 if x is finite. */
 static inline int hd_isfinite(double x) { return x - x == 0.0; }
 
+/* lambda_1 (1/s) from the per-interval growth logs lg[0..n-1] over intervals of tau s, with
+ * the running estimate's spread over the last half and the batch-means standard error, as
+ * hd_lyapunov_ode computes them (lyapunov.c). */
+void hd_lyap_series_stats(const double *lg, long n, double tau, double *lambda, double *spread,
+                          double *sem);
+
 #endif

@@ -289,6 +289,20 @@ static void stats_finish(const stats *s, hd_lyap_result *res) {
   }
 }
 
+void hd_lyap_series_stats(const double *lg, long n, double tau, double *lambda, double *spread,
+                          double *sem) {
+  stats s;
+  stats_init(&s, 1, n, tau);
+  for (long j = 0; j < n; ++j)
+    stats_add(&s, j, lg + j, NULL);
+  hd_lyap_result r;
+  memset(&r, 0, sizeof r);
+  stats_finish(&s, &r);
+  *lambda = r.lambda[0];
+  *spread = r.spread;
+  *sem = r.sem;
+}
+
 static int check_common(const hd_lyap_workspace *w, const hd_lyap_system *sys,
                         const hd_lyap_opts *o, const double *x0) {
   if (!w || !sys || !sys->ode || !sys->jacobian || !o || !x0)

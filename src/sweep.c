@@ -174,6 +174,8 @@ void hd_sweep_config_default(hd_sweep_config *c) {
   c->comfort = 1;
   c->fs_min = HD_COMFORT_FS_MIN;
   c->have_x0 = 0;
+  c->engine = HD_SWEEP_ENGINE_SCALAR;
+  hd_batch_config_default(&c->batch);
 }
 
 struct hd_sweep {
@@ -192,6 +194,7 @@ struct hd_sweep_work {
   hd_solver *solver;
   double *abuf; /* body acceleration samples of the recorded window */
   size_t acap;
+  hd_batch_workspace *bw; /* batched engine: one lane (hd_sweep_point_run) */
 };
 
 /* 64 MiB: a few thousand points of 100 recorded periods. */
@@ -255,6 +258,29 @@ hd_sweep *hd_sweep_alloc(const hd_sweep_config *cfg, const hd_vehicle_params *vp
   if ((size_t)spec->record > ((size_t)-1) / (8 * sizeof(double))) {
     hd_fail(err, errlen, HD_EINVAL, "sweep: record = %ld: too large", spec->record);
     return NULL;
+  }
+  if (cfg->engine != HD_SWEEP_ENGINE_SCALAR && cfg->engine != HD_SWEEP_ENGINE_BATCH) {
+    hd_fail(err, errlen, HD_EINVAL, "sweep: engine %d: must be scalar (0) or batch (1)",
+            cfg->engine);
+    return NULL;
+  }
+  if (cfg->engine == HD_SWEEP_ENGINE_BATCH) {
+    const hd_batch_config *b = &cfg->batch;
+    int stages;
+    if ((b->method != HD_BATCH_DP8 && b->method != HD_BATCH_RK4) ||
+        !hd_batch_method_name(b->method, &stages)) {
+      hd_fail(err, errlen, HD_EINVAL, "sweep: batched method %d: must be dp8 or rk4", b->method);
+      return NULL;
+    }
+    if (b->steps_per_period < 1 || !hd_isfinite(b->steps_per_wheel) || b->steps_per_wheel < 0.0 ||
+        b->block_lanes < 8 || b->block_lanes > 512 || b->block_lanes % 8 != 0 ||
+        !hd_batch_isa_supported(b->isa)) {
+      hd_fail(err, errlen, HD_EINVAL,
+              "sweep: batched engine: steps per period %d (>= 1), steps per wheel period %g "
+              "(>= 0), block lanes %d (8..512, a multiple of 8), isa %d (supported here)",
+              b->steps_per_period, b->steps_per_wheel, b->block_lanes, b->isa);
+      return NULL;
+    }
   }
   hd_solver *probe = hd_solver_alloc(sc, 4, err, errlen);
   if (!probe)
@@ -350,7 +376,14 @@ hd_sweep_work *hd_sweep_work_alloc(const hd_sweep *sw, char *err, size_t errlen)
     free(w);
     return NULL;
   }
+  if (sw->cfg.engine == HD_SWEEP_ENGINE_BATCH && !(w->bw = hd_batch_alloc(1, sw->spec.record))) {
+    hd_solver_free(w->solver);
+    free(w);
+    hd_fail(err, errlen, HD_ENOMEM, "sweep: out of memory");
+    return NULL;
+  }
   if (sw->hook.worker_alloc && !(w->hook_state = sw->hook.worker_alloc(sw->hook.ctx))) {
+    hd_batch_free(w->bw);
     hd_solver_free(w->solver);
     free(w);
     hd_fail(err, errlen, HD_ENOMEM, "sweep: the summary hook's worker state failed");
@@ -365,6 +398,7 @@ void hd_sweep_work_free(hd_sweep_work *w) {
   if (w->hook_state && w->sw->hook.worker_free)
     w->sw->hook.worker_free(w->sw->hook.ctx, w->hook_state);
   hd_solver_free(w->solver);
+  hd_batch_free(w->bw);
   free(w->abuf);
   free(w);
 }
@@ -433,11 +467,186 @@ static void result_reset(hd_point_result *r, long index, int direction) {
   summary_default(&r->summary, "unknown");
 }
 
+/* ---- the batched engine ------------------------------------------------------------ */
+
+static int thread_num(void);
+
+/* Start state of point @p index: @p x0, the sweep's x0, or the model's initial condition. */
+static void start_state(const hd_sweep *sw, const hd_model *m, const double *x0, double xs[4]) {
+  if (x0)
+    memcpy(xs, x0, 4 * sizeof *xs);
+  else if (sw->cfg.have_x0)
+    memcpy(xs, sw->cfg.x0, 4 * sizeof *xs);
+  else
+    hd_model_initial_state(m, xs);
+}
+
+/* Comfort figures of a batched point: its recorded window again, by the scalar engine (the
+ * sweep's solver configuration, whose dense output is accurate between steps: the batched
+ * method's cubic Hermite is not, 1e-3 on a_w at 8 steps per period), with the grid. From
+ * the first Poincare sample, the state at t = transient T, when theta = 0 (the road's phase
+ * there is that of t = 0); otherwise the whole run from the start state. */
+static int batch_comfort(const hd_sweep *sw, hd_sweep_work *w, const hd_model *m,
+                         hd_point_result *r) {
+  int M = hd_comfort_samples_per_period(m->road.freq, sw->cfg.fs_min);
+  size_t rec = (size_t)sw->spec.record;
+  if (M <= 0 || r->nsec < 1)
+    return HD_OK;
+  size_t need = rec * (size_t)M + 1;
+  if (need / (size_t)M < rec)
+    return HD_OK;
+  if (need > w->acap) {
+    double *nb = realloc(w->abuf, need * sizeof *nb);
+    if (!nb)
+      return HD_ENOMEM;
+    w->abuf = nb;
+    w->acap = need;
+  }
+  hd_run_spec spec = sw->spec;
+  spec.psp = 0;
+  spec.grid_all = 0;
+  spec.samples_per_period = M;
+  const double *xs = r->x_start;
+  if (spec.theta == 0.0) {
+    spec.transient = 0;
+    xs = r->poincare;
+  }
+  point_ctx pc = {r, w->abuf, 0, need};
+  hd_sinks sinks;
+  memset(&sinks, 0, sizeof sinks);
+  sinks.ctx = &pc;
+  sinks.grid = on_grid;
+  hd_run_result res;
+  int rc = hd_trajectory_run(m, w->solver, xs, &spec, &sinks, &res);
+  r->stats.nrhs += res.stats.nrhs;
+  r->stats.nsteps += res.stats.nsteps;
+  r->stats.nevents += res.stats.nevents;
+  r->stats.nstops += res.stats.nstops;
+  size_t nwin = need - 1;
+  if (rc == HD_OK && pc.na >= nwin) {
+    double fs = (double)M * m->road.freq;
+    if (hd_comfort_compute(w->abuf, nwin, fs, &sw->ccfg, &r->comfort, NULL, 0) != HD_OK)
+      hd_comfort_clear(&r->comfort);
+  }
+  return rc == HD_ENOMEM ? HD_ENOMEM : HD_OK;
+}
+
+/* Copy lane @p i of a batched run into @p r. */
+static void batch_fill(const hd_batch_out *o, size_t i, hd_point_result *r) {
+  size_t rec = (size_t)o->record;
+  r->status = o->status[i];
+  r->why = o->why[i];
+  r->t_reached = o->t_reached[i];
+  memcpy(r->x_final, o->x_final + 4 * i, sizeof r->x_final);
+  r->nsec = o->nsec[i];
+  memcpy(r->poincare, o->sections + i * rec * 4, (size_t)r->nsec * 4 * sizeof(double));
+  r->npsp = o->npsp[i];
+  memcpy(r->psp, o->psp + i * rec, (size_t)r->npsp * sizeof(double));
+  r->stats.nrhs = o->nrhs[i];
+  r->stats.nevents = o->ncross[i];
+  if (r->status != HD_OK) {
+    summary_default(&r->summary, "diverged");
+    return;
+  }
+  if (r->npsp > 0) {
+    double sum = 0.0;
+    for (long k = 0; k < r->npsp; ++k)
+      sum += r->psp[k];
+    r->psp_mean = sum / (double)r->npsp;
+  }
+}
+
+/*
+ * The points index0 .. index0 + n - 1 (direction @p dir) by the batched engine into res[0..n-1]:
+ * models, one hd_batch_run over the valid ones (@p nt threads), the results, the hook's
+ * summary_many, then per point (in parallel, workspaces @p work) the comfort replay and
+ * the per-point summary where summary_many left none. @p x0: the start state of a single
+ * point (n = 1, follow mode), or NULL.
+ */
+static int batch_many(const hd_sweep *sw, hd_batch_workspace *bw, hd_sweep_work *const *work,
+                      int nt, long index0, size_t n, int dir, const double *x0,
+                      hd_point_result *res) {
+  hd_model *models = malloc(n * sizeof *models);
+  double *xs = malloc(n * 4 * sizeof *xs);
+  size_t *lane_of = malloc(n * sizeof *lane_of); /* lane -> point */
+  hd_point_result **ok = malloc(n * sizeof *ok);
+  hd_model *okm = malloc(n * sizeof *okm);
+  int rc = models && xs && lane_of && ok && okm ? HD_OK : HD_ENOMEM;
+  size_t nl = 0, nok = 0;
+  for (size_t j = 0; rc == HD_OK && j < n; ++j) {
+    hd_point_result *r = &res[j];
+    long index = index0 + (long)j;
+    result_reset(r, index, dir == HD_DIR_DOWN ? HD_DIR_DOWN : HD_DIR_UP);
+    r->value = hd_sweep_value(sw, index);
+    r->value_si = r->value / sw->cfg.unit_div;
+    int mrc = hd_sweep_point_model(sw, index, &models[nl], r->msg, sizeof r->msg);
+    if (mrc != HD_OK) {
+      r->status = mrc;
+      summary_default(&r->summary, "invalid");
+      continue;
+    }
+    r->freq = models[nl].road.freq;
+    start_state(sw, &models[nl], x0, r->x_start);
+    memcpy(xs + 4 * nl, r->x_start, sizeof r->x_start);
+    lane_of[nl++] = j;
+  }
+  if (rc == HD_OK && nl > 0) {
+    hd_batch_config bc = sw->cfg.batch;
+    bc.threads = nt;
+    bc.lyapunov = 0;
+    hd_run_spec spec = sw->spec;
+    spec.samples_per_period = 0;
+    hd_batch_out out;
+    rc = hd_batch_run(bw, &bc, nl, models, xs, &spec, &out, NULL);
+    for (size_t l = 0; rc == HD_OK && l < nl; ++l) {
+      hd_point_result *r = &res[lane_of[l]];
+      batch_fill(&out, l, r);
+      if (r->status == HD_OK) {
+        ok[nok] = r;
+        okm[nok++] = models[l];
+      }
+    }
+  }
+  if (rc == HD_OK && nok > 0 && sw->hook.summary_many)
+    rc = sw->hook.summary_many(sw->hook.ctx, nok, okm, ok, nt);
+  if (rc == HD_OK && nok > 0 && (sw->cfg.comfort || sw->hook.summary)) {
+    int prc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+#endif
+    for (size_t q = 0; q < nok; ++q) {
+      hd_sweep_work *w = work[thread_num()];
+      hd_point_result *r = ok[q];
+      int e = sw->cfg.comfort ? batch_comfort(sw, w, &okm[q], r) : HD_OK;
+      if (e == HD_OK && sw->hook.summary && strcmp(r->summary.motion, "unknown") == 0)
+        e = sw->hook.summary(sw->hook.ctx, w->hook_state, &okm[q], w->solver, &sw->spec, r);
+      if (e != HD_OK) {
+#ifdef _OPENMP
+#pragma omp critical(hd_sweep_batch_err)
+#endif
+        {
+          if (prc == HD_OK)
+            prc = e;
+        }
+      }
+    }
+    rc = prc;
+  }
+  free(models);
+  free(xs);
+  free(lane_of);
+  free(ok);
+  free(okm);
+  return rc;
+}
+
 int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int direction,
                        const double *x0, hd_point_result *r) {
   if (!sw || !w || !r || !r->poincare || r->record != sw->spec.record || index < 0 ||
       index >= sw->cfg.points)
     return HD_EINVAL;
+  if (sw->cfg.engine == HD_SWEEP_ENGINE_BATCH)
+    return batch_many(sw, w->bw, &w, 1, index, 1, direction, x0, r);
   result_reset(r, index, direction == HD_DIR_DOWN ? HD_DIR_DOWN : HD_DIR_UP);
   r->value = hd_sweep_value(sw, index);
   r->value_si = r->value / sw->cfg.unit_div;
@@ -452,12 +661,7 @@ int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int dir
   r->freq = m.road.freq;
 
   double xs[4];
-  if (x0)
-    memcpy(xs, x0, sizeof xs);
-  else if (sw->cfg.have_x0)
-    memcpy(xs, sw->cfg.x0, sizeof xs);
-  else
-    hd_model_initial_state(&m, xs);
+  start_state(sw, &m, x0, xs);
   memcpy(r->x_start, xs, sizeof xs);
 
   hd_run_spec spec = sw->spec;
@@ -572,8 +776,51 @@ static int thread_num(void) {
 
 /* ---- fresh mode: parallel blocks, ordered emission ---------------------------------- */
 
+/* The batched engine: blocks of 64 x threads points (or cfg.block), each one batch. */
+static int run_fresh_batch(const hd_sweep *sw, long first, long count,
+                           const hd_sweep_sinks *sinks, hd_sweep_stats *st, long *done) {
+  int nt = nthreads_of(sw);
+  long block = sw->cfg.block > 0 ? sw->cfg.block : 64L * nt;
+  /* bounded memory: the block's results and the engine's arrays within about 64 MiB */
+  long per = 10L * 8 * sw->spec.record + 4096;
+  long cap = (64L << 20) / per;
+  if (sw->cfg.block <= 0 && block > cap)
+    block = cap < 8 ? 8 : cap;
+  if (block > count)
+    block = count;
+  if (block < 1)
+    return HD_OK;
+  hd_point_result *res = calloc((size_t)block, sizeof *res);
+  hd_sweep_work **work = calloc((size_t)nt, sizeof *work);
+  hd_batch_workspace *bw = hd_batch_alloc((size_t)block, sw->spec.record);
+  int rc = res && work && bw ? HD_OK : HD_ENOMEM;
+  for (long j = 0; rc == HD_OK && j < block; ++j)
+    rc = hd_point_result_init(&res[j], sw);
+  for (int t = 0; rc == HD_OK && t < nt; ++t)
+    if (!(work[t] = hd_sweep_work_alloc(sw, NULL, 0)))
+      rc = HD_ENOMEM;
+  for (long b0 = first; rc == HD_OK && b0 < first + count; b0 += block) {
+    long nb = first + count - b0 < block ? first + count - b0 : block;
+    rc = batch_many(sw, bw, work, nt, b0, (size_t)nb, HD_DIR_UP, NULL, res);
+    for (long j = 0; rc == HD_OK && j < nb; ++j)
+      rc = emit(sw, sinks, &res[j], st, done);
+  }
+  if (work)
+    for (int t = 0; t < nt; ++t)
+      hd_sweep_work_free(work[t]);
+  if (res)
+    for (long j = 0; j < block; ++j)
+      hd_point_result_free(&res[j]);
+  free(work);
+  free(res);
+  hd_batch_free(bw);
+  return rc;
+}
+
 static int run_fresh(const hd_sweep *sw, long first, long count, const hd_sweep_sinks *sinks,
                      hd_sweep_stats *st, long *done) {
+  if (sw->cfg.engine == HD_SWEEP_ENGINE_BATCH)
+    return run_fresh_batch(sw, first, count, sinks, st, done);
   int nt = nthreads_of(sw);
   long block = sw->cfg.block > 0 ? sw->cfg.block : 4L * nt;
   if (block > count)

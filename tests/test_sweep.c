@@ -694,7 +694,7 @@ static void test_summary_hook_and_stops(void **state) {
   s.cfg.threads = 2;
   hd_sweep *sw = make(&s);
   hook_ctx hc = {-1, 0, 0};
-  hd_sweep_hook hook = {&hc, hook_alloc, hook_free, fake_classify};
+  hd_sweep_hook hook = {&hc, hook_alloc, hook_free, fake_classify, NULL};
   hd_sweep_set_hook(sw, &hook);
   collected c;
   memset(&c, 0, sizeof c);
@@ -713,7 +713,7 @@ static void test_summary_hook_and_stops(void **state) {
   assert_int_equal(hc.allocs, hc.frees);
   collected_free(&c);
   /* a worker state that cannot be made: the run fails with HD_ENOMEM, emits nothing */
-  hd_sweep_hook nohook = {&hc, null_alloc, NULL, fake_classify};
+  hd_sweep_hook nohook = {&hc, null_alloc, NULL, fake_classify, NULL};
   hd_sweep_set_hook(sw, &nohook);
   memset(&c, 0, sizeof c);
   assert_int_equal(run_collect(sw, &c, NULL), HD_ENOMEM);

@@ -130,6 +130,10 @@ typedef struct hd_batch_config {
  * lambda_1, all threads, AUTO, 64 lanes. */
 void hd_batch_config_default(hd_batch_config *c);
 
+/** The refined configuration of a convergence check: @p c with twice the steps per period
+ *  and twice the steps per wheel period. */
+void hd_batch_config_refined(const hd_batch_config *c, hd_batch_config *fine);
+
 /**
  * Steps per excitation period lane @p m takes under @p cfg: max(N, ceil(steps_per_wheel T /
  * T_u)) (batch.h, hd_batch_config). Lanes run lockstep in groups of equal duty cycle and
@@ -152,6 +156,10 @@ typedef struct hd_batch_out {
   double *x_final;   /**< [nlanes][4]: state at t_reached (left limit) */
   double *t_reached; /**< [nlanes]: s, the end time, or the last valid time if diverged */
   double *lyapunov;  /**< [nlanes]: lambda_1, 1/s (NaN when not asked for / not available) */
+  double *lgrow;     /**< [nlanes][record]: with lyapunov, log of the tangent vector's growth
+                           over recorded period k (scaled norm; lambda_1 = sum_k lgrow / (record
+                           T)); a running estimate or a sub-window comes from it. NaN where
+                           lambda_1 is not available */
   int *status;       /**< [nlanes]: HD_OK, HD_EDIVERGED, or the scalar twin's error */
   const char **why;  /**< [nlanes]: static reason when diverged, else NULL */
   long *nsec;        /**< [nlanes]: Poincare samples recorded (record unless diverged) */

@@ -23,6 +23,7 @@
 
 #include <stddef.h>
 
+#include "humpdyn/batch.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
 
@@ -517,6 +518,29 @@ int hd_classify_check(hd_classify_workspace *w, const hd_model *m, const double 
  */
 int hd_classify_model(const hd_model *m, const hd_solver_config *cfg, const hd_classify_opts *opts,
                       const double *x0, int check, hd_classify_result *res);
+
+/**
+ * The classification of @p n points at once by the batched engine (batch.h), with the rule
+ * of hd_classify_run. Lane i is model @p models[i] from @p x0 + 4 i at t = 0 (x0 NULL: the
+ * initial conditions). One hd_batch_run with lambda_1 (cfg @p bc, its threads) over
+ * opts->transient - tangent_transient periods, then tangent_transient periods of tangent
+ * alignment and opts->record recorded periods: lambda_1 with the spread and the
+ * batch-means error of its running estimate over the record (as hd_lyapunov_ode), the
+ * Poincare samples; period detection and the transient diagnosis as hd_classify_run, the
+ * tolerance the floor alone (a fixed-step method's numerical map is autonomous, as rk4 in
+ * hd_period_tolerance). Differences from hd_classify_run: no two-trajectory estimate
+ * (lambda1_benettin NaN, lambda_agree -1: the rule's Benettin conditions hold vacuously);
+ * the 0-1 test only where the verdict needs it (settled, no period detected; elsewhere k01
+ * is NaN); no --transient auto (HD_EINVAL). @p check: also with hd_batch_config_refined()
+ * (twice the steps): converged = 1 iff the same motion and period, as hd_classify_check.
+ * A lane the batched engine cannot classify (tire lift-off: no lambda_1; another road
+ * profile) gets status HD_EINVAL and a reason: classify it with hd_classify_run.
+ * @return HD_OK (per-lane results in res[i], res[i].status HD_OK for a verdict, diverged
+ *         included); HD_EINVAL for bad arguments, options or configuration, or
+ *         transient_auto; HD_ENOMEM.
+ */
+int hd_classify_batch(const hd_batch_config *bc, const hd_classify_opts *opts, int check, size_t n,
+                      const hd_model *models, const double *x0, hd_classify_result *res);
 
 /** The refined configuration used by the convergence check (see hd_classify_check). */
 void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine);

@@ -36,6 +36,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "humpdyn/batch.h"
 #include "humpdyn/road.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
@@ -88,8 +89,16 @@ typedef struct hd_road_user {
   unsigned derived; /**< HD_DERIVED_* bits, set by hd_settings_resolve() */
 } hd_road_user;
 
+/** Engines of the sweep commands (names "auto", "batch", "scalar"). */
+typedef enum hd_engine_user {
+  HD_ENGINE_AUTO = 0,  /**< batch for the long sweeps unless a --method is given */
+  HD_ENGINE_BATCH = 1, /**< the batched lockstep engine (batch.h) */
+  HD_ENGINE_SCALAR = 2 /**< hd_solver with --method, one point per thread */
+} hd_engine_user;
+
 /** Solver choices as given. */
 typedef struct hd_solver_user {
+  int engine;            /**< hd_engine_user (auto); hd_settings_engine_resolve() decides */
   int method;            /**< hd_method (dop853) */
   double rtol;           /**< relative tolerance, in [1e-14, 1e-2] (1e-10) */
   double atol;           /**< absolute tolerance, in [1e-16, 1] (1e-12) */
@@ -247,8 +256,9 @@ char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_
 /** Short text of the allowed range of @p k, e.g. "> 0 kg", "in (0, 100) percent". */
 char *hd_key_range_text(const hd_key *k, char *buf, size_t len);
 
-/** Names of hd_method, hd_keep, hd_xr_rate values (NULL-terminated lists). */
+/** Names of hd_method, hd_keep, hd_xr_rate, hd_engine_user values (NULL-terminated). */
 extern const char *const hd_method_names[];
+extern const char *const hd_engine_names[];
 extern const char *const hd_keep_names[];
 extern const char *const hd_xr_rate_names[];
 
@@ -268,6 +278,22 @@ int hd_settings_resolve(hd_settings *s, char *err, size_t errlen);
 
 /** Text of the derived bits: "duty", "gap", "width", "width+gap" (static). */
 const char *hd_derived_text(unsigned derived);
+
+/**
+ * Decide the engine (solver.engine) after hd_settings_resolve: auto becomes batch when
+ * @p batch_by_default (the long sweeps: bifurcation, regions, map, design) and no method
+ * was given (solver.method at its default), else scalar. With batch, the method is the
+ * batched dp8 unless rk4 was given (then the batched rk4; hd_settings_batch_config). A
+ * batch engine with an
+ * adaptive method given is refused (HD_EINVAL, message in @p err). Writes the decision
+ * back (engine batch or scalar), so that the summary and the journal show it.
+ */
+int hd_settings_engine_resolve(hd_settings *s, int batch_by_default, char *err, size_t errlen);
+
+/** The batched engine's configuration of resolved settings (engine batch): method (rk4
+ *  if given, else dp8), steps per period (as given; else dp8's default 8, rk4's key
+ *  default), threads; the rest hd_batch_config_default. */
+void hd_settings_batch_config(const hd_settings *s, hd_batch_config *bc);
 
 /**
  * Convert resolved settings to library parameters (SI). Any output may be NULL.

@@ -51,6 +51,7 @@
 
 #include <stddef.h>
 
+#include "humpdyn/batch.h"
 #include "humpdyn/comfort.h"
 #include "humpdyn/road.h"
 #include "humpdyn/sim.h"
@@ -118,6 +119,14 @@ double hd_param_value(int id, const hd_vehicle_params *vp, const hd_road_params 
 /* Sweep configuration                                                                   */
 /* ------------------------------------------------------------------------------------ */
 
+/** Engines that compute the points. */
+typedef enum hd_sweep_engine {
+  HD_SWEEP_ENGINE_SCALAR = 0, /**< hd_solver with the sweep's hd_solver_config, one point at a
+                                   time per thread (the reference) */
+  HD_SWEEP_ENGINE_BATCH = 1   /**< the batched lockstep engine (batch.h): the points of a block
+                                   run together in SIMD lanes with hd_sweep_config.batch */
+} hd_sweep_engine;
+
 /** Start modes. */
 typedef enum hd_sweep_mode {
   HD_SWEEP_FRESH = 0, /**< the initial condition at every point (the paper) */
@@ -154,9 +163,18 @@ typedef struct hd_sweep_config {
   double fs_min;       /**< comfort: lowest sampling rate, Hz (HD_COMFORT_FS_MIN) */
   int have_x0;         /**< 1: start from x0 instead of the paper's initial condition (0) */
   double x0[4];        /**< the initial condition when have_x0 (m, m/s, m, m/s) */
+  int engine;          /**< hd_sweep_engine (scalar). With the batched engine, fresh mode
+                           runs the points of each block (block; 0: 64 x threads) as lanes
+                           of one hd_batch_run; follow mode and hd_sweep_point_run run one
+                           lane at a time (a lane's result does not depend on the others:
+                           bit-identical either way). The solver configuration of
+                           hd_sweep_alloc is then used only by the summary hook's fallback */
+  hd_batch_config batch; /**< the batched engine's settings (hd_batch_config_default();
+                             its threads field is replaced by the sweep's threads) */
 } hd_sweep_config;
 
-/** Defaults: speed, 1 point, SI units, fresh, up, keep width, all threads, psp + comfort. */
+/** Defaults: speed, 1 point, SI units, fresh, up, keep width, all threads, psp + comfort,
+ *  the scalar engine (batch: hd_batch_config_default). */
 void hd_sweep_config_default(hd_sweep_config *c);
 
 /* ------------------------------------------------------------------------------------ */
@@ -203,7 +221,11 @@ typedef struct hd_point_result {
   long npsp;          /**< PSP values recorded */
   double *psp;        /**< npsp values PSP_k = max x_s - min x_s over period k, m */
   double psp_mean;    /**< mean of psp, m (NaN if none) */
-  hd_comfort comfort; /**< VS figures (cleared to NaN when not computed / diverged) */
+  hd_comfort comfort; /**< VS figures (cleared to NaN when not computed / diverged). The
+                           batched engine has no time grid: the recorded window is run
+                           again by the scalar engine (the sweep's solver configuration)
+                           from the first Poincare sample (theta = 0; else the whole run)
+                           with the grid, and the figures come from that run */
   hd_point_summary summary;
   hd_solver_stats stats; /**< solver counters of the run */
 } hd_point_result;
@@ -276,6 +298,15 @@ typedef struct hd_sweep_hook {
    */
   int (*summary)(void *ctx, void *wstate, const hd_model *m, hd_solver *s, const hd_run_spec *spec,
                  hd_point_result *r);
+  /**
+   * Optional, the batched engine: the summaries of many points at once. Called from the
+   * driver's thread with the @p n points of a block that have status HD_OK (their models
+   * and results), and the threads it may use. A point whose summary.motion it leaves
+   * "unknown" gets @c summary afterwards (in the workers, as in the scalar engine). May be
+   * NULL (then @c summary serves every point). Return HD_OK or a negative code (stops).
+   */
+  int (*summary_many)(void *ctx, size_t n, const hd_model *models, hd_point_result *const *r,
+                      int threads);
 } hd_sweep_hook;
 
 /** Install a copy of @p hook (NULL removes it). Before workspaces are made, never while a

@@ -18,6 +18,7 @@
 #include "humpdyn/status.h"
 
 const char *const hd_method_names[] = {"rk4", "dopri5", "dop853", NULL};
+const char *const hd_engine_names[] = {"auto", "batch", "scalar", NULL};
 const char *const hd_keep_names[] = {"width", "period", NULL};
 const char *const hd_xr_rate_names[] = {"impulse", "ignore", NULL};
 /* In hd_param_id order (sweep.h), as the help lists them; the CLI maps a name to its id
@@ -73,6 +74,9 @@ static const hd_key keys[] = {
      "what the duty keeps fixed (S, or S+S0)"},
     {"road", "xr_rate", HD_KEY_ENUM, OFF(road.xr_rate), 0, 0, 0, 0, hd_xr_rate_names, "",
      "road-rate treatment at hump edges"},
+    {"solver", "engine", HD_KEY_ENUM, OFF(solver.engine), 0, 0, 0, 0, hd_engine_names, "",
+     "sweep engine: auto (batch for bifurcation, regions, map, design unless a method is "
+     "given), batch, scalar"},
     {"solver", "method", HD_KEY_ENUM, OFF(solver.method), 0, 0, 0, 0, hd_method_names, "",
      "integrator"},
     {"solver", "rtol", HD_KEY_DOUBLE, OFF(solver.rtol), 1e-14, 1e-2, 0, 0, NULL, "",
@@ -147,6 +151,7 @@ void hd_settings_default(hd_settings *s) {
   s->road.duty_pct = 50;
   s->road.keep = HD_KEEP_WIDTH;
   s->road.xr_rate = HD_XR_IMPULSE;
+  s->solver.engine = HD_ENGINE_AUTO;
   s->solver.method = HD_METHOD_DOP853;
   s->solver.rtol = 1e-10;
   s->solver.atol = 1e-12;
@@ -395,4 +400,36 @@ char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_
     break;
   }
   return buf;
+}
+
+static int key_given(const hd_settings *s, const char *section, const char *name) {
+  const hd_key *k = hd_settings_find_key(section, name);
+  return k && s->source[hd_settings_key_index(k)] != HD_SRC_DEFAULT;
+}
+
+int hd_settings_engine_resolve(hd_settings *s, int batch_by_default, char *err, size_t errlen) {
+  int method_given = key_given(s, "solver", "method");
+  if (s->solver.engine == HD_ENGINE_AUTO)
+    s->solver.engine = batch_by_default && !method_given ? HD_ENGINE_BATCH : HD_ENGINE_SCALAR;
+  if (s->solver.engine != HD_ENGINE_BATCH)
+    return HD_OK;
+  if (method_given && s->solver.method != HD_METHOD_RK4) {
+    if (err && errlen)
+      snprintf(err, errlen,
+               "engine batch runs the fixed-step methods dp8 (its default) and rk4, not "
+               "method %s: give --engine scalar for %s",
+               hd_method_names[s->solver.method], hd_method_names[s->solver.method]);
+    return HD_EINVAL;
+  }
+  return HD_OK;
+}
+
+void hd_settings_batch_config(const hd_settings *s, hd_batch_config *bc) {
+  hd_batch_config_default(bc);
+  bc->method = key_given(s, "solver", "method") && s->solver.method == HD_METHOD_RK4
+                   ? HD_BATCH_RK4
+                   : HD_BATCH_DP8;
+  if (key_given(s, "solver", "steps_per_period") || bc->method == HD_BATCH_RK4)
+    bc->steps_per_period = (int)s->solver.steps_per_period;
+  bc->threads = (int)s->run.threads;
 }

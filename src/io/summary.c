@@ -7,7 +7,7 @@
  *                   "road_si": {height_m, width_m, gap_m, speed_ms, xr_rate} },
  *   "derived":    { f_hz, T_s, phi, L_m, S_m, S0_m, H_m, V_ms, delta_s_m, delta_u_m,
  *                   derived_road },
- *   "solver":     { method, adaptive, order, rtol, atol | steps_per_period,
+ *   "solver":     { engine, method, adaptive, order, rtol, atol | steps_per_period,
  *                   transient, record, phase },
  *   "results":    { status, t_reached_s, x_final, solver_stats {...}, ... }
  * }
@@ -119,11 +119,43 @@ static int add_derived(json_t *root, const hd_settings *s, const hd_model *m) {
   return rc;
 }
 
+static int add_batch(json_t *o, const hd_settings *s) {
+  hd_batch_config bc;
+  hd_settings_batch_config(s, &bc);
+  int stages = 0;
+  const char *name = hd_batch_method_name(bc.method, &stages);
+  int rc = put(o, "engine", json_string("batch"));
+  if (rc == HD_OK)
+    rc = put(o, "method", json_string(name ? name : "?"));
+  if (rc == HD_OK)
+    rc = put(o, "adaptive", json_boolean(0));
+  if (rc == HD_OK)
+    rc = put(o, "order", json_integer(bc.method == HD_BATCH_RK4 ? 4 : 8));
+  if (rc == HD_OK)
+    rc = put(o, "steps_per_period", json_integer(bc.steps_per_period));
+  if (rc == HD_OK)
+    rc = put(o, "steps_per_wheel_period", jnum(bc.steps_per_wheel));
+  if (rc == HD_OK)
+    rc = put(o, "fallback_method", json_string(hd_method_names[s->solver.method]));
+  return rc;
+}
+
 static int add_solver(json_t *root, const hd_settings *s) {
   json_t *o = json_object();
   const hd_step_type *t = hd_step_type_by_name(hd_method_names[s->solver.method]);
   int adaptive = t ? hd_step_type_is_adaptive(t) : s->solver.method != HD_METHOD_RK4;
   int rc = put(root, "solver", o);
+  if (rc == HD_OK && s->solver.engine == HD_ENGINE_BATCH) {
+    rc = add_batch(o, s);
+    /* the scalar engine serves the comfort replay and the fallback lanes */
+    if (rc == HD_OK && adaptive)
+      rc = put(o, "rtol", jnum(s->solver.rtol));
+    if (rc == HD_OK && adaptive)
+      rc = put(o, "atol", jnum(s->solver.atol));
+    goto run;
+  }
+  if (rc == HD_OK)
+    rc = put(o, "engine", json_string("scalar"));
   if (rc == HD_OK)
     rc = put(o, "method", json_string(hd_method_names[s->solver.method]));
   if (rc == HD_OK)
@@ -136,6 +168,7 @@ static int add_solver(json_t *root, const hd_settings *s) {
     rc = put(o, "atol", jnum(s->solver.atol));
   if (rc == HD_OK && !adaptive)
     rc = put(o, "steps_per_period", json_integer((json_int_t)s->solver.steps_per_period));
+run:
   if (rc == HD_OK)
     rc = put(o, "transient", json_integer((json_int_t)s->run.transient));
   if (rc == HD_OK)

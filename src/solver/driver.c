@@ -248,6 +248,28 @@ static double locate_crossing(hd_solver *s, size_t i, double ta, double ga, doub
  * set *mode_next to the flipped mode. Returns 0 (no event), 1 (event: step shortened or
  * ending on the surface) or -1 (already past the surface at tc: the mode was flipped in
  * place and f0 recomputed; retake the step). *stuck counts -1 returns in a row. */
+/* Validity of a step's interior as well as its end: the cubic Hermite through the ends at
+ * th = 1/5 .. 4/5 must stay valid (a brief excursion that the step ends straddle, e.g. of
+ * the damper velocity out of its dissipative range, stops the run at the step's start, as
+ * an invalid end does; the batched engine checks the same, batch.h). */
+static int step_valid(const hd_solver *s, double tc, double t1, const double *x0,
+                      const double *f0, const double *x1, const double *f1) {
+  const hd_ode *ode = s->ode;
+  if (!ode->valid)
+    return 1;
+  if (!ode->valid(ode->ctx, t1, x1))
+    return 0;
+  double xm[HD_SOLVER_MAX_DIM];
+  const double h = t1 - tc;
+  for (int i = 1; i <= 4; ++i) {
+    const double th = 0.2 * (double)i;
+    hd_hermite3(s->dim, h, x0, f0, x1, f1, th, xm);
+    if (!ode->valid(ode->ctx, tc + th * h, xm))
+      return 0;
+  }
+  return 1;
+}
+
 static int handle_events(hd_solver *s, double tc, double *t1p, const double *x0, double *f0,
                          double *x1, double *f1, unsigned *mode_next, int *stuck) {
   const hd_ode *ode = s->ode;
@@ -343,7 +365,7 @@ static int segment_adaptive(hd_solver *s, double *t, double *x, double target) {
     if (ev < 0) continue; /* mode flipped at the step's start: retake it */
     if (ev > 0) shortened = 1;
 
-    if (ode->valid && !ode->valid(ode->ctx, t1, x1)) {
+    if (!step_valid(s, tc, t1, x0, f0, x1, f1)) {
       memcpy(x, x0, n * sizeof *x);
       *t = tc;
       return HD_EDIVERGED;
@@ -407,7 +429,7 @@ static int segment_fixed(hd_solver *s, double *t, double *x, double target) {
       double t1 = tb;
       unsigned mode_next = s->mode;
       if (handle_events(s, ta, &t1, x0, f0, x1, f1, &mode_next, &stuck) < 0) continue;
-      if (ode->valid && !ode->valid(ode->ctx, t1, x1)) {
+      if (!step_valid(s, ta, t1, x0, f0, x1, f1)) {
         memcpy(x, x0, n * sizeof *x);
         *t = ta;
         return HD_EDIVERGED;

@@ -26,12 +26,7 @@ static double rk4_step(hd_solver *s, double t, double h, const double *x, const 
 
 /* Cubic Hermite on [t0, t0 + h]. */
 static void rk4_dense(hd_solver *s, double th, double *out) {
-  const double h = s->st_h, u = 1.0 - th;
-  const double h00 = u * u * (1.0 + 2.0 * th), h01 = th * th * (3.0 - 2.0 * th);
-  const double h10 = th * u * u, h11 = -th * th * u;
-  for (size_t i = 0; i < s->dim; ++i)
-    out[i] = h00 * s->st_x0[i] + h01 * s->st_x1[i] +
-             h * (h10 * s->st_f0[i] + h11 * s->st_f1[i]);
+  hd_hermite3(s->dim, s->st_h, s->st_x0, s->st_f0, s->st_x1, s->st_f1, th, out);
 }
 
 const hd_step_type hd_rk4_type = {"rk4", 4, 0, 0, rk4_step, rk4_dense};

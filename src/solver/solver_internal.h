@@ -56,6 +56,17 @@ unsigned hd_solver_mode_at(const hd_solver *s, double t, const double *x);
 /* Weighted RMS norm of e with scale atol + rtol max(|a|, |b|). */
 double hd_solver_err_norm(const hd_solver *s, const double *e, const double *a, const double *b);
 
+/* The cubic Hermite interpolant through (x0, f0) and (x1, f1) over a step of length h, at
+ * the fraction th in [0, 1]: n values into out. */
+static inline void hd_hermite3(size_t n, double h, const double *x0, const double *f0,
+                               const double *x1, const double *f1, double th, double *out) {
+  const double u = 1.0 - th;
+  const double h00 = u * u * (1.0 + 2.0 * th), h01 = th * th * (3.0 - 2.0 * th);
+  const double h10 = th * u * u, h11 = -th * th * u;
+  for (size_t i = 0; i < n; ++i)
+    out[i] = h00 * x0[i] + h01 * x1[i] + h * (h10 * f0[i] + h11 * f1[i]);
+}
+
 extern const hd_step_type hd_rk4_type;
 extern const hd_step_type hd_dopri5_type;
 extern const hd_step_type hd_dop853_type;

@@ -5,12 +5,14 @@
 # from a corrupt journal is refused (exit 2); a torn last record is dropped.
 source "$(dirname "$0")/lib.bash"
 
-BIF=(bifurcation --param speed --from 40 --to 70 --points 40 --transient 2000 --record 10
+# 640 points: the batched engine (the default) emits blocks of 64 x threads points, so a
+# kill lands between blocks, after some of them
+BIF=(bifurcation --param speed --from 40 --to 70 --points 640 --transient 1000 --record 10
   --threads 2 --quiet)
 FOLLOW=(bifurcation --param speed --from 40 --to 70 --points 30 --mode follow --direction both
   --transient 800 --record 10 --threads 2 --quiet)
-MAP=(map --points 8 --points2 4 --transient 1500 --record 100 --threads 2 --quiet)
-REGIONS=(regions --param speed --from 40 --to 70 --points 16 --transient 1500 --record 100
+MAP=(map --points 24 --points2 10 --transient 1500 --record 100 --threads 2 --quiet)
+REGIONS=(regions --param speed --from 40 --to 70 --points 300 --transient 1500 --record 100
   --resolution 1 --threads 2 --quiet)
 COMFORT=(comfort --param speed --from 40 --to 70 --points 30 --transient 1500 --record 20
   --threads 2 --quiet)
@@ -166,8 +168,11 @@ expect_mismatch() {
 }
 expect_mismatch "another --height" "road.height_mm=5, this run has .*road.height_mm=6" \
   "${BIF[@]}" --summary "$d/x.sum" --height 6
-expect_mismatch "another --points" "sweep.points=40, this run has .*sweep.points=41" \
+expect_mismatch "another --points" "sweep.points=640, this run has .*sweep.points=41" \
   "${BIF[@]}" --summary "$d/x.sum" --points 41
+expect_mismatch "another engine (a --method given)" \
+  "solver.engine=batch, this run has .*solver.engine=scalar" \
+  "${BIF[@]}" --summary "$d/x.sum" --method dop853
 expect_mismatch "without --summary" "summary=yes, this run has summary=no" "${BIF[@]}"
 expect_mismatch "a --compare added" "configs=1, this run has configs=2" \
   "${BIF[@]}" --summary "$d/x.sum" --compare height=6

@@ -28,15 +28,30 @@ check "bifurcation: values 40, 41, ..., 70 (km/h), k = 0..9" \
   awk -F, 'NR > 1 { i = int((NR - 2) / 10); if ($1 != 40 + i || $2 != (NR - 2) % 10) exit 1 }' "$d/b.csv"
 check "bifurcation: no nan/inf" no_nan "$d/b.csv"
 check "bifurcation: --json valid, 31 points" sh -c "grep -qF '\"points\": 31' '$d/b.json'"
+# the default engine is the batched one; --engine scalar is the dop853 of `poincare`
+"$HUMPDYN" bifurcation --points 31 --from 40 --to 70 --transient 100 --record 10 \
+  --engine scalar --out "$d/bs.csv" --json "$d/bs.json"
+check "bifurcation: --json names engine batch, method dp8" \
+  sh -c "grep -qF '\"engine\": \"batch\"' '$d/b.json' && grep -qF '\"method\": \"dp8\"' '$d/b.json'"
+check "bifurcation --engine scalar: --json names engine scalar, method dop853" \
+  sh -c "grep -qF '\"engine\": \"scalar\"' '$d/bs.json' && grep -qF '\"method\": \"dop853\"' '$d/bs.json'"
 worst=0
+worst_batch=0
 for v in $(seq 40 70); do
   "$HUMPDYN" poincare --speed "$v" --transient 100 --record 10 --out "$d/p.csv"
-  e=$(awk -F, -v v="$v" 'NR == FNR { if (FNR > 1) x[$1] = $3; next }
-      FNR > 1 && $1 == v { d = $3 - x[$2]; if (d < 0) d = -d; if (d > m) m = d; n++ }
-      END { if (n != 10) print "rows"; else printf "%.3g\n", m + 0 }' "$d/p.csv" "$d/b.csv")
-  if [ "$e" = rows ] || ! awk -v e="$e" 'BEGIN { exit !(e <= 1e-12) }'; then worst="$v:$e"; break; fi
+  for f in bs b; do
+    e=$(awk -F, -v v="$v" 'NR == FNR { if (FNR > 1) x[$1] = $3; next }
+        FNR > 1 && $1 == v { d = $3 - x[$2]; if (d < 0) d = -d; if (d > m) m = d; n++ }
+        END { if (n != 10) print "rows"; else printf "%.3g\n", m + 0 }' "$d/p.csv" "$d/$f.csv")
+    tol=1e-12
+    [ "$f" = b ] && tol=1e-8
+    if [ "$e" = rows ] || ! awk -v e="$e" -v t="$tol" 'BEGIN { exit !(e <= t) }'; then
+      if [ "$f" = b ]; then worst_batch="$v:$e"; else worst="$v:$e"; fi
+    fi
+  done
 done
-check "bifurcation x_s = poincare x_s at every speed to 1e-12 (same engine)" test "$worst" = 0
+check "bifurcation --engine scalar x_s = poincare x_s at every speed to 1e-12 (same engine)" test "$worst" = 0
+check "bifurcation (batched) x_s = poincare x_s (dop853, rtol 1e-10) at every speed to 1e-8" test "$worst_batch" = 0
 "$HUMPDYN" bifurcation --points 31 --from 40 --to 70 --transient 100 --record 10 --rtol 1e-12 \
   --atol 1e-14 --out "$d/bt.csv"
 e=$(max_absdiff "$d/b.csv" "$d/bt.csv" 3)
