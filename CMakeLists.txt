@@ -263,14 +263,16 @@ if(BUILD_TESTING)
   if(NOT HD_BENCH_TARGETS)
     set(HD_BENCH_COMMANDS COMMAND "${CMAKE_COMMAND}" -E echo "no benchmarks in bench/")
   endif()
+  # the sweep commands as a user runs them: default (batched) engine against --engine scalar
+  list(APPEND HD_BENCH_COMMANDS
+    COMMAND "${CMAKE_COMMAND}" -E echo "== bench/cli_engines.sh =="
+    COMMAND bash "${CMAKE_SOURCE_DIR}/bench/cli_engines.sh" $<TARGET_FILE:humpdyn_cli>)
   add_custom_target(bench ${HD_BENCH_COMMANDS}
     WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
     USES_TERMINAL
     COMMENT "Running benchmarks (bench/*.c)"
     VERBATIM)
-  if(HD_BENCH_TARGETS)
-    add_dependencies(bench ${HD_BENCH_TARGETS})
-  endif()
+  add_dependencies(bench humpdyn_cli ${HD_BENCH_TARGETS})
 endif()
 
 # ---------------------------------------------------------------------------- fuzzing

@@ -101,7 +101,10 @@ static const cli_command commands[] = {
      "value,motion,period,lyapunov,psp_mean,vs_rms (lyapunov 1/s, psp_mean m, vs_rms m/s^2;\n"
      "same extra columns), the motion classified from the point's final state over\n"
      "max(--record, 200) more periods (with --phase != 0: from the initial condition);\n"
-     "empty fields where there is no value. Rows are the same for any --threads.",
+     "empty fields where there is no value. Rows are the same for any --threads.\n"
+     "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
+     "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
+     "runs the scalar solver.",
      "value,k,x_s,v_s,x_u,v_u [,direction] [,config]",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_SUMMARY | CLI_G_COMPARE | CLI_G_RESUME, 0,
      "x_s Poincare samples (mm) against the swept parameter, dots; with --compare one colour "
@@ -115,7 +118,10 @@ static const cli_command commands[] = {
      "Rows from,to,motion,period: maximal intervals of one class in increasing value,\n"
      "contiguous (each to is the next from, a boundary the middle of its last bracket) and\n"
      "covering the range; period 0 unless periodic. --record is 500 here by default.\n"
-     "A class between two grid values can only be found if bisection meets it.",
+     "A class between two grid values can only be found if bisection meets it.\n"
+     "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
+     "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
+     "runs the scalar solver.",
      "from,to,motion,period",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_CLASSIFY | CLI_G_RESOLUTION | CLI_G_RESUME, 0,
      "the intervals as bars in a strip at the bottom and, above, the largest Lyapunov exponent "
@@ -125,7 +131,10 @@ static const cli_command commands[] = {
      "Classify the motion (as 'regions' does) on the grid of --param (--from, --to, --points)\n"
      "and --param2 (--from2, --to2, --points2; height 3..15 mm in 13 values by default).\n"
      "Rows value1,value2,motion,period,lyapunov (values in their parameters' units, lyapunov\n"
-     "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.",
+     "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.\n"
+     "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
+     "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
+     "runs the scalar solver.",
      "value1,value2,motion,period,lyapunov",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
      "the map of classes (motion type and period), one colour each, with a legend", cmd_map},
@@ -141,7 +150,10 @@ static const cli_command commands[] = {
      "and height H: classify the motion at speeds across the speed-limit window (any\n"
      "chaotic, quasi-periodic, unsettled or diverged motion makes it infeasible), the worst\n"
      "ISO 2631-1 weighted acceleration a_w inside the window, and the speed-control effect:\n"
-     "a_rms just above the window over the mean a_rms inside. One row per candidate.",
+     "a_rms just above the window over the mean a_rms inside. One row per candidate.\n"
+     "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
+     "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
+     "runs the scalar solver.",
      "width_mm,duty_pct,gap_mm,height_mm,feasible,...", CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET, 0,
      "feasibility maps over S x duty, one per height", cmd_design},
 };

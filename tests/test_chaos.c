@@ -332,6 +332,84 @@ static void test_rk4_convergence_check(void **state) {
   assert_true(fine.rtol == cfg.rtol / 100.0 && fine.atol == cfg.atol / 100.0);
 }
 
+/* hd_classify_batch (the batched engine's classification) against hd_classify_run (dop853,
+ * rtol 1e-10) point by point: the same verdict at the paper's speeds (periodic 1, lambda1
+ * to 1e-5 1/s: same rule, another integrator), at H = 12 mm (diverged) and from the initial
+ * condition with no transient (unsettled: the window still contracts); the convergence
+ * check (twice the steps) agrees; lanes with tire lift-off are handed back (HD_EINVAL,
+ * no lambda_1 there); results bit-identical for 1 and 2 threads and alone or together. */
+static void test_batched_classification(void **state) {
+  (void)state;
+  enum { N = 6 };
+  hd_model ms[N];
+  model(&ms[0], 50.6, 5.0, HD_XR_IMPULSE);
+  model(&ms[1], 58.6, 5.0, HD_XR_IMPULSE);
+  model(&ms[2], 66.98, 5.0, HD_XR_IMPULSE);
+  model(&ms[3], 50.6, 12.0, HD_XR_IMPULSE);
+  model(&ms[4], 40.0, 8.0, HD_XR_IGNORE);
+  liftoff_model(&ms[5], 30.0, 90.0);
+  hd_batch_config bc;
+  hd_batch_config_default(&bc);
+  bc.threads = 2;
+  hd_classify_opts o;
+  hd_classify_opts_default(&o);
+  o.record = 300;
+  hd_classify_result rb[N], r1[N];
+  assert_int_equal(hd_classify_batch(&bc, &o, 1, N, ms, NULL, rb), HD_OK);
+  bc.threads = 1;
+  for (int i = 0; i < N; ++i)
+    assert_int_equal(hd_classify_batch(&bc, &o, 1, 1, &ms[i], NULL, &r1[i]), HD_OK);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_classify_workspace *w = hd_classify_alloc(&cfg, &o, NULL, 0);
+  assert_non_null(w);
+  for (int i = 0; i < 5; ++i) {
+    hd_classify_result rs;
+    assert_int_equal(hd_classify_run(w, &ms[i], NULL, &rs), HD_OK);
+    assert_int_equal(rb[i].status, HD_OK);
+    print_message("lane %d: batched %s %d lambda1 %.7f (unc %.2g) converged %d; scalar %s %d "
+                  "lambda1 %.7f\n",
+                  i, hd_motion_name(rb[i].motion), rb[i].period, rb[i].ev.lambda1,
+                  rb[i].ev.lambda1_unc, rb[i].converged, hd_motion_name(rs.motion), rs.period,
+                  rs.ev.lambda1);
+    assert_int_equal(rb[i].motion, rs.motion);
+    assert_int_equal(rb[i].period, rs.period);
+    if (rs.motion == HD_MOTION_PERIODIC) {
+      assert_true(fabs(rb[i].ev.lambda1 - rs.ev.lambda1) <= 1e-5);
+      assert_int_equal(rb[i].converged, 1);
+      assert_true(isnan(rb[i].ev.k01)); /* not needed by the verdict */
+      assert_true(isnan(rb[i].ev.lambda1_benettin));
+    }
+    /* alone or with others, 1 or 2 threads: the same bits */
+    assert_memory_equal(&rb[i].ev.lambda1, &r1[i].ev.lambda1, sizeof(double));
+    assert_memory_equal(rb[i].x_final, r1[i].x_final, sizeof rb[i].x_final);
+    assert_int_equal(rb[i].motion, r1[i].motion);
+  }
+  assert_int_equal(rb[3].motion, HD_MOTION_DIVERGED);
+  assert_int_equal(rb[5].status, HD_EINVAL); /* lift-off: the scalar classification's */
+  /* no transient: still contracting toward the orbit */
+  o.transient = 0;
+  o.tangent_transient = 0;
+  o.record = 60;
+  hd_classify_result ru, rus;
+  assert_int_equal(hd_classify_batch(&bc, &o, 0, 1, &ms[1], NULL, &ru), HD_OK);
+  hd_classify_free(w);
+  w = hd_classify_alloc(&cfg, &o, NULL, 0);
+  assert_non_null(w);
+  assert_int_equal(hd_classify_run(w, &ms[1], NULL, &rus), HD_OK);
+  print_message("no transient: batched %s, scalar %s\n", hd_motion_name(ru.motion),
+                hd_motion_name(rus.motion));
+  assert_int_equal(ru.motion, HD_MOTION_UNSETTLED);
+  assert_int_equal(rus.motion, HD_MOTION_UNSETTLED);
+  hd_classify_free(w);
+  /* refused: --transient auto, bad options */
+  o.transient_auto = 1;
+  assert_int_equal(hd_classify_batch(&bc, &o, 0, 1, &ms[1], NULL, &ru), HD_EINVAL);
+  o.transient_auto = 0;
+  o.record = 5;
+  assert_int_equal(hd_classify_batch(&bc, &o, 0, 1, &ms[1], NULL, &ru), HD_EINVAL);
+}
+
 static void test_names_and_errors(void **state) {
   (void)state;
   const char *names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled", "diverged"};
@@ -418,6 +496,7 @@ int main(void) {
       cmocka_unit_test(test_diverged_unsettled_auto),
       cmocka_unit_test(test_rk4_convergence_check),
       cmocka_unit_test(test_names_and_errors),
+      cmocka_unit_test(test_batched_classification),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -265,6 +265,48 @@ static void test_divergence_reported(void **state) {
   for (int i = 0; i < 4; ++i) assert_true(isfinite(res.x_final[i]));
 }
 
+/* Validity inside a step: at 50.6 km/h the damper velocity w leaves its dissipative range
+ * (w > -c1/c2) for a moment in the first periods above H = 10.23 mm. dop853 at rtol 1e-10
+ * takes steps that straddle the excursion; with only the step ends checked it ran on (and
+ * placed the boundary near 10.27 mm). The check of the cubic Hermite inside each step
+ * makes it agree with rk4 at 4000 steps per period (steps ~12 us), which needs no interior
+ * check to see the excursion: both diverge at 10.234375 mm, neither at 10.22 mm. */
+static int run_500(double h_mm, const char *method, int steps, double *t_end) {
+  hd_model m;
+  model_at(&m, 50.6, h_mm);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  cfg.method = hd_step_type_by_name(method);
+  cfg.steps_per_period = steps;
+  hd_model_solver_config(&m, &cfg);
+  hd_solver *s = hd_solver_alloc(&cfg, 4, NULL, 0);
+  assert_non_null(s);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = 200;
+  spec.record = 10;
+  double x0[4];
+  hd_model_initial_state(&m, x0);
+  hd_run_result res;
+  int rc = hd_trajectory_run(&m, s, x0, &spec, NULL, &res);
+  hd_solver_free(s);
+  *t_end = res.t_reached;
+  return rc;
+}
+
+static void test_validity_inside_steps(void **state) {
+  (void)state;
+  double ta, tb;
+  int a = run_500(10.234375, "dop853", 200, &ta), b = run_500(10.234375, "rk4", 4000, &tb);
+  print_message("H = 10.234375 mm: dop853 %s at t = %.6f s, rk4/4000 %s at t = %.6f s\n",
+                hd_strerror(a), ta, hd_strerror(b), tb);
+  assert_int_equal(a, HD_EDIVERGED);
+  assert_int_equal(b, HD_EDIVERGED);
+  assert_true(fabs(ta - tb) < 0.01); /* the same excursion */
+  assert_int_equal(run_500(10.22, "dop853", 200, &ta), HD_OK);
+  assert_int_equal(run_500(10.22, "rk4", 4000, &tb), HD_OK);
+}
+
 /* The record window's samples are left limits at the edges: with theta = 0 each sample
  * is the state before that period's up-edge, so v_u there equals the end of the previous
  * period, and the first grid row of a full run is the initial condition itself. */
@@ -320,6 +362,7 @@ int main(void) {
       cmocka_unit_test(test_methods_agree),
       cmocka_unit_test(test_psp_dense),
       cmocka_unit_test(test_divergence_reported),
+      cmocka_unit_test(test_validity_inside_steps),
       cmocka_unit_test(test_grid_left_limits),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

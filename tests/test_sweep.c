@@ -813,6 +813,160 @@ static void test_progress_and_errors(void **state) {
   assert_int_equal(hd_sweep_run(NULL, NULL, NULL), HD_EINVAL);
 }
 
+/* The batched engine inside the sweep (engine HD_SWEEP_ENGINE_BATCH, the CLI's default of
+ * bifurcation, regions, map and design):
+ *  - bit-identical results for 1, 2 and 3 threads and several block sizes, and for
+ *    hd_sweep_point_run (one lane) against the whole-block runs (a lane's result does not
+ *    depend on the others);
+ *  - Poincare samples against the scalar engine (dop853, rtol 1e-10) to 1e-8 m over
+ *    40-70 km/h; comfort figures (scalar replay of the record window) to 1e-6 relative;
+ *  - follow mode runs (one lane per point) and matches the scalar engine's chain to 1e-8 m;
+ *  - a diverging point (H = 12 mm at 50.6 km/h) is reported diverged, not fatal. */
+static void test_batched_engine(void **state) {
+  (void)state;
+  setup s;
+  setup_default(&s, 150, 10);
+  s.cfg.from = 40;
+  s.cfg.to = 70;
+  s.cfg.points = 37;
+  s.cfg.engine = HD_SWEEP_ENGINE_BATCH;
+  const int threads[] = {1, 2, 3, 2};
+  const long blocks[] = {0, 0, 5, 64};
+  collected ref;
+  memset(&ref, 0, sizeof ref);
+  for (int t = 0; t < 4; ++t) {
+    s.cfg.threads = threads[t];
+    s.cfg.block = blocks[t];
+    hd_sweep *sw = make(&s);
+    collected c;
+    memset(&c, 0, sizeof c);
+    assert_int_equal(run_collect(sw, &c, NULL), HD_OK);
+    assert_int_equal(c.n, 37);
+    if (t == 0) {
+      ref = c;
+    } else {
+      assert_int_equal(c.nbytes, ref.nbytes);
+      assert_memory_equal(c.bytes, ref.bytes, ref.nbytes);
+      collected_free(&c);
+    }
+    hd_sweep_free(sw);
+  }
+  printf("# batched sweep: threads 1/2/3, blocks 5/64: %zu bytes identical\n", ref.nbytes);
+  /* one lane at a time: the same bits */
+  {
+    hd_sweep *sw = make(&s);
+    hd_sweep_work *w = hd_sweep_work_alloc(sw, NULL, 0);
+    assert_non_null(w);
+    hd_point_result r;
+    assert_int_equal(hd_point_result_init(&r, sw), HD_OK);
+    for (long i = 0; i < 37; i += 6) {
+      assert_int_equal(hd_sweep_point_run(sw, w, i, HD_DIR_UP, NULL, &r), HD_OK);
+      assert_int_equal(r.nsec, ref.r[i].nsec);
+      assert_memory_equal(r.poincare, ref.r[i].poincare, (size_t)r.nsec * 4 * sizeof(double));
+      assert_memory_equal(r.x_final, ref.r[i].x_final, sizeof r.x_final);
+      assert_memory_equal(&r.comfort.a_w, &ref.r[i].comfort.a_w, sizeof(double));
+    }
+    hd_point_result_free(&r);
+    hd_sweep_work_free(w);
+    hd_sweep_free(sw);
+  }
+  /* against the scalar engine */
+  s.cfg.engine = HD_SWEEP_ENGINE_SCALAR;
+  s.cfg.threads = 2;
+  s.cfg.block = 0;
+  hd_sweep *sws = make(&s);
+  collected sc;
+  memset(&sc, 0, sizeof sc);
+  assert_int_equal(run_collect(sws, &sc, NULL), HD_OK);
+  hd_sweep_free(sws);
+  double ex = 0.0, ev = 0.0, ec = 0.0;
+  for (long i = 0; i < 37; ++i) {
+    const hd_point_result *a = &ref.r[i], *b = &sc.r[i];
+    assert_int_equal(a->status, HD_OK);
+    assert_int_equal(a->nsec, b->nsec);
+    for (long k = 0; k < a->nsec; ++k) {
+      ex = fmax(ex, fmax(fabs(a->poincare[4 * k] - b->poincare[4 * k]),
+                         fabs(a->poincare[4 * k + 2] - b->poincare[4 * k + 2])));
+      ev = fmax(ev, fmax(fabs(a->poincare[4 * k + 1] - b->poincare[4 * k + 1]),
+                         fabs(a->poincare[4 * k + 3] - b->poincare[4 * k + 3])));
+    }
+    ec = fmax(ec, fabs(a->comfort.a_w - b->comfort.a_w) / b->comfort.a_w);
+    ec = fmax(ec, fabs(a->comfort.a_rms - b->comfort.a_rms) / b->comfort.a_rms);
+  }
+  printf("# batched vs scalar (dop853 1e-10): max |dx| %.3g m, |dv| %.3g m/s, comfort rel %.3g\n",
+         ex, ev, ec);
+  assert_true(ex <= 1e-8);
+  assert_true(ev <= 1e-6);
+  assert_true(ec <= 1e-6);
+  collected_free(&sc);
+  collected_free(&ref);
+
+  /* follow mode: a chain of one-lane runs, against the scalar chain */
+  s.cfg.mode = HD_SWEEP_FOLLOW;
+  s.cfg.direction = HD_DIR_BOTH;
+  s.cfg.points = 7;
+  s.cfg.comfort = 0;
+  collected fb, fs;
+  memset(&fb, 0, sizeof fb);
+  memset(&fs, 0, sizeof fs);
+  s.cfg.engine = HD_SWEEP_ENGINE_BATCH;
+  hd_sweep *swf = make(&s);
+  assert_int_equal(run_collect(swf, &fb, NULL), HD_OK);
+  hd_sweep_free(swf);
+  s.cfg.engine = HD_SWEEP_ENGINE_SCALAR;
+  swf = make(&s);
+  assert_int_equal(run_collect(swf, &fs, NULL), HD_OK);
+  hd_sweep_free(swf);
+  assert_int_equal(fb.n, 14);
+  double ef = 0.0;
+  for (long i = 0; i < 14; ++i) {
+    assert_int_equal(fb.r[i].index, fs.r[i].index);
+    if (i > 0)
+      assert_memory_equal(fb.r[i].x_start, fb.r[i - 1].x_final, sizeof fb.r[i].x_start);
+    for (long k = 0; k < fb.r[i].nsec; ++k)
+      ef = fmax(ef, fabs(fb.r[i].poincare[4 * k] - fs.r[i].poincare[4 * k]));
+  }
+  printf("# follow both, batched vs scalar: max |dx_s| %.3g m\n", ef);
+  assert_true(ef <= 1e-8);
+  collected_free(&fb);
+  collected_free(&fs);
+
+  /* a point that leaves the valid region is a result */
+  setup_default(&s, 100, 10);
+  s.cfg.engine = HD_SWEEP_ENGINE_BATCH;
+  s.cfg.param = HD_PARAM_HEIGHT;
+  s.cfg.unit_div = hd_param_info_get(HD_PARAM_HEIGHT)->user_div;
+  s.cfg.from = 5;
+  s.cfg.to = 12;
+  s.cfg.points = 2;
+  s.rp.speed = 50.6 / 3.6;
+  hd_sweep *swd = make(&s);
+  collected cd;
+  memset(&cd, 0, sizeof cd);
+  assert_int_equal(run_collect(swd, &cd, NULL), HD_OK);
+  assert_int_equal(cd.r[0].status, HD_OK);
+  assert_int_equal(cd.r[1].status, HD_EDIVERGED);
+  assert_string_equal(cd.r[1].summary.motion, "diverged");
+  assert_non_null(cd.r[1].why);
+  collected_free(&cd);
+  hd_sweep_free(swd);
+
+  /* a bad batched configuration is refused at hd_sweep_alloc */
+  setup_default(&s, 10, 10);
+  s.cfg.engine = HD_SWEEP_ENGINE_BATCH;
+  s.cfg.batch.method = HD_BATCH_RK6; /* scalar twin only */
+  char err[256] = "";
+  assert_null(hd_sweep_alloc(&s.cfg, &s.vp, &s.rp, &s.sc, &s.spec, err, sizeof err));
+  assert_non_null(strstr(err, "batched method"));
+  s.cfg.batch.method = HD_BATCH_DP8;
+  s.cfg.batch.block_lanes = 12;
+  assert_null(hd_sweep_alloc(&s.cfg, &s.vp, &s.rp, &s.sc, &s.spec, err, sizeof err));
+  s.cfg.batch.block_lanes = 64;
+  s.cfg.engine = 7;
+  assert_null(hd_sweep_alloc(&s.cfg, &s.vp, &s.rp, &s.sc, &s.spec, err, sizeof err));
+  assert_non_null(strstr(err, "engine"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_values_and_params),
@@ -825,6 +979,7 @@ int main(void) {
       cmocka_unit_test(test_invalid_and_diverged_points),
       cmocka_unit_test(test_summary_hook_and_stops),
       cmocka_unit_test(test_progress_and_errors),
+      cmocka_unit_test(test_batched_engine),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

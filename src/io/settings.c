@@ -75,8 +75,8 @@ static const hd_key keys[] = {
     {"road", "xr_rate", HD_KEY_ENUM, OFF(road.xr_rate), 0, 0, 0, 0, hd_xr_rate_names, "",
      "road-rate treatment at hump edges"},
     {"solver", "engine", HD_KEY_ENUM, OFF(solver.engine), 0, 0, 0, 0, hd_engine_names, "",
-     "sweep engine: auto (batch for bifurcation, regions, map, design unless a method is "
-     "given), batch, scalar"},
+     "engine of the sweeps: batch (SIMD lanes, dp8) or scalar (--method); auto: batch for "
+     "bifurcation, regions, map, design unless a method is given, else scalar"},
     {"solver", "method", HD_KEY_ENUM, OFF(solver.method), 0, 0, 0, 0, hd_method_names, "",
      "integrator"},
     {"solver", "rtol", HD_KEY_DOUBLE, OFF(solver.rtol), 1e-14, 1e-2, 0, 0, NULL, "",
@@ -84,7 +84,7 @@ static const hd_key keys[] = {
     {"solver", "atol", HD_KEY_DOUBLE, OFF(solver.atol), 1e-16, 1, 0, 0, NULL, "",
      "absolute tolerance (adaptive methods)"},
     {"solver", "steps_per_period", HD_KEY_LONG, OFF(solver.steps_per_period), 4, 1e6, 0, 0, NULL,
-     "", "fixed steps per excitation period (rk4)"},
+     "", "fixed steps per excitation period (rk4; the batched engine: dp8's default 8)"},
     {"run", "speed_kmh", HD_KEY_DOUBLE, OFF(run.speed_kmh), 0, 400, 1, 0, NULL, "km/h",
      "vehicle speed"},
     {"run", "transient", HD_KEY_LONG, OFF(run.transient), 0, 1e7, 0, 0, NULL, "periods",

@@ -140,35 +140,38 @@ static int add_batch(json_t *o, const hd_settings *s) {
   return rc;
 }
 
-static int add_solver(json_t *root, const hd_settings *s) {
-  json_t *o = json_object();
+/* The scalar engine's method and its settings. With the batched engine it serves the
+ * comfort replay and the lanes the batched engine hands back (tire lift-off). */
+static int add_scalar(json_t *o, const hd_settings *s, int batch) {
   const hd_step_type *t = hd_step_type_by_name(hd_method_names[s->solver.method]);
   int adaptive = t ? hd_step_type_is_adaptive(t) : s->solver.method != HD_METHOD_RK4;
-  int rc = put(root, "solver", o);
-  if (rc == HD_OK && s->solver.engine == HD_ENGINE_BATCH) {
-    rc = add_batch(o, s);
-    /* the scalar engine serves the comfort replay and the fallback lanes */
-    if (rc == HD_OK && adaptive)
-      rc = put(o, "rtol", jnum(s->solver.rtol));
-    if (rc == HD_OK && adaptive)
-      rc = put(o, "atol", jnum(s->solver.atol));
-    goto run;
-  }
-  if (rc == HD_OK)
+  int rc = HD_OK;
+  if (!batch) {
     rc = put(o, "engine", json_string("scalar"));
-  if (rc == HD_OK)
-    rc = put(o, "method", json_string(hd_method_names[s->solver.method]));
-  if (rc == HD_OK)
-    rc = put(o, "adaptive", json_boolean(adaptive));
-  if (rc == HD_OK && t)
-    rc = put(o, "order", json_integer(hd_step_type_order(t)));
+    if (rc == HD_OK)
+      rc = put(o, "method", json_string(hd_method_names[s->solver.method]));
+    if (rc == HD_OK)
+      rc = put(o, "adaptive", json_boolean(adaptive));
+    if (rc == HD_OK && t)
+      rc = put(o, "order", json_integer(hd_step_type_order(t)));
+  }
   if (rc == HD_OK && adaptive)
     rc = put(o, "rtol", jnum(s->solver.rtol));
   if (rc == HD_OK && adaptive)
     rc = put(o, "atol", jnum(s->solver.atol));
-  if (rc == HD_OK && !adaptive)
+  if (rc == HD_OK && !adaptive && !batch)
     rc = put(o, "steps_per_period", json_integer((json_int_t)s->solver.steps_per_period));
-run:
+  return rc;
+}
+
+static int add_solver(json_t *root, const hd_settings *s) {
+  json_t *o = json_object();
+  const int batch = s->solver.engine == HD_ENGINE_BATCH;
+  int rc = put(root, "solver", o);
+  if (rc == HD_OK && batch)
+    rc = add_batch(o, s);
+  if (rc == HD_OK)
+    rc = add_scalar(o, s, batch);
   if (rc == HD_OK)
     rc = put(o, "transient", json_integer((json_int_t)s->run.transient));
   if (rc == HD_OK)

@@ -49,6 +49,18 @@ echo "# enumerations"
 for m in euler RK4 dop8 ""; do expect_error 2 "--method '$m'" info --method "$m"; done
 expect_error_msg 2 "message of --method" "--method euler: must be one of rk4, dopri5, dop853" \
   info --method euler
+for m in fast BATCH ""; do expect_error 2 "--engine '$m'" bifurcation --engine "$m"; done
+expect_error_msg 2 "message of --engine" "--engine fast: must be one of auto, batch, scalar" \
+  bifurcation --engine fast
+for cmd in bifurcation regions map; do
+  expect_error_msg 2 "$cmd --engine batch --method dop853" \
+    "engine batch runs the fixed-step methods dp8 \\(its default\\) and rk4, not method dop853" \
+    "$cmd" --engine batch --method dop853 --transient 1 --record 20
+done
+rc=0
+"$HUMPDYN" design --engine batch --method dop853 --out "$CASEDIR/d.csv" 2>"$CASEDIR/d.err" || rc=$?
+check "design --engine batch --method dop853: exit 2, one error line, no output" \
+  bash -c "[ $rc -eq 2 ] && [ \$(wc -l <'$CASEDIR/d.err') -eq 1 ] && grep -q 'engine batch runs' '$CASEDIR/d.err' && [ ! -e '$CASEDIR/d.csv' ]"
 for k in both WIDTH ""; do expect_error 2 "--keep '$k'" info --keep "$k"; done
 for x in smooth ""; do expect_error 2 "--xr-rate '$x'" info --xr-rate "$x"; done
 
