@@ -428,10 +428,8 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   return HD_OK;
 }
 
-static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solver *bs,
-                        const hd_solver_config *cfg, const hd_model *m, const double *x0in,
-                        hd_classify_result *res) {
-  const hd_classify_opts *o = &w->o;
+/* A result with nothing computed yet. */
+static void result_clear(hd_classify_result *res, double T) {
   memset(res, 0, sizeof *res);
   res->converged = -1;
   res->ev.lambda1_benettin = NAN;
@@ -439,8 +437,15 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   res->ev.k01 = NAN;
   res->refined_lambda1 = NAN;
   res->refined_motion = HD_MOTION_UNSETTLED;
-  const double T = m->road.period;
   res->T = T;
+}
+
+static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solver *bs,
+                        const hd_solver_config *cfg, const hd_model *m, const double *x0in,
+                        hd_classify_result *res) {
+  const hd_classify_opts *o = &w->o;
+  const double T = m->road.period;
+  result_clear(res, T);
   double x0[4];
   if (x0in)
     memcpy(x0, x0in, sizeof x0);
@@ -502,17 +507,6 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
 }
 
 /* ---- the batched classification ----------------------------------------------------- */
-
-static void result_clear(hd_classify_result *res, double T) {
-  memset(res, 0, sizeof *res);
-  res->converged = -1;
-  res->ev.lambda1_benettin = NAN;
-  res->ev.lambda_agree = -1;
-  res->ev.k01 = NAN;
-  res->refined_lambda1 = NAN;
-  res->refined_motion = HD_MOTION_UNSETTLED;
-  res->T = T;
-}
 
 /* One pass of hd_classify_batch with configuration @p bc into res[0..n-1]. */
 static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size_t n,

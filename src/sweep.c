@@ -470,6 +470,7 @@ static void result_reset(hd_point_result *r, long index, int direction) {
 /* ---- the batched engine ------------------------------------------------------------ */
 
 static int thread_num(void);
+static void keep_first_error(int *dst, int e);
 
 /* Start state of point @p index: @p x0, the sweep's x0, or the model's initial condition. */
 static void start_state(const hd_sweep *sw, const hd_model *m, const double *x0, double xs[4]) {
@@ -620,15 +621,7 @@ static int batch_many(const hd_sweep *sw, hd_batch_workspace *bw, hd_sweep_work 
       int e = sw->cfg.comfort ? batch_comfort(sw, w, &okm[q], r) : HD_OK;
       if (e == HD_OK && sw->hook.summary && strcmp(r->summary.motion, "unknown") == 0)
         e = sw->hook.summary(sw->hook.ctx, w->hook_state, &okm[q], w->solver, &sw->spec, r);
-      if (e != HD_OK) {
-#ifdef _OPENMP
-#pragma omp critical(hd_sweep_batch_err)
-#endif
-        {
-          if (prc == HD_OK)
-            prc = e;
-        }
-      }
+      keep_first_error(&prc, e);
     }
     rc = prc;
   }
@@ -776,35 +769,65 @@ static int thread_num(void) {
 
 /* ---- fresh mode: parallel blocks, ordered emission ---------------------------------- */
 
-/* The batched engine: blocks of 64 x threads points (or cfg.block), each one batch. */
-static int run_fresh_batch(const hd_sweep *sw, long first, long count,
-                           const hd_sweep_sinks *sinks, hd_sweep_stats *st, long *done) {
+/* Keep the first error of a parallel loop in *dst. */
+static void keep_first_error(int *dst, int e) {
+  if (e == HD_OK)
+    return;
+#ifdef _OPENMP
+#pragma omp critical(hd_sweep_err)
+#endif
+  {
+    if (*dst == HD_OK)
+      *dst = e;
+  }
+}
+
+/* Blocks of `block` points (cfg.block; 0: 4 x threads for the scalar engine, 64 x threads
+ * for the batched one, within about 64 MiB of results), computed in parallel into a
+ * bounded buffer and emitted in index order. */
+static int run_fresh(const hd_sweep *sw, long first, long count, const hd_sweep_sinks *sinks,
+                     hd_sweep_stats *st, long *done) {
+  const int batch = sw->cfg.engine == HD_SWEEP_ENGINE_BATCH;
   int nt = nthreads_of(sw);
-  long block = sw->cfg.block > 0 ? sw->cfg.block : 64L * nt;
-  /* bounded memory: the block's results and the engine's arrays within about 64 MiB */
-  long per = 10L * 8 * sw->spec.record + 4096;
-  long cap = (64L << 20) / per;
-  if (sw->cfg.block <= 0 && block > cap)
+  long block = sw->cfg.block > 0 ? sw->cfg.block : (batch ? 64L : 4L) * nt;
+  long per = 10L * 8 * sw->spec.record + 4096, cap = (64L << 20) / per;
+  if (batch && sw->cfg.block <= 0 && block > cap)
     block = cap < 8 ? 8 : cap;
   if (block > count)
     block = count;
+  if (!batch && (long)nt > block)
+    nt = (int)block;
   if (block < 1)
     return HD_OK;
+
   hd_point_result *res = calloc((size_t)block, sizeof *res);
   hd_sweep_work **work = calloc((size_t)nt, sizeof *work);
-  hd_batch_workspace *bw = hd_batch_alloc((size_t)block, sw->spec.record);
-  int rc = res && work && bw ? HD_OK : HD_ENOMEM;
+  hd_batch_workspace *bw = batch ? hd_batch_alloc((size_t)block, sw->spec.record) : NULL;
+  int rc = res && work && (bw || !batch) ? HD_OK : HD_ENOMEM;
   for (long j = 0; rc == HD_OK && j < block; ++j)
     rc = hd_point_result_init(&res[j], sw);
   for (int t = 0; rc == HD_OK && t < nt; ++t)
     if (!(work[t] = hd_sweep_work_alloc(sw, NULL, 0)))
       rc = HD_ENOMEM;
+
   for (long b0 = first; rc == HD_OK && b0 < first + count; b0 += block) {
     long nb = first + count - b0 < block ? first + count - b0 : block;
-    rc = batch_many(sw, bw, work, nt, b0, (size_t)nb, HD_DIR_UP, NULL, res);
+    if (batch) {
+      rc = batch_many(sw, bw, work, nt, b0, (size_t)nb, HD_DIR_UP, NULL, res);
+    } else {
+      int brc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
+#endif
+      for (long j = 0; j < nb; ++j)
+        keep_first_error(&brc, hd_sweep_point_run(sw, work[thread_num()], b0 + j, HD_DIR_UP,
+                                                  NULL, &res[j]));
+      rc = brc;
+    }
     for (long j = 0; rc == HD_OK && j < nb; ++j)
       rc = emit(sw, sinks, &res[j], st, done);
   }
+
   if (work)
     for (int t = 0; t < nt; ++t)
       hd_sweep_work_free(work[t]);
@@ -814,62 +837,6 @@ static int run_fresh_batch(const hd_sweep *sw, long first, long count,
   free(work);
   free(res);
   hd_batch_free(bw);
-  return rc;
-}
-
-static int run_fresh(const hd_sweep *sw, long first, long count, const hd_sweep_sinks *sinks,
-                     hd_sweep_stats *st, long *done) {
-  if (sw->cfg.engine == HD_SWEEP_ENGINE_BATCH)
-    return run_fresh_batch(sw, first, count, sinks, st, done);
-  int nt = nthreads_of(sw);
-  long block = sw->cfg.block > 0 ? sw->cfg.block : 4L * nt;
-  if (block > count)
-    block = count;
-  if ((long)nt > block)
-    nt = (int)block;
-  if (block < 1)
-    return HD_OK;
-
-  hd_point_result *res = calloc((size_t)block, sizeof *res);
-  hd_sweep_work **work = calloc((size_t)nt, sizeof *work);
-  int rc = res && work ? HD_OK : HD_ENOMEM;
-  for (long j = 0; rc == HD_OK && j < block; ++j)
-    rc = hd_point_result_init(&res[j], sw);
-  for (int t = 0; rc == HD_OK && t < nt; ++t)
-    if (!(work[t] = hd_sweep_work_alloc(sw, NULL, 0)))
-      rc = HD_ENOMEM;
-
-  for (long b0 = first; rc == HD_OK && b0 < first + count; b0 += block) {
-    long nb = first + count - b0 < block ? first + count - b0 : block;
-    int brc = HD_OK;
-#ifdef _OPENMP
-#pragma omp parallel for num_threads(nt) schedule(dynamic, 1)
-#endif
-    for (long j = 0; j < nb; ++j) {
-      int prc = hd_sweep_point_run(sw, work[thread_num()], b0 + j, HD_DIR_UP, NULL, &res[j]);
-      if (prc != HD_OK) {
-#ifdef _OPENMP
-#pragma omp critical(hd_sweep_err)
-#endif
-        {
-          if (brc == HD_OK)
-            brc = prc;
-        }
-      }
-    }
-    rc = brc;
-    for (long j = 0; rc == HD_OK && j < nb; ++j)
-      rc = emit(sw, sinks, &res[j], st, done);
-  }
-
-  if (work)
-    for (int t = 0; t < nt; ++t)
-      hd_sweep_work_free(work[t]);
-  if (res)
-    for (long j = 0; j < block; ++j)
-      hd_point_result_free(&res[j]);
-  free(work);
-  free(res);
   return rc;
 }
 
