@@ -71,6 +71,17 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     cli_error("%s", r->err);
     return CLI_EXIT_USAGE;
   }
+  /* an engine asked for on the command line where there is no choice (a config file's key
+   * serves every command and is ignored there) */
+  const hd_key *ek = hd_settings_find_key("solver", "engine");
+  if (r->engine_given == HD_ENGINE_BATCH && !cli_batch_by_default(cmd) &&
+      strcmp(cmd->name, "comfort") != 0 &&
+      r->set.source[hd_settings_key_index(ek)] >= HD_SRC_SET) {
+    cli_error("--engine batch: '%s' runs one point on the scalar solver; the batched engine "
+              "serves bifurcation, regions, map, design and comfort sweeps",
+              cmd->name);
+    return CLI_EXIT_USAGE;
+  }
   hd_settings_to_params(&r->set, &vp, &rp, NULL, &r->spec);
   r->err[0] = '\0';
   rc = hd_model_init(&r->model, &vp, &rp, r->err, sizeof r->err);

@@ -57,6 +57,10 @@ for cmd in bifurcation regions map; do
     "engine batch runs the fixed-step methods dp8 \\(its default\\) and rk4, not method dop853" \
     "$cmd" --engine batch --method dop853 --transient 1 --record 20
 done
+for cmd in simulate poincare classify lyapunov; do
+  expect_error_msg 2 "$cmd --engine batch" "--engine batch: '$cmd' runs one point on the scalar solver" \
+    "$cmd" --engine batch --transient 1 --record 20
+done
 rc=0
 "$HUMPDYN" design --engine batch --method dop853 --out "$CASEDIR/d.csv" 2>"$CASEDIR/d.err" || rc=$?
 check "design --engine batch --method dop853: exit 2, one error line, no output" \
