@@ -216,7 +216,9 @@ int main(int argc, char **argv) {
     return CLI_EXIT_USAGE;
   }
   /* under mpirun: the sweep commands share their points out (mpi_run.h) */
-  cli_mpi_init(&argc, &argv, cmd->name);
+  int rc = cli_mpi_init(&argc, &argv, cmd->name);
+  if (rc != CLI_CONTINUE)
+    return cli_mpi_finish(rc);
   if (cli_mpi_worker() && !cli_mpi_distributed(cmd->name))
     return cli_mpi_finish(CLI_EXIT_OK);
   return cli_mpi_finish(cmd->main(cmd, argc - 1, argv + 1));

@@ -2,11 +2,40 @@
  * mpi_run.c - fresh-mode sweeps over MPI ranks (see mpi_run.h). Without HD_HAVE_MPI every
  * function is a stub of a single-process run.
  *
- * Protocol (tags): worker -> master TAG_REQ (nothing: "give me work") or TAG_RES (the
- * results of its last chunk: i64 status, i64 first, i64 count, then per result u32 length
- * and hd_result_encode's bytes; it asks for more at the same time); master -> worker, one
- * reply per message: TAG_UNIT (i64 first, i64 count), TAG_ENDCALL (this sweep is done) or
- * TAG_QUIT (the run is over: finalize and leave).
+ * Protocol (tags): worker -> master TAG_REQ (i64 call: "give me work") or TAG_RES (the
+ * results of its last chunk: i64 status, i64 first, i64 count, i64 compute time in ns, i64
+ * call, then per result u32 length and hd_result_encode's bytes; it asks for more at the
+ * same time); master -> worker, one reply per message: TAG_UNIT (i64 first, i64 count),
+ * TAG_ENDCALL (this sweep is done) or TAG_QUIT (the run is over: finalize and leave).
+ * `call` numbers the cli_sweep_execute calls (1, 2, ...; every rank makes the same calls
+ * in the same order). A worker that got TAG_ENDCALL goes on to the next call and asks
+ * again while the master may still wait for the others: the master keeps that request
+ * (g_early) and answers it in the next call, and takes a message of any other call as a
+ * rank out of step (a failure, never results of another sweep).
+ *
+ * Chunk size, chosen by the master at each hand-out (the outputs are the same bytes for
+ * any chunking: fresh-mode points are independent). With W workers of T threads, P
+ * positions in the call and `left` of them not handed out yet:
+ *   lo     = CLI_MPI_UNIT x T: one work unit of the batched engine (batch.h, block_lanes)
+ *            per worker thread; (P / 4W, at least 1) when the call has fewer than 4 such
+ *            chunks per worker, so that small sweeps still balance;
+ *   timed  = CLI_MPI_TARGET_S / the mean compute time per point of the chunks back so far
+ *            (measured by the workers): each message carries about that much work, so rank
+ *            0 handles about W / CLI_MPI_TARGET_S messages per second whatever a point
+ *            costs (0.5 ms batched or 20 ms scalar);
+ *   guided = ceil(left / 2W): near the end the chunks shrink (guided self-scheduling), so
+ *            the workers finish together;
+ *   bytes  = CLI_MPI_CHUNK_BYTES / the mean result bytes per point so far;
+ *   chunk  = min(max(lo, min(timed, guided)), bytes), rounded down to a multiple of lo.
+ * Before the first result comes back a chunk is lo points. The reorder window holds at
+ * most 2W chunks and CLI_MPI_BUFFER_BYTES of results not yet emitted; beyond that, idle
+ * workers wait for the slow chunk that holds up the emission.
+ *
+ * Failure detection (rank 0): every MPI call returns its error (MPI_ERRORS_RETURN); a
+ * worker that holds its chunk longer than the limit (HUMPDYN_MPI_TIMEOUT, or by default
+ * CLI_MPI_TIMEOUT_FACTOR x the slowest round trip so far and at least
+ * CLI_MPI_TIMEOUT_MIN_S, none before a first chunk came back) is taken as stopped. A
+ * failure or an interrupt leaves the protocol where it is: cli_mpi_finish aborts the job.
  */
 #ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 200809L
@@ -14,16 +43,46 @@
 
 #include "mpi_run.h"
 
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "humpdyn/status.h"
+#include "run.h"
 
 #ifdef HD_HAVE_MPI
 #include <mpi.h>
+
+/* Points per work unit of the batched engine (batch.h: block_lanes, 64 by default, 8 SIMD
+ * vectors of 8 lanes): a chunk gives each worker thread at least one full unit. */
+#define CLI_MPI_UNIT 64
+/* Target compute time of one chunk on its worker, s: long enough that rank 0's cost per
+ * message is negligible against the results it carries, short enough that the last
+ * chunks do not leave workers idle for long. */
+#define CLI_MPI_TARGET_S 1.0
+/* Results per chunk message at most, bytes (a chunk's points are held twice on a worker
+ * and once on rank 0 until emitted); also keeps the MPI count far below INT_MAX. */
+#define CLI_MPI_CHUNK_BYTES (8.0 * 1024 * 1024)
+/* Results received and not yet emitted, at most, bytes (rank 0's reorder buffer). */
+#define CLI_MPI_BUFFER_BYTES ((size_t)512 * 1024 * 1024)
+/* Default failure detection: a worker is taken as stopped when its chunk is out for
+ * CLI_MPI_TIMEOUT_FACTOR times the slowest round trip so far, and at least this long. */
+#define CLI_MPI_TIMEOUT_MIN_S 600.0
+#define CLI_MPI_TIMEOUT_FACTOR 20.0
+/* Sleep between polls, s (Open MPI's blocking receive spins at 100 % of a core, which the
+ * workers on the same node need), and between the master's timeout scans. */
+#define CLI_MPI_POLL_S 2e-4
+#define CLI_MPI_SCAN_S 0.1
+/* A worker's grace after SIGINT/SIGTERM before it leaves, s (worker_check). */
+#define CLI_MPI_TERM_GRACE_S 2.0
+/* Bytes of a TAG_RES header: status, first, count, compute ns, call. */
+#define RES_HEADER 40
 
 enum {
   TAG_REQ = 1,
@@ -33,16 +92,44 @@ enum {
   TAG_QUIT
 };
 
-static int g_rank, g_size = 1, g_on, g_dist;
+static int g_rank, g_size = 1, g_on, g_dist, g_failed, g_stats;
+static double g_timeout = -1;  /* HUMPDYN_MPI_TIMEOUT: < 0 default, 0 never, > 0 seconds */
+static long g_call;            /* cli_sweep_execute calls so far (this one, while in it) */
+static unsigned char *g_early; /* master, by rank: a request for the next call is kept */
 
-void cli_mpi_init(int *argc, char ***argv, const char *command) {
+/* What rank 0 saw, over all calls (HUMPDYN_MPI_STATS=1). */
+static struct {
+  long calls, chunks, points, chunk_min, chunk_max;
+  double bytes, compute_s, emit_s, wall_s, idle_s;
+} g_st;
+
+static double now_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void mpi_errtext(int code, const char *call, char *err, size_t errlen, int rank) {
+  char s[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  if (MPI_Error_string(code, s, &len) != MPI_SUCCESS)
+    snprintf(s, sizeof s, "error %d", code);
+  if (rank > 0)
+    snprintf(err, errlen, "MPI rank %d stopped (%s: %.160s)", rank, call, s);
+  else
+    snprintf(err, errlen, "an MPI rank stopped (%s: %.160s)", call, s);
+}
+
+int cli_mpi_init(int *argc, char ***argv, const char *command) {
   const char *n = getenv("OMPI_COMM_WORLD_SIZE");
   if (!n)
     n = getenv("PMI_SIZE");
   if (!n || atoi(n) < 2)
-    return;
+    return CLI_CONTINUE;
   if (MPI_Init(argc, argv) != MPI_SUCCESS)
-    return;
+    return CLI_CONTINUE;
+  /* errors come back as codes (failure detection), instead of aborting the job */
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &g_size);
   g_on = g_size > 1;
@@ -50,8 +137,30 @@ void cli_mpi_init(int *argc, char ***argv, const char *command) {
   if (g_on && g_rank > 0) {
     /* workers are silent: rank 0 reports */
     if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
-      return;
+      return CLI_CONTINUE;
+    return CLI_CONTINUE;
   }
+  if (!g_on)
+    return CLI_CONTINUE;
+  g_early = calloc((size_t)g_size, 1);
+  if (!g_early) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  const char *st = getenv("HUMPDYN_MPI_STATS");
+  g_stats = st && strcmp(st, "1") == 0;
+  const char *t = getenv("HUMPDYN_MPI_TIMEOUT");
+  if (t && *t) {
+    char *end;
+    errno = 0;
+    double v = strtod(t, &end);
+    if (errno || end == t || *end || !isfinite(v) || v < 0) {
+      cli_error("HUMPDYN_MPI_TIMEOUT=%s: not a number of seconds >= 0 (0: never time out)", t);
+      return CLI_EXIT_USAGE;
+    }
+    g_timeout = v;
+  }
+  return CLI_CONTINUE;
 }
 
 int cli_mpi_worker(void) { return g_on && g_rank > 0; }
@@ -86,52 +195,229 @@ static uint64_t get64(const unsigned char *p) {
   return v;
 }
 
-/* Receive any message into a malloc'd buffer. */
-static unsigned char *recv_any(int src, MPI_Status *st, int *n) {
-  /* wait without spinning (Open MPI's blocking probe polls at 100 % of a core, which the
-   * workers need): test, then sleep 0.2 ms */
+/* A check run between polls: 0 to go on waiting, else the wait's return. */
+typedef int (*wait_check)(void *ctx, char *err, size_t errlen);
+
+/*
+ * Wait for a message from @p src (MPI_ANY_SOURCE: any) without spinning: test, then sleep
+ * CLI_MPI_POLL_S. @p check (may be NULL) runs between polls. On HD_OK, *m is a malloc'd
+ * copy of the message (at least 1 byte) and *n its length. @return HD_OK; check's return;
+ * HD_ENOMEM; HD_EIO on an MPI error (message in @p err).
+ */
+static int wait_msg(int src, MPI_Status *st, unsigned char **m, int *n, wait_check check,
+                    void *cctx, char *err, size_t errlen) {
+  double t0 = now_s();
+  int mrc;
   for (int flag = 0;;) {
-    MPI_Iprobe(src, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, st);
+    mrc = MPI_Iprobe(src, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, st);
+    if (mrc != MPI_SUCCESS) {
+      mpi_errtext(mrc, "MPI_Iprobe", err, errlen, src == MPI_ANY_SOURCE ? -1 : src);
+      return HD_EIO;
+    }
     if (flag)
       break;
-    struct timespec ts = {0, 200000};
+    if (check) {
+      int crc = check(cctx, err, errlen);
+      if (crc)
+        return crc;
+    }
+    struct timespec ts = {0, (long)(CLI_MPI_POLL_S * 1e9)};
     nanosleep(&ts, NULL);
   }
+  if (g_rank == 0)
+    g_st.idle_s += now_s() - t0;
   MPI_Get_count(st, MPI_BYTE, n);
-  unsigned char *b = malloc(*n ? (size_t)*n : 1);
-  MPI_Recv(b, *n, MPI_BYTE, st->MPI_SOURCE, st->MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return b;
+  *m = malloc(*n > 0 ? (size_t)*n : 1);
+  if (!*m)
+    return HD_ENOMEM;
+  mrc = MPI_Recv(*m, *n, MPI_BYTE, st->MPI_SOURCE, st->MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (mrc != MPI_SUCCESS) {
+    free(*m);
+    *m = NULL;
+    mpi_errtext(mrc, "MPI_Recv", err, errlen, st->MPI_SOURCE);
+    return HD_EIO;
+  }
+  return HD_OK;
 }
 
-static void send_tag(int dst, int tag, const void *p, int n) {
-  MPI_Send((void *)p, n, MPI_BYTE, dst, tag, MPI_COMM_WORLD);
+static int send_tag(int dst, int tag, const void *p, int n, char *err, size_t errlen) {
+  int mrc = MPI_Send((void *)p, n, MPI_BYTE, dst, tag, MPI_COMM_WORLD);
+  if (mrc == MPI_SUCCESS)
+    return HD_OK;
+  mpi_errtext(mrc, "MPI_Send", err, errlen, dst);
+  return HD_EIO;
+}
+
+/* ---- worker interrupts ------------------------------------------------------------ */
+
+/*
+ * A worker's answer to SIGINT/SIGTERM (the flag of cli_install_signals): go on for
+ * CLI_MPI_TERM_GRACE_S, then leave (exit 128 + the signal). Rank 0, which holds the
+ * outputs and the journal, must clean up first: mpirun signals every rank (SIGCONT, 1 s,
+ * SIGTERM) and sends SIGKILL as soon as any of them exits, so a worker that died at once
+ * would take rank 0's time away.
+ */
+static int worker_check(void *ctx, char *err, size_t errlen) {
+  static double since = -1;
+  (void)ctx;
+  (void)err;
+  (void)errlen;
+  if (!cli_interrupted())
+    return 0;
+  double t = now_s();
+  if (since < 0)
+    since = t;
+  else if (t - since > CLI_MPI_TERM_GRACE_S)
+    _exit(cli_interrupt_exit());
+  return 0;
+}
+
+/* ---- the master waiting for one message from each worker (end of a call / the run) - */
+
+typedef struct roll_call {
+  double t0, limit;
+  const char *what;
+  unsigned char *answered; /* per rank */
+} roll_call;
+
+static int roll_check(void *v, char *err, size_t errlen) {
+  roll_call *rc = v;
+  if (cli_interrupted())
+    return HD_STOPPED;
+  double waited = now_s() - rc->t0;
+  if (!(waited > rc->limit))
+    return 0;
+  int w = 1;
+  while (w < g_size - 1 && rc->answered[w])
+    w++;
+  snprintf(err, errlen,
+           "MPI rank %d stopped answering: no request %s after %.0f s (limit %.0f s, "
+           "HUMPDYN_MPI_TIMEOUT)",
+           w, rc->what, waited, rc->limit);
+  return HD_EIO;
+}
+
+/* How long the master waits for a worker's request, s: HUMPDYN_MPI_TIMEOUT, or
+ * CLI_MPI_TIMEOUT_MIN_S (a request follows a reply at once, whatever the points cost). */
+static double fixed_limit(void) {
+  if (g_timeout < 0)
+    return CLI_MPI_TIMEOUT_MIN_S;
+  return g_timeout > 0 ? g_timeout : INFINITY;
+}
+
+/* The call number of a worker's message (-1: malformed). */
+static long msg_call(int tag, const unsigned char *m, int n) {
+  if (tag == TAG_REQ && n == 8)
+    return (long)get64(m);
+  if (tag == TAG_RES && n >= RES_HEADER)
+    return (long)get64(m + 32);
+  return -1;
+}
+
+static int out_of_step(int w, long got, long want, char *err, size_t errlen) {
+  snprintf(err, errlen,
+           "MPI rank %d stopped (out of step: it sent a message of sweep %ld "
+           "while rank 0 runs sweep %ld)",
+           w, got, want);
+  return HD_EIO;
+}
+
+/* Receive one request from every worker (of call g_call; @p any: of any call) and answer
+ * each with @p tag. */
+static int roll(int tag, int any, const char *what, char *err, size_t errlen) {
+  roll_call rc = {now_s(), fixed_limit(), what, calloc((size_t)g_size, 1)};
+  int st_rc = rc.answered ? HD_OK : HD_ENOMEM, k = 1;
+  for (int w = 1; st_rc == HD_OK && w < g_size; w++) {
+    if (!g_early[w])
+      continue;
+    g_early[w] = 0;
+    rc.answered[w] = 1;
+    k++;
+    st_rc = send_tag(w, tag, NULL, 0, err, errlen);
+  }
+  while (st_rc == HD_OK && k < g_size) {
+    MPI_Status st;
+    unsigned char *m;
+    int n;
+    st_rc = wait_msg(MPI_ANY_SOURCE, &st, &m, &n, roll_check, &rc, err, errlen);
+    if (st_rc != HD_OK)
+      break;
+    int w = st.MPI_SOURCE;
+    long call = msg_call(st.MPI_TAG, m, n);
+    free(m);
+    if (rc.answered[w] && st.MPI_TAG == TAG_REQ && call == g_call + 1) {
+      g_early[w] = 1; /* it went on to the next call already */
+      continue;
+    }
+    if (rc.answered[w] || st.MPI_TAG != TAG_REQ || (!any && call != g_call)) {
+      st_rc = out_of_step(w, call, g_call, err, errlen);
+      break;
+    }
+    rc.answered[w] = 1;
+    k++;
+    st_rc = send_tag(w, tag, NULL, 0, err, errlen);
+  }
+  free(rc.answered);
+  if (st_rc != HD_OK)
+    g_failed = 1;
+  if (st_rc == HD_ENOMEM)
+    snprintf(err, errlen, "out of memory");
+  return st_rc;
 }
 
 int cli_mpi_finish(int rc) {
   if (!g_on)
     return rc;
   if (g_rank == 0) {
-    for (int w = 1; w < g_size; w++) {
-      MPI_Status st;
-      int n;
-      free(recv_any(MPI_ANY_SOURCE, &st, &n));
-      send_tag(st.MPI_SOURCE, TAG_QUIT, NULL, 0);
+    char err[512];
+    if (g_stats)
+      fprintf(stderr,
+              "humpdyn: mpi stats: ranks=%d calls=%ld chunks=%ld points=%ld chunk_min=%ld "
+              "chunk_max=%ld bytes=%.0f bytes_per_point=%.1f worker_compute_s=%.3f "
+              "compute_ms_per_point=%.4f master_emit_s=%.3f emit_us_per_point=%.2f "
+              "master_busy_s=%.3f master_wall_s=%.3f\n",
+              g_size, g_st.calls, g_st.chunks, g_st.points, g_st.chunk_min, g_st.chunk_max,
+              g_st.bytes, g_st.points ? g_st.bytes / (double)g_st.points : 0.0, g_st.compute_s,
+              g_st.points ? 1e3 * g_st.compute_s / (double)g_st.points : 0.0, g_st.emit_s,
+              g_st.points ? 1e6 * g_st.emit_s / (double)g_st.points : 0.0,
+              g_st.wall_s - g_st.idle_s, g_st.wall_s);
+    if (!g_failed && !cli_interrupted() &&
+        roll(TAG_QUIT, 1, "at the end of the run", err, sizeof err) != HD_OK && !cli_interrupted())
+      cli_error("%s", err);
+    if (g_failed || cli_interrupted()) {
+      /* do not wait for anyone: interrupted, the launcher is ending the job (a plain exit
+       * without MPI_Finalize; mpirun also ends the job on it); after a rank failure the
+       * others may run on (or hang): MPI_Abort ends them */
+      fflush(stdout);
+      fflush(stderr);
+      if (!cli_interrupted())
+        MPI_Abort(MPI_COMM_WORLD, rc ? rc : CLI_EXIT_FAIL);
+      _exit(rc ? rc : CLI_EXIT_FAIL);
     }
+    free(g_early);
+    g_early = NULL;
     MPI_Finalize();
     return rc;
   }
   MPI_Status st;
+  unsigned char *m;
   int n;
-  send_tag(0, TAG_REQ, NULL, 0);
-  free(recv_any(0, &st, &n));
+  char err[256];
+  unsigned char req[8];
+  put64(req, (uint64_t)(g_call + 1));
+  if (send_tag(0, TAG_REQ, req, 8, err, sizeof err) != HD_OK ||
+      wait_msg(0, &st, &m, &n, worker_check, NULL, err, sizeof err) != HD_OK)
+    _exit(CLI_EXIT_FAIL); /* rank 0 is gone: the launcher ends the job */
+  free(m);
   MPI_Finalize();
   return 0;
 }
 
+/* ---- worker ------------------------------------------------------------------------- */
+
 typedef struct wctx {
   hd_bytes *b;
   int (*encode)(hd_bytes *b, const hd_point_result *r);
-  int bad;
 } wctx;
 
 static int w_point(void *v, const hd_point_result *r) {
@@ -154,17 +440,27 @@ static int w_point(void *v, const hd_point_result *r) {
   return 0;
 }
 
+static int w_progress(void *v, long done, long total) {
+  (void)v;
+  (void)done;
+  (void)total;
+  return worker_check(NULL, NULL, 0);
+}
+
 int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_result *r)) {
   hd_bytes b = {0};
   int tag = TAG_REQ;
+  char err[256];
+  unsigned char req[8];
+  put64(req, (uint64_t)++g_call);
   for (;;) {
     MPI_Status st;
+    unsigned char *m;
     int n;
-    if (tag == TAG_REQ)
-      send_tag(0, TAG_REQ, NULL, 0);
-    else
-      send_tag(0, TAG_RES, b.data, (int)b.len);
-    unsigned char *m = recv_any(0, &st, &n);
+    if (send_tag(0, tag, tag == TAG_REQ ? req : b.data, tag == TAG_REQ ? 8 : (int)b.len, err,
+                 sizeof err) != HD_OK ||
+        wait_msg(0, &st, &m, &n, worker_check, NULL, err, sizeof err) != HD_OK)
+      _exit(CLI_EXIT_FAIL); /* rank 0 is gone: the launcher ends the job */
     if (st.MPI_TAG == TAG_QUIT) {
       free(m);
       free(b.data);
@@ -177,123 +473,291 @@ int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_
     }
     long first = (long)get64(m), count = (long)get64(m + 8);
     free(m);
-    b.len = 0;
-    if (b.cap < 24) {
+    if (b.cap < RES_HEADER) {
       b.data = realloc(b.data, 65536);
       b.cap = b.data ? 65536 : 0;
     }
     if (!b.data)
-      return HD_ENOMEM;
-    b.len = 24;
-    wctx w = {&b, encode, 0};
-    hd_sweep_sinks sinks = {&w, w_point, NULL};
+      _exit(CLI_EXIT_FAIL);
+    b.len = RES_HEADER;
+    wctx w = {&b, encode};
+    hd_sweep_sinks sinks = {&w, w_point, w_progress};
+    double t0 = now_s();
     int rc = hd_sweep_run_range(sw, HD_DIR_UP, first, count, NULL, &sinks, NULL);
+    double dt = now_s() - t0;
+    if (rc == HD_OK && b.len > (size_t)INT_MAX)
+      rc = HD_ENOMEM; /* cannot be one message (the master's chunk bytes limit prevents it) */
+    if (rc != HD_OK)
+      b.len = RES_HEADER;
     put64(b.data, (uint64_t)(int64_t)rc);
     put64(b.data + 8, (uint64_t)first);
     put64(b.data + 16, (uint64_t)count);
+    put64(b.data + 24, (uint64_t)(dt * 1e9));
+    put64(b.data + 32, (uint64_t)g_call);
     tag = TAG_RES;
   }
   free(b.data);
   return HD_OK;
 }
 
-void cli_mpi_end_call(void) {
+/* ---- master --------------------------------------------------------------------------- */
+
+int cli_mpi_end_call(char *err, size_t errlen) {
   if (!cli_mpi_master())
-    return;
-  for (int w = 1; w < g_size; w++) {
-    MPI_Status st;
-    int n;
-    free(recv_any(MPI_ANY_SOURCE, &st, &n));
-    send_tag(st.MPI_SOURCE, TAG_ENDCALL, NULL, 0);
-  }
+    return HD_OK;
+  g_call++;
+  return roll(TAG_ENDCALL, 0, "for the next sweep", err, errlen);
 }
 
-int cli_mpi_run(const hd_sweep *sw, int threads,
-                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx) {
-  long P = hd_sweep_get_config(sw)->points;
-  int W = g_size - 1;
-  long chunk = 4L * (threads < 1 ? 1 : threads);
-  if (chunk * 4 * W > P)
-    chunk = P / (4L * W) > 0 ? P / (4L * W) : 1;
-  long nchunks = (P + chunk - 1) / chunk, next = 0, emitted = 0, window = 2L * W;
-  unsigned char **slot = calloc((size_t)nchunks, sizeof *slot);
-  int *idle = calloc((size_t)W, sizeof *idle), nidle = 0, ended = 0, rc = HD_OK;
-  if (!slot || !idle) {
-    free(slot);
-    free(idle);
-    cli_mpi_end_call();
-    return HD_ENOMEM;
+typedef struct mchunk {
+  long first, count;
+  unsigned char *res; /* the worker's TAG_RES message, NULL until it came */
+  size_t n;
+} mchunk;
+
+typedef struct mworker {
+  long seq;     /* sequence number of the chunk it computes, -1: none */
+  double since; /* when that chunk was handed out, s (monotonic) */
+} mworker;
+
+typedef struct mrun {
+  int W;
+  mworker *wk;   /* by rank (0 unused) */
+  mchunk *ring;  /* chunks by sequence number modulo cap */
+  long cap;      /* 2W */
+  long done_pts; /* points of the chunks back so far */
+  double compute_s, bytes, slowest_s, last_scan;
+} mrun;
+
+/* Between polls: an interrupt, or a worker that holds its chunk too long. */
+static int master_check(void *v, char *err, size_t errlen) {
+  mrun *R = v;
+  if (cli_interrupted())
+    return HD_STOPPED;
+  double t = now_s();
+  if (t - R->last_scan < CLI_MPI_SCAN_S)
+    return 0;
+  R->last_scan = t;
+  double limit = g_timeout > 0 ? g_timeout : INFINITY;
+  if (g_timeout < 0 && R->slowest_s > 0)
+    limit = fmax(CLI_MPI_TIMEOUT_MIN_S, CLI_MPI_TIMEOUT_FACTOR * R->slowest_s);
+  for (int w = 1; w <= R->W; w++) {
+    const mworker *k = &R->wk[w];
+    if (k->seq < 0 || !(t - k->since > limit))
+      continue;
+    const mchunk *c = &R->ring[k->seq % R->cap];
+    snprintf(err, errlen,
+             "MPI rank %d stopped answering: no result for its chunk of %ld points (from "
+             "position %ld) after %.0f s (limit %.0f s: HUMPDYN_MPI_TIMEOUT)",
+             w, c->count, c->first, t - k->since, limit);
+    return HD_EIO;
   }
-  while (ended < W) {
-    MPI_Status st;
-    int n;
-    unsigned char *m = recv_any(MPI_ANY_SOURCE, &st, &n);
-    if (st.MPI_TAG == TAG_RES) {
-      long first = n >= 24 ? (long)get64(m + 8) : -1;
-      int wrc = n >= 24 ? (int)(int64_t)get64(m) : HD_EINVAL;
-      if (wrc != HD_OK || first < 0 || first % chunk || first / chunk >= nchunks) {
-        if (rc == HD_OK)
-          rc = wrc != HD_OK ? wrc : HD_EINVAL;
-        free(m);
-      } else {
-        slot[first / chunk] = m;
-      }
-    } else {
-      free(m);
+  return 0;
+}
+
+/* The size of the next chunk (mpi_run.c's opening). */
+static long chunk_size(const mrun *R, long lo, long left) {
+  long c = lo, w2 = 2L * R->W;
+  if (R->done_pts > 0 && R->compute_s > 0) {
+    double timed = CLI_MPI_TARGET_S * (double)R->done_pts / R->compute_s;
+    if (timed > (double)c)
+      c = timed < (double)left ? (long)timed : left;
+  }
+  long guided = (left + w2 - 1) / w2;
+  if (c > guided)
+    c = guided > lo ? guided : lo;
+  if (R->done_pts > 0 && R->bytes > 0) {
+    double most = CLI_MPI_CHUNK_BYTES * (double)R->done_pts / R->bytes;
+    if ((double)c > most)
+      c = most >= 1 ? (long)most : 1;
+  }
+  if (c > lo)
+    c -= c % lo;
+  if (c > left)
+    c = left;
+  return c < 1 ? 1 : c;
+}
+
+/* Emit the records of a complete chunk message. @return HD_OK, HD_STOPPED / HD_ESINK
+ * (emit's return), HD_EINVAL (malformed). */
+static int emit_chunk(const mchunk *c, int (*emit)(void *ctx, const unsigned char *p, size_t n),
+                      void *ctx) {
+  const unsigned char *p = c->res + RES_HEADER, *end = c->res + c->n;
+  for (long k = 0; k < c->count; k++) {
+    if (end - p < 4)
+      return HD_EINVAL;
+    uint32_t len =
+        (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+    if ((size_t)(end - p - 4) < len)
+      return HD_EINVAL;
+    int er = emit(ctx, p + 4, len);
+    if (er)
+      return er > 0 ? HD_STOPPED : HD_ESINK;
+    p += 4 + len;
+  }
+  return p == end ? HD_OK : HD_EINVAL;
+}
+
+int cli_mpi_run(const hd_sweep *sw, int threads, long from,
+                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
+                size_t errlen) {
+  long P = hd_sweep_get_config(sw)->points;
+  double t_start = now_s();
+  mrun R;
+  memset(&R, 0, sizeof R);
+  R.W = g_size - 1;
+  R.cap = 2L * R.W;
+  R.wk = calloc((size_t)g_size, sizeof *R.wk);
+  R.ring = calloc((size_t)R.cap, sizeof *R.ring);
+  int *idle = calloc((size_t)R.W, sizeof *idle);
+  unsigned char *ended_w = calloc((size_t)g_size, 1);
+  int nidle = 0, ended = 0, rc = HD_OK, fatal = HD_OK;
+  long lo = CLI_MPI_UNIT * (long)(threads < 1 ? 1 : threads);
+  long next = from, sn = 0, se = 0; /* next position; next and first unemitted sequence */
+  size_t buffered = 0;
+  if (!R.wk || !R.ring || !idle || !ended_w) {
+    free(R.wk);
+    free(R.ring);
+    free(idle);
+    free(ended_w);
+    int erc = cli_mpi_end_call(err, errlen);
+    return erc != HD_OK ? erc : HD_ENOMEM;
+  }
+  g_call++;
+  g_st.calls++;
+  if (from < 0 || from > P)
+    rc = HD_EINVAL;
+  if (lo * 4 * R.W > P - from)
+    lo = (P - from) / (4L * R.W) > 0 ? (P - from) / (4L * R.W) : 1;
+  for (int w = 0; w < g_size; w++) {
+    R.wk[w].seq = -1;
+    if (w > 0 && g_early[w]) { /* asked for this call while the last one was ending */
+      g_early[w] = 0;
+      idle[nidle++] = w;
     }
-    idle[nidle++] = st.MPI_SOURCE;
-    /* emit what is complete, in order */
-    while (rc == HD_OK && emitted < nchunks && slot[emitted]) {
-      const unsigned char *p = slot[emitted] + 24;
-      long cnt = (long)get64(slot[emitted] + 16);
-      /* the records one after the other, each with its length */
-      for (long k = 0; k < cnt && rc == HD_OK; k++) {
-        uint32_t len =
-            (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
-        int er = emit(ctx, p + 4, len);
-        if (er)
-          rc = er > 0 ? HD_STOPPED : HD_ESINK;
-        p += 4 + len;
-      }
-      free(slot[emitted]);
-      slot[emitted] = NULL;
-      emitted++;
-    }
+  }
+  for (;;) {
     /* hand out work to idle workers, within the window; end them when all is handed out
-     * (or after a failure) */
-    while (nidle) {
-      int w = idle[nidle - 1];
-      if (rc == HD_OK && next < nchunks) {
-        if (next - emitted >= window)
+     * and emitted (or after a failure) */
+    while (nidle && fatal == HD_OK) {
+      int iw = idle[nidle - 1];
+      if (rc == HD_OK && next < P) {
+        if (sn - se >= R.cap || buffered >= CLI_MPI_BUFFER_BYTES)
           break;
         unsigned char u[16];
-        long first = next * chunk, cnt = first + chunk > P ? P - first : chunk;
-        put64(u, (uint64_t)first);
+        long cnt = chunk_size(&R, lo, P - next);
+        put64(u, (uint64_t)next);
         put64(u + 8, (uint64_t)cnt);
-        send_tag(w, TAG_UNIT, u, 16);
-        next++;
-      } else if (rc != HD_OK || emitted == nchunks) {
-        send_tag(w, TAG_ENDCALL, NULL, 0);
+        fatal = send_tag(iw, TAG_UNIT, u, 16, err, errlen);
+        mchunk *c = &R.ring[sn % R.cap];
+        c->first = next;
+        c->count = cnt;
+        c->res = NULL;
+        R.wk[iw].seq = sn++;
+        R.wk[iw].since = now_s();
+        next += cnt;
+      } else if (rc != HD_OK || se == sn) {
+        fatal = send_tag(iw, TAG_ENDCALL, NULL, 0, err, errlen);
+        ended_w[iw] = 1;
         ended++;
       } else {
         break; /* all handed out, results pending: the idle ones wait */
       }
       nidle--;
     }
+    if (fatal != HD_OK || ended == R.W)
+      break;
+    MPI_Status st;
+    unsigned char *m;
+    int n;
+    fatal = wait_msg(MPI_ANY_SOURCE, &st, &m, &n, master_check, &R, err, errlen);
+    if (fatal != HD_OK)
+      break;
+    int w = st.MPI_SOURCE;
+    long call = msg_call(st.MPI_TAG, m, n);
+    mworker *k = &R.wk[w];
+    if (ended_w[w] && st.MPI_TAG == TAG_REQ && call == g_call + 1) {
+      g_early[w] = 1; /* it went on to the next call: answered there */
+      free(m);
+      continue;
+    }
+    if (ended_w[w] || call != g_call || (st.MPI_TAG == TAG_RES) != (k->seq >= 0)) {
+      free(m);
+      fatal = out_of_step(w, call, g_call, err, errlen);
+      break;
+    }
+    if (st.MPI_TAG == TAG_RES) {
+      mchunk *c = &R.ring[k->seq % R.cap];
+      int wrc = (int)(int64_t)get64(m);
+      if (wrc == HD_OK && ((long)get64(m + 8) != c->first || (long)get64(m + 16) != c->count))
+        wrc = HD_EINVAL;
+      if (wrc != HD_OK) {
+        if (rc == HD_OK)
+          rc = wrc;
+        free(m);
+      } else {
+        double rt = now_s() - k->since, cs = 1e-9 * (double)get64(m + 24);
+        c->res = m;
+        c->n = (size_t)n;
+        buffered += c->n;
+        R.done_pts += c->count;
+        R.compute_s += cs;
+        R.bytes += (double)(n - RES_HEADER);
+        if (rt > R.slowest_s)
+          R.slowest_s = rt;
+        g_st.chunks++;
+        g_st.points += c->count;
+        g_st.bytes += (double)(n - RES_HEADER);
+        g_st.compute_s += cs;
+        if (g_st.chunk_min == 0 || c->count < g_st.chunk_min)
+          g_st.chunk_min = c->count;
+        if (c->count > g_st.chunk_max)
+          g_st.chunk_max = c->count;
+      }
+      k->seq = -1;
+    } else {
+      free(m);
+    }
+    idle[nidle++] = w;
+    /* emit what is complete, in order */
+    double te = now_s();
+    while (rc == HD_OK && se < sn && R.ring[se % R.cap].res) {
+      mchunk *c = &R.ring[se % R.cap];
+      rc = emit_chunk(c, emit, ctx);
+      buffered -= c->n;
+      free(c->res);
+      c->res = NULL;
+      se++;
+    }
+    g_st.emit_s += now_s() - te;
+    if (rc == HD_STOPPED && cli_interrupted()) {
+      fatal = HD_STOPPED; /* the launcher may be ending the job: stop at once */
+      break;
+    }
   }
-  for (long k = 0; k < nchunks; k++)
-    free(slot[k]);
-  free(slot);
+  for (long q = 0; q < R.cap; q++)
+    free(R.ring[q].res);
+  free(R.ring);
+  free(R.wk);
   free(idle);
+  free(ended_w);
+  g_st.wall_s += now_s() - t_start;
+  if (fatal != HD_OK) {
+    g_failed = 1; /* the workers are left where they are: cli_mpi_finish aborts the job */
+    if (fatal == HD_ENOMEM)
+      snprintf(err, errlen, "out of memory");
+    return fatal;
+  }
   return rc;
 }
 
 #else /* !HD_HAVE_MPI */
 
-void cli_mpi_init(int *argc, char ***argv, const char *command) {
+int cli_mpi_init(int *argc, char ***argv, const char *command) {
   (void)argc;
   (void)argv;
   (void)command;
+  return CLI_CONTINUE;
 }
 int cli_mpi_worker(void) { return 0; }
 int cli_mpi_master(void) { return 0; }
@@ -308,14 +772,22 @@ int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_
   (void)encode;
   return HD_OK;
 }
-int cli_mpi_run(const hd_sweep *sw, int threads,
-                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx) {
+int cli_mpi_run(const hd_sweep *sw, int threads, long from,
+                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
+                size_t errlen) {
   (void)sw;
   (void)threads;
+  (void)from;
   (void)emit;
   (void)ctx;
+  (void)err;
+  (void)errlen;
   return HD_EINVAL;
 }
-void cli_mpi_end_call(void) {}
+int cli_mpi_end_call(char *err, size_t errlen) {
+  (void)err;
+  (void)errlen;
+  return HD_OK;
+}
 
 #endif

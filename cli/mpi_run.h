@@ -5,14 +5,26 @@
  *
  * Every rank runs the same command with the same arguments, so every rank builds the same
  * sweeps in the same order. Rank 0 is the master and the only writer: in each
- * cli_sweep_execute call it hands out chunks of positions to the workers as they ask,
- * receives each chunk's results serialized (hd_result_encode, the journal's bytes),
- * and emits them in index order through the command's callback (a reorder window of at
- * most 2 chunks per worker). Workers compute their chunks with hd_sweep_run_range() and
- * write nothing (their outputs go to /dev/null, their stderr too; they exit 0: rank 0's
- * status is the run's). Calls rank 0 runs itself (follow mode, a resumed call) end the
- * workers' part of that call at once. `regions` is not distributed (its bisection works
- * on the command's own state): its workers skip the command.
+ * cli_sweep_execute call it hands out chunks of positions to the workers as they ask
+ * (dynamic balancing; the chunk size adapts, see mpi_run.c), receives each chunk's results
+ * serialized (hd_result_encode, the journal's bytes), and emits them in index order
+ * through the command's callback (a reorder window of at most 2 chunks per worker and
+ * CLI_MPI_BUFFER_BYTES). Rank 0 computes nothing itself. Workers compute their chunks with
+ * hd_sweep_run_range() and write nothing (their outputs go to /dev/null, their stderr too;
+ * they exit 0: rank 0's status is the run's). Calls rank 0 runs itself (follow mode) end
+ * the workers' part of that call at once; a resumed fresh call replays the journal on rank
+ * 0 and distributes the rest. `regions` is not distributed (its bisection works on the
+ * command's own state): its workers skip the command.
+ *
+ * Failures. mpirun (and srun --kill-on-bad-exit=1) ends every rank with SIGTERM when one
+ * dies: rank 0 then stops at once, discards its outputs and keeps the journal, which holds
+ * every result it has emitted (each record is written as it is emitted), so `--resume`
+ * continues with any number of ranks or none. Where the launcher lets the others run on
+ * (srun without --kill-on-bad-exit, mpirun --mca orte_enable_recovery 1) or a worker
+ * hangs, rank 0 notices a worker that keeps its chunk too long (HUMPDYN_MPI_TIMEOUT, see
+ * cli_mpi_init) or an MPI error (MPI_ERRORS_RETURN), reports "MPI rank N stopped ...",
+ * and cli_mpi_finish aborts the job (MPI_Abort) once the command has cleaned up. Workers
+ * die on SIGINT/SIGTERM (they hold nothing worth keeping).
  */
 #ifndef HUMPDYN_CLI_MPI_RUN_H
 #define HUMPDYN_CLI_MPI_RUN_H
@@ -23,8 +35,17 @@
 #include "humpdyn/journal.h"
 #include "humpdyn/sweep.h"
 
-/** Before running @p command: MPI_Init when under mpirun with several ranks. */
-void cli_mpi_init(int *argc, char ***argv, const char *command);
+/**
+ * Before running @p command: MPI_Init when under mpirun with several ranks. Rank 0 reads
+ * HUMPDYN_MPI_TIMEOUT (seconds a worker may keep a chunk before it is taken as stopped;
+ * 0: never; unset: max(CLI_MPI_TIMEOUT_MIN_S, CLI_MPI_TIMEOUT_FACTOR x the slowest chunk
+ * so far), counted once a first chunk has come back) and HUMPDYN_MPI_STATS (1: print one
+ * `humpdyn: mpi stats: key=value ...` line to stderr at the end).
+ * @return CLI_CONTINUE, or CLI_EXIT_USAGE after printing the error of a bad
+ *         HUMPDYN_MPI_TIMEOUT (rank 0; pass it to cli_mpi_finish, which releases the
+ *         workers).
+ */
+int cli_mpi_init(int *argc, char ***argv, const char *command);
 
 /** 1 when this process is an MPI worker (rank > 0) of a distributed run. */
 int cli_mpi_worker(void);
@@ -40,21 +61,27 @@ int cli_mpi_distributed(const char *name);
 void cli_mpi_worker_settings(hd_settings *s);
 
 /** At program end: release the workers (master) / wait for the release (worker), then
- *  MPI_Finalize. @return @p rc on the master, 0 on a worker. */
+ *  MPI_Finalize. After a rank failure or an interrupt the master does not wait: it aborts
+ *  the job (MPI_Abort with @p rc). @return @p rc on the master, 0 on a worker. */
 int cli_mpi_finish(int rc);
 
 /** Worker: serve one cli_sweep_execute call of @p sw (fresh mode). @return HD_OK. */
 int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_result *r));
 
 /**
- * Master: run @p sw (fresh mode, all of it) on the workers and hand the serialized results
- * to @p emit in index order. @return HD_OK, emit's nonzero return (as HD_ESINK /
- * HD_STOPPED: negative / positive), HD_ENOMEM, or a worker's failure code.
+ * Master: run positions [@p from, points) of @p sw (fresh mode) on the workers, each
+ * with @p threads threads, and hand the serialized results to @p emit in index order.
+ * @return HD_OK; emit's nonzero return (as HD_ESINK / HD_STOPPED: negative / positive);
+ *         HD_ENOMEM; a worker's failure code; HD_EIO when a rank stopped (a timeout or an
+ *         MPI error: the message, "MPI rank N stopped ...", is in @p err; the workers are
+ *         left as they are and cli_mpi_finish aborts the job).
  */
-int cli_mpi_run(const hd_sweep *sw, int threads,
-                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx);
+int cli_mpi_run(const hd_sweep *sw, int threads, long from,
+                int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
+                size_t errlen);
 
-/** Master: end the workers' part of a call it ran itself. */
-void cli_mpi_end_call(void);
+/** Master: end the workers' part of a call it ran itself. @return HD_OK, or HD_EIO when a
+ *  worker did not answer (message in @p err, as cli_mpi_run). */
+int cli_mpi_end_call(char *err, size_t errlen);
 
 #endif

@@ -11,6 +11,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #ifdef _OPENMP
@@ -199,7 +200,8 @@ static int compare_item(cli_sweep_cmd *c, cli_config *cfg, const char *spec, cha
 /* "WHAT: MSG" into err (cut to errlen; a cut message is still one line). */
 static void prefixed(char *err, size_t errlen, const char *what, const char *msg) {
   int n = snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", msg);
-  if (n < 0 && errlen) err[0] = '\0';
+  if (n < 0 && errlen)
+    err[0] = '\0';
 }
 
 static int build_config(cli_config *cfg, const char *what, char *err, size_t errlen) {
@@ -627,14 +629,32 @@ static int on_progress(void *v, long done, long total) {
   return cli_interrupted() ? 1 : 0;
 }
 
-/* The exit code of a driver's status (HD_OK: CLI_CONTINUE). */
+/* The name of an interrupting signal, for messages. */
+static const char *signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+/* What a failed or interrupted run leaves (the end of its error line). */
+static const char *what_is_kept(const cli_sweeper *sp) {
+  return sp->r->journal ? "the journal keeps the finished points: rerun with --resume"
+                        : "no output written";
+}
+
+/* The exit code of a driver's status (HD_OK: CLI_CONTINUE). An MPI failure (HD_EIO from
+ * mpi_run.c) has its message in sp->r->err. */
 static int driver_status(cli_sweeper *sp, int rc) {
   if (rc == HD_OK && !cli_interrupted())
     return CLI_CONTINUE;
   cli_progress_finish(&sp->r->prog);
+  if (sp->r->journal)
+    (void)hd_journal_sync(sp->r->journal);
   if (cli_interrupted()) {
-    if (sp->r->journal) {
-      (void)hd_journal_sync(sp->r->journal);
+    if (cli_mpi_master()) {
+      /* mpirun (srun --kill-on-bad-exit) ends every rank with SIGTERM when one fails */
+      cli_error("the MPI run was stopped by %s (mpirun does so to every rank when one of "
+                "them fails, and names it; a batch system when the job is cancelled); %s",
+                signal_name(cli_interrupted()), what_is_kept(sp));
+    } else if (sp->r->journal) {
       fprintf(stderr, "humpdyn: interrupted; resume with the same command and --resume\n");
     } else {
       cli_error("interrupted after %ld of %ld points; no output written", sp->done, sp->total);
@@ -643,6 +663,10 @@ static int driver_status(cli_sweeper *sp, int rc) {
   }
   if (rc == HD_ESINK && sp->exit_code)
     return sp->exit_code;
+  if (rc == HD_EIO && cli_mpi_master()) {
+    cli_error("%s; %s", sp->r->err, what_is_kept(sp));
+    return CLI_EXIT_FAIL;
+  }
   if (rc == HD_ENOMEM) {
     cli_error("out of memory (try fewer --threads or a shorter --record)");
     return CLI_EXIT_FAIL;
@@ -766,11 +790,29 @@ static int mpi_emit(void *v, const unsigned char *p, size_t n) {
   return rc;
 }
 
+/* MPI master: positions [from, points) of a fresh sweep on the workers. */
+static int mpi_execute(exec_ctx *e, const hd_sweep *sw, long from) {
+  cli_sweeper *sp = e->sp;
+  mpi_emit_ctx m;
+  int rc;
+  if (from >= hd_sweep_get_config(sw)->points)
+    return cli_mpi_end_call(sp->r->err, sizeof sp->r->err);
+  m.e = e;
+  if (hd_point_result_init(&m.r, sw) != HD_OK) {
+    rc = cli_mpi_end_call(sp->r->err, sizeof sp->r->err);
+    return rc != HD_OK ? rc : HD_ENOMEM;
+  }
+  rc = cli_mpi_run(sw, (int)sp->r->set.run.threads, from, mpi_emit, &m, sp->r->err,
+                   sizeof sp->r->err);
+  hd_point_result_free(&m.r);
+  return rc;
+}
+
 int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx) {
   exec_ctx e;
   hd_sweep_sinks sinks = {&e, on_point, on_progress};
   hd_sweep_stats st;
-  int rc;
+  int rc, replayed = 0;
   memset(&e, 0, sizeof e);
   e.sp = sp;
   e.rows = rows;
@@ -791,21 +833,18 @@ int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx
       cli_progress_finish(&sp->r->prog);
       return rc;
     }
-    rc = cli_interrupted() ? HD_STOPPED : run_rest(sw, &e, &sinks);
-    cli_mpi_end_call();
+    replayed = 1;
+  }
+  if (cli_interrupted()) {
+    rc = HD_STOPPED;
   } else if (cli_mpi_master() && hd_sweep_get_config(sw)->mode == HD_SWEEP_FRESH) {
-    mpi_emit_ctx m;
-    m.e = &e;
-    if (hd_point_result_init(&m.r, sw) != HD_OK) {
-      cli_mpi_end_call();
-      rc = HD_ENOMEM;
-    } else {
-      rc = cli_mpi_run(sw, (int)sp->r->set.run.threads, mpi_emit, &m);
-      hd_point_result_free(&m.r);
-    }
+    /* the workers compute what the journal did not hold (all of it in a new run) */
+    rc = mpi_execute(&e, sw, e.emitted);
   } else {
-    rc = hd_sweep_run(sw, &sinks, &st);
-    cli_mpi_end_call();
+    rc = replayed ? run_rest(sw, &e, &sinks) : hd_sweep_run(sw, &sinks, &st);
+    int erc = cli_mpi_end_call(sp->r->err, sizeof sp->r->err);
+    if (rc == HD_OK)
+      rc = erc;
   }
   sp->done = e.start + e.emitted;
   return driver_status(sp, rc);

@@ -1,0 +1,244 @@
+#!/usr/bin/env bash
+# mpi_fail.sh - a distributed run that loses a rank (cli/mpi_run.h, "Failures"): a worker
+# killed with SIGKILL under mpirun -np 3 (mpirun then ends every rank), rank 0 killed, a
+# worker that hangs (SIGSTOP) and one killed where the launcher lets the others run on
+# (orte_enable_recovery: rank 0's own timeout notices it). Each time the run must stop
+# within a time limit with a non-zero status and a clear error on rank 0, leave no --out,
+# --summary or temporaries (rank 0 killed: no --out) and a journal with records, and
+# `--resume` with -np 2, -np 3 or no mpirun at all must give outputs byte-identical to an
+# uninterrupted single-process run. Also: a bad HUMPDYN_MPI_TIMEOUT is refused (exit 2),
+# and a long sweep goes out in chunks of at least 64 points (HUMPDYN_MPI_STATS).
+# Skipped when mpirun is missing or the binary was built without MPI.
+source "$(dirname "$0")/lib.bash"
+
+if ! command -v mpirun >/dev/null 2>&1; then
+  echo "SKIP: mpirun not found (install openmpi-bin to run this test)"
+  finish
+fi
+if ! ldd "$HUMPDYN" 2>/dev/null | grep -q libmpi; then
+  echo "SKIP: $HUMPDYN was built without MPI (HUMPDYN_MPI=OFF)"
+  finish
+fi
+if [ ! -r /proc/self/environ ]; then
+  echo "SKIP: no /proc (the test finds a rank's process by its OMPI_COMM_WORLD_RANK)"
+  finish
+fi
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+MPIRUN=(mpirun --allow-run-as-root --oversubscribe)
+LIMIT=120 # seconds any one run may take
+
+# About 60 x 50 ms of work (one call), and a map of 6 rows (6 calls, 12 points each).
+BIF=(bifurcation --param speed --from 40 --to 70 --points 60 --transient 2000 --record 10
+  --threads 1 --quiet)
+MAP=(map --points 12 --points2 6 --transient 2000 --record 50 --threads 1 --quiet)
+
+# rank_pid LAUNCHER_PID RANK: the pid of MPI rank RANK among the launcher's children and
+# grandchildren (timeout -> mpirun -> ranks), by the OMPI_COMM_WORLD_RANK of its
+# environment; empty when not found.
+rank_pid() {
+  local p c
+  for p in $(pgrep -P "$1") $(for c in $(pgrep -P "$1"); do pgrep -P "$c"; done); do
+    if tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$2"; then
+      echo "$p"
+      return
+    fi
+  done
+}
+
+file_size() {
+  [ -f "$1" ] && stat -c %s "$1" || echo 0
+}
+
+# failed_run SIG RANK DIR ENV... -- ARGS...: start `mpirun -np 3 humpdyn ARGS` (under
+# timeout $LIMIT, with the environment ENV...), wait until rank 0's journal DIR/x.csv.journal
+# holds a record past its header, send SIG to rank RANK; the exit status in $RUN_RC and
+# the victim's pid in $VICTIM. $SENT is 1 when the signal went out while the run was on.
+failed_run() {
+  local sig=$1 rank=$2 dir=$3
+  shift 3
+  local envs=()
+  while [ "$1" != -- ]; do
+    envs+=("$1")
+    shift
+  done
+  shift
+  env "${envs[@]}" timeout "$LIMIT" "${MPIRUN[@]}" "$@" >"$dir/stdout" 2>"$dir/err" &
+  local launcher=$! first=0 now
+  SENT=0
+  VICTIM=
+  for _ in $(seq 1200); do
+    now=$(file_size "$dir/x.csv.journal")
+    if [ "$first" -eq 0 ] && [ "$now" -gt 0 ]; then first=$now; fi
+    [ "$first" -gt 0 ] && [ "$now" -gt "$first" ] && break
+    kill -0 "$launcher" 2>/dev/null || break
+    sleep 0.05
+  done
+  VICTIM=$(rank_pid "$launcher" "$rank")
+  if [ -n "$VICTIM" ] && kill -"$sig" "$VICTIM" 2>/dev/null; then
+    SENT=1
+  fi
+  RUN_RC=0
+  wait "$launcher" || RUN_RC=$?
+}
+
+# gone PID: the process has ended (or is a zombie waiting to be reaped), within 10 s.
+gone() {
+  for _ in $(seq 200); do
+    [ -e "/proc/$1" ] || return 0
+    [ "$(awk '{ print $3 }' "/proc/$1/stat" 2>/dev/null)" = Z ] && return 0
+    sleep 0.05
+  done
+  return 1
+}
+
+# no_leftovers DIR: no --out, --summary or temporaries of the atomic writer in DIR.
+no_leftovers() {
+  ! ls -A "$1" | grep -qE '^x\.(csv|sum)$|\.tmp\.'
+}
+
+# resumed DESC DIR HOW ARGS...: resume (HOW: "plain" or an -np count) and compare with the
+# reference in $REF (x.csv, and x.sum when ARGS is a bifurcation).
+resumed() {
+  local desc=$1 dir=$2 how=$3
+  shift 3
+  local extra=() rc=0
+  [ "$1" = bifurcation ] && extra=(--summary "$dir/x.sum")
+  if [ "$how" = plain ]; then
+    timeout "$LIMIT" "$HUMPDYN" "$@" --out "$dir/x.csv" "${extra[@]}" --resume \
+      >"$dir/stdout2" 2>"$dir/err2" || rc=$?
+  else
+    timeout "$LIMIT" "${MPIRUN[@]}" -np "$how" "$HUMPDYN" "$@" --out "$dir/x.csv" "${extra[@]}" \
+      --resume >"$dir/stdout2" 2>"$dir/err2" || rc=$?
+  fi
+  check "$desc: --resume ($how) exits 0 (got $rc: $(head -c 300 "$dir/err2"))" test "$rc" -eq 0
+  check "$desc: --resume ($how) --out byte-identical" cmp "$dir/x.csv" "$REF/x.csv"
+  if [ "${#extra[@]}" -gt 0 ]; then
+    check "$desc: --resume ($how) --summary byte-identical" cmp "$dir/x.sum" "$REF/x.sum"
+  fi
+  check "$desc: journal removed after the resume" test ! -e "$dir/x.csv.journal"
+}
+
+# common checks of a failed run
+stopped() {
+  local desc=$1 dir=$2
+  check "$desc: the signal reached the rank while the run was on" test "$SENT" -eq 1
+  check "$desc: stopped within ${LIMIT}s with a failure status (got $RUN_RC)" \
+    bash -c "[ $RUN_RC -ne 0 ] && [ $RUN_RC -ne 124 ]"
+  check "$desc: journal kept, with records" test -s "$dir/x.csv.journal"
+}
+
+reference() {
+  new_case
+  REF=$CASEDIR
+  local extra=() rc=0
+  [ "$1" = bifurcation ] && extra=(--summary "$REF/x.sum")
+  "$HUMPDYN" "$@" --out "$REF/x.csv" "${extra[@]}" 2>"$REF/err" || rc=$?
+  check "reference $1 exit 0" test "$rc" -eq 0
+}
+
+KEPT="the journal keeps the finished points: rerun with --resume"
+
+echo "# bifurcation: a worker killed (mpirun ends the job)"
+reference "${BIF[@]}"
+BIFREF=$REF
+new_case
+d=$CASEDIR
+failed_run KILL 1 "$d" -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+stopped "worker SIGKILL" "$d"
+check "worker SIGKILL: rank 0 says the run was stopped and how to go on ($(grep humpdyn "$d/err"))" \
+  grep -qx "humpdyn: error: the MPI run was stopped by SIGTERM (.*); $KEPT" "$d/err"
+check "worker SIGKILL: mpirun names the rank" grep -q "rank 1 " "$d/err"
+check "worker SIGKILL: no --out, --summary or temporaries left" no_leftovers "$d"
+cp "$d/x.csv.journal" "$d/keep.journal"
+resumed "worker SIGKILL" "$d" 2 "${BIF[@]}"
+cp "$d/keep.journal" "$d/x.csv.journal"
+resumed "worker SIGKILL" "$d" plain "${BIF[@]}"
+
+echo "# map: a worker killed in a later row, resumed without mpirun"
+reference "${MAP[@]}"
+MAPREF=$REF
+new_case
+d=$CASEDIR
+failed_run KILL 2 "$d" -- -np 3 "$HUMPDYN" "${MAP[@]}" --out "$d/x.csv"
+stopped "map, worker SIGKILL" "$d"
+check "map, worker SIGKILL: rank 0's error" grep -q "^humpdyn: error: .*$KEPT\$" "$d/err"
+check "map, worker SIGKILL: no --out or temporaries left" no_leftovers "$d"
+resumed "map, worker SIGKILL" "$d" plain "${MAP[@]}"
+
+echo "# rank 0 killed"
+REF=$BIFREF
+new_case
+d=$CASEDIR
+failed_run KILL 0 "$d" -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+stopped "rank 0 SIGKILL" "$d"
+check "rank 0 SIGKILL: no --out or --summary" bash -c "[ ! -e '$d/x.csv' ] && [ ! -e '$d/x.sum' ]"
+resumed "rank 0 SIGKILL" "$d" 3 "${BIF[@]}"
+
+echo "# a worker that hangs: rank 0's timeout (HUMPDYN_MPI_TIMEOUT)"
+new_case
+d=$CASEDIR
+failed_run STOP 2 "$d" HUMPDYN_MPI_TIMEOUT=4 -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" \
+  --summary "$d/x.sum"
+stopped "worker SIGSTOP" "$d"
+check "worker SIGSTOP: exit 1 (got $RUN_RC)" test "$RUN_RC" -eq 1
+check "worker SIGSTOP: rank 0 names rank 2 ($(grep humpdyn "$d/err"))" \
+  grep -qx "humpdyn: error: MPI rank 2 stopped answering: no result for its chunk .*; $KEPT" \
+  "$d/err"
+check "worker SIGSTOP: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
+check "worker SIGSTOP: no --out, --summary or temporaries left" no_leftovers "$d"
+if [ -n "$VICTIM" ] && ! gone "$VICTIM"; then
+  fail "worker SIGSTOP: the stopped rank was not ended"
+  kill -KILL "$VICTIM" 2>/dev/null
+else
+  pass "worker SIGSTOP: the job was aborted, the stopped rank with it"
+fi
+resumed "worker SIGSTOP" "$d" plain "${BIF[@]}"
+
+echo "# a worker killed where the launcher does not end the job"
+if ompi_info --all 2>/dev/null | grep -q orte_enable_recovery; then
+  new_case
+  d=$CASEDIR
+  failed_run KILL 1 "$d" HUMPDYN_MPI_TIMEOUT=4 -- --mca orte_enable_recovery 1 -np 3 "$HUMPDYN" \
+    "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+  # (mpirun's own status is 0 here: with recovery on it ignores rank 0's MPI_Abort code)
+  check "worker SIGKILL, recovery on: the signal reached the rank" test "$SENT" -eq 1
+  check "worker SIGKILL, recovery on: stopped within ${LIMIT}s (got $RUN_RC)" test "$RUN_RC" -ne 124
+  check "worker SIGKILL, recovery on: rank 0 names rank 1 ($(grep humpdyn "$d/err"))" \
+    grep -qx "humpdyn: error: MPI rank 1 stopped answering: .*; $KEPT" "$d/err"
+  check "worker SIGKILL, recovery on: no --out, --summary or temporaries left" no_leftovers "$d"
+  check "worker SIGKILL, recovery on: journal kept" test -s "$d/x.csv.journal"
+  resumed "worker SIGKILL, recovery on" "$d" 2 "${BIF[@]}"
+else
+  echo "(skipped: this mpirun has no orte_enable_recovery)"
+fi
+
+echo "# HUMPDYN_MPI_TIMEOUT checked; chunks of a long sweep"
+new_case
+d=$CASEDIR
+rc=0
+HUMPDYN_MPI_TIMEOUT=soon timeout "$LIMIT" "${MPIRUN[@]}" -np 2 "$HUMPDYN" "${BIF[@]}" \
+  --out "$d/x.csv" >"$d/stdout" 2>"$d/err" || rc=$?
+check "HUMPDYN_MPI_TIMEOUT=soon: exit 2 (got $rc)" test "$rc" -eq 2
+check "HUMPDYN_MPI_TIMEOUT=soon: one error line naming it" \
+  bash -c "[ \$(grep -c '^humpdyn: error:' '$d/err') -eq 1 ] &&
+    grep -q '^humpdyn: error: HUMPDYN_MPI_TIMEOUT=soon: not a number of seconds' '$d/err'"
+check "HUMPDYN_MPI_TIMEOUT=soon: nothing written" no_leftovers "$d"
+
+LONG=(bifurcation --param speed --from 40 --to 70 --points 2000 --transient 1 --record 1
+  --threads 1 --quiet)
+rc=0
+"$HUMPDYN" "${LONG[@]}" --out "$d/ref.csv" 2>"$d/err" || rc=$?
+check "long sweep: single process exit 0" test "$rc" -eq 0
+rc=0
+HUMPDYN_MPI_STATS=1 timeout "$LIMIT" "${MPIRUN[@]}" -np 3 "$HUMPDYN" "${LONG[@]}" \
+  --out "$d/np3.csv" >"$d/stdout" 2>"$d/err" || rc=$?
+check "long sweep: -np 3 exit 0 (got $rc)" test "$rc" -eq 0
+check "long sweep: -np 3 --out byte-identical" cmp "$d/np3.csv" "$d/ref.csv"
+stats=$(grep '^humpdyn: mpi stats:' "$d/err")
+stat_of() { echo "$stats" | tr ' ' '\n' | awk -F= -v k="$1" '$1 == k { print $2 }'; }
+check "long sweep: stats line ($stats)" test -n "$stats"
+check "long sweep: all 2000 points came back in chunks" test "$(stat_of points)" = 2000
+check "long sweep: chunks of at least 64 points but the last ($(stat_of chunk_max) max)" \
+  bash -c "[ '$(stat_of chunk_max)' -ge 64 ] && [ '$(stat_of chunks)' -le $((2000 / 64 + 1)) ]"
+
+finish
