@@ -120,48 +120,76 @@ echo
 echo "(ideal: the single-process cost per point over min(workers, CPUs) cores)"
 echo
 
-# 4. rank 0's cost per point, message sizes
-run 2 4000 --transient 1
-BPP=$(stat_of bytes_per_point)
-EMIT=$(stat_of emit_us_per_point)
-BUSY=$(stat_of master_busy_s)
-NPTS=$(stat_of points)
-CH=$(stat_of chunks)
-MUS=$(calc "1e6 * $BUSY / $NPTS")
+# 4. rank 0's cost per point and the message sizes, for the workload (with --transient 1:
+# the same output per point, computed faster) and for a map row (one class per point)
 echo "### Rank 0"
 echo
-echo "Cheap points (--transient 1, -np 2, $NPTS points in $CH chunks, $(show "$WALL") s): rank 0 spent"
-echo "$(show "$MUS") us per point busy (receive, bookkeeping, decode, journal, CSV), $EMIT us of it in"
-echo "the command's callback and the journal. A result takes $BPP bytes of a chunk message"
-echo "(hd_result_encode: the --record Poincare samples and PSP values, the final state, the"
-echo "summary; and a 4-byte length); a chunk carries about 1 s of one worker's work"
-echo "(CLI_MPI_TARGET_S), at most 8 MiB."
-echo "Rank 0 can absorb about $(show "1e6 / $MUS") points/s."
+echo "Rank 0 receives, decodes, journals and writes every result; its CPU time per point while"
+echo "it handles messages (HUMPDYN_MPI_STATS; not the time it waits), with -np 2. A result's bytes"
+echo "in a chunk message: hd_result_encode (the --record Poincare samples and PSP values, the"
+echo "final state, the summary) and a 4-byte length; a chunk carries about 1 s of one"
+echo "worker's work (CLI_MPI_TARGET_S), at least 64 points per thread, at most 8 MiB."
+echo
+echo "| workload | ms per point (1 core) | points | chunks | bytes per point | rank 0 CPU us per point | of it in the callback + journal | rank 0 absorbs points/s |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+# rank0 NAME TP NP_POINTS ARGS...: one -np 2 run; sets R0_US R0_BPP
+rank0() {
+  local name=$1 tp=$2 pts=$3
+  shift 3
+  local saved=("${WL[@]}")
+  WL=("$@")
+  run 2 "$pts"
+  WL=("${saved[@]}")
+  R0_BPP=$(stat_of bytes_per_point)
+  R0_US=$(stat_of busy_cpu_us_per_point)
+  echo "| $name | $(show "$tp * 1000") | $(stat_of points) | $(stat_of chunks) | $(show "$R0_BPP") |" \
+    "$(show "$R0_US") | $(show "$(stat_of emit_cpu_us_per_point)") | $(show "1e6 / $R0_US") |"
+}
+rank0 "\`${WL[0]}\` --record as above" "$TP" 1000 "${WL[@]}" --transient 1
+BIF_US=$R0_US BIF_BPP=$R0_BPP
+read -r -a MAPWL <<<"${MAP_WORKLOAD:-map --points2 1}"
+saved=("${WL[@]}")
+WL=("${MAPWL[@]}")
+run 1 8
+WL=("${saved[@]}")
+TPM=$(calc "$WALL / 8")
+rank0 "\`${MAPWL[*]}\` (defaults: --record 500, classification)" "$TPM" 48 "${MAPWL[@]}"
+MAP_US=$R0_US MAP_BPP=$R0_BPP
 echo
 
 # 5. estimates
-echo "### Estimates"
+echo "### Estimates for 64 and 1024 ranks"
 echo
-echo "| ranks | threads per rank | workers | points/s produced | chunk points | messages/s to rank 0 | MB/s to rank 0 | rank 0 load | speedup over 1 core | efficiency per core |"
+echo "| workload | ranks | threads per rank | points/s the workers produce | chunk points | messages/s to rank 0 | MB/s to rank 0 | rank 0 load | speedup over 1 core | efficiency per core |"
 echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
-for n in 64 1024; do
-  for t in 1 "$EST_THREADS"; do
-    w=$((n - 1))
-    rate=$(calc "$w * $t / $TP")
-    # the steady-state chunk of mpi_run.c: 1 s of work, within 8 MiB, at least 64 per thread
-    chunk=$(awk -v t="$t" -v tp="$TP" -v b="$BPP" 'BEGIN { c = t / tp; m = 8388608 / b
-      if (c > m) c = m; lo = 64 * t; if (c > lo) c -= c % lo; c = int(c); print c < 1 ? 1 : c }')
-    cap=$(calc "1e6 / $MUS")
-    load=$(calc "$rate / $cap")
-    got=$(calc "$rate < $cap ? $rate : $cap")
-    sp=$(calc "$got * $TP")
-    echo "| $n | $t | $w | $(show "$rate") | $chunk | $(show "$rate / $chunk") |" \
-      "$(show "$rate * $BPP / 1e6") | $(show "100 * $load")% |" \
-      "$(show "$sp") | $(show "$sp / ($n * $t)") |"
+# estimate NAME TP US BPP
+estimate() {
+  local name=$1 tp=$2 us=$3 bpp=$4 n t w rate chunk cap got sp
+  for n in 64 1024; do
+    for t in 1 "$EST_THREADS"; do
+      w=$((n - 1))
+      rate=$(calc "$w * $t / $tp")
+      # the steady-state chunk of mpi_run.c: 1 s of work, within 8 MiB, >= 64 per thread
+      chunk=$(awk -v t="$t" -v tp="$tp" -v b="$bpp" 'BEGIN { lo = 64 * t; c = t / tp
+        if (c < lo) c = lo; m = 8388608 / b; if (c > m) c = m; c = int(c)
+        if (c > lo) c -= c % lo; print c < 1 ? 1 : c }')
+      cap=$(calc "1e6 / $us")
+      got=$(calc "$rate < $cap ? $rate : $cap")
+      sp=$(calc "$got * $tp")
+      echo "| $name | $n | $t | $(show "$rate") | $chunk | $(show "$rate / $chunk") |" \
+        "$(show "$rate * $bpp / 1e6") | $(show "100 * $rate / $cap")% | $(show "$sp") |" \
+        "$(show "$sp / ($n * $t)") |"
+    done
   done
-done
+}
+estimate "${WL[0]}" "$TP" "$BIF_US" "$BIF_BPP"
+estimate "${MAPWL[0]}" "$TPM" "$MAP_US" "$MAP_BPP"
 echo
-echo "Rank 0 becomes the bottleneck at about $(show "1e6 / $MUS * $TP") worker cores"
-echo "(= rank 0's points/s x the time of one point on one core); beyond that more ranks add no"
-echo "speed. Estimates assume the cost per point measured here, no network limit and"
-echo "rank 0 alone on its core."
+echo "Rank 0 becomes the bottleneck at about $(show "1e6 / $BIF_US * $TP") worker cores for the"
+echo "${WL[0]} and $(show "1e6 / $MAP_US * $TPM") for the ${MAPWL[0]} (worker cores at which rank 0"
+echo "saturates = rank 0's points/s x the time of one point on"
+echo "one core; beyond that more ranks add no speed (a load above 100 % means the run goes at"
+echo "rank 0's pace). The estimates take the costs measured here and assume no network limit"
+echo "and rank 0 alone on its core; a map distributes row by row (one call per --param2 value,"
+echo "each ending when its slowest chunk is back), so its rows should be long against"
+echo "workers x chunk points."

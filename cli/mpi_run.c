@@ -75,9 +75,13 @@
  * CLI_MPI_TIMEOUT_FACTOR times the slowest round trip so far, and at least this long. */
 #define CLI_MPI_TIMEOUT_MIN_S 600.0
 #define CLI_MPI_TIMEOUT_FACTOR 20.0
-/* Sleep between polls, s (Open MPI's blocking receive spins at 100 % of a core, which the
- * workers on the same node need), and between the master's timeout scans. */
-#define CLI_MPI_POLL_S 2e-4
+/* Sleep between polls, s: from CLI_MPI_POLL_MIN_S, doubling while nothing comes, up to
+ * CLI_MPI_POLL_MAX_S (Open MPI's blocking receive spins at 100 % of a core, which the
+ * workers on the same node need; polling every 0.2 ms still took 14 % of a core of the
+ * development VM, every 2 ms about 1 %: a reply is then at most 2 ms late, against chunks
+ * of about 1 s). And the time between the master's timeout scans. */
+#define CLI_MPI_POLL_MIN_S 5e-5
+#define CLI_MPI_POLL_MAX_S 2e-3
 #define CLI_MPI_SCAN_S 0.1
 /* A worker's grace after SIGINT/SIGTERM before it leaves, s (worker_check). */
 #define CLI_MPI_TERM_GRACE_S 2.0
@@ -100,7 +104,9 @@ static unsigned char *g_early; /* master, by rank: a request for the next call i
 /* What rank 0 saw, over all calls (HUMPDYN_MPI_STATS=1). */
 static struct {
   long calls, chunks, points, chunk_min, chunk_max;
-  double bytes, compute_s, emit_s, wall_s, idle_s;
+  double bytes, compute_s, wall_s;
+  double emit_s, emit_cpu_s; /* in the command's callback and the journal: wall, CPU */
+  double busy_s, busy_cpu_s; /* handling messages (from a message's arrival on): wall, CPU */
 } g_st;
 
 static double now_s(void) {
@@ -108,6 +114,17 @@ static double now_s(void) {
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+/* CPU time of the calling thread, s (rank 0's own cost, whatever else the node runs). */
+static double cpu_s(void) {
+  struct timespec ts;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0)
+    return 0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* When the last message was found (master statistics). */
+static double g_found_s, g_found_cpu_s;
 
 static void mpi_errtext(int code, const char *call, char *err, size_t errlen, int rank) {
   char s[MPI_MAX_ERROR_STRING];
@@ -120,11 +137,32 @@ static void mpi_errtext(int code, const char *call, char *err, size_t errlen, in
     snprintf(err, errlen, "an MPI rank stopped (%s: %.160s)", call, s);
 }
 
-int cli_mpi_init(int *argc, char ***argv, const char *command) {
-  const char *n = getenv("OMPI_COMM_WORLD_SIZE");
+/* Whether an MPI launcher started this process as one of several: 1, 0, or -1 (a bad
+ * HUMPDYN_MPI_INIT, printed). MPI_Init is only called then, so that a plain run (or one
+ * inside a batch job's script) never needs an MPI runtime. */
+static int launched(void) {
+  const char *f = getenv("HUMPDYN_MPI_INIT");
+  if (f && *f) {
+    if (strcmp(f, "0") == 0 || strcmp(f, "1") == 0)
+      return f[0] == '1';
+    cli_error("HUMPDYN_MPI_INIT=%s: must be 1 (call MPI_Init) or 0 (never); unset: when a "
+              "launcher is seen",
+              f);
+    return -1;
+  }
+  const char *n = getenv("OMPI_COMM_WORLD_SIZE"); /* Open MPI's mpirun */
   if (!n)
-    n = getenv("PMI_SIZE");
-  if (!n || atoi(n) < 2)
+    n = getenv("PMI_SIZE"); /* MPICH's mpiexec (Hydra), srun --mpi=pmi2 */
+  if (!n && getenv("PMIX_RANK"))
+    n = getenv("SLURM_STEP_NUM_TASKS"); /* srun --mpi=pmix */
+  return n && atoi(n) >= 2;
+}
+
+int cli_mpi_init(int *argc, char ***argv, const char *command) {
+  int l = launched();
+  if (l < 0)
+    return CLI_EXIT_USAGE;
+  if (!l)
     return CLI_CONTINUE;
   if (MPI_Init(argc, argv) != MPI_SUCCESS)
     return CLI_CONTINUE;
@@ -200,14 +238,14 @@ typedef int (*wait_check)(void *ctx, char *err, size_t errlen);
 
 /*
  * Wait for a message from @p src (MPI_ANY_SOURCE: any) without spinning: test, then sleep
- * CLI_MPI_POLL_S. @p check (may be NULL) runs between polls. On HD_OK, *m is a malloc'd
+ * (CLI_MPI_POLL_MIN_S ... CLI_MPI_POLL_MAX_S). @p check (may be NULL) runs between polls. On HD_OK, *m is a malloc'd
  * copy of the message (at least 1 byte) and *n its length. @return HD_OK; check's return;
  * HD_ENOMEM; HD_EIO on an MPI error (message in @p err).
  */
 static int wait_msg(int src, MPI_Status *st, unsigned char **m, int *n, wait_check check,
                     void *cctx, char *err, size_t errlen) {
-  double t0 = now_s();
   int mrc;
+  double pause = CLI_MPI_POLL_MIN_S;
   for (int flag = 0;;) {
     mrc = MPI_Iprobe(src, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, st);
     if (mrc != MPI_SUCCESS) {
@@ -221,11 +259,14 @@ static int wait_msg(int src, MPI_Status *st, unsigned char **m, int *n, wait_che
       if (crc)
         return crc;
     }
-    struct timespec ts = {0, (long)(CLI_MPI_POLL_S * 1e9)};
+    struct timespec ts = {0, (long)(pause * 1e9)};
     nanosleep(&ts, NULL);
+    pause = fmin(2 * pause, CLI_MPI_POLL_MAX_S);
   }
-  if (g_rank == 0)
-    g_st.idle_s += now_s() - t0;
+  if (g_rank == 0) {
+    g_found_s = now_s();
+    g_found_cpu_s = cpu_s();
+  }
   MPI_Get_count(st, MPI_BYTE, n);
   *m = malloc(*n > 0 ? (size_t)*n : 1);
   if (!*m)
@@ -374,13 +415,15 @@ int cli_mpi_finish(int rc) {
       fprintf(stderr,
               "humpdyn: mpi stats: ranks=%d calls=%ld chunks=%ld points=%ld chunk_min=%ld "
               "chunk_max=%ld bytes=%.0f bytes_per_point=%.1f worker_compute_s=%.3f "
-              "compute_ms_per_point=%.4f master_emit_s=%.3f emit_us_per_point=%.2f "
-              "master_busy_s=%.3f master_wall_s=%.3f\n",
+              "compute_ms_per_point=%.4f master_emit_s=%.3f master_emit_cpu_s=%.3f "
+              "emit_cpu_us_per_point=%.2f master_busy_s=%.3f master_busy_cpu_s=%.3f "
+              "busy_cpu_us_per_point=%.2f master_wall_s=%.3f\n",
               g_size, g_st.calls, g_st.chunks, g_st.points, g_st.chunk_min, g_st.chunk_max,
               g_st.bytes, g_st.points ? g_st.bytes / (double)g_st.points : 0.0, g_st.compute_s,
               g_st.points ? 1e3 * g_st.compute_s / (double)g_st.points : 0.0, g_st.emit_s,
-              g_st.points ? 1e6 * g_st.emit_s / (double)g_st.points : 0.0,
-              g_st.wall_s - g_st.idle_s, g_st.wall_s);
+              g_st.emit_cpu_s, g_st.points ? 1e6 * g_st.emit_cpu_s / (double)g_st.points : 0.0,
+              g_st.busy_s, g_st.busy_cpu_s,
+              g_st.points ? 1e6 * g_st.busy_cpu_s / (double)g_st.points : 0.0, g_st.wall_s);
     if (!g_failed && !cli_interrupted() &&
         roll(TAG_QUIT, 1, "at the end of the run", err, sizeof err) != HD_OK && !cli_interrupted())
       cli_error("%s", err);
@@ -636,6 +679,7 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
       idle[nidle++] = w;
     }
   }
+  int counting = 0; /* a message is being handled: its cost goes to the statistics */
   for (;;) {
     /* hand out work to idle workers, within the window; end them when all is handed out
      * and emitted (or after a failure) */
@@ -665,6 +709,10 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
       }
       nidle--;
     }
+    if (counting) {
+      g_st.busy_s += now_s() - g_found_s;
+      g_st.busy_cpu_s += cpu_s() - g_found_cpu_s;
+    }
     if (fatal != HD_OK || ended == R.W)
       break;
     MPI_Status st;
@@ -673,6 +721,7 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
     fatal = wait_msg(MPI_ANY_SOURCE, &st, &m, &n, master_check, &R, err, errlen);
     if (fatal != HD_OK)
       break;
+    counting = 1;
     int w = st.MPI_SOURCE;
     long call = msg_call(st.MPI_TAG, m, n);
     mworker *k = &R.wk[w];
@@ -720,7 +769,7 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
     }
     idle[nidle++] = w;
     /* emit what is complete, in order */
-    double te = now_s();
+    double te = now_s(), tce = cpu_s();
     while (rc == HD_OK && se < sn && R.ring[se % R.cap].res) {
       mchunk *c = &R.ring[se % R.cap];
       rc = emit_chunk(c, emit, ctx);
@@ -730,6 +779,7 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
       se++;
     }
     g_st.emit_s += now_s() - te;
+    g_st.emit_cpu_s += cpu_s() - tce;
     if (rc == HD_STOPPED && cli_interrupted()) {
       fatal = HD_STOPPED; /* the launcher may be ending the job: stop at once */
       break;

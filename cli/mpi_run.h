@@ -1,7 +1,9 @@
 /*
  * mpi_run.h - fresh-mode sweeps over MPI ranks (only with HD_HAVE_MPI, and only when the
- * process was started by mpirun with more than one rank: OMPI_COMM_WORLD_SIZE or
- * PMI_SIZE in the environment; a plain run never calls MPI_Init).
+ * process was started by an MPI launcher with more than one rank: OMPI_COMM_WORLD_SIZE
+ * (Open MPI's mpirun), PMI_SIZE (MPICH's mpiexec, srun --mpi=pmi2) or PMIX_RANK with
+ * SLURM_STEP_NUM_TASKS (srun --mpi=pmix) in the environment, or HUMPDYN_MPI_INIT=1; a plain
+ * run never calls MPI_Init).
  *
  * Every rank runs the same command with the same arguments, so every rank builds the same
  * sweeps in the same order. Rank 0 is the master and the only writer: in each
@@ -36,14 +38,15 @@
 #include "humpdyn/sweep.h"
 
 /**
- * Before running @p command: MPI_Init when under mpirun with several ranks. Rank 0 reads
+ * Before running @p command: MPI_Init when under an MPI launcher with several ranks
+ * (HUMPDYN_MPI_INIT=1: always; 0: never; anything else is an error). Rank 0 reads
  * HUMPDYN_MPI_TIMEOUT (seconds a worker may keep a chunk before it is taken as stopped;
  * 0: never; unset: max(CLI_MPI_TIMEOUT_MIN_S, CLI_MPI_TIMEOUT_FACTOR x the slowest chunk
  * so far), counted once a first chunk has come back) and HUMPDYN_MPI_STATS (1: print one
  * `humpdyn: mpi stats: key=value ...` line to stderr at the end).
  * @return CLI_CONTINUE, or CLI_EXIT_USAGE after printing the error of a bad
- *         HUMPDYN_MPI_TIMEOUT (rank 0; pass it to cli_mpi_finish, which releases the
- *         workers).
+ *         HUMPDYN_MPI_INIT (every process, before MPI_Init) or HUMPDYN_MPI_TIMEOUT (rank 0);
+ *         pass it to cli_mpi_finish, which releases the workers.
  */
 int cli_mpi_init(int *argc, char ***argv, const char *command);
 

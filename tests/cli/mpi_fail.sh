@@ -6,8 +6,9 @@
 # within a time limit with a non-zero status and a clear error on rank 0, leave no --out,
 # --summary or temporaries (rank 0 killed: no --out) and a journal with records, and
 # `--resume` with -np 2, -np 3 or no mpirun at all must give outputs byte-identical to an
-# uninterrupted single-process run. Also: a bad HUMPDYN_MPI_TIMEOUT is refused (exit 2),
-# and a long sweep goes out in chunks of at least 64 points (HUMPDYN_MPI_STATS).
+# uninterrupted single-process run. Also: a bad HUMPDYN_MPI_TIMEOUT or HUMPDYN_MPI_INIT is
+# refused (exit 2), and a long sweep goes out in chunks of at least 64 points
+# (HUMPDYN_MPI_STATS).
 # Skipped when mpirun is missing or the binary was built without MPI.
 source "$(dirname "$0")/lib.bash"
 
@@ -212,7 +213,7 @@ else
   echo "(skipped: this mpirun has no orte_enable_recovery)"
 fi
 
-echo "# HUMPDYN_MPI_TIMEOUT checked; chunks of a long sweep"
+echo "# HUMPDYN_MPI_TIMEOUT and HUMPDYN_MPI_INIT checked; chunks of a long sweep"
 new_case
 d=$CASEDIR
 rc=0
@@ -223,6 +224,12 @@ check "HUMPDYN_MPI_TIMEOUT=soon: one error line naming it" \
   bash -c "[ \$(grep -c '^humpdyn: error:' '$d/err') -eq 1 ] &&
     grep -q '^humpdyn: error: HUMPDYN_MPI_TIMEOUT=soon: not a number of seconds' '$d/err'"
 check "HUMPDYN_MPI_TIMEOUT=soon: nothing written" no_leftovers "$d"
+
+rc=0
+HUMPDYN_MPI_INIT=maybe "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" >"$d/stdout" 2>"$d/err" || rc=$?
+check "HUMPDYN_MPI_INIT=maybe: exit 2, one line naming it (got $rc: $(cat "$d/err"))" \
+  bash -c "[ $rc -eq 2 ] && [ \$(wc -l <'$d/err') -eq 1 ] &&
+    grep -q '^humpdyn: error: HUMPDYN_MPI_INIT=maybe: must be 1' '$d/err'"
 
 LONG=(bifurcation --param speed --from 40 --to 70 --points 2000 --transient 1 --record 1
   --threads 1 --quiet)
