@@ -183,6 +183,10 @@ static void print_help(FILE *fp) {
               "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
               "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
               "2 bad usage or input.\n");
+#ifdef HD_HAVE_MPI
+  fprintf(fp, "\nBuilt with MPI: under mpirun or srun, bifurcation, map and comfort sweeps\n"
+              "share their points out over the ranks (rank 0 writes); see docs/cluster.md.\n");
+#endif
 }
 
 const cli_command *cli_find_command(const char *name) {

@@ -178,7 +178,7 @@ resumed "rank 0 SIGKILL" "$d" 3 "${BIF[@]}"
 echo "# a worker that hangs: rank 0's timeout (HUMPDYN_MPI_TIMEOUT)"
 new_case
 d=$CASEDIR
-failed_run STOP 2 "$d" HUMPDYN_MPI_TIMEOUT=4 -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" \
+failed_run STOP 2 "$d" HUMPDYN_MPI_TIMEOUT=6 -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" \
   --summary "$d/x.sum"
 stopped "worker SIGSTOP" "$d"
 check "worker SIGSTOP: exit 1 (got $RUN_RC)" test "$RUN_RC" -eq 1
@@ -199,7 +199,7 @@ echo "# a worker killed where the launcher does not end the job"
 if ompi_info --all 2>/dev/null | grep -q orte_enable_recovery; then
   new_case
   d=$CASEDIR
-  failed_run KILL 1 "$d" HUMPDYN_MPI_TIMEOUT=4 -- --mca orte_enable_recovery 1 -np 3 "$HUMPDYN" \
+  failed_run KILL 1 "$d" HUMPDYN_MPI_TIMEOUT=6 -- --mca orte_enable_recovery 1 -np 3 "$HUMPDYN" \
     "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
   # (mpirun's own status is 0 here: with recovery on it ignores rank 0's MPI_Abort code)
   check "worker SIGKILL, recovery on: the signal reached the rank" test "$SENT" -eq 1
