@@ -195,6 +195,10 @@ static void print_help(FILE *fp) {
               "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
               "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
               "2 bad usage or input.\n");
+#ifdef HD_HAVE_MPI
+  fprintf(fp, "\nBuilt with MPI: under mpirun or srun, bifurcation, map and comfort sweeps\n"
+              "share their points out over the ranks (rank 0 writes); see docs/cluster.md.\n");
+#endif
 }
 
 const cli_command *cli_find_command(const char *name) {
@@ -228,7 +232,9 @@ int main(int argc, char **argv) {
     return CLI_EXIT_USAGE;
   }
   /* under mpirun: the sweep commands share their points out (mpi_run.h) */
-  cli_mpi_init(&argc, &argv, cmd->name);
+  int rc = cli_mpi_init(&argc, &argv, cmd->name);
+  if (rc != CLI_CONTINUE)
+    return cli_mpi_finish(rc);
   if (cli_mpi_worker() && !cli_mpi_distributed(cmd->name))
     return cli_mpi_finish(CLI_EXIT_OK);
   return cli_mpi_finish(cmd->main(cmd, argc - 1, argv + 1));
