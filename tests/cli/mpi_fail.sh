@@ -28,10 +28,13 @@ export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechan
 MPIRUN=(mpirun --allow-run-as-root --oversubscribe)
 LIMIT=120 # seconds any one run may take
 
-# About 60 x 50 ms of work (one call), and a map of 6 rows (6 calls, 12 points each).
+# About 60 x 50 ms of work (one call), and a map of 6 rows (6 calls, 12 points each), on the
+# scalar engine: slow enough on 2 CPUs for a kill to land part-way (the batched default
+# would finish first; the failure handling sits above the engine, and mpi.sh compares the
+# default engine's outputs across rank counts).
 BIF=(bifurcation --param speed --from 40 --to 70 --points 60 --transient 2000 --record 10
-  --threads 1 --quiet)
-MAP=(map --points 12 --points2 6 --transient 2000 --record 50 --threads 1 --quiet)
+  --threads 1 --quiet --engine scalar)
+MAP=(map --points 12 --points2 6 --transient 2000 --record 50 --threads 1 --quiet --engine scalar)
 
 # rank_pid LAUNCHER_PID RANK: the pid of MPI rank RANK among the launcher's children and
 # grandchildren (timeout -> mpirun -> ranks), by the OMPI_COMM_WORLD_RANK of its
