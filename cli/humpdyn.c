@@ -6,6 +6,7 @@
  *
  * The contract (command names, options, CSV columns, exit codes) is INTERFACE.md.
  */
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -215,6 +216,10 @@ int main(int argc, char **argv) {
       cli_error("unknown command '%s' (try 'humpdyn --help')", argv[1]);
     return CLI_EXIT_USAGE;
   }
+  /* A file size limit (ulimit -f) makes write(2) fail with EFBIG instead of killing the
+   * process with SIGXFSZ, so that a run over it fails cleanly: one error line, the
+   * temporaries removed, exit 1. */
+  signal(SIGXFSZ, SIG_IGN);
   /* under mpirun: the sweep commands share their points out (mpi_run.h) */
   cli_mpi_init(&argc, &argv, cmd->name);
   if (cli_mpi_worker() && !cli_mpi_distributed(cmd->name))

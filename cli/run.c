@@ -5,14 +5,27 @@
  * reach anything else) that the step sink checks; the run then stops, the --out
  * temporary is unlinked and the exit status is 130. A second signal kills at once
  * (SA_RESETHAND).
+ *
+ * Sizes (cli_size_check): what a run will write and hold is estimated from its settings
+ * and checked against the output cap, the file size limit, the free space of each output's
+ * file system and the memory, before anything runs.
  */
+#ifndef _XOPEN_SOURCE
+#define _XOPEN_SOURCE 700 /* realpath */
+#endif
 #include "run.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include "options.h"
 #include "humpdyn/journal.h"
@@ -67,14 +80,11 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
   return CLI_CONTINUE;
 }
 
-/* Characters one number takes in a CSV row: "%.17g" gives at most 24, with the sign and
- * the comma about 22 is typical of the state values. */
-#define CLI_BYTES_PER_NUMBER 22.0
-
-/* The --out size a command will write, estimated from the settings before the run
- * (bytes; 0: not estimated). poincare and psp write one short row per recorded period,
- * at most 1e7 rows: they stay below the limit and are not listed. */
-static double out_estimate(const cli_run *r, double *rows, int *cols) {
+/* The --out size a command will write, estimated from the settings before the run (rows and
+ * columns; 0: not estimated here). poincare and psp write one short row per recorded
+ * period, at most 1e7 rows: they stay below the limit and are not listed; the sweep
+ * commands estimate theirs in cli_sweep_setup, design in cmd_design. */
+static void out_estimate(const cli_run *r, double *rows, int *cols) {
   const hd_run_user *u = &r->set.run;
   double spp = (double)u->samples_per_period;
   *rows = 0;
@@ -86,20 +96,176 @@ static double out_estimate(const cli_run *r, double *rows, int *cols) {
     *rows = (double)u->record * spp + 1;
     *cols = 5;
   }
-  return *rows * *cols * CLI_BYTES_PER_NUMBER;
 }
 
-/* Refuse (exit 2) a run whose --out would exceed CLI_MAX_OUT_BYTES, unless --force. */
+/* Refuse (exit 2) a run whose --out would not fit, unless --force. */
 static int check_out_size(const cli_run *r) {
   double rows;
   int cols;
-  double bytes = out_estimate(r, &rows, &cols);
-  if (r->set.force || !(bytes > CLI_MAX_OUT_BYTES))
+  cli_size_plan p;
+  out_estimate(r, &rows, &cols);
+  if (!(rows > 0))
     return CLI_CONTINUE;
-  cli_error("%s would write about %.3g GB to --out (%.0f rows of %d columns), more than the "
-            "limit of %s: lower --transient, --record or --samples-per-period, or give --force",
-            r->cmd->name, bytes / 1e9, rows, cols, CLI_MAX_OUT_TEXT);
-  return CLI_EXIT_USAGE;
+  cli_size_init(&p, r->cmd->name, "lower --transient, --record or --samples-per-period");
+  cli_size_rows(&p, "--out", r->set.out_path, rows, cols);
+  return cli_size_check(&p, r->set.force);
+}
+
+/* ---- size plans ------------------------------------------------------------------------- */
+
+void cli_size_init(cli_size_plan *p, const char *what, const char *hint) {
+  memset(p, 0, sizeof *p);
+  p->what = what;
+  p->hint = hint;
+}
+
+static void size_add(cli_size_plan *p, const char *opt, const char *path, double rows, int cols,
+                     double bytes, int capped) {
+  if (p->nfile == CLI_SIZE_FILES)
+    return;
+  p->file[p->nfile].opt = opt;
+  p->file[p->nfile].path = path;
+  p->file[p->nfile].rows = rows;
+  p->file[p->nfile].cols = cols;
+  p->file[p->nfile].bytes = bytes;
+  p->file[p->nfile].capped = capped;
+  p->nfile++;
+}
+
+void cli_size_rows(cli_size_plan *p, const char *opt, const char *path, double rows, int cols) {
+  size_add(p, opt, path, rows, cols, rows * cols * CLI_BYTES_PER_NUMBER, 1);
+}
+
+void cli_size_bytes(cli_size_plan *p, const char *opt, const char *path, double bytes) {
+  size_add(p, opt, path, 0, 0, bytes, 0);
+}
+
+/* "1.23 GB", "456 kB", ... */
+static const char *fmt_bytes(char *buf, size_t len, double b) {
+  if (b >= 1e9)
+    snprintf(buf, len, "%.3g GB", b / 1e9);
+  else if (b >= 1e6)
+    snprintf(buf, len, "%.3g MB", b / 1e6);
+  else if (b >= 1e3)
+    snprintf(buf, len, "%.3g kB", b / 1e3);
+  else
+    snprintf(buf, len, "%.0f bytes", b);
+  return buf;
+}
+
+/* The directory a file at @p path goes into (a symbolic link: its target's), in @p dir;
+ * 0, or -1 when @p path takes no space on a file system (stdout, a device, a FIFO). */
+static int dir_of(const char *path, char *dir, size_t len) {
+  struct stat st;
+  char *real = NULL;
+  if (!path || strcmp(path, "-") == 0)
+    return -1;
+  if (stat(path, &st) == 0) {
+    if (!S_ISREG(st.st_mode))
+      return -1;
+    real = realpath(path, NULL);
+  }
+  snprintf(dir, len, "%s", real ? real : path);
+  free(real);
+  char *slash = strrchr(dir, '/');
+  if (!slash)
+    snprintf(dir, len, ".");
+  else if (slash == dir)
+    dir[1] = '\0';
+  else
+    *slash = '\0';
+  return 0;
+}
+
+/* The bytes of memory a run may use: the machine's, or less under RLIMIT_AS (*what says
+ * which). 0: unknown. */
+static double memory_limit(const char **what) {
+  long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+  double phys = pages > 0 && psize > 0 ? (double)pages * (double)psize : 0;
+  struct rlimit rl;
+  *what = "of memory of this machine";
+  if (getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY &&
+      (phys == 0 || (double)rl.rlim_cur < phys)) {
+    *what = "allowed by the address-space limit (ulimit -v)";
+    return (double)rl.rlim_cur;
+  }
+  return phys;
+}
+
+int cli_size_check(const cli_size_plan *p, int force) {
+  char a[32], b[32];
+  for (int i = 0; i < p->nfile; i++)
+    if (!(p->file[i].rows <= (double)LONG_MAX) || !(p->file[i].bytes <= 1e300)) {
+      cli_error("%s: %s would take %.3g rows, more than can be counted: %s", p->what,
+                p->file[i].opt, p->file[i].rows, p->hint);
+      return CLI_EXIT_USAGE;
+    }
+  if (force)
+    return CLI_CONTINUE;
+  /* the cap of every output */
+  for (int i = 0; i < p->nfile; i++)
+    if (p->file[i].capped && p->file[i].bytes > CLI_MAX_OUT_BYTES) {
+      cli_error("%s would write about %s to %s (%.0f rows of %d columns), more than the "
+                "limit of %s: %s, or give --force",
+                p->what, fmt_bytes(a, sizeof a, p->file[i].bytes), p->file[i].opt,
+                p->file[i].rows, p->file[i].cols, CLI_MAX_OUT_TEXT, p->hint);
+      return CLI_EXIT_USAGE;
+    }
+  /* the file size limit of this process, and the free space of each file system */
+  struct rlimit rl;
+  double fsize = getrlimit(RLIMIT_FSIZE, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY
+                     ? (double)rl.rlim_cur
+                     : INFINITY;
+  char dir[CLI_SIZE_FILES][4096];
+  struct stat dst[CLI_SIZE_FILES];
+  int ok[CLI_SIZE_FILES];
+  for (int i = 0; i < p->nfile; i++) {
+    ok[i] = dir_of(p->file[i].path, dir[i], sizeof dir[i]) == 0 && stat(dir[i], &dst[i]) == 0;
+    if (ok[i] && p->file[i].bytes > fsize) {
+      cli_error("%s would write about %s to %s, more than the file size limit (ulimit -f) of "
+                "%s: %s, or give --force",
+                p->what, fmt_bytes(a, sizeof a, p->file[i].bytes), p->file[i].opt,
+                fmt_bytes(b, sizeof b, fsize), p->hint);
+      return CLI_EXIT_USAGE;
+    }
+  }
+  for (int i = 0; i < p->nfile; i++) {
+    struct statvfs vfs;
+    double sum = 0;
+    char names[256] = "";
+    int first_of_fs = 1;
+    if (!ok[i] || statvfs(dir[i], &vfs) != 0)
+      continue;
+    for (int k = 0; k < i; k++)
+      if (ok[k] && dst[k].st_dev == dst[i].st_dev)
+        first_of_fs = 0;
+    if (!first_of_fs)
+      continue;
+    for (int k = i; k < p->nfile; k++)
+      if (ok[k] && dst[k].st_dev == dst[i].st_dev) {
+        size_t used = strlen(names);
+        sum += p->file[k].bytes;
+        snprintf(names + used, sizeof names - used, "%s%s", used ? " and " : "", p->file[k].opt);
+      }
+    double avail = (double)vfs.f_bavail * (double)vfs.f_frsize;
+    if (sum > avail) {
+      cli_error("%s would write about %s to %s, more than the %s free in %s: %s, make room, "
+                "or give --force",
+                p->what, fmt_bytes(a, sizeof a, sum), names, fmt_bytes(b, sizeof b, avail), dir[i],
+                p->hint);
+      return CLI_EXIT_USAGE;
+    }
+  }
+  /* memory */
+  const char *which;
+  double lim = memory_limit(&which);
+  if (p->mem > 0 && lim > 0 && p->mem > lim) {
+    cli_error("%s would hold about %s in memory (%s), more than the %s %s: %s, or give --force",
+              p->what, fmt_bytes(a, sizeof a, p->mem), p->mem_what, fmt_bytes(b, sizeof b, lim),
+              which, p->mem_hint ? p->mem_hint : p->hint);
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
 }
 
 int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv) {

@@ -89,6 +89,53 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
 /** Start the figure series when --plot is given. @return CLI_CONTINUE or CLI_EXIT_FAIL. */
 int cli_plot_begin(cli_run *r);
 
+/* ---- sizes, checked before a run -------------------------------------------------------- */
+
+/** Characters one number takes in a CSV row: "%.17g" gives at most 24, with the sign and the
+ *  comma about 22 is typical of the state values (the estimates use it for every field). */
+#define CLI_BYTES_PER_NUMBER 22.0
+
+/** Files one size plan may name. */
+#define CLI_SIZE_FILES 6
+
+/** What a run will write and hold, estimated from its settings before it starts. */
+typedef struct cli_size_plan {
+  const char *what; /* the command, for messages */
+  const char *hint; /* what lowers the sizes, e.g. "lower --points or --record" */
+  int nfile;
+  struct {
+    const char *opt;  /* "--out", "--summary", "the journal" */
+    const char *path; /* NULL or "-": stdout (only the cap applies) */
+    double rows;      /* 0: only bytes are known */
+    int cols;
+    double bytes;
+    int capped; /* the CLI_MAX_OUT_BYTES rule applies (outputs, not the journal) */
+  } file[CLI_SIZE_FILES];
+  double mem;           /* bytes held in memory at once (0: not estimated) */
+  char mem_what[160];   /* what holds them, for the message */
+  const char *mem_hint; /* what lowers the memory (NULL: hint) */
+} cli_size_plan;
+
+/** Start an empty plan. */
+void cli_size_init(cli_size_plan *p, const char *what, const char *hint);
+
+/** An output file of @p rows CSV rows of @p cols fields (capped). */
+void cli_size_rows(cli_size_plan *p, const char *opt, const char *path, double rows, int cols);
+
+/** A file of @p bytes that is not an output (the journal: not capped, but it takes space). */
+void cli_size_bytes(cli_size_plan *p, const char *opt, const char *path, double bytes);
+
+/**
+ * Refuse (exit 2, one line naming the file or the memory, the estimate and the limit) a run
+ * whose sizes cannot be right, unless @p force: an output over CLI_MAX_OUT_BYTES; files
+ * over the file size limit (RLIMIT_FSIZE, `ulimit -f`); the files of one file system over
+ * its free space (statvfs of each file's directory; a directory that does not exist is
+ * left to the open to report); memory over the machine's (or RLIMIT_AS). A count that
+ * does not fit a long is refused even with @p force. Paths that exist and are not regular
+ * files (devices, FIFOs) and stdout take no space. @return CLI_CONTINUE or CLI_EXIT_USAGE.
+ */
+int cli_size_check(const cli_size_plan *p, int force);
+
 /** Catch SIGINT and SIGTERM: they set the flag cli_interrupted() reads (a second one kills at
  *  once). cli_execute installs them itself. */
 void cli_install_signals(void);

@@ -291,6 +291,111 @@ static int check_points(const cli_sweep_cmd *c, unsigned flags) {
   return CLI_CONTINUE;
 }
 
+/* ---- sizes ---------------------------------------------------------------------------- */
+
+/* Bytes of one journal record besides its samples: framing, the fixed fields, the strings
+ * (hd_result_encode writes about 45 words and two short texts). */
+#define CLI_JOURNAL_FIXED 400.0
+/* Bytes of one worker's solver and fixed workspaces, besides what scales with the record. */
+#define CLI_WORKER_FIXED 65536.0
+
+double cli_sweep_memory(double slots, double workers, double record, double classify_record,
+                        double comfort_m) {
+  /* a result: poincare 4 x record and psp record doubles; a classification: its samples
+   * (4 R), series (R), settling window (4 R) and the 0-1 test's p, q (2 R), about 12 R */
+  double slot = (double)sizeof(hd_point_result) + 5.0 * 8.0 * record;
+  double worker = CLI_WORKER_FIXED + 12.0 * 8.0 * classify_record + 8.0 * record * comfort_m;
+  return slots * slot + workers * worker;
+}
+
+long cli_threads_of(const hd_settings *s) { return s->run.threads > 0 ? s->run.threads : 1; }
+
+/* Comfort samples per period at the lowest excitation frequency of the sweep's ends (the
+ * frequency moves monotonically with every parameter that changes it). */
+static double comfort_m(const cli_sweep_cmd *c) {
+  const hd_settings *s = &c->r.set;
+  double m = 0;
+  for (int k = 0; k < c->nconfig; k++)
+    for (int e = 0; e < 2; e++) {
+      hd_model mod;
+      char err[256];
+      if (cli_sweep_point_model(c, k, e ? s->sweep.to : s->sweep.from, &mod, err, sizeof err) !=
+          HD_OK)
+        continue;
+      double mk = hd_comfort_samples_per_period(mod.road.freq, 0);
+      if (mk > m)
+        m = mk;
+    }
+  return m;
+}
+
+/* What the sweep will write (--out, --summary, the journal) and hold, checked. */
+static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
+  const hd_settings *s = &c->r.set;
+  const char *name = c->r.cmd->name;
+  if (!c->sweeping)
+    return CLI_CONTINUE; /* comfort at one point: a few key,value rows */
+  int both = s->sweep.mode == HD_SWEEP_USER_FOLLOW && s->sweep.direction == HD_SWEEP_USER_BOTH;
+  int extra = both + (c->nconfig > 1);
+  double P = (double)s->sweep.points, R = (double)s->run.record;
+  double P2 = (flags & CLI_SW_MAP) ? (double)s->sweep.points2 : 1;
+  double N = P * (both ? 2 : 1) * c->nconfig * P2; /* results handed over */
+  double nt = (double)cli_threads_of(s);
+  double slots = 4 * nt + 2, workers = nt + 2; /* a block per thread, the follow chains */
+  double rec_sweep = R, rec_class = 0, m = 0, mem_extra = 0;
+  int summary = s->summary_path != NULL;
+  struct stat st;
+  int journal = s->out_path && strcmp(s->out_path, "-") != 0 &&
+                (stat(s->out_path, &st) != 0 || S_ISREG(st.st_mode));
+  double jrec; /* bytes per journal record */
+  cli_size_plan p;
+  if (strcmp(name, "bifurcation") == 0) {
+    cli_size_init(&p, name, "lower --points or --record");
+    cli_size_rows(&p, "--out", s->out_path, N * R, 6 + extra);
+    if (summary)
+      cli_size_rows(&p, "--summary", s->summary_path, N, 6 + extra);
+    jrec = CLI_JOURNAL_FIXED + 8.0 * (4 * R + (summary ? R : 0));
+    if (summary) {
+      rec_class = R > 200 ? R : 200;
+      m = comfort_m(c);
+    }
+    if (s->plot_path)
+      mem_extra = 2e6 * 16.0; /* the figure keeps at most 2e6 samples */
+  } else if (strcmp(name, "comfort") == 0) {
+    cli_size_init(&p, name, "lower --points or --record");
+    cli_size_rows(&p, "--out", s->out_path, N, 6 + extra);
+    jrec = CLI_JOURNAL_FIXED + 8.0 * 5 * R;
+    m = comfort_m(c);
+  } else if (strcmp(name, "map") == 0) {
+    cli_size_init(&p, name, "lower --points, --points2 or --record");
+    cli_size_rows(&p, "--out", s->out_path, N, 5);
+    jrec = CLI_JOURNAL_FIXED + 8.0 * 5; /* the sweep's own run records one period */
+    rec_sweep = 1;
+    rec_class = R;
+    if (s->plot_path)
+      mem_extra = N * (double)sizeof(int);
+  } else if (strcmp(name, "regions") == 0) {
+    cli_size_init(&p, name, "lower --points or --record");
+    cli_size_rows(&p, "--out", s->out_path, N, 4); /* at most an interval per point */
+    jrec = CLI_JOURNAL_FIXED + 8.0 * 5;
+    rec_sweep = 1;
+    rec_class = R;
+    mem_extra = 4 * N * 8.0; /* the classified values */
+  } else {
+    return CLI_CONTINUE;
+  }
+  if (journal)
+    cli_size_bytes(&p, "the journal", s->out_path, N * jrec);
+  p.mem = cli_sweep_memory(slots, workers, rec_sweep, rec_class, m) + mem_extra;
+  if (both) /* the down chain's results wait in a buffer of at most 64 MiB */
+    p.mem += fmin(64.0 * 1024 * 1024, P * (double)sizeof(hd_point_result) + P * 40.0 * R);
+  snprintf(p.mem_what, sizeof p.mem_what,
+           "%.0f results of %.0f periods, %.0f workers%s%s", slots, rec_sweep, workers,
+           rec_class > 0 ? " classifying" : "", m > 0 ? " with comfort windows" : "");
+  p.mem_hint = "lower --record or --threads";
+  return cli_size_check(&p, s->force);
+}
+
 int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
                     unsigned flags) {
   int rc;
@@ -364,7 +469,8 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
       label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
   }
   cli_mpi_worker_settings(&c->r.set); /* an MPI worker writes nothing (mpi_run.h) */
-  return check_points(c, flags);
+  rc = check_points(c, flags);
+  return rc == CLI_CONTINUE ? check_sizes(c, flags) : rc;
 }
 
 hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, double value2) {
@@ -474,8 +580,7 @@ static const char motion_undecided[] = "unsettled";
 /* Journal flag of a result: its motion is motion_undecided (compared by pointer). */
 #define CLI_JF_UNDECIDED 1u
 
-/* Append "key=value\n" to the growing text *t. @return 0 or -1 (out of memory). */
-static int text_add(hd_bytes *t, const char *key1, const char *key2, const char *value) {
+int cli_journal_text_add(hd_bytes *t, const char *key1, const char *key2, const char *value) {
   size_t n = strlen(key1) + strlen(key2) + strlen(value) + 3;
   if (t->len + n + 1 > t->cap) {
     size_t cap = t->cap ? t->cap : 4096;
@@ -492,32 +597,40 @@ static int text_add(hd_bytes *t, const char *key1, const char *key2, const char 
   return 0;
 }
 
+int cli_journal_text_settings(hd_bytes *t, const char *prefix, const hd_settings *s) {
+  size_t nkeys;
+  const hd_key *keys = hd_settings_keys(&nkeys);
+  const hd_key *threads = hd_settings_find_key("run", "threads");
+  char key[96], val[128];
+  int bad = 0;
+  for (size_t i = 0; i < nkeys; i++) {
+    if (&keys[i] == threads)
+      continue;
+    snprintf(key, sizeof key, "%s.%s", keys[i].section, keys[i].name);
+    hd_settings_format(s, &keys[i], val, sizeof val);
+    bad |= cli_journal_text_add(t, prefix, key, val);
+  }
+  return bad ? -1 : 0;
+}
+
 /* The journal's header: every setting that decides the results, one per line. --threads
  * is left out (the results are the same for any thread count), and so are the output
  * paths (the journal is replayed through the command, which writes them afresh). */
 static char *journal_header(const cli_sweep_cmd *c) {
   hd_bytes t = {0};
-  size_t nkeys;
-  const hd_key *keys = hd_settings_keys(&nkeys);
-  const hd_key *threads = hd_settings_find_key("run", "threads");
-  char pre[32], key[96], val[128];
-  int bad = text_add(&t, "journal", "", "humpdyn sweep results 1");
-  bad |= text_add(&t, "command", "", c->r.cmd->name);
-  bad |= text_add(&t, "version", "", hd_version());
-  bad |= text_add(&t, "summary", "", c->r.set.summary_path ? "yes" : "no");
-  bad |= text_add(&t, "spectrum", "", c->r.set.spectrum ? "yes" : "no");
+  char pre[32], val[128];
+  int bad = cli_journal_text_add(&t, "journal", "", "humpdyn sweep results 1");
+  bad |= cli_journal_text_add(&t, "command", "", c->r.cmd->name);
+  bad |= cli_journal_text_add(&t, "version", "", hd_version());
+  bad |= cli_journal_text_add(&t, "summary", "", c->r.set.summary_path ? "yes" : "no");
+  bad |= cli_journal_text_add(&t, "spectrum", "", c->r.set.spectrum ? "yes" : "no");
   snprintf(val, sizeof val, "%d", c->nconfig);
-  bad |= text_add(&t, "configs", "", val);
+  bad |= cli_journal_text_add(&t, "configs", "", val);
   for (int k = 0; k < c->nconfig; k++) {
     snprintf(pre, sizeof pre, "config%d.", k);
-    bad |= text_add(&t, pre, "compare", c->cfg[k].compare ? c->cfg[k].compare : "(base)");
-    for (size_t i = 0; i < nkeys; i++) {
-      if (&keys[i] == threads)
-        continue;
-      snprintf(key, sizeof key, "%s.%s", keys[i].section, keys[i].name);
-      hd_settings_format(&c->cfg[k].set, &keys[i], val, sizeof val);
-      bad |= text_add(&t, pre, key, val);
-    }
+    bad |= cli_journal_text_add(&t, pre, "compare",
+                                c->cfg[k].compare ? c->cfg[k].compare : "(base)");
+    bad |= cli_journal_text_settings(&t, pre, &c->cfg[k].set);
   }
   if (bad || !t.data) {
     free(t.data);
@@ -526,13 +639,10 @@ static char *journal_header(const cli_sweep_cmd *c) {
   return (char *)t.data;
 }
 
-/* Open the journal beside --out: a new one, or with --resume the old one, checked. */
-static int journal_start(cli_sweeper *sp) {
-  cli_run *r = sp->r;
-  const cli_sweep_cmd *c = (const cli_sweep_cmd *)(const void *)r; /* r is c->r, its first member */
+int cli_journal_open(cli_run *r, const char *header, const char *const *extra, size_t nextra) {
   const char *out = r->set.out_path;
   struct stat st;
-  char *path, *header;
+  char *path;
   int rc;
   if (!out || strcmp(out, "-") == 0 || (stat(out, &st) == 0 && !S_ISREG(st.st_mode))) {
     if (r->set.resume) {
@@ -542,11 +652,12 @@ static int journal_start(cli_sweeper *sp) {
     }
     return CLI_CONTINUE;
   }
+  if (!header) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
   path = malloc(strlen(out) + sizeof ".journal");
-  header = journal_header(c);
-  if (!path || !header) {
-    free(path);
-    free(header);
+  if (!path) {
     cli_error("out of memory");
     return CLI_EXIT_FAIL;
   }
@@ -556,11 +667,29 @@ static int journal_start(cli_sweeper *sp) {
   else
     rc = hd_journal_create(&r->journal, path, header, r->err, sizeof r->err);
   free(path);
+  if (rc != HD_OK) {
+    cli_error("%s", r->err);
+    return rc == HD_ENOMEM || !r->set.resume ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+  }
+  if (r->set.resume) {
+    /* the run being resumed was killed: its temporaries are garbage now */
+    const char *own[] = {out, r->set.summary_path, r->set.json_path, r->set.plot_path};
+    for (size_t i = 0; i < sizeof own / sizeof own[0]; i++)
+      (void)hd_outfile_remove_stale(own[i]);
+    for (size_t i = 0; i < nextra; i++)
+      (void)hd_outfile_remove_stale(extra[i]);
+  }
+  return CLI_CONTINUE;
+}
+
+/* Open the journal beside --out: a new one, or with --resume the old one, checked. */
+static int journal_start(cli_sweeper *sp) {
+  cli_run *r = sp->r;
+  const cli_sweep_cmd *c = (const cli_sweep_cmd *)(const void *)r; /* r is c->r, its first member */
+  char *header = journal_header(c);
+  int rc = cli_journal_open(r, header, NULL, 0);
   free(header);
-  if (rc == HD_OK)
-    return CLI_CONTINUE;
-  cli_error("%s", r->err);
-  return rc == HD_ENOMEM || !r->set.resume ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+  return rc;
 }
 
 void cli_sweeper_start(cli_sweeper *sp, cli_run *r, long total) {
@@ -627,20 +756,23 @@ static int on_progress(void *v, long done, long total) {
   return cli_interrupted() ? 1 : 0;
 }
 
+int cli_interrupt_report(cli_run *r, long done, long total, const char *unit) {
+  if (r->journal) {
+    (void)hd_journal_sync(r->journal);
+    fprintf(stderr, "humpdyn: interrupted; resume with the same command and --resume\n");
+  } else {
+    cli_error("interrupted after %ld of %ld %s; no output written", done, total, unit);
+  }
+  return cli_interrupt_exit();
+}
+
 /* The exit code of a driver's status (HD_OK: CLI_CONTINUE). */
 static int driver_status(cli_sweeper *sp, int rc) {
   if (rc == HD_OK && !cli_interrupted())
     return CLI_CONTINUE;
   cli_progress_finish(&sp->r->prog);
-  if (cli_interrupted()) {
-    if (sp->r->journal) {
-      (void)hd_journal_sync(sp->r->journal);
-      fprintf(stderr, "humpdyn: interrupted; resume with the same command and --resume\n");
-    } else {
-      cli_error("interrupted after %ld of %ld points; no output written", sp->done, sp->total);
-    }
-    return cli_interrupt_exit();
-  }
+  if (cli_interrupted())
+    return cli_interrupt_report(sp->r, sp->done, sp->total, "points");
   if (rc == HD_ESINK && sp->exit_code)
     return sp->exit_code;
   if (rc == HD_ENOMEM) {

@@ -36,6 +36,7 @@
 #include <stdio.h>
 
 #include "humpdyn/chaos.h"
+#include "humpdyn/journal.h"
 #include "humpdyn/sweep.h"
 #include "run.h"
 
@@ -78,7 +79,10 @@ typedef struct cli_sweep_cmd {
  * unknown --param lists the names; --from/--to must be given for a parameter other than
  * speed and lie in the parameter's range; --direction down|both needs --mode follow), the
  * --compare specs (each a configuration: NAME=VALUE[,NAME=VALUE...] with NAME an option
- * without its dashes, e.g. width, or SECTION.KEY) and the model of every point.
+ * without its dashes, e.g. width, or SECTION.KEY), the model of every point, and the
+ * sizes (cli_size_check, unless --force): --out (bifurcation points x record rows, map
+ * points x points2, comfort and regions one row per point), --summary, the journal, and
+ * the memory the run holds.
  * @return CLI_CONTINUE, or the exit code after printing the error (0 after --help).
  */
 int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
@@ -127,6 +131,44 @@ typedef struct cli_sweeper {
   int start_rc;     /* CLI_CONTINUE, or the exit code of a journal that could not be set up
                        (printed; the first execute call returns it) */
 } cli_sweeper;
+
+/* ---- the checkpoint journal (also `design`'s) ------------------------------------------ */
+
+/** Append "KEY1KEY2=VALUE\n" to the header text @p t. @return 0 or -1 (out of memory). */
+int cli_journal_text_add(hd_bytes *t, const char *key1, const char *key2, const char *value);
+
+/** Append every settings key of @p s but run.threads, "PREFIXsection.key=value" a line.
+ *  @return 0 or -1 (out of memory). */
+int cli_journal_text_settings(hd_bytes *t, const char *prefix, const hd_settings *s);
+
+/**
+ * Open r->journal beside --out (`<--out>.journal`) with @p header (NULL: out of memory): a
+ * new one, or with --resume the old one, checked against @p header; then (--resume) the
+ * stale temporaries a killed run left beside --out, --summary, --json, --plot and the
+ * @p nextra paths of @p extra are removed (hd_outfile_remove_stale). No journal for --out
+ * stdout or a device; --resume is refused there. @return CLI_CONTINUE or the exit code
+ * (printed: 2 for a refused resume, 1 for I/O).
+ */
+int cli_journal_open(cli_run *r, const char *header, const char *const *extra, size_t nextra);
+
+/**
+ * After SIGINT/SIGTERM: with a journal, sync it and say how to resume; without, an error
+ * line "interrupted after DONE of TOTAL UNIT; no output written". @return 128 + signal.
+ */
+int cli_interrupt_report(cli_run *r, long done, long total, const char *unit);
+
+/* ---- memory estimates ---------------------------------------------------------------- */
+
+/**
+ * Bytes a sweep holds at once, estimated: @p slots results of @p record periods, and
+ * @p workers workspaces, each with a classification of @p classify_record periods (0:
+ * none) and a comfort window of @p record x @p comfort_m samples (0: none).
+ */
+double cli_sweep_memory(double slots, double workers, double record, double classify_record,
+                        double comfort_m);
+
+/** Worker threads the settings ask for (run.threads). */
+long cli_threads_of(const hd_settings *s);
 
 /** Start: signals, the checkpoint journal (new, or with --resume the old one checked),
  *  the progress bar over @p total results. @p r must be the `r` of a cli_sweep_cmd. */

@@ -148,6 +148,9 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
     return hd_fail(err, errlen, HD_EINVAL,
                    "design: the speed above the window (%g km/h) must be in (%g, 400]",
                    dc->v_above, dc->v_hi);
+  if (dc->first < 0 || dc->first > hd_design_count(dc))
+    return hd_fail(err, errlen, HD_EINVAL, "design: first candidate %ld: must be in [0, %ld]",
+                   dc->first, hd_design_count(dc));
 
   hd_classify_hook_ctx hctx;
   hd_sweep_hook hook;
@@ -161,7 +164,7 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
 
   rc = HD_OK;
   const long total = hd_design_count(dc);
-  for (long idx = 0; idx < total && rc == HD_OK; ++idx) {
+  for (long idx = dc->first; idx < total && rc == HD_OK; ++idx) {
     long is = idx % dc->s_points, id = (idx / dc->s_points) % dc->duty_points,
          ih = idx / (dc->s_points * dc->duty_points);
     hd_design_candidate cand;

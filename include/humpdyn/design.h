@@ -55,6 +55,9 @@ typedef struct hd_design_config {
   long duty_points;           /**< (5) */
   double h_from, h_to;        /**< hump height range, mm (3, 15) */
   long h_points;              /**< (3) */
+  long first;                 /**< first candidate evaluated (0): those before it are
+                                   skipped, neither computed nor passed to the sink (to
+                                   resume a run whose first candidates are known) */
   int threads;                /**< 0: all */
 } hd_design_config;
 
@@ -78,15 +81,18 @@ typedef struct hd_design_candidate {
   double lambda_max;          /**< largest lambda1 inside the window, 1/s */
 } hd_design_candidate;
 
-/** Called once per candidate, in index order. Return 0 to go on. */
+/** Called once per candidate, in index order (from hd_design_config.first on). Return 0
+ *  to go on; anything else stops the run (HD_STOPPED) after this candidate. */
 typedef int (*hd_design_sink)(void *ctx, const hd_design_candidate *c,
                               const hd_point_result *window /* v_points results */);
 
 /**
  * Evaluate every candidate. @p vp, @p rp: the base vehicle and road (rp's width, gap and
  * height are replaced per candidate); @p sc, @p spec: solver and run settings of the
- * comfort runs; @p copts: classification settings.
- * @return HD_OK, HD_EINVAL (bad ranges: message in @p err), HD_ENOMEM, HD_STOPPED.
+ * comfort runs; @p copts: classification settings. Candidates are independent: a run
+ * with first = k gives candidates k, k+1, ... bit-identical to those of a run from 0.
+ * @return HD_OK, HD_EINVAL (bad ranges, or first outside [0, hd_design_count]: message in
+ *         @p err), HD_ENOMEM, HD_STOPPED.
  */
 int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
                   const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,

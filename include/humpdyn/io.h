@@ -311,6 +311,16 @@ int hd_outfile_commit(hd_outfile *f, const char *what, char *err, size_t errlen)
 /** Close and unlink the temporary (stdout: flush only). Safe to call twice. */
 void hd_outfile_abort(hd_outfile *f);
 
+/**
+ * Remove the temporaries that runs writing @p path left behind when they were killed
+ * (SIGKILL, a crash): the regular files `<path>.tmp.<pid>` and `<path>.tmp.<pid>.<n>`
+ * (figures) beside the file @p path names (a symbolic link: beside its target, where
+ * hd_outfile_open puts them) whose process <pid> no longer exists. Never this process's
+ * own, never one of a live process, never a file of another name. Stdout, devices, FIFOs:
+ * nothing to do. @return the number removed, or -1 when the directory cannot be read.
+ */
+int hd_outfile_remove_stale(const char *path);
+
 /* ------------------------------------------------------------------------------------ */
 /* CSV                                                                                   */
 /* ------------------------------------------------------------------------------------ */

@@ -1,7 +1,8 @@
 /**
  * @file journal.h
  * @brief A checkpoint journal of sweep results (for `--resume`), and the serialized form
- *        of one hd_point_result (the same bytes a journal record and an MPI message hold).
+ *        of one hd_point_result (the same bytes a journal record and an MPI message hold)
+ *        and of one hd_design_candidate (the records of `design`'s journal).
  *
  * File layout (all integers little-endian):
  *   "HDJOURNAL1\n"                      11 bytes of magic
@@ -9,7 +10,9 @@
  *   records: "HDR1", u32 payload length, u64 FNV-1a-64 of the payload, the payload
  * The header text is the caller's: one `key=value` line per setting that decides the
  * results, so that a mismatch can be named key by key. A payload is u64 sequence number
- * (0, 1, 2, ... in the order the results were emitted), then hd_result_encode()'s bytes.
+ * (0, 1, 2, ... in the order the results were emitted), then hd_result_encode()'s bytes
+ * (hd_journal_append), or any bytes of the caller's (hd_journal_append_bytes, e.g.
+ * hd_candidate_encode()'s).
  *
  * Durability: a record is handed to the kernel (write(2)) as soon as it is appended, so a
  * killed process (SIGKILL) loses nothing that was appended; fdatasync(2) runs at most
@@ -28,6 +31,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "humpdyn/design.h"
 #include "humpdyn/sweep.h"
 
 #ifdef __cplusplus
@@ -64,6 +68,17 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags);
  */
 int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsigned *flags);
 
+/**
+ * Append the serialized candidate @p c to @p b: every field, doubles as their bit patterns
+ * (a decoded candidate is bit-identical), after a tag that tells it from a sweep result.
+ * @return HD_OK or HD_ENOMEM.
+ */
+int hd_candidate_encode(hd_bytes *b, const hd_design_candidate *c);
+
+/** Decode @p n bytes of hd_candidate_encode() into @p c. @return HD_OK, or HD_EINVAL when
+ *  the bytes are malformed (wrong tag, short, trailing bytes). */
+int hd_candidate_decode(const unsigned char *p, size_t n, hd_design_candidate *c);
+
 typedef struct hd_journal hd_journal;
 
 /**
@@ -98,6 +113,22 @@ int hd_journal_read(hd_journal *j, hd_point_result *r, unsigned *flags, char *er
 /** Append one result (after all pending records were read). @return HD_OK, HD_EIO
  *  (errno says why) or HD_ENOMEM. */
 int hd_journal_append(hd_journal *j, const hd_point_result *r, unsigned flags);
+
+/**
+ * Append one record of @p n bytes of the caller's (a payload other than a sweep result,
+ * e.g. hd_candidate_encode()'s), after all pending records were read. Same durability and
+ * returns as hd_journal_append.
+ */
+int hd_journal_append_bytes(hd_journal *j, const void *p, size_t n);
+
+/**
+ * Read the next journalled record's payload as bytes: @p *p points into the journal's own
+ * buffer and stays valid until the next call on @p j. The record's framing (magic, length,
+ * checksum, sequence) is checked; the bytes are the caller's to decode.
+ * @return HD_OK; HD_EIO / HD_EINVAL with a message.
+ */
+int hd_journal_read_bytes(hd_journal *j, const unsigned char **p, size_t *n, char *err,
+                          size_t errlen);
 
 /** fdatasync what was appended. @return HD_OK or HD_EIO. */
 int hd_journal_sync(hd_journal *j);

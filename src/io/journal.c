@@ -1,6 +1,6 @@
 /*
  * journal.c - the checkpoint journal of sweep results and the serialized hd_point_result
- * (see journal.h for the file layout and the durability rules).
+ * and hd_design_candidate (see journal.h for the file layout and the durability rules).
  */
 #ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 200809L
@@ -303,6 +303,45 @@ int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsig
   return HD_OK;
 }
 
+/* ---- a design candidate ----------------------------------------------------------------- */
+
+/* First word of an encoded candidate: "HDCAND1" (so that a sweep result is never read as
+ * one). */
+#define CAND_TAG 0x31444e4143444855ULL
+
+int hd_candidate_encode(hd_bytes *b, const hd_design_candidate *c) {
+  enc e = {b, HD_OK};
+  const int ints[] = {c->n_periodic, c->n_quasi,   c->n_chaotic,  c->n_unsettled,
+                      c->n_diverged, c->n_invalid, c->max_period, c->feasible};
+  const double dbl[] = {c->width_mm,    c->duty_pct,   c->gap_mm,  c->height_mm, c->aw_worst,
+                        c->arms_inside, c->arms_above, c->control, c->objective, c->lambda_max};
+  e_u64(&e, CAND_TAG);
+  e_i64(&e, c->index);
+  for (size_t i = 0; i < sizeof ints / sizeof ints[0]; i++)
+    e_i64(&e, ints[i]);
+  for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++)
+    e_f64(&e, dbl[i]);
+  return e.rc;
+}
+
+int hd_candidate_decode(const unsigned char *p, size_t n, hd_design_candidate *c) {
+  dec d = {p, n, 0, 0};
+  int *const ints[] = {&c->n_periodic, &c->n_quasi,   &c->n_chaotic,  &c->n_unsettled,
+                       &c->n_diverged, &c->n_invalid, &c->max_period, &c->feasible};
+  double *const dbl[] = {&c->width_mm,  &c->duty_pct,    &c->gap_mm,     &c->height_mm,
+                         &c->aw_worst,  &c->arms_inside, &c->arms_above, &c->control,
+                         &c->objective, &c->lambda_max};
+  memset(c, 0, sizeof *c);
+  if (d_u64(&d) != CAND_TAG)
+    return HD_EINVAL;
+  c->index = d_i64(&d);
+  for (size_t i = 0; i < sizeof ints / sizeof ints[0]; i++)
+    *ints[i] = d_int(&d);
+  for (size_t i = 0; i < sizeof dbl / sizeof dbl[0]; i++)
+    *dbl[i] = d_f64(&d);
+  return d.bad || d.at != d.n ? HD_EINVAL : HD_OK;
+}
+
 /* ---- the journal file ------------------------------------------------------------------- */
 
 struct hd_journal {
@@ -596,35 +635,64 @@ long hd_journal_pending(const hd_journal *j) { return j->pending; }
 long hd_journal_count(const hd_journal *j) { return j->count; }
 const char *hd_journal_path(const hd_journal *j) { return j->path; }
 
-int hd_journal_read(hd_journal *j, hd_point_result *r, unsigned *flags, char *err, size_t errlen) {
-  uint32_t n = 0;
+/* The payload of the next record (after its sequence number) in j->buf: *p, *n. */
+static int record_next(hd_journal *j, const unsigned char **p, size_t *n, char *err,
+                       size_t errlen) {
+  uint32_t len = 0;
   int reach_end;
   if (!j->rd || j->pending <= 0) {
     snprintf(err, errlen, "journal %s: no more records", j->path);
     return HD_EINVAL;
   }
   off_t at = ftello(j->rd);
-  int k = read_record(j, j->rd, at, j->end, &n, &reach_end);
+  int k = read_record(j, j->rd, at, j->end, &len, &reach_end);
   if (k < 0) {
     snprintf(err, errlen, "--resume: journal %s: read failed: %s", j->path, strerror(errno));
     return HD_EIO;
   }
-  if (k == 0 || get_u64_at(j->buf.data) != (uint64_t)j->count ||
-      hd_result_decode(j->buf.data + 8, n - 8, r, flags) != HD_OK) {
+  if (k == 0 || get_u64_at(j->buf.data) != (uint64_t)j->count) {
     snprintf(err, errlen, "--resume: journal %s: corrupt (record %ld)", j->path, j->count);
     return HD_EINVAL;
   }
+  *p = j->buf.data + 8;
+  *n = len - 8;
+  return HD_OK;
+}
+
+/* The record just read has been used. */
+static void record_done(hd_journal *j) {
   j->pending--;
   j->count++;
   if (!j->pending) {
     fclose(j->rd);
     j->rd = NULL;
   }
+}
+
+int hd_journal_read(hd_journal *j, hd_point_result *r, unsigned *flags, char *err, size_t errlen) {
+  const unsigned char *p;
+  size_t n;
+  int rc = record_next(j, &p, &n, err, errlen);
+  if (rc != HD_OK)
+    return rc;
+  if (hd_result_decode(p, n, r, flags) != HD_OK) {
+    snprintf(err, errlen, "--resume: journal %s: corrupt (record %ld)", j->path, j->count);
+    return HD_EINVAL;
+  }
+  record_done(j);
   return HD_OK;
 }
 
-int hd_journal_append(hd_journal *j, const hd_point_result *r, unsigned flags) {
-  int rc;
+int hd_journal_read_bytes(hd_journal *j, const unsigned char **p, size_t *n, char *err,
+                          size_t errlen) {
+  int rc = record_next(j, p, n, err, errlen);
+  if (rc == HD_OK)
+    record_done(j);
+  return rc;
+}
+
+/* Start a record in j->buf: room for its head, then the sequence number. */
+static int record_begin(hd_journal *j) {
   if (j->pending > 0) {
     errno = EINVAL;
     return HD_EIO;
@@ -635,16 +703,22 @@ int hd_journal_append(hd_journal *j, const hd_point_result *r, unsigned flags) {
       return HD_EIO;
   }
   j->buf.len = 0;
-  rc = reserve(&j->buf, REC_HEAD + 8);
+  int rc = reserve(&j->buf, REC_HEAD + 8);
   if (rc != HD_OK)
     return rc;
   j->buf.len = REC_HEAD;
   put_u64_at(j->buf.data + REC_HEAD, (uint64_t)j->count);
   j->buf.len += 8;
-  rc = hd_result_encode(&j->buf, r, flags);
-  if (rc != HD_OK)
-    return rc;
+  return HD_OK;
+}
+
+/* Fill in the head of the record in j->buf, write it, sync when due. */
+static int record_end(hd_journal *j) {
   size_t n = j->buf.len - REC_HEAD;
+  if (n > REC_MAX) {
+    errno = EFBIG;
+    return HD_EIO;
+  }
   memcpy(j->buf.data, rec_magic, 4);
   put_u32_at(j->buf.data + 4, (uint32_t)n);
   put_u64_at(j->buf.data + 8, hd_fnv1a64(j->buf.data + REC_HEAD, n, HD_FNV64_INIT));
@@ -656,6 +730,25 @@ int hd_journal_append(hd_journal *j, const hd_point_result *r, unsigned flags) {
   if (t - j->last_sync >= HD_JOURNAL_SYNC_S)
     return hd_journal_sync(j);
   return HD_OK;
+}
+
+int hd_journal_append(hd_journal *j, const hd_point_result *r, unsigned flags) {
+  int rc = record_begin(j);
+  if (rc == HD_OK)
+    rc = hd_result_encode(&j->buf, r, flags);
+  return rc == HD_OK ? record_end(j) : rc;
+}
+
+int hd_journal_append_bytes(hd_journal *j, const void *p, size_t n) {
+  int rc = record_begin(j);
+  if (rc == HD_OK && n)
+    rc = reserve(&j->buf, n);
+  if (rc != HD_OK)
+    return rc;
+  if (n)
+    memcpy(j->buf.data + j->buf.len, p, n);
+  j->buf.len += n;
+  return record_end(j);
 }
 
 int hd_journal_sync(hd_journal *j) {

@@ -22,7 +22,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <dirent.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include "humpdyn/io.h"
@@ -58,11 +61,20 @@ static int open_direct(hd_outfile *f, const char *path, const char *what, char *
   return HD_OK;
 }
 
+/* The file a temporary of @p path is renamed onto: @p path, or the target of a symbolic
+ * link (malloc'ed). NULL when out of memory (errno ENOMEM). */
+static char *final_path(const char *path) {
+  struct stat lst;
+  char *real = NULL;
+  if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode))
+    real = realpath(path, NULL);
+  return real ? real : dup_text(path); /* realpath's buffer is malloc'ed too */
+}
+
 int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err, size_t errlen) {
-  struct stat st, lst;
+  struct stat st;
   size_t n;
   int fd;
-  char *real = NULL;
   memset(f, 0, sizeof *f);
   if (!path || strcmp(path, "-") == 0)
     return open_stdout(f);
@@ -74,11 +86,9 @@ int hd_outfile_open(hd_outfile *f, const char *path, const char *what, char *err
     }
     if (!S_ISREG(st.st_mode))
       return open_direct(f, path, what, err, errlen);
-    if (lstat(path, &lst) == 0 && S_ISLNK(lst.st_mode))
-      real = realpath(path, NULL);
   }
-  n = strlen(real ? real : path) + 32;
-  f->path = real ? real : dup_text(path); /* realpath's buffer is malloc'ed: owned now */
+  f->path = final_path(path);
+  n = (f->path ? strlen(f->path) : 0) + 32;
   f->tmp = malloc(n);
   if (!f->path || !f->tmp) {
     hd_outfile_abort(f);
@@ -168,4 +178,73 @@ void hd_outfile_abort(hd_outfile *f) {
   if (f->tmp)
     unlink(f->tmp);
   release(f);
+}
+
+/* The pid of a temporary's name: "<digits>" or "<digits>.<digits>" after ".tmp."; 0 if
+ * @p rest is not of that form. */
+static long tmp_pid(const char *rest) {
+  long pid = 0;
+  const char *p = rest;
+  if (*p < '0' || *p > '9')
+    return 0;
+  for (; *p >= '0' && *p <= '9'; p++) {
+    if (pid > 99999999L)
+      return 0;
+    pid = 10 * pid + (*p - '0');
+  }
+  if (*p == '.') {
+    if (p[1] < '0' || p[1] > '9')
+      return 0;
+    for (p++; *p >= '0' && *p <= '9'; p++)
+      ;
+  }
+  return *p ? 0 : pid;
+}
+
+int hd_outfile_remove_stale(const char *path) {
+  struct stat st;
+  int removed = 0;
+  if (!path || strcmp(path, "-") == 0)
+    return 0;
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return 0; /* written in place: no temporaries */
+  char *fin = final_path(path);
+  if (!fin)
+    return -1;
+  char *slash = strrchr(fin, '/');
+  const char *base = slash ? slash + 1 : fin;
+  size_t nb = strlen(base);
+  if (slash == fin)
+    fin[0] = '\0'; /* "/name": the directory is "/" */
+  else if (slash)
+    *slash = '\0';
+  const char *dir = slash ? (fin[0] ? fin : "/") : ".";
+  DIR *d = opendir(dir);
+  if (!d) {
+    free(fin);
+    return -1;
+  }
+  struct dirent *e;
+  while ((e = readdir(d)) != NULL) {
+    const char *name = e->d_name;
+    if (strncmp(name, base, nb) != 0 || strncmp(name + nb, ".tmp.", 5) != 0)
+      continue;
+    long pid = tmp_pid(name + nb + 5);
+    if (pid <= 0 || pid == (long)getpid())
+      continue;
+    if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+      continue; /* its process lives (or is not ours to judge): not stale */
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *full = malloc(n);
+    if (!full)
+      break;
+    snprintf(full, n, "%s/%s", dir, name);
+    struct stat fst;
+    if (lstat(full, &fst) == 0 && S_ISREG(fst.st_mode) && unlink(full) == 0)
+      removed++;
+    free(full);
+  }
+  closedir(d);
+  free(fin);
+  return removed;
 }
