@@ -17,12 +17,16 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
 #include "cli.h"
 #include "design_out.h"
 #include "humpdyn/figure.h"
 #include "humpdyn/humpdyn.h"
 #include "humpdyn/io.h"
+#include "humpdyn/journal.h"
 #include "options.h"
+#include "sweep_run.h"
 
 typedef struct dopt {
   const char *name;
@@ -52,20 +56,143 @@ static int set_opt(const dopt *o, const char *v) {
   return 0;
 }
 
+/* Bytes of one candidate in the journal: record framing (16), sequence (8), 20 words. */
+#define DESIGN_JOURNAL_RECORD 184.0
+/* Most candidates one run evaluates. */
+#define DESIGN_MAX_CANDIDATES 1000000L
+
 typedef struct acc {
+  cli_run *r;
   hd_design_candidate *c;
   long n, cap;
-  FILE *out;
-  int progress;
+  hd_bytes enc; /* scratch: one encoded candidate */
+  int fail;     /* exit code of a failed write (printed), else 0 */
 } acc;
 
+/* A candidate, computed or read back from the journal: its row, kept for the short list
+ * and the maps. @return 0, or an exit code (printed). */
+static int emit(acc *a, const hd_design_candidate *c) {
+  cli_run *r = a->r;
+  if (a->n < a->cap)
+    a->c[a->n++] = *c;
+  design_csv_row(r->out.fp, c);
+  if (ferror(r->out.fp))
+    return cli_write_failed(r, "--out", r->set.out_path);
+  cli_progress_update(&r->prog, (double)a->n);
+  return 0;
+}
+
+/* hd_design_run's sink: emit, journal, and stop here when a signal came. */
 static int on_cand(void *ctx, const hd_design_candidate *c, const hd_point_result *w) {
   acc *a = ctx;
+  hd_journal *j = a->r->journal;
   (void)w;
-  if (a->n < a->cap) a->c[a->n++] = *c;
-  design_csv_row(a->out, c);
-  if (a->progress) fprintf(stderr, "\rhumpdyn design: candidate %ld of %ld", a->n, a->cap);
-  return 0;
+  if ((a->fail = emit(a, c)) != 0)
+    return 1;
+  if (j) {
+    a->enc.len = 0;
+    if (hd_candidate_encode(&a->enc, c) != HD_OK ||
+        hd_journal_append_bytes(j, a->enc.data, a->enc.len) != HD_OK) {
+      cli_error("journal %s: write failed: %s", hd_journal_path(j), strerror(errno));
+      a->fail = CLI_EXIT_FAIL;
+      return 1;
+    }
+  }
+  return cli_interrupted() ? 1 : 0;
+}
+
+/* Feed the journalled candidates through emit, in order. @return CLI_CONTINUE or the exit
+ * code (printed). */
+static int replay(acc *a) {
+  hd_journal *j = a->r->journal;
+  long n = j ? hd_journal_pending(j) : 0;
+  char err[700];
+  if (n > a->cap) {
+    cli_error("--resume: journal %s: corrupt (%ld candidates, the run has %ld)",
+              hd_journal_path(j), n, a->cap);
+    return CLI_EXIT_USAGE;
+  }
+  for (long i = 0; i < n && !cli_interrupted(); i++) {
+    const unsigned char *p;
+    size_t len;
+    hd_design_candidate c;
+    int rc = hd_journal_read_bytes(j, &p, &len, err, sizeof err);
+    if (rc == HD_OK && (hd_candidate_decode(p, len, &c) != HD_OK || c.index != i)) {
+      snprintf(err, sizeof err, "--resume: journal %s: corrupt (record %ld is not candidate %ld)",
+               hd_journal_path(j), i, i);
+      rc = HD_EINVAL;
+    }
+    if (rc != HD_OK) {
+      cli_error("%s", err);
+      return rc == HD_EIO ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
+    }
+    if ((rc = emit(a, &c)) != 0)
+      return rc;
+  }
+  return CLI_CONTINUE;
+}
+
+/* The journal's header: the design grid, the classification and every setting but
+ * --threads. --shortlist, --top and --plot are left out: they are drawn from all the
+ * candidates at the end, so a resumed run may change them. */
+static char *design_header(const cli_run *r, const hd_design_config *dc,
+                           const hd_classify_opts *co) {
+  hd_bytes t = {0};
+  char v[64];
+  const struct {
+    const char *key;
+    double v;
+  } items[] = {
+      {"design.window_from", dc->v_lo},      {"design.window_to", dc->v_hi},
+      {"design.window_points", (double)dc->v_points}, {"design.above", dc->v_above},
+      {"design.width_from", dc->s_from},      {"design.width_to", dc->s_to},
+      {"design.width_points", (double)dc->s_points},  {"design.duty_from", dc->duty_from},
+      {"design.duty_to", dc->duty_to},        {"design.duty_points", (double)dc->duty_points},
+      {"design.height_from", dc->h_from},     {"design.height_to", dc->h_to},
+      {"design.height_points", (double)dc->h_points}, {"classify.transient", (double)co->transient},
+      {"classify.record", (double)co->record},
+  };
+  int bad = cli_journal_text_add(&t, "journal", "", "humpdyn design candidates 1");
+  bad |= cli_journal_text_add(&t, "command", "", r->cmd->name);
+  bad |= cli_journal_text_add(&t, "version", "", hd_version());
+  for (size_t i = 0; i < sizeof items / sizeof items[0]; i++) {
+    snprintf(v, sizeof v, "%.17g", items[i].v);
+    bad |= cli_journal_text_add(&t, items[i].key, "", v);
+  }
+  bad |= cli_journal_text_settings(&t, "", &r->set);
+  if (bad || !t.data) {
+    free(t.data);
+    return NULL;
+  }
+  return (char *)t.data;
+}
+
+/* What the run writes and holds (cli_size_check). */
+static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_classify_opts *co,
+                       const char *shortlist, long top, long count) {
+  const hd_settings *s = &r->set;
+  cli_size_plan p;
+  struct stat st;
+  double n = (double)count, nt = (double)cli_threads_of(s);
+  double block = fmin(4 * nt, (double)dc->v_points);
+  /* the lowest excitation frequency: the slowest window speed over the longest period */
+  double L = dc->s_to / (dc->duty_from / 100.0) / 1000.0;
+  double m = hd_comfort_samples_per_period(dc->v_lo / 3.6 / L, 0);
+  cli_size_init(&p, "design", "lower --width-points, --duty-points or --height-points");
+  cli_size_rows(&p, "--out", s->out_path, n, 17);
+  if (shortlist)
+    cli_size_rows(&p, "--shortlist", shortlist, top > 0 && top < count ? (double)top : n, 17);
+  if (s->out_path && strcmp(s->out_path, "-") != 0 &&
+      (stat(s->out_path, &st) != 0 || S_ISREG(st.st_mode)))
+    cli_size_bytes(&p, "the journal", s->out_path, n * DESIGN_JOURNAL_RECORD);
+  p.mem = 2 * n * (double)sizeof(hd_design_candidate) +
+          cli_sweep_memory((double)dc->v_points + 1 + block, nt, (double)s->run.record,
+                           (double)co->record, m);
+  snprintf(p.mem_what, sizeof p.mem_what,
+           "%ld candidates, %.0f results of %ld periods, %.0f workers classifying", count,
+           (double)dc->v_points + 1 + block, s->run.record, nt);
+  p.mem_hint = "lower --record or --threads";
+  return cli_size_check(&p, s->force);
 }
 
 static void help_own(void) {
@@ -104,6 +231,13 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       {"--height-points", NULL, &dc.h_points, 1, 1000}, {"--top", NULL, &top, 0, 1000000},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
+  cli_run r;
+  acc ac;
+  hd_outfile sl;
+  int sl_open = 0;
+  memset(&r, 0, sizeof r);
+  memset(&ac, 0, sizeof ac);
+  memset(&sl, 0, sizeof sl);
   char **rest = calloc((size_t)argc + 1, sizeof *rest);
   if (!rest) return CLI_EXIT_FAIL;
   int nrest = 0, rc = CLI_EXIT_USAGE;
@@ -129,23 +263,16 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     else if (is_plot) plot = v;
     else if (set_opt(hit, v)) goto out;
   }
-  hd_settings s;
-  int help = 0;
-  char err[1024];
-  if (cli_parse_options(cmd, nrest, rest, &s, &help, err, sizeof err) != CLI_CONTINUE) {
-    cli_error("%s", err);
-    goto out;
-  }
-  if (help) {
-    cli_print_command_help(cmd, stdout);
+  rc = cli_setup_run(&r, cmd, nrest, rest);
+  if (rc == CLI_EXIT_OK) { /* --help */
     help_own();
-    rc = CLI_EXIT_OK;
     goto out;
   }
-  if (hd_settings_resolve(&s, err, sizeof err) != HD_OK) {
-    cli_error("%s", err);
+  if (rc != CLI_CONTINUE)
     goto out;
-  }
+  rc = CLI_EXIT_USAGE;
+  const hd_settings *s = &r.set;
+  char err[1024];
   dc.v_above = isfinite(above) ? above : dc.v_hi + 10.0;
   if (plot && hd_fig_format_of(plot) < 0) {
     cli_error("--plot %s: the extension must be .png, .svg or .pdf", plot);
@@ -155,64 +282,92 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   hd_road_params rp;
   hd_solver_config sc;
   hd_run_spec spec;
-  hd_settings_to_params(&s, &vp, &rp, &sc, &spec);
-  dc.threads = (int)s.run.threads;
-  {
-    hd_model m;
-    if (hd_model_init(&m, &vp, &rp, err, sizeof err) != HD_OK) {
-      cli_error("%s", err);
-      goto out;
-    }
-  }
+  hd_settings_to_params(s, &vp, &rp, &sc, &spec);
+  dc.threads = (int)s->run.threads;
   hd_classify_opts co;
   hd_classify_opts_default(&co);
   co.transient = 100; /* after the comfort run's own transient (design.h) */
-  acc a = {0};
-  a.cap = hd_design_count(&dc);
-  if (a.cap > 1000000) {
-    cli_error("design: %ld candidates: at most 1000000", a.cap);
+  const long count = hd_design_count(&dc);
+  if (count > DESIGN_MAX_CANDIDATES) {
+    cli_error("design: %ld candidates: at most %ld", count, DESIGN_MAX_CANDIDATES);
     goto out;
   }
-  a.c = calloc((size_t)a.cap, sizeof *a.c);
-  hd_outfile of, sl;
-  memset(&sl, 0, sizeof sl);
-  if (!a.c) {
+  /* the ranges, checked before anything is opened: a run from the last candidate on
+   * evaluates none */
+  dc.first = count;
+  err[0] = '\0';
+  if (hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, NULL, NULL, err, sizeof err) != HD_OK) {
+    cli_error("%s", err[0] ? err : "design: bad settings");
+    goto out;
+  }
+  dc.first = 0;
+  if ((rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
+    goto out;
+  ac.r = &r;
+  ac.cap = count;
+  ac.c = calloc((size_t)ac.cap, sizeof *ac.c);
+  if (!ac.c) {
     cli_error("out of memory");
     rc = CLI_EXIT_FAIL;
     goto out;
   }
-  if (hd_outfile_open(&of, s.out_path, "--out", err, sizeof err) != HD_OK ||
-      (shortlist && hd_outfile_open(&sl, shortlist, "--shortlist", err, sizeof err) != HD_OK)) {
-    if (of.fp) hd_outfile_abort(&of);
+  rc = CLI_EXIT_FAIL;
+  if (hd_outfile_open(&r.out, s->out_path, "--out", err, sizeof err) != HD_OK) {
     cli_error("%s", err);
-    free(a.c);
-    rc = CLI_EXIT_FAIL;
     goto out;
   }
-  a.out = of.fp;
-  a.progress = !s.quiet && isatty(fileno(stderr));
-  design_csv_header(of.fp);
-  int drc = hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, on_cand, &a, err, sizeof err);
-  if (a.progress) fputc('\n', stderr);
+  r.out_open = 1;
+  if (shortlist) {
+    if (hd_outfile_open(&sl, shortlist, "--shortlist", err, sizeof err) != HD_OK) {
+      cli_error("%s", err);
+      goto out;
+    }
+    sl_open = 1;
+  }
+  design_csv_header(r.out.fp);
+  /* the checkpoint journal beside --out (a new one, or with --resume the old one) */
+  cli_install_signals();
+  char *header = design_header(&r, &dc, &co);
+  rc = cli_journal_open(&r, header, &shortlist, shortlist ? 1 : 0);
+  free(header);
+  if (rc != CLI_CONTINUE)
+    goto out;
+  cli_progress_start(&r.prog, s->quiet, (double)count, "candidates");
+  rc = replay(&ac);
+  int drc = HD_OK;
+  if (rc == CLI_CONTINUE && !cli_interrupted()) {
+    dc.first = ac.n;
+    err[0] = '\0';
+    drc = hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, on_cand, &ac, err, sizeof err);
+  }
+  cli_progress_finish(&r.prog);
+  if (rc != CLI_CONTINUE)
+    goto out;
+  if (ac.fail) {
+    rc = ac.fail;
+    goto out;
+  }
+  if (cli_interrupted()) {
+    rc = cli_interrupt_report(&r, ac.n, count, "candidates");
+    goto out;
+  }
   if (drc != HD_OK) {
-    hd_outfile_abort(&of);
-    if (shortlist) hd_outfile_abort(&sl);
     cli_error("%s", err[0] ? err : hd_strerror(drc));
-    free(a.c);
     rc = drc == HD_EINVAL ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
     goto out;
   }
   rc = CLI_EXIT_OK;
   if (shortlist) {
-    hd_design_candidate *sorted = malloc((size_t)a.n * sizeof *sorted);
+    hd_design_candidate *sorted = malloc((size_t)ac.n * sizeof *sorted);
     if (sorted) {
-      memcpy(sorted, a.c, (size_t)a.n * sizeof *sorted);
-      qsort(sorted, (size_t)a.n, sizeof *sorted, design_rank_cmp);
+      memcpy(sorted, ac.c, (size_t)ac.n * sizeof *sorted);
+      qsort(sorted, (size_t)ac.n, sizeof *sorted, design_rank_cmp);
       design_csv_header(sl.fp);
-      for (long i = 0; i < a.n && sorted[i].feasible && (top == 0 || i < top); ++i)
+      for (long i = 0; i < ac.n && sorted[i].feasible && (top == 0 || i < top); ++i)
         design_csv_row(sl.fp, &sorted[i]);
       free(sorted);
     }
+    sl_open = 0;
     if (!sorted || hd_outfile_commit(&sl, "--shortlist", err, sizeof err) != HD_OK) {
       if (!sorted) hd_outfile_abort(&sl);
       cli_error("%s", sorted ? err : "out of memory");
@@ -224,21 +379,20 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     const char *dot = strrchr(plot, '.');
     snprintf(prefix, sizeof prefix, "%.*s", (int)(dot - plot), plot);
     const char *ext[1] = {dot + 1};
-    if (design_maps(prefix, ext, 1, &dc, a.c, err, sizeof err)) {
+    if (design_maps(prefix, ext, 1, &dc, ac.c, err, sizeof err)) {
       cli_error("%s", err);
       rc = CLI_EXIT_FAIL;
     }
   }
-  if (rc == CLI_EXIT_OK) {
-    if (hd_outfile_commit(&of, "--out", err, sizeof err) != HD_OK) {
-      cli_error("%s", err);
-      rc = CLI_EXIT_FAIL;
-    }
-  } else {
-    hd_outfile_abort(&of);
-  }
-  free(a.c);
+  /* --out last: it appears only if all went well; then the journal has served */
+  if (rc == CLI_EXIT_OK)
+    rc = cli_finish(&r, NULL, NULL, NULL, NULL);
 out:
+  if (sl_open)
+    hd_outfile_abort(&sl);
+  cli_cleanup(&r); /* an --out still open is discarded; the journal is kept for --resume */
+  free(ac.c);
+  free(ac.enc.data);
   free(rest);
   return rc;
 }

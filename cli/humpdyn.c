@@ -142,8 +142,11 @@ static const cli_command commands[] = {
      "and height H: classify the motion at speeds across the speed-limit window (any\n"
      "chaotic, quasi-periodic, unsettled or diverged motion makes it infeasible), the worst\n"
      "ISO 2631-1 weighted acceleration a_w inside the window, and the speed-control effect:\n"
-     "a_rms just above the window over the mean a_rms inside. One row per candidate.",
-     "width_mm,duty_pct,gap_mm,height_mm,feasible,...", CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET, 0,
+     "a_rms just above the window over the mean a_rms inside. One row per candidate.\n"
+     "Every finished candidate is journalled beside --out; --resume continues a run that was\n"
+     "killed or interrupted (SIGINT/SIGTERM stop after the candidate in progress).",
+     "width_mm,duty_pct,gap_mm,height_mm,feasible,...",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET | CLI_G_RESUME, 0,
      "feasibility maps over S x duty, one per height", cmd_design},
 };
 

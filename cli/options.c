@@ -86,13 +86,15 @@ static const cli_option options[] = {
     {"--summary", "FILE", K_SUMMARY, NULL, NULL, CLI_G_SUMMARY,
      "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms (CSV)"},
     {"--resume", NULL, K_RESUME, NULL, NULL, CLI_G_RESUME,
-     "continue the run that was writing the same --out (refused if its settings differ)"},
+     "continue the run that was writing the same --out (refused if its settings differ); "
+     "stale temporaries of a killed run are removed"},
     {"--json", "FILE", K_JSON, NULL, NULL, CLI_G_JSON,
      "machine-readable summary: parameters, derived quantities, results, solver"},
     {"--plot", "FILE", K_PLOT, NULL, NULL, CLI_G_PLOT, "the command's figure: .png, .svg or .pdf"},
     {"--quiet", NULL, K_QUIET, NULL, NULL, CLI_G_QUIET, "no progress bar on stderr"},
     {"--force", NULL, K_FORCE, NULL, NULL, 0,
-     "run even when --out would exceed the size limit (" CLI_MAX_OUT_TEXT ")"},
+     "run even when the estimated output exceeds the size limit (" CLI_MAX_OUT_TEXT
+     "), the free disk space or the file size limit, or the memory exceeds the machine's"},
     {"--help", NULL, K_HELP, NULL, NULL, 0, "this help"},
 };
 
