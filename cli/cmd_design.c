@@ -167,6 +167,38 @@ static char *design_header(const cli_run *r, const hd_design_config *dc,
   return (char *)t.data;
 }
 
+/* The outputs besides --out (--shortlist, the maps of --plot) into *paths (malloc'ed).
+ * @return CLI_CONTINUE or CLI_EXIT_FAIL (printed). */
+static int stale_paths(const hd_design_config *dc, const char *shortlist, const char *plot,
+                       char ***paths, long *n) {
+  long cap = 1 + (plot ? dc->h_points : 0);
+  *n = 0;
+  *paths = calloc((size_t)cap, sizeof **paths);
+  if (!*paths) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  if (shortlist && ((*paths)[*n] = malloc(strlen(shortlist) + 1)) != NULL)
+    strcpy((*paths)[(*n)++], shortlist);
+  for (long ih = 0; plot && ih < dc->h_points; ih++) {
+    /* the heights as hd_design_run computes them, so that the names match */
+    double h = dc->h_points <= 1 ? dc->h_from
+                                 : dc->h_from + (double)ih * (dc->h_to - dc->h_from) /
+                                                    (double)(dc->h_points - 1);
+    const char *dot = strrchr(plot, '.');
+    size_t len = strlen(plot) + 48;
+    char *prefix = malloc(len), *path = malloc(len);
+    if (prefix && path) {
+      snprintf(prefix, len, "%.*s", (int)(dot - plot), plot);
+      (*paths)[(*n)++] = design_map_path(path, len, prefix, h, dot + 1);
+    } else {
+      free(path);
+    }
+    free(prefix);
+  }
+  return CLI_CONTINUE;
+}
+
 /* What the run writes and holds (cli_size_check). */
 static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_classify_opts *co,
                        const char *shortlist, long top, long count) {
@@ -235,6 +267,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   acc ac;
   hd_outfile sl;
   int sl_open = 0;
+  char **extra = NULL; /* outputs besides --out whose stale temporaries --resume removes */
+  long nextra = 0;
   memset(&r, 0, sizeof r);
   memset(&ac, 0, sizeof ac);
   memset(&sl, 0, sizeof sl);
@@ -301,7 +335,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     goto out;
   }
   dc.first = 0;
-  if ((rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
+  if ((rc = cli_journal_check(&r)) != CLI_CONTINUE ||
+      (rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
     goto out;
   ac.r = &r;
   ac.cap = count;
@@ -324,14 +359,16 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     }
     sl_open = 1;
   }
-  design_csv_header(r.out.fp);
   /* the checkpoint journal beside --out (a new one, or with --resume the old one) */
   cli_install_signals();
   char *header = design_header(&r, &dc, &co);
-  rc = cli_journal_open(&r, header, &shortlist, shortlist ? 1 : 0);
+  rc = stale_paths(&dc, shortlist, plot, &extra, &nextra);
+  if (rc == CLI_CONTINUE)
+    rc = cli_journal_open(&r, header, (const char *const *)extra, (size_t)nextra);
   free(header);
   if (rc != CLI_CONTINUE)
     goto out;
+  design_csv_header(r.out.fp);
   cli_progress_start(&r.prog, s->quiet, (double)count, "candidates");
   rc = replay(&ac);
   int drc = HD_OK;
@@ -388,6 +425,9 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_EXIT_OK)
     rc = cli_finish(&r, NULL, NULL, NULL, NULL);
 out:
+  for (long i = 0; i < nextra; i++)
+    free(extra[i]);
+  free(extra);
   if (sl_open)
     hd_outfile_abort(&sl);
   cli_cleanup(&r); /* an --out still open is discarded; the journal is kept for --resume */

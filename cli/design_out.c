@@ -43,6 +43,12 @@ int design_rank_cmp(const void *x, const void *y) {
   return (a->index > b->index) - (a->index < b->index);
 }
 
+char *design_map_path(char *buf, size_t len, const char *prefix, double height_mm,
+                      const char *ext) {
+  snprintf(buf, len, "%s_H%g.%s", prefix, height_mm, ext);
+  return buf;
+}
+
 int design_maps(const char *prefix, const char *const *exts, size_t next,
                 const hd_design_config *dc, const hd_design_candidate *c, char *err,
                 size_t errlen) {
@@ -66,7 +72,7 @@ int design_maps(const char *prefix, const char *const *exts, size_t next,
       }
     for (size_t fmt = 0; fmt < next && rc == 0; ++fmt) {
       char path[1024], title[160];
-      snprintf(path, sizeof path, "%s_H%g.%s", prefix, hmm, exts[fmt]);
+      design_map_path(path, sizeof path, prefix, hmm, exts[fmt]);
       snprintf(title, sizeof title, "Hump designs at H = %g mm: feasible (S, phi), white: chaos "
                                     "or undecided in %g-%g km/h",
                hmm, dc->v_lo, dc->v_hi);

@@ -15,6 +15,9 @@ void design_csv_header(FILE *fp);
 void design_csv_row(FILE *fp, const hd_design_candidate *c);
 /** Sort order of the short list: feasible first, then objective descending, then index. */
 int design_rank_cmp(const void *a, const void *b);
+/** The file of the map at height @p height_mm: PREFIX_H<h>.EXT (into @p buf). */
+char *design_map_path(char *buf, size_t len, const char *prefix, double height_mm,
+                      const char *ext);
 /**
  * One map of the objective over S x duty per height (infeasible cells white), written to
  * PREFIX_H<h>.EXT for each of the @p next extensions ("png", "svg", "pdf"). @p c holds all

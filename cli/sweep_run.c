@@ -293,6 +293,13 @@ static int check_points(const cli_sweep_cmd *c, unsigned flags) {
 
 /* ---- sizes ---------------------------------------------------------------------------- */
 
+/* 1 when --out @p out can have a journal beside it: a file, not stdout or a device. */
+static int journal_able(const char *out) {
+  struct stat st;
+  return out && strcmp(out, "-") != 0 && (stat(out, &st) != 0 || S_ISREG(st.st_mode));
+}
+
+
 /* Bytes of one journal record besides its samples: framing, the fixed fields, the strings
  * (hd_result_encode writes about 45 words and two short texts). */
 #define CLI_JOURNAL_FIXED 400.0
@@ -344,9 +351,7 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
   double slots = 4 * nt + 2, workers = nt + 2; /* a block per thread, the follow chains */
   double rec_sweep = R, rec_class = 0, m = 0, mem_extra = 0;
   int summary = s->summary_path != NULL;
-  struct stat st;
-  int journal = s->out_path && strcmp(s->out_path, "-") != 0 &&
-                (stat(s->out_path, &st) != 0 || S_ISREG(st.st_mode));
+  int journal = journal_able(s->out_path);
   double jrec; /* bytes per journal record */
   cli_size_plan p;
   if (strcmp(name, "bifurcation") == 0) {
@@ -469,7 +474,9 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
       label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
   }
   cli_mpi_worker_settings(&c->r.set); /* an MPI worker writes nothing (mpi_run.h) */
-  rc = check_points(c, flags);
+  rc = cli_journal_check(&c->r);
+  if (rc == CLI_CONTINUE)
+    rc = check_points(c, flags);
   return rc == CLI_CONTINUE ? check_sizes(c, flags) : rc;
 }
 
@@ -639,19 +646,21 @@ static char *journal_header(const cli_sweep_cmd *c) {
   return (char *)t.data;
 }
 
+int cli_journal_check(const cli_run *r) {
+  const char *out = r->set.out_path;
+  if (!r->set.resume || journal_able(out))
+    return CLI_CONTINUE;
+  cli_error("--resume needs --out FILE: the checkpoint journal lives beside it (--out is %s)",
+            out ? out : "stdout");
+  return CLI_EXIT_USAGE;
+}
+
 int cli_journal_open(cli_run *r, const char *header, const char *const *extra, size_t nextra) {
   const char *out = r->set.out_path;
-  struct stat st;
   char *path;
   int rc;
-  if (!out || strcmp(out, "-") == 0 || (stat(out, &st) == 0 && !S_ISREG(st.st_mode))) {
-    if (r->set.resume) {
-      cli_error("--resume needs --out FILE: the checkpoint journal lives beside it (--out is %s)",
-                out ? out : "stdout");
-      return CLI_EXIT_USAGE;
-    }
-    return CLI_CONTINUE;
-  }
+  if (!journal_able(out))
+    return cli_journal_check(r);
   if (!header) {
     cli_error("out of memory");
     return CLI_EXIT_FAIL;

@@ -141,6 +141,10 @@ int cli_journal_text_add(hd_bytes *t, const char *key1, const char *key2, const 
  *  @return 0 or -1 (out of memory). */
 int cli_journal_text_settings(hd_bytes *t, const char *prefix, const hd_settings *s);
 
+/** --resume with --out stdout or a device (no journal there): print why and return
+ *  CLI_EXIT_USAGE; else CLI_CONTINUE. For the checks before any output is opened. */
+int cli_journal_check(const cli_run *r);
+
 /**
  * Open r->journal beside --out (`<--out>.journal`) with @p header (NULL: out of memory): a
  * new one, or with --resume the old one, checked against @p header; then (--resume) the

@@ -141,10 +141,79 @@ static void test_bad_ranges(void **state) {
                    HD_EINVAL);
 }
 
+/* Bit for bit: every field of two candidates. */
+static void assert_same_candidate(const hd_design_candidate *a, const hd_design_candidate *b) {
+  const double da[] = {a->width_mm,    a->duty_pct,   a->gap_mm,  a->height_mm, a->aw_worst,
+                       a->arms_inside, a->arms_above, a->control, a->objective, a->lambda_max};
+  const double db[] = {b->width_mm,    b->duty_pct,   b->gap_mm,  b->height_mm, b->aw_worst,
+                       b->arms_inside, b->arms_above, b->control, b->objective, b->lambda_max};
+  assert_int_equal(a->index, b->index);
+  assert_memory_equal(da, db, sizeof da);
+  assert_int_equal(a->n_periodic, b->n_periodic);
+  assert_int_equal(a->n_quasi, b->n_quasi);
+  assert_int_equal(a->n_chaotic, b->n_chaotic);
+  assert_int_equal(a->n_unsettled, b->n_unsettled);
+  assert_int_equal(a->n_diverged, b->n_diverged);
+  assert_int_equal(a->n_invalid, b->n_invalid);
+  assert_int_equal(a->max_period, b->max_period);
+  assert_int_equal(a->feasible, b->feasible);
+}
+
+/* hd_design_config.first: a run from candidate k gives k, k+1, ... exactly as a run from 0
+ * (what `design --resume` relies on); first = count evaluates nothing; beyond is refused. */
+static void test_first(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = 50;
+  spec.record = 20;
+  hd_classify_opts co;
+  hd_classify_opts_default(&co);
+  co.transient = 50;
+  co.record = 100;
+  hd_design_config dc;
+  small(&dc);
+  dc.s_points = 3;
+  dc.h_to = 15;
+  dc.h_points = 2; /* 6 candidates */
+  char err[256] = "";
+  got all, rest;
+  memset(&all, 0, sizeof all);
+  memset(&rest, 0, sizeof rest);
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &all, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(all.n, 6);
+  dc.first = 4;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(rest.n, 2);
+  for (int i = 0; i < 2; i++)
+    assert_same_candidate(&rest.c[i], &all.c[4 + i]);
+  memset(&rest, 0, sizeof rest);
+  dc.first = 6;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(rest.n, 0);
+  dc.first = 7;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_EINVAL);
+  assert_non_null(strstr(err, "first candidate 7"));
+  dc.first = -1;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_EINVAL);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_feasible_reverified),
       cmocka_unit_test(test_bad_ranges),
+      cmocka_unit_test(test_first),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -3,8 +3,9 @@
  * bit for bit; a journal written, closed and resumed reads back what was appended and
  * appends after it; a torn last record is dropped, a corrupt record in the middle, a bad
  * header, a foreign file and a header with other settings are refused; no journal is
- * HD_EIO; hd_journal_remove deletes the file.
+ * HD_EIO; hd_journal_remove deletes the file; raw records and design candidates round-trip.
  */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -267,6 +268,70 @@ static void test_refusals(void **state) {
   assert_null(j);
 }
 
+/* Raw records (design's candidates): written, resumed, read back bit for bit, appended
+ * after; a candidate's encoding round-trips and rejects what is not one. */
+static void test_candidates(void **state) {
+  fixture *f = *state;
+  hd_journal *j;
+  char err[512];
+  hd_bytes b = {0};
+  hd_design_candidate c[3], d;
+  memset(c, 0, sizeof c);
+  for (int i = 0; i < 3; i++) {
+    c[i].index = i;
+    c[i].width_mm = 300.0 + 0.1 * i; /* not exact in binary: must come back bit for bit */
+    c[i].duty_pct = 100.0 / 3.0;
+    c[i].gap_mm = -0.0;
+    c[i].height_mm = 1e-300;
+    c[i].n_periodic = 11 - i;
+    c[i].n_chaotic = i;
+    c[i].max_period = 8;
+    c[i].feasible = i == 0;
+    c[i].aw_worst = NAN;
+    c[i].objective = INFINITY;
+    c[i].lambda_max = -1.1864079729527925;
+  }
+  assert_int_equal(hd_journal_create(&j, f->path, "design=1\n", err, sizeof err), HD_OK);
+  for (int i = 0; i < 2; i++) {
+    b.len = 0;
+    assert_int_equal(hd_candidate_encode(&b, &c[i]), HD_OK);
+    assert_int_equal(hd_journal_append_bytes(j, b.data, b.len), HD_OK);
+  }
+  hd_journal_close(j);
+  assert_int_equal(hd_journal_resume(&j, f->path, "design=1\n", err, sizeof err), HD_OK);
+  assert_int_equal(hd_journal_pending(j), 2);
+  for (int i = 0; i < 2; i++) {
+    const unsigned char *p;
+    size_t n;
+    hd_bytes want = {0};
+    assert_int_equal(hd_journal_read_bytes(j, &p, &n, err, sizeof err), HD_OK);
+    assert_int_equal(hd_candidate_decode(p, n, &d), HD_OK);
+    assert_int_equal(hd_candidate_encode(&want, &d), HD_OK); /* bit-identical fields */
+    b.len = 0;
+    assert_int_equal(hd_candidate_encode(&b, &c[i]), HD_OK);
+    assert_int_equal(want.len, b.len);
+    assert_memory_equal(want.data, b.data, b.len);
+    free(want.data);
+    assert_int_equal(d.index, i);
+    assert_int_equal(d.n_periodic, 11 - i);
+    assert_true(isnan(d.aw_worst) && isinf(d.objective));
+    /* a short or longer payload is not a candidate */
+    assert_int_equal(hd_candidate_decode(p, n - 1, &d), HD_EINVAL);
+  }
+  b.len = 0;
+  assert_int_equal(hd_candidate_encode(&b, &c[2]), HD_OK);
+  assert_int_equal(hd_journal_append_bytes(j, b.data, b.len), HD_OK);
+  hd_journal_close(j);
+  assert_int_equal(hd_journal_resume(&j, f->path, "design=1\n", err, sizeof err), HD_OK);
+  assert_int_equal(hd_journal_pending(j), 3);
+  hd_journal_remove(j);
+  /* a sweep result's bytes are not a candidate */
+  b.len = 0;
+  assert_int_equal(hd_result_encode(&b, &f->res[0], 0), HD_OK);
+  assert_int_equal(hd_candidate_decode(b.data, b.len, &d), HD_EINVAL);
+  free(b.data);
+}
+
 static void test_fnv(void **state) {
   (void)state;
   /* the published FNV-1a 64 test vectors */
@@ -282,6 +347,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_resume_and_append, setup, teardown),
       cmocka_unit_test_setup_teardown(test_torn_tail, setup, teardown),
       cmocka_unit_test_setup_teardown(test_refusals, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_candidates, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

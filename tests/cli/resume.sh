@@ -201,6 +201,7 @@ rc=0
 check "--resume onto stdout: exit 2 (got $rc)" test "$rc" -eq 2
 check "--resume onto stdout: says why" grep -q "^humpdyn: error: --resume needs --out FILE" \
   "$CASEDIR/err"
+check "--resume onto stdout: nothing on stdout" test ! -s "$CASEDIR/stdout"
 rc=0
 "$HUMPDYN" "${BIF[@]}" --points 4 --transient 10 --out - >"$CASEDIR/stdout" 2>"$CASEDIR/err" ||
   rc=$?
