@@ -117,17 +117,22 @@ if [ "$RUN_RC" -ne 0 ]; then
   # shellcheck disable=SC2046
   "$HUMPDYN" "${DESIGN[@]}" $(outs "$d") --resume >/dev/null 2>&1 &
   pid=$!
-  sleep "$(rand_delay 20 40)"
+  sleep "$(rand_delay 10 30)"
   kill -KILL "$pid" 2>/dev/null
-  wait "$pid" 2>/dev/null
-  after=$(journal_size "$d/x.csv.journal")
-  check "twice killed: the journal kept what it had ($before -> $after bytes)" \
-    test "$after" -ge "$before"
   rc=0
-  # shellcheck disable=SC2046
-  "$HUMPDYN" "${DESIGN[@]}" $(outs "$d") --resume 2>"$d/err2" || rc=$?
-  check "twice killed: resume exit 0 (got $rc)" test "$rc" -eq 0
-  identical "twice killed" "$d"
+  wait "$pid" 2>/dev/null || rc=$?
+  if [ "$rc" -eq 0 ]; then
+    identical "twice killed: the first resume finished before the signal" "$d"
+  else
+    after=$(journal_size "$d/x.csv.journal")
+    check "twice killed: the journal kept what it had ($before -> $after bytes)" \
+      test "$after" -ge "$before"
+    rc=0
+    # shellcheck disable=SC2046
+    "$HUMPDYN" "${DESIGN[@]}" $(outs "$d") --resume 2>"$d/err2" || rc=$?
+    check "twice killed: resume exit 0 (got $rc)" test "$rc" -eq 0
+    identical "twice killed" "$d"
+  fi
 fi
 
 echo "# a torn last record (SIGKILL in the middle of a write) is dropped"
