@@ -207,8 +207,8 @@ int cli_size_check(const cli_size_plan *p, int force) {
     if (p->file[i].capped && p->file[i].bytes > CLI_MAX_OUT_BYTES) {
       cli_error("%s would write about %s to %s (%.0f rows of %d columns), more than the "
                 "limit of %s: %s, or give --force",
-                p->what, fmt_bytes(a, sizeof a, p->file[i].bytes), p->file[i].opt,
-                p->file[i].rows, p->file[i].cols, CLI_MAX_OUT_TEXT, p->hint);
+                p->what, fmt_bytes(a, sizeof a, p->file[i].bytes), p->file[i].opt, p->file[i].rows,
+                p->file[i].cols, CLI_MAX_OUT_TEXT, p->hint);
       return CLI_EXIT_USAGE;
     }
   /* the file size limit of this process, and the free space of each file system */

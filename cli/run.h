@@ -27,9 +27,9 @@ typedef struct cli_run {
   cli_progress prog;
   int sink_failure; /* HD_OK, or why a sink stopped the run: HD_EIO, HD_EINVAL, HD_EINTERRUPTED */
   int sink_errno;
-  double sink_t;    /* time of the sample that failed, s */
-  long rows;        /* CSV rows written */
-  hd_series series; /* figure data (allocated only with --plot) */
+  double sink_t;              /* time of the sample that failed, s */
+  long rows;                  /* CSV rows written */
+  hd_series series;           /* figure data (allocated only with --plot) */
   struct hd_journal *journal; /* sweeps: the checkpoint journal beside --out (sweep_run.c),
                                  removed by cli_finish on success, kept by cli_cleanup */
   char err[1024];

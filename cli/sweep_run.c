@@ -199,7 +199,8 @@ static int compare_item(cli_sweep_cmd *c, cli_config *cfg, const char *spec, cha
 /* "WHAT: MSG" into err (cut to errlen; a cut message is still one line). */
 static void prefixed(char *err, size_t errlen, const char *what, const char *msg) {
   int n = snprintf(err, errlen, "%s%s%s", what, what[0] ? ": " : "", msg);
-  if (n < 0 && errlen) err[0] = '\0';
+  if (n < 0 && errlen)
+    err[0] = '\0';
 }
 
 static int build_config(cli_config *cfg, const char *what, char *err, size_t errlen) {
@@ -299,7 +300,6 @@ static int journal_able(const char *out) {
   return out && strcmp(out, "-") != 0 && (stat(out, &st) != 0 || S_ISREG(st.st_mode));
 }
 
-
 /* Bytes of one journal record besides its samples: framing, the fixed fields, the strings
  * (hd_result_encode writes about 45 words and two short texts). */
 #define CLI_JOURNAL_FIXED 400.0
@@ -394,9 +394,9 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
   p.mem = cli_sweep_memory(slots, workers, rec_sweep, rec_class, m) + mem_extra;
   if (both) /* the down chain's results wait in a buffer of at most 64 MiB */
     p.mem += fmin(64.0 * 1024 * 1024, P * (double)sizeof(hd_point_result) + P * 40.0 * R);
-  snprintf(p.mem_what, sizeof p.mem_what,
-           "%.0f results of %.0f periods, %.0f workers%s%s", slots, rec_sweep, workers,
-           rec_class > 0 ? " classifying" : "", m > 0 ? " with comfort windows" : "");
+  snprintf(p.mem_what, sizeof p.mem_what, "%.0f results of %.0f period%s, %.0f workers%s%s", slots,
+           rec_sweep, rec_sweep == 1 ? "" : "s", workers, rec_class > 0 ? " classifying" : "",
+           m > 0 ? " with comfort windows" : "");
   p.mem_hint = "lower --record or --threads";
   return cli_size_check(&p, s->force);
 }
@@ -635,8 +635,8 @@ static char *journal_header(const cli_sweep_cmd *c) {
   bad |= cli_journal_text_add(&t, "configs", "", val);
   for (int k = 0; k < c->nconfig; k++) {
     snprintf(pre, sizeof pre, "config%d.", k);
-    bad |= cli_journal_text_add(&t, pre, "compare",
-                                c->cfg[k].compare ? c->cfg[k].compare : "(base)");
+    bad |=
+        cli_journal_text_add(&t, pre, "compare", c->cfg[k].compare ? c->cfg[k].compare : "(base)");
     bad |= cli_journal_text_settings(&t, pre, &c->cfg[k].set);
   }
   if (bad || !t.data) {

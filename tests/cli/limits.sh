@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # limits.sh - input limits give one clear error (exit 2) and no output file: INI line
 # length, config size, NUL bytes, --set and --config counts, the estimated --out size of
-# simulate and phase (refused above 2 GiB unless --force); and error lines stay one line
+# simulate and phase (refused above 2 GiB unless --force), the sizes of the sweeps
+# (bifurcation, map, comfort, regions, design: the 2 GiB cap, the file size limit, the
+# memory; counts at the largest settings do not overflow); and error lines stay one line
 # when a value holds a newline.
 source "$(dirname "$0")/lib.bash"
 
@@ -68,6 +70,86 @@ check "a normal simulate is under the limit" \
 check "--force in simulate --help" bash -c "'$HUMPDYN' simulate --help | grep -q -- '--force'"
 check "--force in info --help" bash -c "'$HUMPDYN' info --help | grep -q -- '--force'"
 expect_error_msg 2 "--force takes no value" "--force takes no value" info --force=1
+
+echo "# sweep sizes: --out, --summary, the journal and the memory, estimated before the run"
+# bifurcation writes points x record rows: 1e4 x 1e4 = 1e8 rows of 6 columns, 13.2 GB
+expect_error_msg 2 "bifurcation over 2 GiB" \
+  "bifurcation would write about 13.2 GB to --out \(100000000 rows of 6 columns\), more than the limit of 2 GiB: lower --points or --record, or give --force" \
+  bifurcation --points 1e4 --record 1e4
+# the largest sweep the settings allow: its counts must not wrap (1e14 rows, 1e12 points)
+expect_error_msg 2 "bifurcation at the largest sizes: no overflow" \
+  "about 1.32e\+07 GB to --out \(100000000000000 rows of 6 columns\)" \
+  bifurcation --points 1e7 --record 1e7
+expect_error_msg 2 "map at the largest sizes: no overflow" \
+  "map would write about 1.1e\+05 GB to --out \(1000000000000 rows of 5 columns\)" \
+  map --points 1e7 --points2 1e5
+expect_error_msg 2 "map over 2 GiB" "map would write about 2.2 GB to --out \(20000000 rows" \
+  map --points 2e4 --points2 1000
+# 500 points x 1e4 periods is 0.66 GB; follow both and one --compare make it 4 x, 8 columns
+expect_error_msg 2 "bifurcation: directions and --compare multiply the rows" \
+  "about 3.52 GB to --out \(20000000 rows of 8 columns\)" \
+  bifurcation --points 500 --record 1e4 --mode follow --direction both --compare height=6
+new_case
+rc=0
+"$HUMPDYN" bifurcation --points 500 --record 1e4 --quiet --out "$CASEDIR/no/such/dir/x.csv" \
+  >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
+check "... while the same sweep one way, one configuration, passes (then fails on --out, exit 1)" \
+  bash -c "[ $rc -eq 1 ] && grep -q -- '--out .*cannot create' '$CASEDIR/err'"
+expect_error_msg 2 "comfort sweep over 2 GiB" \
+  "comfort would write about 3.08 GB to --out \(20000000 rows of 7 columns\)" \
+  comfort --param speed --from 40 --to 70 --points 1e7 --record 1 --mode follow --direction both
+# memory: results and comfort windows of 1e7 periods on 64 workers
+expect_error_msg 2 "comfort sweep that would not fit in memory" \
+  "comfort would hold about .* GB in memory \(.* workers with comfort windows\), more than the .* of memory of this machine: lower --record or --threads, or give --force" \
+  comfort --param speed --from 1 --to 2 --points 2 --record 1e7 --threads 64 --out -
+# (985 GB: the largest --record and --threads; skipped on a machine that has that much)
+mem_kb=$(awk '/^MemTotal:/ { print $2 }' /proc/meminfo 2>/dev/null || echo 0)
+if [ "${mem_kb:-0}" -lt 900000000 ]; then
+  expect_error_msg 2 "regions that would not fit in memory" \
+    "regions would hold about 985 GB in memory" \
+    regions --param speed --from 40 --to 70 --points 4 --record 1e7 --threads 1024 --out -
+  expect_error_msg 2 "map that would not fit in memory" "map would hold about 985 GB in memory" \
+    map --points 2 --points2 2 --record 1e7 --threads 1024 --out -
+fi
+# --force skips the estimates (the run then stops at the bad --out, before any work)
+new_case
+rc=0
+"$HUMPDYN" bifurcation --points 1e4 --record 1e4 --force --quiet \
+  --out "$CASEDIR/no/such/dir/x.csv" >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
+check "bifurcation --force passes the size check (then fails on --out, exit 1)" test "$rc" -eq 1
+check "... with an --out message" grep -q -- "--out .*cannot create" "$CASEDIR/err"
+
+echo "# design sizes"
+# a humpdyn under a file size limit of 2 KiB (ulimit -f counts 1024-byte blocks)
+LIMITED=$TMPROOT/humpdyn-ulimit-f-2
+printf '#!/usr/bin/env bash\nulimit -f 2 || exit 99\nexec "%s" "$@"\n' "$HUMPDYN" >"$LIMITED"
+chmod +x "$LIMITED"
+HUMPDYN=$LIMITED expect_error_msg 2 "bifurcation under a file size limit" \
+  "bifurcation would write about 1.32 MB to --out, more than the file size limit \(ulimit -f\) of 2.05 kB" \
+  bifurcation --points 100 --record 100 --transient 1e6
+# design has no --json: run it by hand (design_refused DESC PATTERN ARGS...; $DESIGN_BIN
+# runs instead of $HUMPDYN when set)
+design_refused() {
+  local desc=$1 pattern=$2
+  shift 2
+  new_case
+  local rc=0
+  "${DESIGN_BIN:-$HUMPDYN}" design "$@" --out "$CASEDIR/x.csv" >"$CASEDIR/out" 2>"$CASEDIR/err" ||
+    rc=$?
+  check "$desc: exit 2 (got $rc)" test "$rc" -eq 2
+  check "$desc: one line matching /$pattern/ ($(head -c 300 "$CASEDIR/err"))" \
+    bash -c "[ \$(wc -l <'$CASEDIR/err') -eq 1 ] && grep -qE -- '^humpdyn: error: $pattern' '$CASEDIR/err'"
+  check "$desc: no file left" test -z "$(ls -A "$CASEDIR" | grep -vx 'out\|err')"
+}
+design_refused "design over 1e6 candidates" "design: 1030301 candidates: at most 1000000" \
+  --width-points 101 --duty-points 101 --height-points 101
+design_refused "design that would not fit in memory" \
+  "design would hold about .* GB in memory \(1 candidates, .* results of 10000000 periods" \
+  --width-points 1 --duty-points 1 --height-points 1 --window-points 1000 --record 1e7
+# (the refusal comes before any candidate is computed: 1000 of them would take minutes)
+DESIGN_BIN=$LIMITED design_refused "design under a file size limit" \
+  "design would write about 374 kB to --out, more than the file size limit \(ulimit -f\) of 2.05 kB" \
+  --width-points 10 --duty-points 10 --height-points 10
 
 echo "# a newline inside a value still gives one error line"
 expect_error_msg 2 "newline in --set value" "vehicle.ms=3\\\\n4" info --set $'vehicle.ms=3\n4'
