@@ -220,7 +220,9 @@ int cli_size_check(const cli_size_plan *p, int force) {
   struct stat dst[CLI_SIZE_FILES];
   int ok[CLI_SIZE_FILES];
   for (int i = 0; i < p->nfile; i++) {
-    ok[i] = dir_of(p->file[i].path, dir[i], sizeof dir[i]) == 0 && stat(dir[i], &dst[i]) == 0;
+    /* (a directory that does not exist or cannot be written: the open says so) */
+    ok[i] = dir_of(p->file[i].path, dir[i], sizeof dir[i]) == 0 && stat(dir[i], &dst[i]) == 0 &&
+            access(dir[i], W_OK) == 0;
     if (ok[i] && p->file[i].bytes > fsize) {
       cli_error("%s would write about %s to %s, more than the file size limit (ulimit -f) of "
                 "%s: %s, or give --force",
@@ -241,10 +243,11 @@ int cli_size_check(const cli_size_plan *p, int force) {
         first_of_fs = 0;
     if (!first_of_fs)
       continue;
+    double blk = vfs.f_frsize ? (double)vfs.f_frsize : 4096.0;
     for (int k = i; k < p->nfile; k++)
       if (ok[k] && dst[k].st_dev == dst[i].st_dev) {
         size_t used = strlen(names);
-        sum += p->file[k].bytes;
+        sum += ceil(p->file[k].bytes / blk) * blk; /* whole blocks */
         snprintf(names + used, sizeof names - used, "%s%s", used ? " and " : "", p->file[k].opt);
       }
     double avail = (double)vfs.f_bavail * (double)vfs.f_frsize;

@@ -129,8 +129,8 @@ void cli_size_bytes(cli_size_plan *p, const char *opt, const char *path, double 
  * Refuse (exit 2, one line naming the file or the memory, the estimate and the limit) a run
  * whose sizes cannot be right, unless @p force: an output over CLI_MAX_OUT_BYTES; files
  * over the file size limit (RLIMIT_FSIZE, `ulimit -f`); the files of one file system over
- * its free space (statvfs of each file's directory; a directory that does not exist is
- * left to the open to report); memory over the machine's (or RLIMIT_AS). A count that
+ * its free space (statvfs of each file's directory, in whole blocks; a directory that
+ * does not exist or cannot be written is left to the open to report); memory over the machine's (or RLIMIT_AS). A count that
  * does not fit a long is refused even with @p force. Paths that exist and are not regular
  * files (devices, FIFOs) and stdout take no space. @return CLI_CONTINUE or CLI_EXIT_USAGE.
  */
