@@ -244,7 +244,13 @@ static void help_own(void) {
          "n_quasiperiodic,n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,\n"
          "control,objective,lambda_max. feasible: every window speed periodic. control: a_rms\n"
          "above the window over the mean a_rms inside. objective: control / worst a_w inside.\n"
-         "--plot FILE.png draws one feasibility map per height (FILE_H<h>.png).\n");
+         "--plot FILE.png draws one feasibility map per height (FILE_H<h>.png).\n"
+         "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
+         "kill, SIGINT or SIGTERM (exit 130/143, after the candidate in progress) or a full\n"
+         "disk, the same command with --resume computes only the missing candidates and\n"
+         "writes --out, --shortlist and --plot byte-identical to an uninterrupted run\n"
+         "(--shortlist, --top and --plot may change between the runs; anything else is\n"
+         "refused). The estimated sizes (--out, the journal, memory) are checked first.\n");
 }
 
 int cmd_design(const cli_command *cmd, int argc, char **argv) {
