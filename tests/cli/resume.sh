@@ -2,7 +2,8 @@
 # resume.sh - checkpoint and --resume of the sweep commands: a run killed part-way
 # (SIGKILL at random moments, SIGINT, SIGTERM) and resumed gives outputs byte-identical to
 # an uninterrupted run; a resume with other settings, without a journal, onto stdout or
-# from a corrupt journal is refused (exit 2); a torn last record is dropped.
+# from a corrupt journal is refused (exit 2); a torn last record is dropped; the
+# temporaries a SIGKILLed run left are removed by --resume.
 source "$(dirname "$0")/lib.bash"
 
 BIF=(bifurcation --param speed --from 40 --to 70 --points 40 --transient 2000 --record 10
@@ -62,6 +63,8 @@ resume_case() {
     check "$desc: says how to resume" \
       grep -qx "humpdyn: interrupted; resume with the same command and --resume" "$d/err"
     check "$desc: no temporaries left" bash -c "! ls '$d' | grep -q '\.tmp\.'"
+  else
+    check "$desc: the killed run left its temporaries" bash -c "ls '$d' | grep -q '\.tmp\.'"
   fi
   local rc=0
   "$HUMPDYN" "$@" --out "$d/x.csv" "${extra[@]}" --resume >"$d/stdout2" 2>"$d/err2" || rc=$?
@@ -71,6 +74,7 @@ resume_case() {
     check "$desc: --summary byte-identical" cmp "$d/x.sum" "$ref/x.sum"
   fi
   check "$desc: journal removed on success" test ! -e "$d/x.csv.journal"
+  check "$desc: --resume removed the stale temporaries" bash -c "! ls '$d' | grep -q '\.tmp\.'"
 }
 
 # reference RUN NAME WITH_SUMMARY ARGS...: an uninterrupted run into a new case dir ($REF).
