@@ -80,6 +80,12 @@ resume_case() {
     identical "$desc: finished before the signal" "$d"
     return
   fi
+  if [ -e "$d/x.csv" ] && [ ! -e "$d/x.csv.journal" ]; then
+    # the signal came after --out was committed and the journal removed, while the process
+    # was exiting (slow under ASan: the leak check): the outputs are complete
+    identical "$desc: killed after it had finished" "$d"
+    return
+  fi
   local want=137
   [ "$sig" = INT ] && want=130
   [ "$sig" = TERM ] && want=143
