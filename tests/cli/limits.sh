@@ -119,7 +119,6 @@ rc=0
 check "bifurcation --force passes the size check (then fails on --out, exit 1)" test "$rc" -eq 1
 check "... with an --out message" grep -q -- "--out .*cannot create" "$CASEDIR/err"
 
-echo "# design sizes"
 # a humpdyn under a file size limit of 2 KiB (ulimit -f counts 1024-byte blocks)
 LIMITED=$TMPROOT/humpdyn-ulimit-f-2
 printf '#!/usr/bin/env bash\nulimit -f 2 || exit 99\nexec "%s" "$@"\n' "$HUMPDYN" >"$LIMITED"
@@ -127,6 +126,7 @@ chmod +x "$LIMITED"
 HUMPDYN=$LIMITED expect_error_msg 2 "bifurcation under a file size limit" \
   "bifurcation would write about 1.32 MB to --out, more than the file size limit \(ulimit -f\) of 2.05 kB" \
   bifurcation --points 100 --record 100 --transient 1e6
+echo "# design sizes"
 # design has no --json: run it by hand (design_refused DESC PATTERN ARGS...; $DESIGN_BIN
 # runs instead of $HUMPDYN when set)
 design_refused() {
