@@ -108,8 +108,8 @@ static int replay(acc *a) {
   long n = j ? hd_journal_pending(j) : 0;
   char err[700];
   if (n > a->cap) {
-    cli_error("--resume: journal %s: corrupt (%ld candidates, the run has %ld)",
-              hd_journal_path(j), n, a->cap);
+    cli_error("--resume: journal %s: corrupt (%ld candidates, the run has %ld)", hd_journal_path(j),
+              n, a->cap);
     return CLI_EXIT_USAGE;
   }
   for (long i = 0; i < n && !cli_interrupted(); i++) {
@@ -143,13 +143,20 @@ static char *design_header(const cli_run *r, const hd_design_config *dc,
     const char *key;
     double v;
   } items[] = {
-      {"design.window_from", dc->v_lo},      {"design.window_to", dc->v_hi},
-      {"design.window_points", (double)dc->v_points}, {"design.above", dc->v_above},
-      {"design.width_from", dc->s_from},      {"design.width_to", dc->s_to},
-      {"design.width_points", (double)dc->s_points},  {"design.duty_from", dc->duty_from},
-      {"design.duty_to", dc->duty_to},        {"design.duty_points", (double)dc->duty_points},
-      {"design.height_from", dc->h_from},     {"design.height_to", dc->h_to},
-      {"design.height_points", (double)dc->h_points}, {"classify.transient", (double)co->transient},
+      {"design.window_from", dc->v_lo},
+      {"design.window_to", dc->v_hi},
+      {"design.window_points", (double)dc->v_points},
+      {"design.above", dc->v_above},
+      {"design.width_from", dc->s_from},
+      {"design.width_to", dc->s_to},
+      {"design.width_points", (double)dc->s_points},
+      {"design.duty_from", dc->duty_from},
+      {"design.duty_to", dc->duty_to},
+      {"design.duty_points", (double)dc->duty_points},
+      {"design.height_from", dc->h_from},
+      {"design.height_to", dc->h_to},
+      {"design.height_points", (double)dc->h_points},
+      {"classify.transient", (double)co->transient},
       {"classify.record", (double)co->record},
   };
   int bad = cli_journal_text_add(&t, "journal", "", "humpdyn design candidates 1");
@@ -182,9 +189,9 @@ static int stale_paths(const hd_design_config *dc, const char *shortlist, const 
     strcpy((*paths)[(*n)++], shortlist);
   for (long ih = 0; plot && ih < dc->h_points; ih++) {
     /* the heights as hd_design_run computes them, so that the names match */
-    double h = dc->h_points <= 1 ? dc->h_from
-                                 : dc->h_from + (double)ih * (dc->h_to - dc->h_from) /
-                                                    (double)(dc->h_points - 1);
+    double h = dc->h_points <= 1
+                   ? dc->h_from
+                   : dc->h_from + (double)ih * (dc->h_to - dc->h_from) / (double)(dc->h_points - 1);
     const char *dot = strrchr(plot, '.');
     size_t len = strlen(plot) + 48;
     char *prefix = malloc(len), *path = malloc(len);
