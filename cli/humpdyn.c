@@ -6,6 +6,7 @@
  *
  * The contract (command names, options, CSV columns, exit codes) is INTERFACE.md.
  */
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -151,10 +152,13 @@ static const cli_command commands[] = {
      "chaotic, quasi-periodic, unsettled or diverged motion makes it infeasible), the worst\n"
      "ISO 2631-1 weighted acceleration a_w inside the window, and the speed-control effect:\n"
      "a_rms just above the window over the mean a_rms inside. One row per candidate.\n"
+     "Every finished candidate is journalled beside --out; --resume continues a run that was\n"
+     "killed or interrupted (SIGINT/SIGTERM stop after the candidate in progress).\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
      "runs the scalar solver.",
-     "width_mm,duty_pct,gap_mm,height_mm,feasible,...", CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET, 0,
+     "width_mm,duty_pct,gap_mm,height_mm,feasible,...",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET | CLI_G_RESUME, 0,
      "feasibility maps over S x duty, one per height", cmd_design},
 };
 
@@ -231,6 +235,10 @@ int main(int argc, char **argv) {
       cli_error("unknown command '%s' (try 'humpdyn --help')", argv[1]);
     return CLI_EXIT_USAGE;
   }
+  /* A file size limit (ulimit -f) makes write(2) fail with EFBIG instead of killing the
+   * process with SIGXFSZ, so that a run over it fails cleanly: one error line, the
+   * temporaries removed, exit 1. */
+  signal(SIGXFSZ, SIG_IGN);
   /* under mpirun: the sweep commands share their points out (mpi_run.h) */
   int rc = cli_mpi_init(&argc, &argv, cmd->name);
   if (rc != CLI_CONTINUE)
