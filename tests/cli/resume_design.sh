@@ -9,9 +9,10 @@
 source "$(dirname "$0")/lib.bash"
 HUMPDYN=$(realpath "$HUMPDYN") # refused() runs it from another directory
 
-# 8 candidates of 2 window speeds each: a second or two each run
-DESIGN=(design --width-points 2 --duty-points 2 --height-points 2 --window-points 2
-  --transient 50 --record 30 --threads 2 --quiet)
+# 16 candidates of 3 window speeds each: about a second each run (the batched engine, the
+# default; a long transient so that a kill lands between candidates)
+DESIGN=(design --width-points 4 --duty-points 2 --height-points 2 --window-points 3
+  --transient 1500 --record 30 --threads 2 --quiet)
 
 # Size of the journal (0 while there is none).
 journal_size() {
@@ -32,7 +33,7 @@ rc=0
 "$HUMPDYN" "${DESIGN[@]}" $(outs "$REF") 2>"$REF/err" || rc=$?
 REF_MS=$((($(date +%s%N) - t0) / 1000000))
 check "reference design (${REF_MS} ms): exit 0" test "$rc" -eq 0
-check "reference: 8 candidate rows" test "$(($(wc -l <"$REF/x.csv") - 1))" -eq 8
+check "reference: 16 candidate rows" test "$(($(wc -l <"$REF/x.csv") - 1))" -eq 16
 check "reference: maps for both heights" test -s "$REF/map_H3.svg" -a -s "$REF/map_H15.svg"
 check "reference: no journal left" test ! -e "$REF/x.csv.journal"
 
@@ -178,7 +179,7 @@ else
       bash -c "[ ! -e '$d/x.csv' ] && cmp -s '$d/x.csv.journal' '$d/keep.journal'"
   }
   expect_refused "another --width-points" \
-    "design.width_points=2, this run has design.width_points=3" "${DESIGN[@]}" --width-points 3
+    "design.width_points=4, this run has design.width_points=3" "${DESIGN[@]}" --width-points 3
   expect_refused "another --window-to" "design.window_to=70, this run has design.window_to=65" \
     "${DESIGN[@]}" --window-to 65
   expect_refused "another --record" "run.record=30, this run has run.record=40" \
