@@ -15,8 +15,9 @@
  * hd_sweep_run_range() and write nothing (their outputs go to /dev/null, their stderr too;
  * they exit 0: rank 0's status is the run's). Calls rank 0 runs itself (follow mode) end
  * the workers' part of that call at once; a resumed fresh call replays the journal on rank
- * 0 and distributes the rest. `regions` is not distributed (its bisection works on the
- * command's own state): its workers skip the command.
+ * 0 and distributes the rest. `regions` distributes its grid (one cli_sweep_execute call);
+ * its bisection rounds (cli_points_execute, a few points each, on the command's own state)
+ * run on rank 0 with its threads, while the workers pass them by without computing.
  *
  * Failures. mpirun (and srun --kill-on-bad-exit=1) ends every rank with SIGTERM when one
  * dies: rank 0 then stops at once, discards its outputs and keeps the journal, which holds

@@ -1024,7 +1024,9 @@ int cli_points_execute(cli_sweeper *sp, long n, int threads, void *ctx, void *(*
   int rc = HD_OK;
   if (sp->start_rc != CLI_CONTINUE)
     return sp->start_rc;
-  if (n <= 0)
+  /* an MPI worker: rank 0 computes these points itself (mpi_run.h) and the worker's own
+   * copy of the command's state, whose outputs go nowhere, needs none of them */
+  if (n <= 0 || cli_mpi_worker())
     return CLI_CONTINUE;
   if ((long)nt > n)
     nt = (int)n;

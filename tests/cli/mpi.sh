@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # mpi.sh - sweeps under mpirun (cli/mpi_run.h): for 1, 2 and 4 ranks on localhost the
 # outputs are byte-identical to a single-process run (bifurcation with --summary and
-# --compare, map, comfort; follow mode and regions, which rank 0 runs alone); a plain
-# command under mpirun runs once. Skipped when mpirun is missing or the binary was built
+# --compare, map, comfort, regions (its grid; the bisection on rank 0); follow mode, which
+# rank 0 runs alone); a plain command under mpirun runs once. Skipped when mpirun is missing or the binary was built
 # without MPI.
 source "$(dirname "$0")/lib.bash"
 
@@ -49,8 +49,10 @@ same_under_mpi "bifurcation follow both (rank 0 alone)" bifurcation --points 12 
 same_under_mpi "map" map --points 6 --points2 3 --transient 100 --record 50 --threads 1 --quiet
 same_under_mpi "comfort sweep" comfort --param speed --from 40 --to 70 --points 11 \
   --transient 100 --record 10 --threads 1 --quiet
-same_under_mpi "regions (rank 0 alone)" regions --points 8 --transient 100 --record 50 \
-  --threads 1 --quiet
+same_under_mpi "regions (grid over the ranks, bisection on rank 0)" regions --points 8 \
+  --transient 100 --record 50 --threads 1 --quiet
+same_under_mpi "regions over height, a boundary to bisect" regions --param height --from 9 \
+  --to 12 --points 4 --speed 50.6 --record 100 --resolution 0.05 --threads 1 --quiet
 same_under_mpi "simulate (not a sweep: rank 0 alone)" simulate --transient 5 --record 2
 
 # an error on rank 0 ends the workers too: exit 2, no hang
