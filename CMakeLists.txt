@@ -156,6 +156,11 @@ set(HD_CLI_PATH "${CMAKE_BINARY_DIR}/humpdyn")
 # the process by design (tests/cli/lsan.supp); without ASan the variable is ignored.
 set(HD_TEST_ENV "HUMPDYN=${HD_CLI_PATH}" "HD_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data"
     "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/tests/cli/lsan.supp")
+# sanitizer builds run the batched kernels 10-30 times slower: the long CLI scripts
+# (resume*.sh) take smaller runs there (HD_TEST_SANITIZED=1)
+if(HUMPDYN_SANITIZE)
+  list(APPEND HD_TEST_ENV "HD_TEST_SANITIZED=1")
+endif()
 
 # hd_add_test(NAME WORKDIR COMMAND...): one ctest entry with the common environment.
 function(hd_add_test name workdir)

@@ -15,6 +15,14 @@ FOLLOW=(bifurcation --param speed --from 40 --to 70 --points 30 --mode follow --
 MAP=(map --points 24 --points2 10 --transient 1500 --record 100 --threads 2 --quiet)
 REGIONS=(regions --param speed --from 40 --to 70 --points 300 --transient 1500 --record 100
   --resolution 1 --threads 2 --quiet)
+if [ -n "${HD_TEST_SANITIZED:-}" ]; then
+  # a sanitizer build: about 8x less work per run, still several blocks and map rows
+  BIF=(bifurcation --param speed --from 40 --to 70 --points 192 --transient 300 --record 10
+    --threads 2 --quiet)
+  MAP=(map --points 12 --points2 5 --transient 500 --record 100 --threads 2 --quiet)
+  REGIONS=(regions --param speed --from 40 --to 70 --points 100 --transient 500 --record 100
+    --resolution 1 --threads 2 --quiet)
+fi
 COMFORT=(comfort --param speed --from 40 --to 70 --points 30 --transient 1500 --record 20
   --threads 2 --quiet)
 
@@ -172,7 +180,7 @@ expect_mismatch() {
 }
 expect_mismatch "another --height" "road.height_mm=5, this run has .*road.height_mm=6" \
   "${BIF[@]}" --summary "$d/x.sum" --height 6
-expect_mismatch "another --points" "sweep.points=640, this run has .*sweep.points=41" \
+expect_mismatch "another --points" "sweep.points=${BIF[8]}, this run has .*sweep.points=41" \
   "${BIF[@]}" --summary "$d/x.sum" --points 41
 expect_mismatch "another engine (a --method given)" \
   "solver.engine=batch, this run has .*solver.engine=scalar" \

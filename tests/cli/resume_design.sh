@@ -13,6 +13,9 @@ HUMPDYN=$(realpath "$HUMPDYN") # refused() runs it from another directory
 # default; a long transient so that a kill lands between candidates)
 DESIGN=(design --width-points 4 --duty-points 2 --height-points 2 --window-points 3
   --transient 1500 --record 30 --threads 2 --quiet)
+# a sanitizer build (10-30x slower): about 5x less work per run
+[ -n "${HD_TEST_SANITIZED:-}" ] && DESIGN=(design --width-points 4 --duty-points 2
+  --height-points 2 --window-points 2 --transient 300 --record 30 --threads 2 --quiet)
 
 # Size of the journal (0 while there is none).
 journal_size() {
