@@ -227,6 +227,7 @@ static int open_summary(bif_state *st) {
     return CLI_EXIT_FAIL;
   }
   st->sum_open = 1;
+  r->also = &st->sum; /* its temporary goes with --out's on an interrupt */
   if (hd_csv_header(st->sum.fp, cols, n) != HD_OK)
     return cli_write_failed(r, "--summary", r->set.summary_path);
   return CLI_CONTINUE;

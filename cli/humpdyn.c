@@ -6,9 +6,11 @@
  *
  * The contract (command names, options, CSV columns, exit codes) is INTERFACE.md.
  */
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "humpdyn/humpdyn.h"
@@ -161,27 +163,46 @@ static const cli_command commands[] = {
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
 
 /* The message goes out as one line whatever the user typed: control characters (a
- * newline inside an option's value, say) are written as C escapes. */
+ * newline inside an option's value, say) are written as C escapes. The line is built
+ * first and written with one write(2) on stderr's descriptor (stderr is unbuffered: stdio
+ * would write it a byte at a time), so that it is whole in stderr even when another
+ * process writes there too (mpirun forwards rank 0's stderr and prints its own reports
+ * beside it) or a SIGKILL follows at once. */
 void cli_error(const char *fmt, ...) {
+  static const char prefix[] = "humpdyn: error: ";
   char msg[4096];
+  char line[sizeof prefix + 4 * sizeof msg + 1]; /* each byte at most 4 ("\\x1f") */
+  size_t n = sizeof prefix - 1;
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(msg, sizeof msg, fmt, ap);
   va_end(ap);
-  fputs("humpdyn: error: ", stderr);
+  memcpy(line, prefix, n);
   for (const unsigned char *p = (const unsigned char *)msg; *p; p++) {
-    if (*p == '\n')
-      fputs("\\n", stderr);
-    else if (*p == '\r')
-      fputs("\\r", stderr);
-    else if (*p == '\t')
-      fputs("\\t", stderr);
-    else if (*p < 0x20 || *p == 0x7f)
-      fprintf(stderr, "\\x%02x", (unsigned)*p);
-    else
-      fputc(*p, stderr);
+    if (*p == '\n' || *p == '\r' || *p == '\t') {
+      line[n++] = '\\';
+      line[n++] = *p == '\n' ? 'n' : *p == '\r' ? 'r' : 't';
+    } else if (*p < 0x20 || *p == 0x7f) {
+      n += (size_t)snprintf(line + n, sizeof line - n, "\\x%02x", (unsigned)*p);
+    } else {
+      line[n++] = (char)*p;
+    }
   }
-  fputc('\n', stderr);
+  line[n++] = '\n';
+  fflush(stderr);
+  int fd = fileno(stderr);
+  if (fd < 0) { /* not a file descriptor (the fuzz harness captures stderr in memory) */
+    fwrite(line, 1, n, stderr);
+    return;
+  }
+  for (size_t at = 0; at < n;) {
+    ssize_t w = write(fd, line + at, n - at);
+    if (w < 0 && errno == EINTR)
+      continue;
+    if (w <= 0)
+      break;
+    at += (size_t)w;
+  }
 }
 
 static void print_help(FILE *fp) {

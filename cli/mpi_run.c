@@ -292,25 +292,25 @@ static int send_tag(int dst, int tag, const void *p, int n, char *err, size_t er
 /* ---- worker interrupts ------------------------------------------------------------ */
 
 /*
- * A worker's answer to SIGINT/SIGTERM (the flag of cli_install_signals): go on for
- * CLI_MPI_TERM_GRACE_S, then leave (exit 128 + the signal). Rank 0, which holds the
- * outputs and the journal, must clean up first: mpirun signals every rank (SIGCONT, 1 s,
- * SIGTERM) and sends SIGKILL as soon as any of them exits, so a worker that died at once
- * would take rank 0's time away.
+ * A worker's answer to SIGINT/SIGTERM (the flag of cli_install_signals): stop computing,
+ * wait CLI_MPI_TERM_GRACE_S idle, then leave (exit 128 + the signal). Rank 0, which holds
+ * the outputs and the journal, must clean up first: mpirun signals every rank (SIGCONT,
+ * 1 s, SIGTERM, 1 s, SIGKILL) and sends SIGKILL at once as soon as any of them exits, so
+ * a worker that died at once would take rank 0's time away; and one that computed on
+ * would take the CPU rank 0 needs for it on a loaded node.
  */
 static int worker_check(void *ctx, char *err, size_t errlen) {
-  static double since = -1;
   (void)ctx;
   (void)err;
   (void)errlen;
   if (!cli_interrupted())
     return 0;
-  double t = now_s();
-  if (since < 0)
-    since = t;
-  else if (t - since > CLI_MPI_TERM_GRACE_S)
-    _exit(cli_interrupt_exit());
-  return 0;
+  double end = now_s() + CLI_MPI_TERM_GRACE_S;
+  while (now_s() < end) {
+    struct timespec ts = {0, 20000000}; /* 20 ms */
+    nanosleep(&ts, NULL);
+  }
+  _exit(cli_interrupt_exit());
 }
 
 /* ---- the master waiting for one message from each worker (end of a call / the run) - */

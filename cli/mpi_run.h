@@ -19,14 +19,16 @@
  * command's own state): its workers skip the command.
  *
  * Failures. mpirun (and srun --kill-on-bad-exit=1) ends every rank with SIGTERM when one
- * dies: rank 0 then stops at once, discards its outputs and keeps the journal, which holds
- * every result it has emitted (each record is written as it is emitted), so `--resume`
- * continues with any number of ranks or none. Where the launcher lets the others run on
- * (srun without --kill-on-bad-exit, mpirun --mca orte_enable_recovery 1) or a worker
- * hangs, rank 0 notices a worker that keeps its chunk too long (HUMPDYN_MPI_TIMEOUT, see
- * cli_mpi_init) or an MPI error (MPI_ERRORS_RETURN), reports "MPI rank N stopped ...",
- * and cli_mpi_finish aborts the job (MPI_Abort) once the command has cleaned up. Workers
- * die on SIGINT/SIGTERM (they hold nothing worth keeping).
+ * dies: rank 0 then stops at once, discards its outputs (their temporaries first: mpirun's
+ * SIGKILL follows within 1 s), says so and keeps the journal, which holds every result it
+ * has emitted (each record is written as it is emitted), so `--resume` continues with any
+ * number of ranks or none. Where the launcher lets the others run on (srun without
+ * --kill-on-bad-exit, mpirun --mca orte_enable_recovery 1) or a worker hangs, rank 0
+ * notices a worker that keeps its chunk too long (HUMPDYN_MPI_TIMEOUT, see cli_mpi_init)
+ * or an MPI error (MPI_ERRORS_RETURN), reports "MPI rank N stopped ...", and
+ * cli_mpi_finish aborts the job (MPI_Abort) once the command has cleaned up. Workers stop
+ * computing on SIGINT/SIGTERM and leave after a grace (they hold nothing worth keeping;
+ * mpirun kills every rank as soon as one exits, so they must not leave before rank 0).
  */
 #ifndef HUMPDYN_CLI_MPI_RUN_H
 #define HUMPDYN_CLI_MPI_RUN_H

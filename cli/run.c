@@ -13,6 +13,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "options.h"
 #include "humpdyn/journal.h"
@@ -157,6 +158,13 @@ static void abort_outputs(cli_run *r) {
   if (r->json_open)
     hd_outfile_abort(&r->json);
   r->out_open = r->json_open = 0;
+}
+
+void cli_discard_outputs(cli_run *r) {
+  hd_outfile *f[3] = {r->out_open ? &r->out : NULL, r->json_open ? &r->json : NULL, r->also};
+  for (int i = 0; i < 3; i++)
+    if (f[i] && !f[i]->is_stdout && f[i]->tmp)
+      (void)unlink(f[i]->tmp); /* hd_outfile_abort unlinks it again later: harmless */
 }
 
 int cli_open_out(cli_run *r, const char *const *cols, size_t n) {

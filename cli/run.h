@@ -33,6 +33,8 @@ typedef struct cli_run {
   struct hd_journal *journal; /* sweeps: the checkpoint journal beside --out (sweep_run.c),
                                  removed by cli_finish on success, kept by cli_cleanup */
   int engine_given; /* solver.engine as given (hd_engine_user), before the command decided */
+  hd_outfile *also; /* another output of the command (bifurcation's --summary), or NULL:
+                       cli_discard_outputs removes its temporary with --out's */
   char err[1024];
 } cli_run;
 
@@ -103,6 +105,11 @@ int cli_interrupted(void);
 
 /** Exit status after an interrupt: 128 + the signal (130 SIGINT, 143 SIGTERM). */
 int cli_interrupt_exit(void);
+
+/** Remove the temporaries of --out, --json and r->also at once (unlink only: the files are
+ *  closed by the command's cleanup, which still runs). On an interrupt, before anything
+ *  slower: under mpirun a SIGKILL follows SIGTERM within 1 s. */
+void cli_discard_outputs(cli_run *r);
 
 /** Release everything (discarding an --out still open). */
 void cli_cleanup(cli_run *r);

@@ -657,8 +657,10 @@ static const char *what_is_kept(const cli_sweeper *sp) {
 static int driver_status(cli_sweeper *sp, int rc) {
   if (rc == HD_OK && !cli_interrupted())
     return CLI_CONTINUE;
+  if (cli_interrupted()) /* first: under mpirun a SIGKILL follows the SIGTERM within 1 s */
+    cli_discard_outputs(sp->r);
   cli_progress_finish(&sp->r->prog);
-  if (sp->r->journal)
+  if (sp->r->journal && !cli_interrupted()) /* interrupted: cli_cleanup syncs it, later */
     (void)hd_journal_sync(sp->r->journal);
   if (cli_interrupted()) {
     if (cli_mpi_master()) {

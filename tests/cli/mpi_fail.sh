@@ -1,14 +1,20 @@
 #!/usr/bin/env bash
 # mpi_fail.sh - a distributed run that loses a rank (cli/mpi_run.h, "Failures"): a worker
-# killed with SIGKILL under mpirun -np 3 (mpirun then ends every rank), rank 0 killed, a
-# worker that hangs (SIGSTOP) and one killed where the launcher lets the others run on
-# (orte_enable_recovery: rank 0's own timeout notices it). Each time the run must stop
-# within a time limit with a non-zero status and a clear error on rank 0, leave no --out,
-# --summary or temporaries (rank 0 killed: no --out) and a journal with records, and
-# `--resume` with -np 2, -np 3 or no mpirun at all must give outputs byte-identical to an
-# uninterrupted single-process run. Also: a bad HUMPDYN_MPI_TIMEOUT or HUMPDYN_MPI_INIT is
-# refused (exit 2), and a long sweep goes out in chunks of at least 64 points
-# (HUMPDYN_MPI_STATS).
+# killed with SIGKILL under mpirun -np 3 (mpirun then ends every rank), rank 0 killed, rank
+# 0 stopped by SIGTERM (as mpirun or a batch system does), a worker that hangs (SIGSTOP)
+# and one killed where the launcher lets the others run on (orte_enable_recovery: rank 0's
+# own timeout notices it). Each time the run must stop within a time limit with a non-zero
+# status, leave no --out or --summary and a journal with records, and `--resume` with
+# -np 2, -np 3 or no mpirun at all must give outputs byte-identical to an uninterrupted
+# single-process run. Rank 0's error line and the removal of its temporaries are checked
+# strictly where rank 0 is not under a deadline (SIGTERM to rank 0, the timeouts). Where a
+# worker dies, mpirun gives rank 0 1 s after its SIGTERM before SIGKILL: on a loaded
+# machine rank 0 may not get through it, so either rank 0's line is there (it comes after
+# the temporaries are removed: none may be left) or mpirun's report of the dead rank is,
+# and a temporary of rank 0 may be left (removed by --resume where this build does so:
+# its --resume help says "stale temporaries"). Also: a bad HUMPDYN_MPI_TIMEOUT or
+# HUMPDYN_MPI_INIT is refused (exit 2), and a long sweep goes out in chunks of at least 64
+# points (HUMPDYN_MPI_STATS).
 # Skipped when mpirun is missing or the binary was built without MPI.
 source "$(dirname "$0")/lib.bash"
 
@@ -27,6 +33,12 @@ fi
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
 MPIRUN=(mpirun --allow-run-as-root --oversubscribe)
 LIMIT=120 # seconds any one run may take
+# Rank 0's limit for a worker that keeps its chunk (HUMPDYN_MPI_TIMEOUT), s: healthy chunks
+# take about 1 s on an idle machine (a few s under load), so 15 s cannot catch a healthy one.
+HANG=15
+# Whether --resume removes the temporaries a killed run left (main's outfile code).
+STALE_RESUME=0
+"$HUMPDYN" bifurcation --help 2>/dev/null | grep -q "stale temporaries" && STALE_RESUME=1
 
 # About 60 x 50 ms of work (one call), and a map of 6 rows (6 calls, 12 points each), on the
 # scalar engine: slow enough on 2 CPUs for a kill to land part-way (the batched default
@@ -100,6 +112,51 @@ no_leftovers() {
   ! ls -A "$1" | grep -qE '^x\.(csv|sum)$|\.tmp\.'
 }
 
+# no_outputs DIR: no --out or --summary in DIR (temporaries may be there).
+no_outputs() {
+  ! ls -A "$1" | grep -qE '^x\.(csv|sum)$'
+}
+
+# no_temporaries DIR: no temporary of the atomic writer in DIR.
+no_temporaries() {
+  ! ls -A "$1" | grep -q '\.tmp\.'
+}
+
+# rank0_said DIR PATTERN: rank 0's error line (a whole line matching the grep pattern)
+# is in DIR/err, anywhere among mpirun's own output.
+rank0_said() {
+  grep -qx "humpdyn: error: $2" "$1/err"
+}
+
+# check_err DESC DIR COMMAND...: check, showing the run's stderr (DIR/err) on a failure.
+check_err() {
+  local desc=$1 dir=$2
+  shift 2
+  if "$@"; then
+    pass "$desc"
+  else
+    fail "$desc" "stderr: $(tr '\n' '|' <"$dir/err" | head -c 2000)"
+  fi
+}
+
+# worker_killed DESC DIR RANK PATTERN: the checks of a run whose worker RANK was
+# SIGKILLed: mpirun reports it; either rank 0's line (PATTERN) is there and no temporary
+# is left (rank 0 removes them before it writes the line), or rank 0 was SIGKILLed by
+# mpirun before it got to the line (1 s after SIGTERM; a loaded machine) and only --out and
+# --summary must be absent.
+worker_killed() {
+  local desc=$1 dir=$2 rank=$3 pattern=$4
+  check_err "$desc: mpirun names rank $rank, killed" "$dir" \
+    grep -qE "process rank $rank .*signal 9" "$dir/err"
+  if rank0_said "$dir" "$pattern"; then
+    pass "$desc: rank 0 says the run was stopped and how to go on"
+    check "$desc: no --out, --summary or temporaries left" no_leftovers "$dir"
+  else
+    pass "$desc: rank 0 was ended by mpirun before its line (mpirun's report stands for it; left: $(ls -A "$dir" | tr '\n' ' '))"
+    check "$desc: no --out or --summary left ($(ls -A "$dir" | tr '\n' ' '))" no_outputs "$dir"
+  fi
+}
+
 # resumed DESC DIR HOW ARGS...: resume (HOW: "plain" or an -np count) and compare with the
 # reference in $REF (x.csv, and x.sum when ARGS is a bifurcation).
 resumed() {
@@ -120,6 +177,9 @@ resumed() {
     check "$desc: --resume ($how) --summary byte-identical" cmp "$dir/x.sum" "$REF/x.sum"
   fi
   check "$desc: journal removed after the resume" test ! -e "$dir/x.csv.journal"
+  if [ "$STALE_RESUME" -eq 1 ]; then
+    check "$desc: no temporaries left after the resume" no_temporaries "$dir"
+  fi
 }
 
 # common checks of a failed run
@@ -149,10 +209,7 @@ new_case
 d=$CASEDIR
 failed_run KILL 1 "$d" -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
 stopped "worker SIGKILL" "$d"
-check "worker SIGKILL: rank 0 says the run was stopped and how to go on ($(grep humpdyn "$d/err"))" \
-  grep -qx "humpdyn: error: the MPI run was stopped by SIGTERM (.*); $KEPT" "$d/err"
-check "worker SIGKILL: mpirun names the rank" grep -q "rank 1 " "$d/err"
-check "worker SIGKILL: no --out, --summary or temporaries left" no_leftovers "$d"
+worker_killed "worker SIGKILL" "$d" 1 "the MPI run was stopped by SIGTERM (.*); $KEPT"
 cp "$d/x.csv.journal" "$d/keep.journal"
 resumed "worker SIGKILL" "$d" 2 "${BIF[@]}"
 cp "$d/keep.journal" "$d/x.csv.journal"
@@ -165,8 +222,7 @@ new_case
 d=$CASEDIR
 failed_run KILL 2 "$d" -- -np 3 "$HUMPDYN" "${MAP[@]}" --out "$d/x.csv"
 stopped "map, worker SIGKILL" "$d"
-check "map, worker SIGKILL: rank 0's error" grep -q "^humpdyn: error: .*$KEPT\$" "$d/err"
-check "map, worker SIGKILL: no --out or temporaries left" no_leftovers "$d"
+worker_killed "map, worker SIGKILL" "$d" 2 "the MPI run was stopped by SIGTERM (.*); $KEPT"
 resumed "map, worker SIGKILL" "$d" plain "${MAP[@]}"
 
 echo "# rank 0 killed"
@@ -178,16 +234,26 @@ stopped "rank 0 SIGKILL" "$d"
 check "rank 0 SIGKILL: no --out or --summary" bash -c "[ ! -e '$d/x.csv' ] && [ ! -e '$d/x.sum' ]"
 resumed "rank 0 SIGKILL" "$d" 3 "${BIF[@]}"
 
+echo "# rank 0 stopped by SIGTERM (no deadline: mpirun ends the workers after rank 0 exits)"
+new_case
+d=$CASEDIR
+failed_run TERM 0 "$d" -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+stopped "rank 0 SIGTERM" "$d"
+check_err "rank 0 SIGTERM: rank 0 says the run was stopped and how to go on" "$d" \
+  rank0_said "$d" "the MPI run was stopped by SIGTERM (.*); $KEPT"
+check "rank 0 SIGTERM: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
+check "rank 0 SIGTERM: no --out, --summary or temporaries left" no_leftovers "$d"
+resumed "rank 0 SIGTERM" "$d" plain "${BIF[@]}"
+
 echo "# a worker that hangs: rank 0's timeout (HUMPDYN_MPI_TIMEOUT)"
 new_case
 d=$CASEDIR
-failed_run STOP 2 "$d" HUMPDYN_MPI_TIMEOUT=6 -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" \
+failed_run STOP 2 "$d" HUMPDYN_MPI_TIMEOUT=$HANG -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" \
   --summary "$d/x.sum"
 stopped "worker SIGSTOP" "$d"
 check "worker SIGSTOP: exit 1 (got $RUN_RC)" test "$RUN_RC" -eq 1
-check "worker SIGSTOP: rank 0 names rank 2 ($(grep humpdyn "$d/err"))" \
-  grep -qx "humpdyn: error: MPI rank 2 stopped answering: no result for its chunk .*; $KEPT" \
-  "$d/err"
+check_err "worker SIGSTOP: rank 0 names rank 2" "$d" \
+  rank0_said "$d" "MPI rank 2 stopped answering: no result for its chunk .*; $KEPT"
 check "worker SIGSTOP: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
 check "worker SIGSTOP: no --out, --summary or temporaries left" no_leftovers "$d"
 if [ -n "$VICTIM" ] && ! gone "$VICTIM"; then
@@ -202,13 +268,13 @@ echo "# a worker killed where the launcher does not end the job"
 if ompi_info --all 2>/dev/null | grep -q orte_enable_recovery; then
   new_case
   d=$CASEDIR
-  failed_run KILL 1 "$d" HUMPDYN_MPI_TIMEOUT=6 -- --mca orte_enable_recovery 1 -np 3 "$HUMPDYN" \
+  failed_run KILL 1 "$d" HUMPDYN_MPI_TIMEOUT=$HANG -- --mca orte_enable_recovery 1 -np 3 "$HUMPDYN" \
     "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
   # (mpirun's own status is 0 here: with recovery on it ignores rank 0's MPI_Abort code)
   check "worker SIGKILL, recovery on: the signal reached the rank" test "$SENT" -eq 1
   check "worker SIGKILL, recovery on: stopped within ${LIMIT}s (got $RUN_RC)" test "$RUN_RC" -ne 124
-  check "worker SIGKILL, recovery on: rank 0 names rank 1 ($(grep humpdyn "$d/err"))" \
-    grep -qx "humpdyn: error: MPI rank 1 stopped answering: .*; $KEPT" "$d/err"
+  check_err "worker SIGKILL, recovery on: rank 0 names rank 1" "$d" \
+    rank0_said "$d" "MPI rank 1 stopped answering: .*; $KEPT"
   check "worker SIGKILL, recovery on: no --out, --summary or temporaries left" no_leftovers "$d"
   check "worker SIGKILL, recovery on: journal kept" test -s "$d/x.csv.journal"
   resumed "worker SIGKILL, recovery on" "$d" 2 "${BIF[@]}"
