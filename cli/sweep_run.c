@@ -804,8 +804,10 @@ int cli_interrupt_report(cli_run *r, long done, long total, const char *unit) {
 static int driver_status(cli_sweeper *sp, int rc) {
   if (rc == HD_OK && !cli_interrupted())
     return CLI_CONTINUE;
+  if (cli_interrupted()) /* first: under mpirun a SIGKILL follows the SIGTERM within 1 s */
+    cli_discard_outputs(sp->r);
   cli_progress_finish(&sp->r->prog);
-  if (sp->r->journal)
+  if (sp->r->journal && !cli_interrupted()) /* interrupted: cli_cleanup syncs it, later */
     (void)hd_journal_sync(sp->r->journal);
   if (cli_interrupted()) {
     if (cli_mpi_master()) {
