@@ -157,12 +157,27 @@ worker_killed() {
   fi
 }
 
+# reaped PID: the process is gone, zombie included, within 10 s.
+reaped() {
+  for _ in $(seq 200); do
+    [ -e "/proc/$1" ] || return 0
+    sleep 0.05
+  done
+  return 1
+}
+
 # resumed DESC DIR HOW ARGS...: resume (HOW: "plain" or an -np count) and compare with the
 # reference in $REF (x.csv, and x.sum when ARGS is a bifurcation).
 resumed() {
-  local desc=$1 dir=$2 how=$3
+  local desc=$1 dir=$2 how=$3 f
   shift 3
   local extra=() rc=0
+  # A rank 0 that mpirun SIGKILLed can stay a zombie for a moment after mpirun exits (it
+  # is reparented to init), and --resume leaves the temporaries of a pid that exists: wait
+  # until the writer of a leftover temporary is reaped, as a later resume by hand would.
+  for f in "$dir"/*.tmp.*; do
+    [ -e "$f" ] && ! reaped "${f##*.}" && echo "note: pid ${f##*.} of $f not reaped in 10 s"
+  done
   [ "$1" = bifurcation ] && extra=(--summary "$dir/x.sum")
   if [ "$how" = plain ]; then
     timeout "$LIMIT" "$HUMPDYN" "$@" --out "$dir/x.csv" "${extra[@]}" --resume \
