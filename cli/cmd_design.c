@@ -9,6 +9,8 @@
  *   --shortlist FILE   feasible candidates, best first (CSV); --top N of them (10; 0: all)
  *   --plot FILE        one map per height: FILE with _H<h> before the extension
  * --out gets every candidate, one row each, in grid order (S fastest, then duty, then H).
+ * Under mpirun the candidates are shared out over the ranks (mpi_run.h): rank 0 writes,
+ * the workers compute chunks of candidates with hd_design_run.
  */
 #include <errno.h>
 #include <math.h>
@@ -25,6 +27,7 @@
 #include "humpdyn/humpdyn.h"
 #include "humpdyn/io.h"
 #include "humpdyn/journal.h"
+#include "mpi_run.h"
 #include "options.h"
 #include "sweep_run.h"
 
@@ -130,6 +133,65 @@ static int replay(acc *a) {
       return rc;
   }
   return CLI_CONTINUE;
+}
+
+/* ---- MPI: candidates over the ranks (mpi_run.h) ---------------------------------------- */
+
+/* What a worker needs to evaluate candidates: the command's settings, as rank 0 has them. */
+typedef struct dwork {
+  hd_design_config dc;
+  const hd_vehicle_params *vp;
+  const hd_road_params *rp;
+  const hd_solver_config *sc;
+  const hd_run_spec *spec;
+  const hd_classify_opts *co;
+  hd_bytes *b;
+  int nomem;
+} dwork;
+
+/* hd_design_run's sink on a worker: the candidate as rank 0 decodes it. */
+static int w_cand(void *ctx, const hd_design_candidate *c, const hd_point_result *w) {
+  dwork *d = ctx;
+  (void)w;
+  size_t at = cli_mpi_frame_begin(d->b);
+  if (at == (size_t)-1 || hd_candidate_encode(d->b, c) != HD_OK) {
+    d->nomem = 1;
+    return 1;
+  }
+  cli_mpi_frame_end(d->b, at);
+  cli_mpi_worker_poll(); /* leaves on SIGTERM (between candidates) */
+  return 0;
+}
+
+/* A worker's chunk: candidates [first, first + count). */
+static int w_compute(void *ctx, long first, long count, hd_bytes *b) {
+  dwork *d = ctx;
+  char err[512];
+  hd_design_config dc = d->dc;
+  dc.first = first;
+  dc.count = count;
+  d->b = b;
+  d->nomem = 0;
+  int rc = hd_design_run(&dc, d->vp, d->rp, d->sc, d->spec, d->co, w_cand, d, err, sizeof err);
+  return d->nomem ? HD_ENOMEM : rc;
+}
+
+/* Rank 0: a candidate from a worker, in index order, through the output path. */
+static int m_cand(void *ctx, const unsigned char *p, size_t n) {
+  acc *a = ctx;
+  hd_design_candidate c;
+  if (hd_candidate_decode(p, n, &c) != HD_OK || c.index != a->n) {
+    cli_error("MPI: a worker sent a malformed candidate (expected candidate %ld)", a->n);
+    a->fail = CLI_EXIT_FAIL;
+    return -1;
+  }
+  return on_cand(a, &c, NULL);
+}
+
+/* The candidates one distributed call shares out (each uses the rank's threads itself). */
+static cli_mpi_job design_job(dwork *d, long count) {
+  cli_mpi_job job = {count, 1, w_compute, d};
+  return job;
 }
 
 /* The journal's header: the design grid, the classification and every setting but
@@ -352,6 +414,15 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     goto out;
   }
   dc.first = 0;
+  dwork dw = {dc, &vp, &rp, &sc, &spec, &co, NULL, 0};
+  if (cli_mpi_worker()) { /* compute what rank 0 hands out; it writes */
+    cli_mpi_worker_settings(&r.set);
+    cli_install_signals();
+    cli_mpi_job job = design_job(&dw, count);
+    cli_mpi_serve(&job);
+    rc = CLI_EXIT_OK;
+    goto out;
+  }
   if ((rc = cli_journal_check(&r)) != CLI_CONTINUE ||
       (rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
     goto out;
@@ -375,6 +446,7 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       goto out;
     }
     sl_open = 1;
+    r.also = &sl; /* its temporary goes with --out's on an interrupt */
   }
   /* the checkpoint journal beside --out (a new one, or with --resume the old one) */
   cli_install_signals();
@@ -385,6 +457,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   free(header);
   if (rc != CLI_CONTINUE)
     goto out;
+  const char *kept = r.journal ? "the journal keeps the finished candidates: rerun with --resume"
+                               : "no output written";
   design_csv_header(r.out.fp);
   cli_progress_start(&r.prog, s->quiet, (double)count, "candidates");
   rc = replay(&ac);
@@ -392,8 +466,16 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE && !cli_interrupted()) {
     dc.first = ac.n;
     err[0] = '\0';
-    drc = hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, on_cand, &ac, err, sizeof err);
+    if (cli_mpi_master()) { /* the workers compute what the journal did not hold */
+      cli_mpi_job job = design_job(&dw, count);
+      drc = ac.n < count ? cli_mpi_run(&job, ac.n, m_cand, &ac, err, sizeof err)
+                         : cli_mpi_end_call(err, sizeof err);
+    } else {
+      drc = hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, on_cand, &ac, err, sizeof err);
+    }
   }
+  if (cli_interrupted()) /* first: under mpirun a SIGKILL follows the SIGTERM within 1 s */
+    cli_discard_outputs(&r);
   cli_progress_finish(&r.prog);
   if (rc != CLI_CONTINUE)
     goto out;
@@ -402,7 +484,13 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     goto out;
   }
   if (cli_interrupted()) {
-    rc = cli_interrupt_report(&r, ac.n, count, "candidates");
+    rc = cli_mpi_master() ? cli_mpi_stopped_report(kept)
+                          : cli_interrupt_report(&r, ac.n, count, "candidates");
+    goto out;
+  }
+  if (drc == HD_EIO && cli_mpi_master()) { /* a rank stopped (mpi_run.h) */
+    cli_error("%s; %s", err, kept);
+    rc = CLI_EXIT_FAIL;
     goto out;
   }
   if (drc != HD_OK) {

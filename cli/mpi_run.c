@@ -1,5 +1,5 @@
 /*
- * mpi_run.c - fresh-mode sweeps over MPI ranks (see mpi_run.h). Without HD_HAVE_MPI every
+ * mpi_run.c - sweeps and design searches over MPI ranks (see mpi_run.h). Without HD_HAVE_MPI every
  * function is a stub of a single-process run.
  *
  * Protocol (tags): worker -> master TAG_REQ (i64 call: "give me work") or TAG_RES (the
@@ -16,9 +16,10 @@
  * Chunk size, chosen by the master at each hand-out (the outputs are the same bytes for
  * any chunking: fresh-mode points are independent). With W workers of T threads, P
  * positions in the call and `left` of them not handed out yet:
- *   lo     = CLI_MPI_UNIT x T: one work unit of the batched engine (batch.h, block_lanes)
- *            per worker thread; (P / 4W, at least 1) when the call has fewer than 4 such
- *            chunks per worker, so that small sweeps still balance;
+ *   lo     = the job's unit (a sweep: CLI_MPI_SWEEP_UNIT x T, one work unit of the batched
+ *            engine per worker thread; design: 1 candidate, which uses the T threads
+ *            itself); (P / 4W, at least 1) when the call has fewer than 4 such chunks per
+ *            worker, so that small calls still balance;
  *   timed  = CLI_MPI_TARGET_S / the mean compute time per point of the chunks back so far
  *            (measured by the workers): each message carries about that much work, so rank
  *            0 handles about W / CLI_MPI_TARGET_S messages per second whatever a point
@@ -59,9 +60,6 @@
 #ifdef HD_HAVE_MPI
 #include <mpi.h>
 
-/* Points per work unit of the batched engine (batch.h: block_lanes, 64 by default, 8 SIMD
- * vectors of 8 lanes): a chunk gives each worker thread at least one full unit. */
-#define CLI_MPI_UNIT 64
 /* Target compute time of one chunk on its worker, s: long enough that rank 0's cost per
  * message is negligible against the results it carries, short enough that the last
  * chunks do not leave workers idle for long. */
@@ -206,7 +204,8 @@ int cli_mpi_master(void) { return g_on && g_dist && g_rank == 0; }
 
 int cli_mpi_distributed(const char *name) {
   return strcmp(name, "bifurcation") == 0 || strcmp(name, "comfort") == 0 ||
-         strcmp(name, "map") == 0 || strcmp(name, "regions") == 0;
+         strcmp(name, "map") == 0 || strcmp(name, "regions") == 0 ||
+         strcmp(name, "design") == 0;
 }
 
 void cli_mpi_worker_settings(hd_settings *s) {
@@ -458,39 +457,28 @@ int cli_mpi_finish(int rc) {
 
 /* ---- worker ------------------------------------------------------------------------- */
 
-typedef struct wctx {
-  hd_bytes *b;
-  int (*encode)(hd_bytes *b, const hd_point_result *r);
-} wctx;
-
-static int w_point(void *v, const hd_point_result *r) {
-  wctx *w = v;
-  size_t at = w->b->len;
-  if (w->b->len + 4 > w->b->cap) {
-    size_t cap = w->b->cap ? 2 * w->b->cap : 65536;
-    unsigned char *d = realloc(w->b->data, cap);
+size_t cli_mpi_frame_begin(hd_bytes *b) {
+  if (b->len + 4 > b->cap) {
+    size_t cap = b->cap ? 2 * b->cap : 65536;
+    unsigned char *d = realloc(b->data, cap);
     if (!d)
-      return -1;
-    w->b->data = d;
-    w->b->cap = cap;
+      return (size_t)-1;
+    b->data = d;
+    b->cap = cap;
   }
-  w->b->len += 4;
-  if (w->encode(w->b, r) != HD_OK)
-    return -1;
-  uint32_t n = (uint32_t)(w->b->len - at - 4);
+  b->len += 4;
+  return b->len - 4;
+}
+
+void cli_mpi_frame_end(hd_bytes *b, size_t at) {
+  uint32_t n = (uint32_t)(b->len - at - 4);
   for (int i = 0; i < 4; i++)
-    w->b->data[at + (size_t)i] = (unsigned char)(n >> (8 * i));
-  return 0;
+    b->data[at + (size_t)i] = (unsigned char)(n >> (8 * i));
 }
 
-static int w_progress(void *v, long done, long total) {
-  (void)v;
-  (void)done;
-  (void)total;
-  return worker_check(NULL, NULL, 0);
-}
+void cli_mpi_worker_poll(void) { (void)worker_check(NULL, NULL, 0); }
 
-int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_result *r)) {
+int cli_mpi_serve(const cli_mpi_job *job) {
   hd_bytes b = {0};
   int tag = TAG_REQ;
   char err[256];
@@ -523,10 +511,10 @@ int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_
     if (!b.data)
       _exit(CLI_EXIT_FAIL);
     b.len = RES_HEADER;
-    wctx w = {&b, encode};
-    hd_sweep_sinks sinks = {&w, w_point, w_progress};
     double t0 = now_s();
-    int rc = hd_sweep_run_range(sw, HD_DIR_UP, first, count, NULL, &sinks, NULL);
+    int rc = first < 0 || count < 1 || first > job->points - count
+                 ? HD_EINVAL
+                 : job->compute(job->ctx, first, count, &b);
     double dt = now_s() - t0;
     if (rc == HD_OK && b.len > (size_t)INT_MAX)
       rc = HD_ENOMEM; /* cannot be one message (the master's chunk bytes limit prevents it) */
@@ -641,10 +629,10 @@ static int emit_chunk(const mchunk *c, int (*emit)(void *ctx, const unsigned cha
   return p == end ? HD_OK : HD_EINVAL;
 }
 
-int cli_mpi_run(const hd_sweep *sw, int threads, long from,
+int cli_mpi_run(const cli_mpi_job *job, long from,
                 int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
                 size_t errlen) {
-  long P = hd_sweep_get_config(sw)->points;
+  long P = job->points;
   double t_start = now_s();
   mrun R;
   memset(&R, 0, sizeof R);
@@ -655,7 +643,7 @@ int cli_mpi_run(const hd_sweep *sw, int threads, long from,
   int *idle = calloc((size_t)R.W, sizeof *idle);
   unsigned char *ended_w = calloc((size_t)g_size, 1);
   int nidle = 0, ended = 0, rc = HD_OK, fatal = HD_OK;
-  long lo = CLI_MPI_UNIT * (long)(threads < 1 ? 1 : threads);
+  long lo = job->unit < 1 ? 1 : job->unit;
   long next = from, sn = 0, se = 0; /* next position; next and first unemitted sequence */
   size_t buffered = 0;
   if (!R.wk || !R.ring || !idle || !ended_w) {
@@ -817,16 +805,23 @@ int cli_mpi_distributed(const char *name) {
 }
 void cli_mpi_worker_settings(hd_settings *s) { (void)s; }
 int cli_mpi_finish(int rc) { return rc; }
-int cli_mpi_serve(const hd_sweep *sw, int (*encode)(hd_bytes *b, const hd_point_result *r)) {
-  (void)sw;
-  (void)encode;
+size_t cli_mpi_frame_begin(hd_bytes *b) {
+  (void)b;
+  return (size_t)-1;
+}
+void cli_mpi_frame_end(hd_bytes *b, size_t at) {
+  (void)b;
+  (void)at;
+}
+void cli_mpi_worker_poll(void) {}
+int cli_mpi_serve(const cli_mpi_job *job) {
+  (void)job;
   return HD_OK;
 }
-int cli_mpi_run(const hd_sweep *sw, int threads, long from,
+int cli_mpi_run(const cli_mpi_job *job, long from,
                 int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
                 size_t errlen) {
-  (void)sw;
-  (void)threads;
+  (void)job;
   (void)from;
   (void)emit;
   (void)ctx;

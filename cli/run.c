@@ -328,6 +328,17 @@ static void abort_outputs(cli_run *r) {
   r->out_open = r->json_open = 0;
 }
 
+const char *cli_signal_name(int sig) {
+  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
+}
+
+int cli_mpi_stopped_report(const char *kept) {
+  cli_error("the MPI run was stopped by %s (mpirun does so to every rank when one of them "
+            "fails, and names it; a batch system when the job is cancelled); %s",
+            cli_signal_name(cli_interrupted()), kept);
+  return cli_interrupt_exit();
+}
+
 void cli_discard_outputs(cli_run *r) {
   hd_outfile *f[3] = {r->out_open ? &r->out : NULL, r->json_open ? &r->json : NULL, r->also};
   for (int i = 0; i < 3; i++)

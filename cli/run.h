@@ -153,6 +153,14 @@ int cli_interrupted(void);
 /** Exit status after an interrupt: 128 + the signal (130 SIGINT, 143 SIGTERM). */
 int cli_interrupt_exit(void);
 
+/** The name of an interrupting signal, for messages ("SIGINT", "SIGTERM"). */
+const char *cli_signal_name(int sig);
+
+/** Rank 0 of an MPI run, interrupted: say that the run was stopped by the signal (mpirun
+ *  sends SIGTERM to every rank when one fails) and what is kept (@p kept: the end of the
+ *  line). Call after cli_discard_outputs. @return cli_interrupt_exit(). */
+int cli_mpi_stopped_report(const char *kept);
+
 /** Remove the temporaries of --out, --json and r->also at once (unlink only: the files are
  *  closed by the command's cleanup, which still runs). On an interrupt, before anything
  *  slower: under mpirun a SIGKILL follows SIGTERM within 1 s. */

@@ -778,11 +778,6 @@ static int on_progress(void *v, long done, long total) {
   return cli_interrupted() ? 1 : 0;
 }
 
-/* The name of an interrupting signal, for messages. */
-static const char *signal_name(int sig) {
-  return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal";
-}
-
 /* What a failed or interrupted run leaves (the end of its error line). */
 static const char *what_is_kept(const cli_sweeper *sp) {
   return sp->r->journal ? "the journal keeps the finished points: rerun with --resume"
@@ -810,13 +805,8 @@ static int driver_status(cli_sweeper *sp, int rc) {
   if (sp->r->journal && !cli_interrupted()) /* interrupted: cli_cleanup syncs it, later */
     (void)hd_journal_sync(sp->r->journal);
   if (cli_interrupted()) {
-    if (cli_mpi_master()) {
-      /* mpirun (srun --kill-on-bad-exit) ends every rank with SIGTERM when one fails */
-      cli_error("the MPI run was stopped by %s (mpirun does so to every rank when one of "
-                "them fails, and names it; a batch system when the job is cancelled); %s",
-                signal_name(cli_interrupted()), what_is_kept(sp));
-      return cli_interrupt_exit();
-    }
+    if (cli_mpi_master()) /* mpirun (srun --kill-on-bad-exit) ends every rank with SIGTERM */
+      return cli_mpi_stopped_report(what_is_kept(sp));
     return cli_interrupt_report(sp->r, sp->done, sp->total, "points");
   }
   if (rc == HD_ESINK && sp->exit_code)
@@ -918,9 +908,38 @@ static int run_rest(const hd_sweep *sw, exec_ctx *e, const hd_sweep_sinks *sinks
   return rc;
 }
 
-/* MPI worker: a result as the master decodes it. */
-static int worker_encode(hd_bytes *b, const hd_point_result *r) {
-  return hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0);
+/* MPI worker: the results of a chunk, each as the master decodes it. */
+static int worker_point(void *v, const hd_point_result *r) {
+  hd_bytes *b = v;
+  size_t at = cli_mpi_frame_begin(b);
+  if (at == (size_t)-1 ||
+      hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) !=
+          HD_OK)
+    return -1;
+  cli_mpi_frame_end(b, at);
+  return 0;
+}
+
+static int worker_progress(void *v, long done, long total) {
+  (void)v;
+  (void)done;
+  (void)total;
+  cli_mpi_worker_poll();
+  return 0;
+}
+
+/* MPI worker: positions [first, first + count) of a fresh sweep. */
+static int worker_compute(void *ctx, long first, long count, hd_bytes *b) {
+  hd_sweep_sinks sinks = {b, worker_point, worker_progress};
+  return hd_sweep_run_range(ctx, HD_DIR_UP, first, count, NULL, &sinks, NULL);
+}
+
+/* The MPI job of a fresh sweep (every rank builds the same). */
+static cli_mpi_job sweep_job(const cli_sweeper *sp, const hd_sweep *sw) {
+  long t = sp->r->set.run.threads < 1 ? 1 : sp->r->set.run.threads;
+  cli_mpi_job job = {hd_sweep_get_config(sw)->points, CLI_MPI_SWEEP_UNIT * t, worker_compute,
+                     (void *)sw};
+  return job;
 }
 
 typedef struct mpi_emit_ctx {
@@ -960,8 +979,8 @@ static int mpi_execute(exec_ctx *e, const hd_sweep *sw, long from) {
     rc = cli_mpi_end_call(sp->r->err, sizeof sp->r->err);
     return rc != HD_OK ? rc : HD_ENOMEM;
   }
-  rc = cli_mpi_run(sw, (int)sp->r->set.run.threads, from, mpi_emit, &m, sp->r->err,
-                   sizeof sp->r->err);
+  cli_mpi_job job = sweep_job(sp, sw);
+  rc = cli_mpi_run(&job, from, mpi_emit, &m, sp->r->err, sizeof sp->r->err);
   hd_point_result_free(&m.r);
   return rc;
 }
@@ -982,7 +1001,8 @@ int cli_sweep_execute(cli_sweeper *sp, hd_sweep *sw, cli_rows_fn rows, void *ctx
     return sp->start_rc;
   }
   if (cli_mpi_worker()) { /* compute what the master hands out; it writes */
-    cli_mpi_serve(sw, worker_encode);
+    cli_mpi_job job = sweep_job(sp, sw);
+    cli_mpi_serve(&job);
     return CLI_CONTINUE;
   }
   if (sp->r->journal && hd_journal_pending(sp->r->journal) > 0) {

@@ -199,6 +199,9 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
   if (dc->first < 0 || dc->first > hd_design_count(dc))
     return hd_fail(err, errlen, HD_EINVAL, "design: first candidate %ld: must be in [0, %ld]",
                    dc->first, hd_design_count(dc));
+  if (dc->count < 0)
+    return hd_fail(err, errlen, HD_EINVAL, "design: candidate count %ld: must be >= 0 (0: all)",
+                   dc->count);
 
   hd_classify_hook_ctx hctx;
   hd_sweep_hook hook;
@@ -213,7 +216,9 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
   if (!col.rows) return hd_fail(err, errlen, HD_ENOMEM, "design: out of memory");
 
   rc = HD_OK;
-  const long total = hd_design_count(dc);
+  long total = hd_design_count(dc);
+  if (dc->count > 0 && dc->count < total - dc->first)
+    total = dc->first + dc->count;
   for (long idx = dc->first; idx < total && rc == HD_OK; ++idx) {
     long is = idx % dc->s_points, id = (idx / dc->s_points) % dc->duty_points,
          ih = idx / (dc->s_points * dc->duty_points);

@@ -159,8 +159,9 @@ static void assert_same_candidate(const hd_design_candidate *a, const hd_design_
   assert_int_equal(a->feasible, b->feasible);
 }
 
-/* hd_design_config.first: a run from candidate k gives k, k+1, ... exactly as a run from 0
- * (what `design --resume` relies on); first = count evaluates nothing; beyond is refused. */
+/* hd_design_config.first and count: a run from candidate k gives k, k+1, ... exactly as a
+ * run from 0 (what `design --resume` relies on), and so does a range of count candidates
+ * (an MPI worker's chunk); first = count evaluates nothing; beyond is refused. */
 static void test_first(void **state) {
   (void)state;
   hd_vehicle_params vp;
@@ -195,6 +196,26 @@ static void test_first(void **state) {
   assert_int_equal(rest.n, 2);
   for (int i = 0; i < 2; i++)
     assert_same_candidate(&rest.c[i], &all.c[4 + i]);
+  memset(&rest, 0, sizeof rest);
+  dc.first = 1;
+  dc.count = 2; /* candidates 1 and 2 */
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(rest.n, 2);
+  for (int i = 0; i < 2; i++)
+    assert_same_candidate(&rest.c[i], &all.c[1 + i]);
+  memset(&rest, 0, sizeof rest);
+  dc.first = 5;
+  dc.count = 4; /* past the end: the last candidate only */
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_OK);
+  assert_int_equal(rest.n, 1);
+  assert_same_candidate(&rest.c[0], &all.c[5]);
+  dc.count = -1;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
+                   HD_EINVAL);
+  assert_non_null(strstr(err, "count -1"));
+  dc.count = 0;
   memset(&rest, 0, sizeof rest);
   dc.first = 6;
   assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),

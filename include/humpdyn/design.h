@@ -79,6 +79,8 @@ typedef struct hd_design_config {
   long first;                 /**< first candidate evaluated (0): those before it are
                                    skipped, neither computed nor passed to the sink (to
                                    resume a run whose first candidates are known) */
+  long count;                 /**< candidates evaluated from first on (0: all the rest; a
+                                   range, as an MPI worker computes its chunk) */
   int threads;                /**< 0: all */
   int engine;                 /**< hd_sweep_engine of the window sweeps (scalar) */
   hd_batch_config batch;      /**< the batched engine's settings (hd_batch_config_default) */
@@ -113,9 +115,10 @@ typedef int (*hd_design_sink)(void *ctx, const hd_design_candidate *c,
  * Evaluate every candidate. @p vp, @p rp: the base vehicle and road (rp's width, gap and
  * height are replaced per candidate); @p sc, @p spec: solver and run settings of the
  * comfort runs; @p copts: classification settings. Candidates are independent: a run
- * with first = k gives candidates k, k+1, ... bit-identical to those of a run from 0.
- * @return HD_OK, HD_EINVAL (bad ranges, or first outside [0, hd_design_count]: message in
- *         @p err), HD_ENOMEM, HD_STOPPED.
+ * with first = k (and any count) gives candidates k, k+1, ... bit-identical to those of a
+ * run from 0.
+ * @return HD_OK, HD_EINVAL (bad ranges, first outside [0, hd_design_count], count < 0:
+ *         message in @p err), HD_ENOMEM, HD_STOPPED.
  */
 int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
                   const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,

@@ -341,7 +341,8 @@ void hd_outfile_abort(hd_outfile *f);
  * Remove the temporaries that runs writing @p path left behind when they were killed
  * (SIGKILL, a crash): the regular files `<path>.tmp.<pid>` and `<path>.tmp.<pid>.<n>`
  * (figures) beside the file @p path names (a symbolic link: beside its target, where
- * hd_outfile_open puts them) whose process <pid> no longer exists. Never this process's
+ * hd_outfile_open puts them) whose process <pid> no longer exists or is a zombie (killed,
+ * not yet reaped: it holds no file open). Never this process's
  * own, never one of a live process, never a file of another name. Stdout, devices, FIFOs:
  * nothing to do. @return the number removed, or -1 when the directory cannot be read.
  */

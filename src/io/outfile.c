@@ -201,6 +201,24 @@ static long tmp_pid(const char *rest) {
   return *p ? 0 : pid;
 }
 
+/* Whether process @p pid still runs: it exists (or is not ours to judge: EPERM) and is not a
+ * zombie (a killed writer that its parent has not reaped yet holds no file open: its
+ * temporary is stale; /proc/<pid>/stat's state after the command name, where /proc is). */
+static int pid_alive(long pid) {
+  if (kill((pid_t)pid, 0) != 0 && errno == ESRCH)
+    return 0;
+  char path[64], buf[512];
+  snprintf(path, sizeof path, "/proc/%ld/stat", pid);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return 1;
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = '\0';
+  const char *close = strrchr(buf, ')'); /* the command name may hold spaces and ')' */
+  return !(close && close[1] == ' ' && (close[2] == 'Z' || close[2] == 'X'));
+}
+
 int hd_outfile_remove_stale(const char *path) {
   struct stat st;
   int removed = 0;
@@ -232,7 +250,7 @@ int hd_outfile_remove_stale(const char *path) {
     long pid = tmp_pid(name + nb + 5);
     if (pid <= 0 || pid == (long)getpid())
       continue;
-    if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+    if (pid_alive(pid))
       continue; /* its process lives (or is not ours to judge): not stale */
     size_t n = strlen(dir) + strlen(name) + 2;
     char *full = malloc(n);

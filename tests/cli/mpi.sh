@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # mpi.sh - sweeps under mpirun (cli/mpi_run.h): for 1, 2 and 4 ranks on localhost the
 # outputs are byte-identical to a single-process run (bifurcation with --summary and
-# --compare, map, comfort, regions (its grid; the bisection on rank 0); follow mode, which
-# rank 0 runs alone); a plain command under mpirun runs once. Skipped when mpirun is missing or the binary was built
+# --compare, map, comfort, regions (its grid; the bisection on rank 0), design with
+# --shortlist (its candidates over the ranks); follow mode, which rank 0 runs alone); a
+# plain command under mpirun runs once. Skipped when mpirun is missing or the binary was built
 # without MPI.
 source "$(dirname "$0")/lib.bash"
 
@@ -25,6 +26,7 @@ same_under_mpi() {
   new_case
   local d=$CASEDIR extra=() rc=0
   [ "$1" = bifurcation ] && extra=(--summary SUMMARY)
+  [ "$1" = design ] && extra=(--shortlist SUMMARY)
   "$HUMPDYN" "$@" --out "$d/ref.csv" "${extra[@]/SUMMARY/$d/ref.sum}" 2>"$d/err" || rc=$?
   check "$desc: single process exit 0" test "$rc" -eq 0
   for np in 1 2 4; do
@@ -34,7 +36,7 @@ same_under_mpi() {
     check "$desc: -np $np exit 0 (got $rc: $(head -c 300 "$d/mpi$np.err"))" test "$rc" -eq 0
     check "$desc: -np $np --out byte-identical" cmp "$d/np$np.csv" "$d/ref.csv"
     if [ "${#extra[@]}" -gt 0 ]; then
-      check "$desc: -np $np --summary byte-identical" cmp "$d/np$np.sum" "$d/ref.sum"
+      check "$desc: -np $np ${extra[0]} byte-identical" cmp "$d/np$np.sum" "$d/ref.sum"
     fi
     check "$desc: -np $np no journal or temporaries left" \
       bash -c "! ls -A '$d' | grep -qE 'journal|\.tmp\.'"
@@ -53,6 +55,10 @@ same_under_mpi "regions (grid over the ranks, bisection on rank 0)" regions --po
   --transient 100 --record 50 --threads 1 --quiet
 same_under_mpi "regions over height, a boundary to bisect" regions --param height --from 9 \
   --to 12 --points 4 --speed 50.6 --record 100 --resolution 0.05 --threads 1 --quiet
+same_under_mpi "design (candidates over the ranks)" design --width-points 3 --duty-points 2 \
+  --height-points 2 --threads 1 --quiet
+same_under_mpi "design, 2 threads per rank, scalar engine" design --width-points 2 \
+  --duty-points 2 --height-points 1 --window-points 5 --threads 2 --engine scalar --quiet
 same_under_mpi "simulate (not a sweep: rank 0 alone)" simulate --transient 5 --record 2
 
 # an error on rank 0 ends the workers too: exit 2, no hang

@@ -3,7 +3,7 @@
 # killed with SIGKILL under mpirun -np 3 (mpirun then ends every rank), rank 0 killed, rank
 # 0 stopped by SIGTERM (as mpirun or a batch system does), a worker that hangs (SIGSTOP)
 # and one killed where the launcher lets the others run on (orte_enable_recovery: rank 0's
-# own timeout notices it). Each time the run must stop within a time limit with a non-zero
+# own timeout notices it); a design search's worker killed and its rank 0 stopped. Each time the run must stop within a time limit with a non-zero
 # status, leave no --out or --summary and a journal with records, and `--resume` with
 # -np 2, -np 3 or no mpirun at all must give outputs byte-identical to an uninterrupted
 # single-process run. Rank 0's error line and the removal of its temporaries are checked
@@ -47,6 +47,9 @@ STALE_RESUME=0
 BIF=(bifurcation --param speed --from 40 --to 70 --points 60 --transient 2000 --record 10
   --threads 1 --quiet --engine scalar)
 MAP=(map --points 12 --points2 6 --transient 2000 --record 50 --threads 1 --quiet --engine scalar)
+# 8 design candidates of about 1 s each on the scalar engine (the candidates over the ranks).
+DESIGN=(design --width-points 2 --duty-points 2 --height-points 2 --window-points 5 --threads 1
+  --quiet --engine scalar)
 
 # rank_pid LAUNCHER_PID RANK: the pid of MPI rank RANK among the launcher's children and
 # grandchildren (timeout -> mpirun -> ranks), by the OMPI_COMM_WORLD_RANK of its
@@ -167,7 +170,7 @@ reaped() {
 }
 
 # resumed DESC DIR HOW ARGS...: resume (HOW: "plain" or an -np count) and compare with the
-# reference in $REF (x.csv, and x.sum when ARGS is a bifurcation).
+# reference in $REF (x.csv, and x.sum: a bifurcation's --summary, a design's --shortlist).
 resumed() {
   local desc=$1 dir=$2 how=$3 f
   shift 3
@@ -179,6 +182,7 @@ resumed() {
     [ -e "$f" ] && ! reaped "${f##*.}" && echo "note: pid ${f##*.} of $f not reaped in 10 s"
   done
   [ "$1" = bifurcation ] && extra=(--summary "$dir/x.sum")
+  [ "$1" = design ] && extra=(--shortlist "$dir/x.sum")
   if [ "$how" = plain ]; then
     timeout "$LIMIT" "$HUMPDYN" "$@" --out "$dir/x.csv" "${extra[@]}" --resume \
       >"$dir/stdout2" 2>"$dir/err2" || rc=$?
@@ -189,7 +193,7 @@ resumed() {
   check "$desc: --resume ($how) exits 0 (got $rc: $(head -c 300 "$dir/err2"))" test "$rc" -eq 0
   check "$desc: --resume ($how) --out byte-identical" cmp "$dir/x.csv" "$REF/x.csv"
   if [ "${#extra[@]}" -gt 0 ]; then
-    check "$desc: --resume ($how) --summary byte-identical" cmp "$dir/x.sum" "$REF/x.sum"
+    check "$desc: --resume ($how) ${extra[0]} byte-identical" cmp "$dir/x.sum" "$REF/x.sum"
   fi
   check "$desc: journal removed after the resume" test ! -e "$dir/x.csv.journal"
   if [ "$STALE_RESUME" -eq 1 ]; then
@@ -211,6 +215,7 @@ reference() {
   REF=$CASEDIR
   local extra=() rc=0
   [ "$1" = bifurcation ] && extra=(--summary "$REF/x.sum")
+  [ "$1" = design ] && extra=(--shortlist "$REF/x.sum")
   "$HUMPDYN" "$@" --out "$REF/x.csv" "${extra[@]}" 2>"$REF/err" || rc=$?
   check "reference $1 exit 0" test "$rc" -eq 0
 }
@@ -239,6 +244,25 @@ failed_run KILL 2 "$d" -- -np 3 "$HUMPDYN" "${MAP[@]}" --out "$d/x.csv"
 stopped "map, worker SIGKILL" "$d"
 worker_killed "map, worker SIGKILL" "$d" 2 "the MPI run was stopped by SIGTERM (.*); $KEPT"
 resumed "map, worker SIGKILL" "$d" plain "${MAP[@]}"
+
+echo "# design: a worker killed, resumed with -np 2; rank 0 stopped by SIGTERM, resumed plain"
+reference "${DESIGN[@]}"
+new_case
+d=$CASEDIR
+failed_run KILL 1 "$d" -- -np 3 "$HUMPDYN" "${DESIGN[@]}" --out "$d/x.csv" --shortlist "$d/x.sum"
+stopped "design, worker SIGKILL" "$d"
+worker_killed "design, worker SIGKILL" "$d" 1 \
+  "the MPI run was stopped by SIGTERM (.*); the journal keeps the finished candidates: rerun with --resume"
+resumed "design, worker SIGKILL" "$d" 2 "${DESIGN[@]}"
+new_case
+d=$CASEDIR
+failed_run TERM 0 "$d" -- -np 3 "$HUMPDYN" "${DESIGN[@]}" --out "$d/x.csv" --shortlist "$d/x.sum"
+stopped "design, rank 0 SIGTERM" "$d"
+check_err "design, rank 0 SIGTERM: rank 0 says the run was stopped and how to go on" "$d" \
+  rank0_said "$d" "the MPI run was stopped by SIGTERM (.*); the journal keeps the finished candidates: rerun with --resume"
+check "design, rank 0 SIGTERM: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
+check "design, rank 0 SIGTERM: no --out, --shortlist or temporaries left" no_leftovers "$d"
+resumed "design, rank 0 SIGTERM" "$d" plain "${DESIGN[@]}"
 
 echo "# rank 0 killed"
 REF=$BIFREF

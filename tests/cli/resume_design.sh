@@ -258,9 +258,20 @@ if [ "$RUN_RC" -ne 0 ]; then
   live=$!
   dead=4194303 # pid_max is at most 4194304: find a pid that no process has
   while kill -0 "$dead" 2>/dev/null; do dead=$((dead - 1)); done
+  # a zombie: a child that exited and that its parent (perl, asleep) has not reaped
+  perl -e '$| = 1; my $p = fork(); exit 0 if $p == 0; print "$p\n"; sleep 30' >"$d/zombie" &
+  zparent=$!
+  for _ in $(seq 100); do [ -s "$d/zombie" ] && break; sleep 0.05; done
+  zombie=$(cat "$d/zombie")
+  rm -f "$d/zombie"
+  for _ in $(seq 100); do
+    [ "$(awk '{ print $3 }' "/proc/$zombie/stat" 2>/dev/null)" = Z ] && break
+    sleep 0.05
+  done
   killed=$(ls -A "$d" | grep -E '\.tmp\.[0-9]+(\.[0-9]+)?$' || true)
   echo junk >"$d/x.csv.tmp.$dead"
   echo junk >"$d/x.csv.tmp.$live"
+  [ -n "$zombie" ] && echo junk >"$d/x.csv.tmp.$zombie"
   echo junk >"$d/x.sl.tmp.$dead"
   echo junk >"$d/map_H3.svg.tmp.$dead.2"
   echo keep >"$d/other.csv.tmp.$dead"
@@ -269,8 +280,8 @@ if [ "$RUN_RC" -ne 0 ]; then
   rc=0
   # shellcheck disable=SC2046
   "$HUMPDYN" "${DESIGN[@]}" $(outs "$d") --resume 2>"$d/err2" || rc=$?
-  kill "$live" 2>/dev/null
-  wait "$live" 2>/dev/null
+  kill "$live" "$zparent" 2>/dev/null
+  wait "$live" "$zparent" 2>/dev/null
   check "stale: resume exit 0 (got $rc)" test "$rc" -eq 0
   identical "stale" "$d"
   check "stale: the killed run left temporaries ($(echo $killed))" test -n "$killed"
@@ -281,6 +292,8 @@ if [ "$RUN_RC" -ne 0 ]; then
   check "stale: --shortlist's temporary of a dead pid removed" test ! -e "$d/x.sl.tmp.$dead"
   check "stale: a map's temporary of a dead pid removed" test ! -e "$d/map_H3.svg.tmp.$dead.2"
   check "stale: a live process's temporary kept" test -e "$d/x.csv.tmp.$live"
+  check "stale: a zombie's temporary removed (pid ${zombie:-none})" \
+    bash -c "[ -n '$zombie' ] && [ ! -e '$d/x.csv.tmp.$zombie' ]"
   check "stale: another file's temporary kept" test -e "$d/other.csv.tmp.$dead"
   check "stale: names that are not <out>.tmp.<pid> kept" \
     test -e "$d/x.csv.tmp.notapid" -a -e "$d/x.csvx.tmp.$dead"
