@@ -1224,17 +1224,27 @@ static void sep(cli_csv *c) {
 }
 
 void cli_csv_num(cli_csv *c, double v) {
+  char buf[HD_G17_BUF];
   sep(c);
-  if (isfinite(v) && fprintf(c->fp, "%.17g", v) < 0)
+  if (!isfinite(v))
+    return;
+  size_t len = hd_format_g17(buf, v);
+  if (fwrite(buf, 1, len, c->fp) != len)
     c->bad = 1;
 }
 
 void cli_csv_value(cli_csv *c, double v) {
-  char buf[40];
+  /* the same value on every row of a point (a bifurcation point has --record rows): its
+   * shortest text (snprintf and strtod) once per point */
+  static _Thread_local double last = NAN;
+  static _Thread_local char buf[40];
   sep(c);
   if (!isfinite(v))
     return;
-  fmt_value(buf, sizeof buf, v);
+  if (memcmp(&v, &last, sizeof v) != 0) {
+    fmt_value(buf, sizeof buf, v);
+    last = v;
+  }
   if (fputs(buf, c->fp) == EOF)
     c->bad = 1;
 }

@@ -355,8 +355,19 @@ int hd_outfile_remove_stale(const char *path);
 /** Write the header line `c0,c1,...`. @return HD_OK or HD_EIO. */
 int hd_csv_header(FILE *fp, const char *const *cols, size_t n);
 
+/** Bytes hd_format_g17 may write, the terminating NUL included. */
+#define HD_G17_BUF 32
+
 /**
- * Write one row of doubles with "%.17g" (round-trip exact).
+ * Write @p v into @p buf (HD_G17_BUF bytes) exactly as snprintf's "%.17g" would (17
+ * significant digits, correctly rounded: round-trip exact), several times faster for
+ * magnitudes from 1e-11 to 1e17 (an exact integer path; other values go to snprintf).
+ * @return the length written (without the NUL).
+ */
+size_t hd_format_g17(char *buf, double v);
+
+/**
+ * Write one row of doubles with "%.17g" (round-trip exact; hd_format_g17).
  * @return HD_OK, HD_EINVAL if a value is not finite (nothing written: the CSV never
  *         holds NaN or inf), HD_EIO on a write error.
  */

@@ -1,6 +1,6 @@
 /*
- * csv.c - CSV rows: a header of column names, then numbers printed with "%.17g",
- * which round-trips every double exactly. Non-finite values are refused (the CSV never
+ * csv.c - CSV rows: a header of column names, then numbers printed as "%.17g" does
+ * (hd_format_g17, g17.c), which round-trips every double exactly. Non-finite values are refused (the CSV never
  * holds NaN or inf: a diverged run stops before, SPEC §3).
  */
 #include <math.h>
@@ -21,9 +21,15 @@ int hd_csv_row(FILE *fp, const double *v, size_t n) {
   for (size_t i = 0; i < n; i++)
     if (!isfinite(v[i]))
       return HD_EINVAL;
-  for (size_t i = 0; i < n; i++)
-    if (fprintf(fp, i ? ",%.17g" : "%.17g", v[i]) < 0)
+  char buf[HD_G17_BUF + 1];
+  for (size_t i = 0; i < n; i++) {
+    size_t len = 0;
+    if (i)
+      buf[len++] = ',';
+    len += hd_format_g17(buf + len, v[i]);
+    if (fwrite(buf, 1, len, fp) != len)
       return HD_EIO;
+  }
   return fputc('\n', fp) == EOF ? HD_EIO : HD_OK;
 }
 
