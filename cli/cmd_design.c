@@ -319,7 +319,9 @@ static void help_own(void) {
          "disk, the same command with --resume computes only the missing candidates and\n"
          "writes --out, --shortlist and --plot byte-identical to an uninterrupted run\n"
          "(--shortlist, --top and --plot may change between the runs; anything else is\n"
-         "refused). The estimated sizes (--out, the journal, memory) are checked first.\n");
+         "refused). The estimated sizes (--out, the journal, memory) are checked first.\n"
+         "Under mpirun (a build with MPI) the candidates are shared out over the ranks;\n"
+         "the outputs are byte-identical to a single process (docs/cluster.md).\n");
 }
 
 int cmd_design(const cli_command *cmd, int argc, char **argv) {

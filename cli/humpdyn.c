@@ -221,8 +221,9 @@ static void print_help(FILE *fp) {
               "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
               "2 bad usage or input.\n");
 #ifdef HD_HAVE_MPI
-  fprintf(fp, "\nBuilt with MPI: under mpirun or srun, bifurcation, map and comfort sweeps\n"
-              "share their points out over the ranks (rank 0 writes); see docs/cluster.md.\n");
+  fprintf(fp, "\nBuilt with MPI: under mpirun or srun, bifurcation, regions, map and comfort\n"
+              "sweeps share their points out over the ranks, design its candidates (rank 0\n"
+              "writes); see docs/cluster.md.\n");
 #endif
 }
 
