@@ -14,10 +14,15 @@
 #  4. rank 0's cost per point (receive, decode, journal, CSV) on cheap points (--transient
 #     1: the worker outruns rank 0), and the message size per point (hd_result_encode),
 #     from HUMPDYN_MPI_STATS;
+#  6. `design`: strong (1, 2, 3 ranks) and weak (2, 3, 5, 9 ranks) scaling of a search
+#     whose candidates go out over the ranks (DESIGN_WORKLOAD, --width-points varied);
 # and from 1 and 4 estimates 64 and 1024 ranks: the rate the workers produce, the
 # messages and bytes per second rank 0 must absorb, and where rank 0 becomes the
 # bottleneck. Everything is printed as markdown. Settings (environment):
 #   STRONG_S (30)  WEAK_S (5)  EST_THREADS (32: threads per rank of the second estimate)
+#   CAL_POINTS (640: points of the calibration run)
+#   DESIGN_WORKLOAD  default "design --duty-points 2 --height-points 2" (4 candidates per
+#                  --width-points)
 #   WORKLOAD       the sweep, default a speed bifurcation with --transient 500 --record 100
 #   MPIRUN         default "mpirun --oversubscribe" (+ --allow-run-as-root as root)
 set -euo pipefail
@@ -30,6 +35,7 @@ ldd "$HUMPDYN" | grep -q libmpi || { echo "mpi_scaling.sh: $HUMPDYN was built wi
 STRONG_S=${STRONG_S:-30}
 WEAK_S=${WEAK_S:-5}
 EST_THREADS=${EST_THREADS:-32}
+CAL_POINTS=${CAL_POINTS:-640}
 read -r -a WL <<<"${WORKLOAD:-bifurcation --param speed --from 40 --to 70 --transient 500 --record 100}"
 if [ -n "${MPIRUN:-}" ]; then
   read -r -a MPI <<<"$MPIRUN"
@@ -78,10 +84,10 @@ echo "Machine: $cpu, $ncpu logical CPUs, load average before the runs: $(cut -d'
 echo "($(mpirun --version 2>&1 | head -n 1)). Workload: \`humpdyn ${WL[*]} --threads 1\`."
 echo
 
-# 1. calibration
-run 1 24
-TP=$(calc "$WALL / 24")
-echo "Calibration: $(show "$TP * 1000") ms per point on one core (24 points, $(show "$WALL") s)."
+# 1. calibration (enough points to fill the batched engine's blocks of 64 lanes)
+run 1 "$CAL_POINTS"
+TP=$(calc "$WALL / $CAL_POINTS")
+echo "Calibration: $(show "$TP * 1000") ms per point on one core ($CAL_POINTS points, $(show "$WALL") s)."
 echo
 
 # 2. strong scaling
@@ -193,3 +199,63 @@ echo "rank 0's pace). The estimates take the costs measured here and assume no n
 echo "and rank 0 alone on its core; a map distributes row by row (one call per --param2 value,"
 echo "each ending when its slowest chunk is back), so its rows should be long against"
 echo "workers x chunk points."
+
+# 6. design: candidates over the ranks
+read -r -a DWL <<<"${DESIGN_WORKLOAD:-design --duty-points 2 --height-points 2}"
+# drun NP WIDTH_POINTS: one design run; wall seconds in $WALL
+drun() {
+  local np=$1 wp=$2 t0 t1
+  rm -f "$TMP/d.csv"
+  t0=$(now)
+  if [ "$np" -eq 1 ]; then
+    "$HUMPDYN" "${DWL[@]}" --width-points "$wp" --threads 1 --quiet --out "$TMP/d.csv" 2>"$TMP/err"
+  else
+    HUMPDYN_MPI_STATS=1 "${MPI[@]}" -np "$np" "$HUMPDYN" "${DWL[@]}" --width-points "$wp" \
+      --threads 1 --quiet --out "$TMP/d.csv" >/dev/null 2>"$TMP/err"
+  fi
+  t1=$(now)
+  WALL=$(calc "$t1 - $t0")
+}
+drun 1 2
+PER_W=$(( $(wc -l <"$TMP/d.csv") / 2 )) # candidates per --width-points (the CSV has a header)
+TD=$(calc "$WALL / (2 * $PER_W)")
+echo "### design: \`humpdyn ${DWL[*]} --width-points N --threads 1\`"
+echo
+echo "Calibration: $(show "$TD") s per candidate on one core ($((2 * PER_W)) candidates, $(show "$WALL") s)."
+echo
+WPS=$(calc "int($STRONG_S / $TD / $PER_W) < 4 ? 4 : int($STRONG_S / $TD / $PER_W)")
+echo "Strong scaling, $((WPS * PER_W)) candidates:"
+echo
+echo "| ranks | workers | wall s | candidates/s | speedup | efficiency per rank | per worker | chunks |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+T1=
+for np in 1 2 3; do
+  drun "$np" "$WPS"
+  [ -z "$T1" ] && T1=$WALL
+  w=$((np > 1 ? np - 1 : 1))
+  s=$(calc "$T1 / $WALL")
+  echo "| $np$([ "$np" -eq 1 ] && echo " (no mpirun)") | $w | $(show "$WALL") |" \
+    "$(show "$WPS * $PER_W / $WALL") | $(show "$s") | $(show "$s / $np") | $(show "$s / $w") |" \
+    "$([ "$np" -gt 1 ] && stat_of chunks || echo -) |"
+done
+echo
+WPW=$(calc "int($WEAK_S / $TD / $PER_W) < 1 ? 1 : int($WEAK_S / $TD / $PER_W)")
+echo "Weak scaling by oversubscription, $((WPW * PER_W)) candidates per worker on $ncpu CPUs:"
+echo
+echo "| ranks | workers | candidates | wall s | ideal wall s | efficiency | chunks | chunk candidates min-max | bytes per candidate |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+for np in 2 3 5 9; do
+  w=$((np - 1))
+  run_w=$((WPW * w))
+  drun "$np" "$run_w"
+  cores=$((w < ncpu ? w : ncpu))
+  ideal=$(calc "$run_w * $PER_W * $TD / $cores")
+  echo "| $np | $w | $((run_w * PER_W)) | $(show "$WALL") | $(show "$ideal") |" \
+    "$(show "$ideal / $WALL") | $(stat_of chunks) | $(stat_of chunk_min)-$(stat_of chunk_max) |" \
+    "$(show "$(stat_of bytes_per_point)") |"
+done
+echo
+echo "A candidate is about $(show "$TD") s of one core's work and $(stat_of bytes_per_point) bytes"
+echo "on the wire (one CSV row at rank 0): rank 0 is no limit for design searches at any rank"
+echo "count of the estimates above; the limit is the number of candidates (a chunk is at least"
+echo "one candidate: with fewer candidates than worker ranks, ranks idle)."

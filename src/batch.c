@@ -974,18 +974,7 @@ static void fill_slot(block *b, int s, long lane) {
   sl->sym = p->symmetric_damper != 0;
   sl->lift = p->tire_liftoff != 0;
   sl->tan_ok = !sl->lift;
-  /* norm scales of hd_model_lyap_system (chaos.h) */
-  double X = fmax(m->road.p.height, 0.1 * v->delta_u);
-  double K0 = p->k1 - 2.0 * p->k2 * v->delta_s + 3.0 * p->k3 * v->delta_s * v->delta_s;
-  double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
-  double keff = (K0 > 0.0 && kz0 > 0.0) ? K0 * kz0 / (K0 + kz0) : p->k1;
-  double om = sqrt(keff / p->ms);
-  if (!(om > 0.0) || !hd_isfinite(om))
-    om = 2.0 * HD_PI / m->road.period;
-  sl->scale[0] = X;
-  sl->scale[1] = X * om;
-  sl->scale[2] = X;
-  sl->scale[3] = X * om;
+  hd_model_lyap_scales(m, sl->scale); /* those of hd_model_lyap_system (chaos.h) */
 
   hd_bk_chunk *c = CH(t, s);
   int j = LN(s);

@@ -22,4 +22,10 @@ static inline int hd_isfinite(double x) { return x - x == 0.0; }
 void hd_lyap_series_stats(const double *lg, long n, double tau, double *lambda, double *spread,
                           double *sem);
 
+/* The norm scales of the Lyapunov tangent vectors of model @p m (lyapunov.c, the scales of
+ * hd_model_lyap_system, which the batched engine uses too): displacements X, velocities
+ * X w_b. */
+struct hd_model;
+void hd_model_lyap_scales(const struct hd_model *m, double scale[4]);
+
 #endif

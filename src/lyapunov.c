@@ -855,15 +855,9 @@ static void model_jump_map(void *ctx, double t, const double *xm, double *xp) {
   hd_model_apply_breakpoint(&copy, xp);
 }
 
-void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
-  memset(ml, 0, sizeof *ml);
-  hd_model_ode(m, &ml->ctx, t0, &ml->ode);
-  ml->sys.ode = &ml->ode;
-  ml->sys.jacobian = model_jacobian;
-  ml->sys.jump_map = model_jump_map;
-  ml->sys.jump_jacobian = NULL;
-  /* Norm scales: displacements X, velocities X w_b with w_b the body-mode frequency of
-   * the model linearised at the static equilibrium (suspension stiffness
+void hd_model_lyap_scales(const hd_model *m, double scale[4]) {
+  /* Displacements X, velocities X w_b with w_b the body-mode frequency of the model
+   * linearised at the static equilibrium (suspension stiffness
    * K0 = k1 - 2 k2 delta_s + 3 k3 delta_s^2 in series with the tire's
    * kz0 = n kt delta_u^(n-1)). In this norm the leading (body-mode) Floquet pair turns
    * on a near circle, so the finite-time exponents oscillate least around their limit. */
@@ -876,10 +870,20 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
   double om = sqrt(keff / p->ms);
   if (!(om > 0.0) || !hd_isfinite(om))
     om = 2.0 * HD_PI / m->road.period;
-  ml->scale[0] = X;
-  ml->scale[1] = X * om;
-  ml->scale[2] = X;
-  ml->scale[3] = X * om;
+  scale[0] = X;
+  scale[1] = X * om;
+  scale[2] = X;
+  scale[3] = X * om;
+}
+
+void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
+  memset(ml, 0, sizeof *ml);
+  hd_model_ode(m, &ml->ctx, t0, &ml->ode);
+  ml->sys.ode = &ml->ode;
+  ml->sys.jacobian = model_jacobian;
+  ml->sys.jump_map = model_jump_map;
+  ml->sys.jump_jacobian = NULL;
+  hd_model_lyap_scales(m, ml->scale);
   ml->sys.scale = ml->scale;
 }
 

@@ -482,6 +482,27 @@ static void start_state(const hd_sweep *sw, const hd_model *m, const double *x0,
     hd_model_initial_state(m, xs);
 }
 
+/* The grid buffer w->abuf for a comfort window of @p rec periods of @p M samples and its
+ * closing sample: *need its length, 0 when there is no window (M <= 0, or a count beyond
+ * size_t). @return HD_OK or HD_ENOMEM. */
+static int comfort_buffer(hd_sweep_work *w, int M, size_t rec, size_t *need) {
+  *need = 0;
+  if (M <= 0)
+    return HD_OK;
+  size_t n = rec * (size_t)M + 1;
+  if (n / (size_t)M < rec)
+    return HD_OK;
+  if (n > w->acap) {
+    double *nb = realloc(w->abuf, n * sizeof *nb);
+    if (!nb)
+      return HD_ENOMEM;
+    w->abuf = nb;
+    w->acap = n;
+  }
+  *need = n;
+  return HD_OK;
+}
+
 /* Comfort figures of a batched point: its recorded window again, by the scalar engine (the
  * sweep's solver configuration, whose dense output is accurate between steps: the batched
  * method's cubic Hermite is not, 1e-3 on a_w at 8 steps per period), with the grid. From
@@ -490,19 +511,13 @@ static void start_state(const hd_sweep *sw, const hd_model *m, const double *x0,
 static int batch_comfort(const hd_sweep *sw, hd_sweep_work *w, const hd_model *m,
                          hd_point_result *r) {
   int M = hd_comfort_samples_per_period(m->road.freq, sw->cfg.fs_min);
-  size_t rec = (size_t)sw->spec.record;
-  if (M <= 0 || r->nsec < 1)
+  size_t need;
+  if (r->nsec < 1)
     return HD_OK;
-  size_t need = rec * (size_t)M + 1;
-  if (need / (size_t)M < rec)
+  if (comfort_buffer(w, M, (size_t)sw->spec.record, &need) != HD_OK)
+    return HD_ENOMEM;
+  if (need == 0)
     return HD_OK;
-  if (need > w->acap) {
-    double *nb = realloc(w->abuf, need * sizeof *nb);
-    if (!nb)
-      return HD_ENOMEM;
-    w->abuf = nb;
-    w->acap = need;
-  }
   hd_run_spec spec = sw->spec;
   spec.psp = 0;
   spec.grid_all = 0;
@@ -663,15 +678,10 @@ int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int dir
   size_t nwin = 0;
   if (sw->cfg.comfort) {
     int M = hd_comfort_samples_per_period(m.road.freq, sw->cfg.fs_min);
-    size_t need = (size_t)spec.record * (size_t)M + 1;
-    if (M > 0 && need / (size_t)M >= (size_t)spec.record) {
-      if (need > w->acap) {
-        double *nb = realloc(w->abuf, need * sizeof *nb);
-        if (!nb)
-          return HD_ENOMEM;
-        w->abuf = nb;
-        w->acap = need;
-      }
+    size_t need;
+    if (comfort_buffer(w, M, (size_t)spec.record, &need) != HD_OK)
+      return HD_ENOMEM;
+    if (need > 0) {
       spec.samples_per_period = M;
       nwin = need - 1; /* the window [t_0, t_0 + record T) without its closing sample */
       pc.abuf = w->abuf;
