@@ -255,7 +255,9 @@ for np in 2 3 5 9; do
     "$(show "$(stat_of bytes_per_point)") |"
 done
 echo
+D_US=$(stat_of busy_cpu_us_per_point)
 echo "A candidate is about $(show "$TD") s of one core's work and $(stat_of bytes_per_point) bytes"
-echo "on the wire (one CSV row at rank 0): rank 0 is no limit for design searches at any rank"
-echo "count of the estimates above; the limit is the number of candidates (a chunk is at least"
-echo "one candidate: with fewer candidates than worker ranks, ranks idle)."
+echo "on the wire (one CSV row and a journal record at rank 0, which spends $(show "$D_US") us of CPU"
+echo "per candidate in the last run: it saturates at about $(show "1e6 / $D_US * $TD") worker cores)."
+echo "The limit of a design search is its number of candidates: a chunk is at least one"
+echo "candidate, so with fewer candidates than worker ranks, ranks idle."

@@ -126,6 +126,36 @@ json_ok() {
   fi
 }
 
+# file_size PATH: its size in bytes (0 while there is no such file).
+file_size() {
+  if [ -f "$1" ]; then stat -c %s "$1"; else echo 0; fi
+}
+
+# rand_delay LO HI: a random delay in [LO, HI) percent of the reference run's time
+# ($REF_MS, milliseconds), in seconds.
+rand_delay() {
+  awk -v ms="$REF_MS" -v p="$(($1 + RANDOM % ($2 - $1)))" 'BEGIN { printf "%.3f", ms * p / 100000 }'
+}
+
+# interrupt_after_journal SIG DELAY_S DIR ARGS...: start `humpdyn ARGS` (stdout and stderr
+# to DIR/stdout and DIR/err), wait until its journal DIR/x.csv.journal exists, then
+# DELAY_S seconds more, and send SIG; the exit status in $RUN_RC.
+interrupt_after_journal() {
+  local sig=$1 delay=$2 dir=$3
+  shift 3
+  "$HUMPDYN" "$@" >"$dir/stdout" 2>"$dir/err" &
+  local pid=$!
+  for _ in $(seq 500); do
+    [ -s "$dir/x.csv.journal" ] && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.01
+  done
+  sleep "$delay"
+  kill -"$sig" "$pid" 2>/dev/null
+  RUN_RC=0
+  wait "$pid" || RUN_RC=$?
+}
+
 finish() {
   echo "$(basename "$0" .sh): $npass passed, $nfail failed"
   [ "$nfail" -eq 0 ]

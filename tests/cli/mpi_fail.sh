@@ -64,10 +64,6 @@ rank_pid() {
   done
 }
 
-file_size() {
-  [ -f "$1" ] && stat -c %s "$1" || echo 0
-}
-
 # failed_run SIG RANK DIR ENV... -- ARGS...: start `mpirun -np 3 humpdyn ARGS` (under
 # timeout $LIMIT, with the environment ENV...), wait until rank 0's journal DIR/x.csv.journal
 # holds a record past its header, send SIG to rank RANK; the exit status in $RUN_RC and

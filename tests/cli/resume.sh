@@ -26,38 +26,14 @@ fi
 COMFORT=(comfort --param speed --from 40 --to 70 --points 30 --transient 1500 --record 20
   --threads 2 --quiet)
 
-# Journal records: the bytes past the header (0 while none).
-journal_bytes() {
-  [ -f "$1" ] || { echo 0; return; }
-  stat -c %s "$1"
-}
-
-# interrupted_run SIG DELAY_MS DIR ARGS...: start `humpdyn ARGS --out DIR/x.csv [...]`, wait
-# until its journal exists, then DELAY_MS more, send SIG; the exit status in $RUN_RC.
-interrupted_run() {
-  local sig=$1 delay=$2 dir=$3
-  shift 3
-  "$HUMPDYN" "$@" >"$dir/stdout" 2>"$dir/err" &
-  local pid=$!
-  for _ in $(seq 500); do
-    [ -s "$dir/x.csv.journal" ] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.01
-  done
-  sleep "$(awk -v d="$delay" 'BEGIN { printf "%.3f", d / 1000 }')"
-  kill -"$sig" "$pid" 2>/dev/null
-  RUN_RC=0
-  wait "$pid" || RUN_RC=$?
-}
-
-# resume_case DESC SIG DELAY_MS WITH_SUMMARY REFDIR ARGS...: interrupt, resume, compare.
+# resume_case DESC SIG DELAY_S WITH_SUMMARY REFDIR ARGS...: interrupt, resume, compare.
 resume_case() {
   local desc=$1 sig=$2 delay=$3 summ=$4 ref=$5
   shift 5
   new_case
   local d=$CASEDIR extra=()
   [ "$summ" = 1 ] && extra=(--summary "$d/x.sum")
-  interrupted_run "$sig" "$delay" "$d" "$@" --out "$d/x.csv" "${extra[@]}"
+  interrupt_after_journal "$sig" "$delay" "$d" "$@" --out "$d/x.csv" "${extra[@]}"
   if [ "$RUN_RC" -eq 0 ]; then
     # the run finished before the signal: nothing to resume, the outputs must match anyway
     check "$desc: finished before the signal; output identical" cmp -s "$d/x.csv" "$ref/x.csv"
@@ -103,17 +79,13 @@ reference() {
   check "reference $1: no journal left" test ! -e "$REF/x.csv.journal"
 }
 
-# a random delay in [lo, hi) percent of the reference's time
-rand_delay() {
-  echo $((REF_MS * ($1 + RANDOM % ($2 - $1)) / 100))
-}
 
 echo "# bifurcation fresh, with --summary"
 reference 1 "${BIF[@]}"
 BIFREF=$REF
 for try in 1 2 3; do
   delay=$(rand_delay 5 80)
-  resume_case "SIGKILL try $try (+${delay} ms)" KILL "$delay" 1 "$BIFREF" "${BIF[@]}"
+  resume_case "SIGKILL try $try (+${delay} s)" KILL "$delay" 1 "$BIFREF" "${BIF[@]}"
 done
 resume_case "SIGINT" INT "$(rand_delay 10 60)" 1 "$BIFREF" "${BIF[@]}"
 resume_case "SIGTERM" TERM "$(rand_delay 10 60)" 1 "$BIFREF" "${BIF[@]}"
@@ -121,11 +93,11 @@ resume_case "SIGTERM" TERM "$(rand_delay 10 60)" 1 "$BIFREF" "${BIF[@]}"
 echo "# a resume that is itself killed, then resumed again"
 new_case
 d=$CASEDIR
-interrupted_run KILL "$(rand_delay 5 30)" "$d" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+interrupt_after_journal KILL "$(rand_delay 5 30)" "$d" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
 if [ "$RUN_RC" -ne 0 ]; then
   "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum" --resume >/dev/null 2>&1 &
   pid=$!
-  sleep "$(awk -v d="$(rand_delay 5 30)" 'BEGIN { printf "%.3f", d / 1000 }')"
+  sleep "$(rand_delay 5 30)"
   kill -KILL "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
   rc=0
@@ -145,7 +117,7 @@ d=$CASEDIR
 pid=$!
 first=0
 for _ in $(seq 3000); do
-  now=$(journal_bytes "$d/x.csv.journal")
+  now=$(file_size "$d/x.csv.journal")
   if [ "$first" -eq 0 ] && [ "$now" -gt 0 ]; then first=$now; fi
   [ "$first" -gt 0 ] && [ "$now" -gt "$first" ] && break
   kill -0 "$pid" 2>/dev/null || break
@@ -153,7 +125,7 @@ for _ in $(seq 3000); do
 done
 kill -INT "$pid" 2>/dev/null
 wait "$pid" || true
-size=$(journal_bytes "$d/x.csv.journal")
+size=$(file_size "$d/x.csv.journal")
 truncate -s $((size - 7)) "$d/x.csv.journal"
 rc=0
 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum" --resume 2>"$d/err2" || rc=$?
@@ -164,7 +136,7 @@ check "torn tail: --summary identical" cmp "$d/x.sum" "$BIFREF/x.sum"
 echo "# refusals"
 new_case
 d=$CASEDIR
-interrupted_run INT "$(rand_delay 20 50)" "$d" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
+interrupt_after_journal INT "$(rand_delay 20 50)" "$d" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
 cp "$d/x.csv.journal" "$d/keep.journal"
 expect_mismatch() {
   local desc=$1 pattern=$2
@@ -199,7 +171,7 @@ check "another --threads: --out identical" cmp "$d/x.csv" "$BIFREF/x.csv"
 
 # a corrupt journal: one byte changed in the middle of its records
 cp "$d/keep.journal" "$d/bad.journal"
-size=$(journal_bytes "$d/bad.journal")
+size=$(file_size "$d/bad.journal")
 printf '\x5a' | dd of="$d/bad.journal" bs=1 seek=$((size / 2)) conv=notrunc 2>/dev/null
 cp "$d/bad.journal" "$d/x.csv.journal"
 expect_error_msg 2 "a corrupt journal" "corrupt" "${BIF[@]}" --summary "$d/x.sum" --resume \

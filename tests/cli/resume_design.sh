@@ -17,11 +17,6 @@ DESIGN=(design --width-points 4 --duty-points 2 --height-points 2 --window-point
 [ -n "${HD_TEST_SANITIZED:-}" ] && DESIGN=(design --width-points 4 --duty-points 2
   --height-points 2 --window-points 2 --transient 300 --record 30 --threads 2 --quiet)
 
-# Size of the journal (0 while there is none).
-journal_size() {
-  if [ -f "$1" ]; then stat -c %s "$1"; else echo 0; fi
-}
-
 # outs DIR: the output options of a run into DIR.
 outs() {
   echo --out "$1/x.csv" --shortlist "$1/x.sl" --plot "$1/map.svg"
@@ -40,27 +35,10 @@ check "reference: 16 candidate rows" test "$(($(wc -l <"$REF/x.csv") - 1))" -eq 
 check "reference: maps for both heights" test -s "$REF/map_H3.svg" -a -s "$REF/map_H15.svg"
 check "reference: no journal left" test ! -e "$REF/x.csv.journal"
 
-# A random delay in [lo, hi) percent of the reference's time, in seconds.
-rand_delay() {
-  awk -v ms="$REF_MS" -v p="$(($1 + RANDOM % ($2 - $1)))" 'BEGIN { printf "%.3f", ms * p / 100000 }'
-}
-
-# interrupted SIG DELAY DIR: start the design into DIR, wait until its journal exists and
-# DELAY seconds more, send SIG; the exit status in $RUN_RC.
+# interrupted SIG DELAY_S DIR: the design into DIR, interrupted (lib.bash).
 interrupted() {
-  local sig=$1 delay=$2 dir=$3
   # shellcheck disable=SC2046
-  "$HUMPDYN" "${DESIGN[@]}" $(outs "$dir") >"$dir/stdout" 2>"$dir/err" &
-  local pid=$!
-  for _ in $(seq 500); do
-    [ -s "$dir/x.csv.journal" ] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.01
-  done
-  sleep "$delay"
-  kill -"$sig" "$pid" 2>/dev/null
-  RUN_RC=0
-  wait "$pid" || RUN_RC=$?
+  interrupt_after_journal "$1" "$2" "$3" "${DESIGN[@]}" $(outs "$3")
 }
 
 # identical DESC DIR: every output in DIR equals the reference's.
@@ -123,7 +101,7 @@ new_case
 d=$CASEDIR
 interrupted KILL "$(rand_delay 5 30)" "$d"
 if [ "$RUN_RC" -ne 0 ]; then
-  before=$(journal_size "$d/x.csv.journal")
+  before=$(file_size "$d/x.csv.journal")
   # shellcheck disable=SC2046
   "$HUMPDYN" "${DESIGN[@]}" $(outs "$d") --resume >/dev/null 2>&1 &
   pid=$!
@@ -134,7 +112,7 @@ if [ "$RUN_RC" -ne 0 ]; then
   if [ "$rc" -eq 0 ]; then
     identical "twice killed: the first resume finished before the signal" "$d"
   else
-    after=$(journal_size "$d/x.csv.journal")
+    after=$(file_size "$d/x.csv.journal")
     check "twice killed: the journal kept what it had ($before -> $after bytes)" \
       test "$after" -ge "$before"
     rc=0
@@ -150,7 +128,7 @@ new_case
 d=$CASEDIR
 interrupted INT "$(rand_delay 30 60)" "$d"
 if [ "$RUN_RC" -ne 0 ]; then
-  size=$(journal_size "$d/x.csv.journal")
+  size=$(file_size "$d/x.csv.journal")
   truncate -s $((size - 5)) "$d/x.csv.journal"
   rc=0
   # shellcheck disable=SC2046
@@ -196,7 +174,7 @@ else
   check "another --threads: --out identical" cmp "$d/x.csv" "$REF/x.csv"
   # a changed byte in the middle of the records: corrupt
   cp "$d/keep.journal" "$d/bad.journal"
-  size=$(journal_size "$d/bad.journal")
+  size=$(file_size "$d/bad.journal")
   printf '\x5a' | dd of="$d/bad.journal" bs=1 seek=$((size - 300)) conv=notrunc 2>/dev/null
   cp "$d/bad.journal" "$d/x.csv.journal"
   rm -f "$d/x.csv"
