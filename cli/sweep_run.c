@@ -1216,21 +1216,45 @@ void cli_csv_begin(cli_csv *c, FILE *fp) {
   c->fp = fp;
   c->n = 0;
   c->bad = 0;
+  c->len = 0;
+}
+
+/* The row so far to the file. */
+static void flush(cli_csv *c) {
+  if (c->len && fwrite(c->buf, 1, c->len, c->fp) != c->len)
+    c->bad = 1;
+  c->len = 0;
+}
+
+static void put(cli_csv *c, const char *p, size_t n) {
+  if (c->len + n > sizeof c->buf) {
+    flush(c);
+    if (n > sizeof c->buf) {
+      if (fwrite(p, 1, n, c->fp) != n)
+        c->bad = 1;
+      return;
+    }
+  }
+  memcpy(c->buf + c->len, p, n);
+  c->len += n;
+}
+
+static void put1(cli_csv *c, char ch) {
+  if (c->len == sizeof c->buf)
+    flush(c);
+  c->buf[c->len++] = ch;
 }
 
 static void sep(cli_csv *c) {
-  if (c->n++ && fputc(',', c->fp) == EOF)
-    c->bad = 1;
+  if (c->n++)
+    put1(c, ',');
 }
 
 void cli_csv_num(cli_csv *c, double v) {
   char buf[HD_G17_BUF];
   sep(c);
-  if (!isfinite(v))
-    return;
-  size_t len = hd_format_g17(buf, v);
-  if (fwrite(buf, 1, len, c->fp) != len)
-    c->bad = 1;
+  if (isfinite(v))
+    put(c, buf, hd_format_g17(buf, v));
 }
 
 void cli_csv_value(cli_csv *c, double v) {
@@ -1238,42 +1262,49 @@ void cli_csv_value(cli_csv *c, double v) {
    * shortest text (snprintf and strtod) once per point */
   static _Thread_local double last = NAN;
   static _Thread_local char buf[40];
+  static _Thread_local size_t blen;
   sep(c);
   if (!isfinite(v))
     return;
   if (memcmp(&v, &last, sizeof v) != 0) {
     fmt_value(buf, sizeof buf, v);
+    blen = strlen(buf);
     last = v;
   }
-  if (fputs(buf, c->fp) == EOF)
-    c->bad = 1;
+  put(c, buf, blen);
 }
 
 void cli_csv_long(cli_csv *c, long v) {
+  char buf[24], *p = buf + sizeof buf;
+  unsigned long u = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
   sep(c);
-  if (fprintf(c->fp, "%ld", v) < 0)
-    c->bad = 1;
+  do {
+    *--p = (char)('0' + u % 10);
+    u /= 10;
+  } while (u);
+  if (v < 0)
+    *--p = '-';
+  put(c, p, (size_t)(buf + sizeof buf - p));
 }
 
 void cli_csv_text(cli_csv *c, const char *s) {
   sep(c);
   if (!strpbrk(s, ",\"\n\r")) {
-    if (fputs(s, c->fp) == EOF)
-      c->bad = 1;
+    put(c, s, strlen(s));
     return;
   }
-  if (fputc('"', c->fp) == EOF)
-    c->bad = 1;
-  for (const char *p = s; *p; p++)
-    if ((*p == '"' && fputc('"', c->fp) == EOF) || fputc(*p, c->fp) == EOF)
-      c->bad = 1;
-  if (fputc('"', c->fp) == EOF)
-    c->bad = 1;
+  put1(c, '"');
+  for (const char *p = s; *p; p++) {
+    if (*p == '"')
+      put1(c, '"');
+    put1(c, *p);
+  }
+  put1(c, '"');
 }
 
 int cli_csv_end(cli_csv *c) {
-  if (fputc('\n', c->fp) == EOF)
-    c->bad = 1;
+  put1(c, '\n');
+  flush(c);
   c->n = 0;
   return c->bad ? -1 : 0;
 }

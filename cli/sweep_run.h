@@ -247,11 +247,14 @@ int cli_class_color(const char *motion, int period);
 
 /* ---- CSV fields that may be empty ---------------------------------------------------- */
 
-/** A CSV row built field by field; a non-finite number is an empty field. */
+/** A CSV row built field by field; a non-finite number is an empty field. The row is
+ *  assembled in buf and goes to fp in one fwrite (at cli_csv_end, or when it outgrows buf). */
 typedef struct cli_csv {
   FILE *fp;
-  int n;   /* fields written in this row */
-  int bad; /* a write failed */
+  int n;      /* fields written in this row */
+  int bad;    /* a write failed */
+  size_t len; /* bytes in buf */
+  char buf[512];
 } cli_csv;
 
 void cli_csv_begin(cli_csv *c, FILE *fp);
