@@ -275,7 +275,9 @@ static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_cl
   cli_size_plan p;
   struct stat st;
   double n = (double)count, nt = (double)cli_threads_of(s);
-  double block = fmin(4 * nt, (double)dc->v_points);
+  /* with several threads the candidates run in parallel: per thread its window's results
+   * and those of the sweep computing them */
+  double slots = fmin(nt, n) * 2.0 * ((double)dc->v_points + 1);
   /* the lowest excitation frequency: the slowest window speed over the longest period */
   double L = dc->s_to / (dc->duty_from / 100.0) / 1000.0;
   double m = hd_comfort_samples_per_period(dc->v_lo / 3.6 / L, 0);
@@ -287,11 +289,10 @@ static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_cl
       (stat(s->out_path, &st) != 0 || S_ISREG(st.st_mode)))
     cli_size_bytes(&p, "the journal", s->out_path, n * DESIGN_JOURNAL_RECORD);
   p.mem = 2 * n * (double)sizeof(hd_design_candidate) +
-          cli_sweep_memory((double)dc->v_points + 1 + block, nt, (double)s->run.record,
-                           (double)co->record, m);
+          cli_sweep_memory(slots, nt, (double)s->run.record, (double)co->record, m);
   snprintf(p.mem_what, sizeof p.mem_what,
-           "%ld candidates, %.0f results of %ld periods, %.0f workers classifying", count,
-           (double)dc->v_points + 1 + block, s->run.record, nt);
+           "%ld candidates, %.0f results of %ld periods, %.0f workers classifying", count, slots,
+           s->run.record, nt);
   p.mem_hint = "lower --record or --threads";
   return cli_size_check(&p, s->force);
 }

@@ -4,13 +4,18 @@
  *
  * Per candidate (S, phi, H): one speed sweep over the window with the classification
  * hook (motion and lambda1 at every speed, comfort figures from the sweep engine), and
- * one point at v_above for the speed-control effect. Candidates run one after another;
- * each sweep runs its speeds in parallel, with the engine's ordered, thread-count
- * independent results.
+ * one point at v_above for the speed-control effect. With several threads the candidates
+ * run in parallel, one thread each, and reach the sink in index order (a lone candidate
+ * runs its speeds on the threads instead); the engine's results do not depend on the
+ * thread count, so neither does the output.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "humpdyn/design.h"
 #include "humpdyn/status.h"
@@ -180,6 +185,90 @@ static int check_range(const char *what, double a, double b, long n, double lo, 
   return HD_OK;
 }
 
+/* Evaluate candidate @p idx into *cand: its window sweep (classified by @p hook) and the
+ * point above the window, the results in col->rows, each sweep on @p threads threads.
+ * @return HD_OK, or the sweep's error (message in @p err). */
+static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehicle_params *vp,
+                          const hd_road_params *rp, const hd_solver_config *sc,
+                          const hd_run_spec *spec, const hd_sweep_hook *hook, collect *col,
+                          long idx, hd_design_candidate *cand, char *err, size_t errlen) {
+  int rc = HD_OK;
+  long is = idx % dc->s_points, id = (idx / dc->s_points) % dc->duty_points,
+       ih = idx / (dc->s_points * dc->duty_points);
+  memset(cand, 0, sizeof *cand);
+  cand->index = idx;
+  cand->width_mm = lin(dc->s_from, dc->s_to, is, dc->s_points);
+  cand->duty_pct = lin(dc->duty_from, dc->duty_to, id, dc->duty_points);
+  cand->height_mm = lin(dc->h_from, dc->h_to, ih, dc->h_points);
+  double phi = cand->duty_pct / 100.0;
+  cand->gap_mm = cand->width_mm / phi - cand->width_mm;
+  hd_road_params r = *rp;
+  r.width = cand->width_mm / 1000.0;
+  r.gap = cand->gap_mm / 1000.0;
+  r.height = cand->height_mm / 1000.0;
+
+  /* window sweep with classification, then the point above the window */
+  for (int pass = 0; pass < 2 && rc == HD_OK; ++pass) {
+    hd_sweep_config cfg;
+    hd_sweep_config_default(&cfg);
+    cfg.param = HD_PARAM_SPEED;
+    cfg.unit_div = hd_param_info_get(HD_PARAM_SPEED)->user_div;
+    cfg.from = pass ? dc->v_above : dc->v_lo;
+    cfg.to = pass ? dc->v_above : dc->v_hi;
+    cfg.points = pass ? 1 : dc->v_points;
+    cfg.threads = threads;
+    cfg.engine = dc->engine;
+    cfg.batch = dc->batch;
+    hd_sweep *sw = hd_sweep_alloc(&cfg, vp, &r, sc, spec, err, errlen);
+    if (!sw) {
+      rc = HD_EINVAL;
+      break;
+    }
+    if (!pass) hd_sweep_set_hook(sw, hook);
+    if (!col->rows[0].poincare)
+      for (long i = 0; i < col->cap && rc == HD_OK; ++i)
+        rc = hd_point_result_init(&col->rows[i], sw);
+    if (rc == HD_OK) {
+      col->n = pass ? dc->v_points : 0;
+      hd_sweep_sinks sinks = {col, collect_point, NULL};
+      rc = hd_sweep_run(sw, &sinks, NULL);
+      if (rc != HD_OK) hd_fail(err, errlen, rc, "design: sweep failed: %s", hd_strerror(rc));
+    }
+    hd_sweep_free(sw);
+  }
+  if (rc != HD_OK) return rc;
+
+  double aw = 0.0, arms = 0.0, lmax = -INFINITY;
+  long nc = 0;
+  for (long i = 0; i < dc->v_points; ++i) {
+    const hd_point_result *p = &col->rows[i];
+    const char *mo = p->summary.motion;
+    if (p->status == HD_EINVAL || p->status == HD_EROOTS) cand->n_invalid++;
+    else if (p->status != HD_OK || strcmp(mo, "diverged") == 0) cand->n_diverged++;
+    else if (strcmp(mo, "periodic") == 0) {
+      cand->n_periodic++;
+      if (p->summary.period > cand->max_period) cand->max_period = p->summary.period;
+    } else if (strcmp(mo, "chaotic") == 0) cand->n_chaotic++;
+    else if (strcmp(mo, "quasiperiodic") == 0) cand->n_quasi++;
+    else cand->n_unsettled++;
+    if (p->status == HD_OK && hd_isfinite(p->comfort.a_w)) {
+      aw = fmax(aw, p->comfort.a_w);
+      arms += p->comfort.a_rms;
+      ++nc;
+    }
+    if (hd_isfinite(p->summary.lyapunov)) lmax = fmax(lmax, p->summary.lyapunov);
+  }
+  const hd_point_result *above = &col->rows[dc->v_points];
+  cand->feasible = cand->n_periodic == dc->v_points;
+  cand->aw_worst = nc ? aw : NAN;
+  cand->arms_inside = nc ? arms / (double)nc : NAN;
+  cand->arms_above = above->status == HD_OK ? above->comfort.a_rms : NAN;
+  cand->control = cand->arms_above / cand->arms_inside;
+  cand->objective = cand->control / cand->aw_worst;
+  cand->lambda_max = hd_isfinite(lmax) ? lmax : NAN;
+  return HD_OK;
+}
+
 int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
                   const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,
                   const hd_classify_opts *copts, hd_design_sink sink, void *ctx, char *err,
@@ -209,94 +298,69 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
   if (dc->engine == HD_SWEEP_ENGINE_BATCH)
     hd_classify_hook_batch(&hook, &hctx, &dc->batch);
 
-  collect col;
-  memset(&col, 0, sizeof col);
-  col.cap = dc->v_points + 1;
-  col.rows = calloc((size_t)col.cap, sizeof *col.rows);
-  if (!col.rows) return hd_fail(err, errlen, HD_ENOMEM, "design: out of memory");
-
-  rc = HD_OK;
   long total = hd_design_count(dc);
   if (dc->count > 0 && dc->count < total - dc->first)
     total = dc->first + dc->count;
-  for (long idx = dc->first; idx < total && rc == HD_OK; ++idx) {
-    long is = idx % dc->s_points, id = (idx / dc->s_points) % dc->duty_points,
-         ih = idx / (dc->s_points * dc->duty_points);
-    hd_design_candidate cand;
-    memset(&cand, 0, sizeof cand);
-    cand.index = idx;
-    cand.width_mm = lin(dc->s_from, dc->s_to, is, dc->s_points);
-    cand.duty_pct = lin(dc->duty_from, dc->duty_to, id, dc->duty_points);
-    cand.height_mm = lin(dc->h_from, dc->h_to, ih, dc->h_points);
-    double phi = cand.duty_pct / 100.0;
-    cand.gap_mm = cand.width_mm / phi - cand.width_mm;
-    hd_road_params r = *rp;
-    r.width = cand.width_mm / 1000.0;
-    r.gap = cand.gap_mm / 1000.0;
-    r.height = cand.height_mm / 1000.0;
-
-    /* window sweep with classification, then the point above the window */
-    for (int pass = 0; pass < 2 && rc == HD_OK; ++pass) {
-      hd_sweep_config cfg;
-      hd_sweep_config_default(&cfg);
-      cfg.param = HD_PARAM_SPEED;
-      cfg.unit_div = hd_param_info_get(HD_PARAM_SPEED)->user_div;
-      cfg.from = pass ? dc->v_above : dc->v_lo;
-      cfg.to = pass ? dc->v_above : dc->v_hi;
-      cfg.points = pass ? 1 : dc->v_points;
-      cfg.threads = dc->threads;
-      cfg.engine = dc->engine;
-      cfg.batch = dc->batch;
-      hd_sweep *sw = hd_sweep_alloc(&cfg, vp, &r, sc, spec, err, errlen);
-      if (!sw) {
-        rc = HD_EINVAL;
-        break;
+  long todo = total - dc->first;
+  int nt = dc->threads;
+#ifdef _OPENMP
+  if (nt <= 0)
+    nt = omp_get_max_threads();
+#else
+  nt = 1;
+#endif
+  if ((long)nt > todo)
+    nt = todo > 1 ? (int)todo : 1;
+  int stop = 0;
+  rc = HD_OK;
+  /* With several candidates and threads, the candidates run in parallel, each on one
+   * thread (a candidate's 11 window speeds fill few of the batched engine's lanes and
+   * threads), and go to the sink in index order. A candidate's results do not depend on
+   * the threads its sweeps ran on, so this is the sequential run's output. */
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nt) if (nt > 1)
+#endif
+  {
+    collect col;
+    char terr[512] = "";
+    memset(&col, 0, sizeof col);
+    col.cap = dc->v_points + 1;
+    col.rows = calloc((size_t)col.cap, sizeof *col.rows);
+#ifdef _OPENMP
+#pragma omp for ordered schedule(dynamic, 1)
+#endif
+    for (long idx = dc->first; idx < total; ++idx) {
+      hd_design_candidate cand;
+      int stopped, e = HD_OK;
+#ifdef _OPENMP
+#pragma omp atomic read
+#endif
+      stopped = stop;
+      if (!stopped)
+        e = col.rows ? eval_candidate(dc, nt > 1 ? 1 : dc->threads, vp, rp, sc, spec, &hook, &col,
+                                      idx, &cand, terr, sizeof terr)
+                     : hd_fail(terr, sizeof terr, HD_ENOMEM, "design: out of memory");
+#ifdef _OPENMP
+#pragma omp ordered
+#endif
+      {
+        if (!stop && e != HD_OK) {
+          rc = e;
+          if (err && errlen)
+            snprintf(err, errlen, "%s", terr);
+        } else if (!stop && sink && sink(ctx, &cand, col.rows)) {
+          rc = HD_STOPPED;
+        }
+        if (rc != HD_OK) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+          stop = 1;
+        }
       }
-      if (!pass) hd_sweep_set_hook(sw, &hook);
-      if (!col.rows[0].poincare)
-        for (long i = 0; i < col.cap && rc == HD_OK; ++i)
-          rc = hd_point_result_init(&col.rows[i], sw);
-      if (rc == HD_OK) {
-        col.n = pass ? dc->v_points : 0;
-        hd_sweep_sinks sinks = {&col, collect_point, NULL};
-        rc = hd_sweep_run(sw, &sinks, NULL);
-        if (rc != HD_OK) hd_fail(err, errlen, rc, "design: sweep failed: %s", hd_strerror(rc));
-      }
-      hd_sweep_free(sw);
     }
-    if (rc != HD_OK) break;
-
-    double aw = 0.0, arms = 0.0, lmax = -INFINITY;
-    long nc = 0;
-    for (long i = 0; i < dc->v_points; ++i) {
-      const hd_point_result *p = &col.rows[i];
-      const char *mo = p->summary.motion;
-      if (p->status == HD_EINVAL || p->status == HD_EROOTS) cand.n_invalid++;
-      else if (p->status != HD_OK || strcmp(mo, "diverged") == 0) cand.n_diverged++;
-      else if (strcmp(mo, "periodic") == 0) {
-        cand.n_periodic++;
-        if (p->summary.period > cand.max_period) cand.max_period = p->summary.period;
-      } else if (strcmp(mo, "chaotic") == 0) cand.n_chaotic++;
-      else if (strcmp(mo, "quasiperiodic") == 0) cand.n_quasi++;
-      else cand.n_unsettled++;
-      if (p->status == HD_OK && hd_isfinite(p->comfort.a_w)) {
-        aw = fmax(aw, p->comfort.a_w);
-        arms += p->comfort.a_rms;
-        ++nc;
-      }
-      if (hd_isfinite(p->summary.lyapunov)) lmax = fmax(lmax, p->summary.lyapunov);
-    }
-    const hd_point_result *above = &col.rows[dc->v_points];
-    cand.feasible = cand.n_periodic == dc->v_points;
-    cand.aw_worst = nc ? aw : NAN;
-    cand.arms_inside = nc ? arms / (double)nc : NAN;
-    cand.arms_above = above->status == HD_OK ? above->comfort.a_rms : NAN;
-    cand.control = cand.arms_above / cand.arms_inside;
-    cand.objective = cand.control / cand.aw_worst;
-    cand.lambda_max = hd_isfinite(lmax) ? lmax : NAN;
-    if (sink && sink(ctx, &cand, col.rows)) rc = HD_STOPPED;
+    for (long i = 0; col.rows && i < col.cap; ++i) hd_point_result_free(&col.rows[i]);
+    free(col.rows);
   }
-  for (long i = 0; i < col.cap; ++i) hd_point_result_free(&col.rows[i]);
-  free(col.rows);
   return rc;
 }

@@ -230,11 +230,77 @@ static void test_first(void **state) {
                    HD_EINVAL);
 }
 
+/* A sink that stops the run after its third candidate. */
+static int sink_stop3(void *ctx, const hd_design_candidate *c, const hd_point_result *w) {
+  got *g = ctx;
+  sink(ctx, c, w);
+  return g->n >= 3;
+}
+
+/* The candidates run in parallel (one thread each) when there are threads to spare: the
+ * output must be the sequential run's, bit for bit (each sweep's results do not depend on
+ * its thread count), on both engines, in index order, with each candidate's own window
+ * results; a sink that stops after candidate k gets exactly k + 1 of them. */
+static void test_threads(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = 50;
+  spec.record = 20;
+  hd_classify_opts co;
+  hd_classify_opts_default(&co);
+  co.transient = 50;
+  co.record = 100;
+  char err[256] = "";
+  for (int engine = 0; engine < 2; engine++) {
+    hd_design_config dc;
+    small(&dc);
+    dc.s_points = 3;
+    dc.h_to = 15;
+    dc.h_points = 2; /* 6 candidates */
+    if (engine) {
+      dc.engine = HD_SWEEP_ENGINE_BATCH;
+      hd_batch_config_default(&dc.batch);
+    }
+    got one, three;
+    memset(&one, 0, sizeof one);
+    memset(&three, 0, sizeof three);
+    dc.threads = 1;
+    assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &one, err, sizeof err),
+                     HD_OK);
+    dc.threads = 3;
+    assert_int_equal(
+        hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &three, err, sizeof err), HD_OK);
+    assert_int_equal(one.n, 6);
+    assert_int_equal(three.n, 6);
+    for (int i = 0; i < 6; i++) {
+      assert_int_equal(three.c[i].index, i);
+      assert_same_candidate(&three.c[i], &one.c[i]);
+      assert_memory_equal(three.speeds[i], one.speeds[i], 3 * sizeof(double));
+    }
+    got st;
+    memset(&st, 0, sizeof st);
+    assert_int_equal(
+        hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink_stop3, &st, err, sizeof err),
+        HD_STOPPED);
+    assert_int_equal(st.n, 3);
+    for (int i = 0; i < 3; i++)
+      assert_same_candidate(&st.c[i], &one.c[i]);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_feasible_reverified),
       cmocka_unit_test(test_bad_ranges),
       cmocka_unit_test(test_first),
+      cmocka_unit_test(test_threads),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
