@@ -9,10 +9,14 @@
  * runs its speeds on the threads instead); the engine's results do not depend on the
  * thread count, so neither does the output.
  */
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 200809L /* nanosleep */
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -154,6 +158,14 @@ typedef struct collect {
   long n, cap;
   long record;
 } collect;
+
+/* A candidate in flight: its results, its row of the output, its status. */
+typedef struct cand_slot {
+  collect col;
+  hd_design_candidate cand;
+  int e, done;
+  char err[512];
+} cand_slot;
 
 static int copy_result(hd_point_result *dst, const hd_point_result *src) {
   double *pc = dst->poincare, *ps = dst->psp;
@@ -311,56 +323,78 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
 #endif
   if ((long)nt > todo)
     nt = todo > 1 ? (int)todo : 1;
-  int stop = 0;
-  rc = HD_OK;
   /* With several candidates and threads, the candidates run in parallel, each on one
    * thread (a candidate's 11 window speeds fill few of the batched engine's lanes and
-   * threads), and go to the sink in index order. A candidate's results do not depend on
-   * the threads its sweeps ran on, so this is the sequential run's output. */
+   * threads), at most W ahead of the first one not yet emitted, and go to the sink in index
+   * order (by whichever thread completes the one the emission waits for). A candidate's
+   * results do not depend on the threads its sweeps ran on, so this is the sequential
+   * run's output. */
+  long W = nt > 1 ? 4L * nt : 1;
+  if (W > todo)
+    W = todo > 0 ? todo : 1;
+  cand_slot *slots = calloc((size_t)W, sizeof *slots);
+  if (!slots)
+    return hd_fail(err, errlen, HD_ENOMEM, "design: out of memory");
+  rc = HD_OK;
+  for (long q = 0; q < W && rc == HD_OK; ++q) {
+    slots[q].col.cap = dc->v_points + 1;
+    slots[q].col.rows = calloc((size_t)slots[q].col.cap, sizeof *slots[q].col.rows);
+    if (!slots[q].col.rows)
+      rc = hd_fail(err, errlen, HD_ENOMEM, "design: out of memory");
+  }
+  long next = dc->first, emitted = dc->first;
+  int stop = rc != HD_OK;
 #ifdef _OPENMP
 #pragma omp parallel num_threads(nt) if (nt > 1)
 #endif
-  {
-    collect col;
-    char terr[512] = "";
-    memset(&col, 0, sizeof col);
-    col.cap = dc->v_points + 1;
-    col.rows = calloc((size_t)col.cap, sizeof *col.rows);
+  for (;;) {
+    long idx = -1;
+    int quit = 0;
 #ifdef _OPENMP
-#pragma omp for ordered schedule(dynamic, 1)
+#pragma omp critical(hd_design_emit)
 #endif
-    for (long idx = dc->first; idx < total; ++idx) {
-      hd_design_candidate cand;
-      int stopped, e = HD_OK;
+    {
+      if (stop || next >= total)
+        quit = 1;
+      else if (next - emitted < W)
+        idx = next++;
+    }
+    if (quit)
+      break;
+    if (idx < 0) { /* W candidates ahead of the emission: wait for it */
+      struct timespec ts = {0, 200000};
+      nanosleep(&ts, NULL);
+      continue;
+    }
+    cand_slot *q = &slots[idx % W];
+    q->e = eval_candidate(dc, nt > 1 ? 1 : dc->threads, vp, rp, sc, spec, &hook, &q->col, idx,
+                          &q->cand, q->err, sizeof q->err);
 #ifdef _OPENMP
-#pragma omp atomic read
+#pragma omp critical(hd_design_emit)
 #endif
-      stopped = stop;
-      if (!stopped)
-        e = col.rows ? eval_candidate(dc, nt > 1 ? 1 : dc->threads, vp, rp, sc, spec, &hook, &col,
-                                      idx, &cand, terr, sizeof terr)
-                     : hd_fail(terr, sizeof terr, HD_ENOMEM, "design: out of memory");
-#ifdef _OPENMP
-#pragma omp ordered
-#endif
-      {
-        if (!stop && e != HD_OK) {
-          rc = e;
+    {
+      q->done = 1;
+      while (!stop && emitted < total && slots[emitted % W].done) {
+        cand_slot *z = &slots[emitted % W];
+        if (z->e != HD_OK) {
+          rc = z->e;
           if (err && errlen)
-            snprintf(err, errlen, "%s", terr);
-        } else if (!stop && sink && sink(ctx, &cand, col.rows)) {
+            snprintf(err, errlen, "%s", z->err);
+          stop = 1;
+        } else if (sink && sink(ctx, &z->cand, z->col.rows)) {
           rc = HD_STOPPED;
-        }
-        if (rc != HD_OK) {
-#ifdef _OPENMP
-#pragma omp atomic write
-#endif
           stop = 1;
         }
+        z->done = 0;
+        emitted++;
       }
     }
-    for (long i = 0; col.rows && i < col.cap; ++i) hd_point_result_free(&col.rows[i]);
-    free(col.rows);
   }
+  for (long q = 0; q < W; ++q) {
+    for (long i = 0; slots[q].col.rows && i < slots[q].col.cap; ++i)
+      hd_point_result_free(&slots[q].col.rows[i]);
+    free(slots[q].col.rows);
+  }
+  free(slots);
   return rc;
 }
