@@ -1206,15 +1206,7 @@ int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlane
   const hd_bk_ops *ops = hd_bk_ops_get(cfg->isa);
   if (!ops)
     return HD_EINVAL;
-  int nt = cfg->threads;
-#ifdef _OPENMP
-  if (nt <= 0)
-    nt = omp_get_max_threads();
-#else
-  nt = 1;
-#endif
-  if (nt < 1)
-    nt = 1;
+  int nt = hd_threads_resolve(cfg->threads);
   int rcode = ensure_threads(w, nt, cfg->block_lanes);
   if (rcode != HD_OK)
     return rcode;

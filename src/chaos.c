@@ -534,13 +534,7 @@ static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size
     hd_batch_free(bw);
     return rc;
   }
-  int nt = c.threads;
-#ifdef _OPENMP
-  if (nt <= 0)
-    nt = omp_get_max_threads();
-#endif
-  if (nt < 1)
-    nt = 1;
+  int nt = hd_threads_resolve(c.threads);
   int arc = HD_OK;
 #ifdef _OPENMP
 #pragma omp parallel num_threads(nt)

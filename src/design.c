@@ -17,9 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include "humpdyn/design.h"
 #include "humpdyn/status.h"
@@ -174,26 +171,30 @@ static int copy_result(hd_point_result *dst, const hd_point_result *src) {
   dst->poincare = pc;
   dst->psp = ps;
   dst->record = rec;
-  if (src->nsec > rec || src->npsp > rec) return HD_EINVAL;
-  if (src->nsec) memcpy(pc, src->poincare, (size_t)src->nsec * 4 * sizeof *pc);
-  if (src->npsp) memcpy(ps, src->psp, (size_t)src->npsp * sizeof *ps);
+  if (src->nsec > rec || src->npsp > rec)
+    return HD_EINVAL;
+  if (src->nsec)
+    memcpy(pc, src->poincare, (size_t)src->nsec * 4 * sizeof *pc);
+  if (src->npsp)
+    memcpy(ps, src->psp, (size_t)src->npsp * sizeof *ps);
   return HD_OK;
 }
 
 static int collect_point(void *vctx, const hd_point_result *r) {
   collect *c = vctx;
-  if (c->n >= c->cap) return -1;
+  if (c->n >= c->cap)
+    return -1;
   return copy_result(&c->rows[c->n++], r) == HD_OK ? 0 : -1;
 }
 
 static int check_range(const char *what, double a, double b, long n, double lo, double hi,
                        char *err, size_t errlen) {
   if (!hd_isfinite(a) || !hd_isfinite(b) || !(a >= lo) || !(b <= hi) || !(a <= b))
-    return hd_fail(err, errlen, HD_EINVAL, "design: %s range [%g, %g] must lie in [%g, %g]",
-                   what, a, b, lo, hi);
+    return hd_fail(err, errlen, HD_EINVAL, "design: %s range [%g, %g] must lie in [%g, %g]", what,
+                   a, b, lo, hi);
   if (n < 1 || n > 10000)
-    return hd_fail(err, errlen, HD_EINVAL, "design: %s points = %ld must be in [1, 10000]",
-                   what, n);
+    return hd_fail(err, errlen, HD_EINVAL, "design: %s points = %ld must be in [1, 10000]", what,
+                   n);
   return HD_OK;
 }
 
@@ -236,7 +237,8 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
       rc = HD_EINVAL;
       break;
     }
-    if (!pass) hd_sweep_set_hook(sw, hook);
+    if (!pass)
+      hd_sweep_set_hook(sw, hook);
     if (!col->rows[0].poincare)
       for (long i = 0; i < col->cap && rc == HD_OK; ++i)
         rc = hd_point_result_init(&col->rows[i], sw);
@@ -244,31 +246,40 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
       col->n = pass ? dc->v_points : 0;
       hd_sweep_sinks sinks = {col, collect_point, NULL};
       rc = hd_sweep_run(sw, &sinks, NULL);
-      if (rc != HD_OK) hd_fail(err, errlen, rc, "design: sweep failed: %s", hd_strerror(rc));
+      if (rc != HD_OK)
+        hd_fail(err, errlen, rc, "design: sweep failed: %s", hd_strerror(rc));
     }
     hd_sweep_free(sw);
   }
-  if (rc != HD_OK) return rc;
+  if (rc != HD_OK)
+    return rc;
 
   double aw = 0.0, arms = 0.0, lmax = -INFINITY;
   long nc = 0;
   for (long i = 0; i < dc->v_points; ++i) {
     const hd_point_result *p = &col->rows[i];
     const char *mo = p->summary.motion;
-    if (p->status == HD_EINVAL || p->status == HD_EROOTS) cand->n_invalid++;
-    else if (p->status != HD_OK || strcmp(mo, "diverged") == 0) cand->n_diverged++;
+    if (p->status == HD_EINVAL || p->status == HD_EROOTS)
+      cand->n_invalid++;
+    else if (p->status != HD_OK || strcmp(mo, "diverged") == 0)
+      cand->n_diverged++;
     else if (strcmp(mo, "periodic") == 0) {
       cand->n_periodic++;
-      if (p->summary.period > cand->max_period) cand->max_period = p->summary.period;
-    } else if (strcmp(mo, "chaotic") == 0) cand->n_chaotic++;
-    else if (strcmp(mo, "quasiperiodic") == 0) cand->n_quasi++;
-    else cand->n_unsettled++;
+      if (p->summary.period > cand->max_period)
+        cand->max_period = p->summary.period;
+    } else if (strcmp(mo, "chaotic") == 0)
+      cand->n_chaotic++;
+    else if (strcmp(mo, "quasiperiodic") == 0)
+      cand->n_quasi++;
+    else
+      cand->n_unsettled++;
     if (p->status == HD_OK && hd_isfinite(p->comfort.a_w)) {
       aw = fmax(aw, p->comfort.a_w);
       arms += p->comfort.a_rms;
       ++nc;
     }
-    if (hd_isfinite(p->summary.lyapunov)) lmax = fmax(lmax, p->summary.lyapunov);
+    if (hd_isfinite(p->summary.lyapunov))
+      lmax = fmax(lmax, p->summary.lyapunov);
   }
   const hd_point_result *above = &col->rows[dc->v_points];
   cand->feasible = cand->n_periodic == dc->v_points;
@@ -281,8 +292,8 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
   return HD_OK;
 }
 
-int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
-                  const hd_road_params *rp, const hd_solver_config *sc, const hd_run_spec *spec,
+int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp, const hd_road_params *rp,
+                  const hd_solver_config *sc, const hd_run_spec *spec,
                   const hd_classify_opts *copts, hd_design_sink sink, void *ctx, char *err,
                   size_t errlen) {
   int rc;
@@ -295,8 +306,8 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
     return rc;
   if (!hd_isfinite(dc->v_above) || !(dc->v_above > dc->v_hi) || !(dc->v_above <= 400.0))
     return hd_fail(err, errlen, HD_EINVAL,
-                   "design: the speed above the window (%g km/h) must be in (%g, 400]",
-                   dc->v_above, dc->v_hi);
+                   "design: the speed above the window (%g km/h) must be in (%g, 400]", dc->v_above,
+                   dc->v_hi);
   if (dc->first < 0 || dc->first > hd_design_count(dc))
     return hd_fail(err, errlen, HD_EINVAL, "design: first candidate %ld: must be in [0, %ld]",
                    dc->first, hd_design_count(dc));
@@ -314,13 +325,7 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp,
   if (dc->count > 0 && dc->count < total - dc->first)
     total = dc->first + dc->count;
   long todo = total - dc->first;
-  int nt = dc->threads;
-#ifdef _OPENMP
-  if (nt <= 0)
-    nt = omp_get_max_threads();
-#else
-  nt = 1;
-#endif
+  int nt = hd_threads_resolve(dc->threads);
   if ((long)nt > todo)
     nt = todo > 1 ? (int)todo : 1;
   /* With several candidates and threads, the candidates run in parallel, each on one

@@ -4,6 +4,9 @@
 
 #include <stdarg.h>
 #include <stddef.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* The one funnel for error messages: formats into the caller's buffer (may be NULL)
  * and returns @p status, so that `return hd_fail(err, len, HD_EINVAL, ...)` reads well. */
@@ -27,5 +30,17 @@ void hd_lyap_series_stats(const double *lg, long n, double tau, double *lambda, 
  * X w_b. */
 struct hd_model;
 void hd_model_lyap_scales(const struct hd_model *m, double scale[4]);
+
+/* Worker threads of a threads setting: itself when > 0, else OpenMP's default (1 without
+ * OpenMP); at least 1. */
+static inline int hd_threads_resolve(int threads) {
+#ifdef _OPENMP
+  if (threads <= 0)
+    threads = omp_get_max_threads();
+#else
+  threads = 1;
+#endif
+  return threads < 1 ? 1 : threads;
+}
 
 #endif

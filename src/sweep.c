@@ -758,16 +758,7 @@ static int emit(const hd_sweep *sw, const hd_sweep_sinks *sinks, const hd_point_
   return HD_OK;
 }
 
-static int nthreads_of(const hd_sweep *sw) {
-  int n = sw->cfg.threads;
-#ifdef _OPENMP
-  if (n <= 0)
-    n = omp_get_max_threads();
-#else
-  n = 1;
-#endif
-  return n < 1 ? 1 : n;
-}
+static int nthreads_of(const hd_sweep *sw) { return hd_threads_resolve(sw->cfg.threads); }
 
 static int thread_num(void) {
 #ifdef _OPENMP

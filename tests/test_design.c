@@ -29,10 +29,32 @@ static int sink(void *ctx, const hd_design_candidate *c, const hd_point_result *
   got *g = ctx;
   if (g->n < 8) {
     g->c[g->n] = *c;
-    for (int i = 0; i < 3; ++i) g->speeds[g->n][i] = w[i].value;
+    for (int i = 0; i < 3; ++i)
+      g->speeds[g->n][i] = w[i].value;
     g->n++;
   }
   return 0;
+}
+
+/* The vehicle, road, solver, run and classification of the short design runs. */
+typedef struct fixture {
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_solver_config sc;
+  hd_run_spec spec;
+  hd_classify_opts co;
+} fixture;
+
+static void fixture_init(fixture *f) {
+  hd_vehicle_params_default(&f->vp);
+  hd_road_params_default(&f->rp);
+  hd_solver_config_default(&f->sc);
+  hd_run_spec_default(&f->spec);
+  f->spec.transient = 50;
+  f->spec.record = 20;
+  hd_classify_opts_default(&f->co);
+  f->co.transient = 50;
+  f->co.record = 100;
 }
 
 static void small(hd_design_config *dc) {
@@ -54,53 +76,45 @@ static void test_feasible_reverified(void **state) {
   (void)state;
   hd_design_config dc;
   small(&dc);
-  hd_vehicle_params vp;
-  hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  hd_solver_config sc;
-  hd_solver_config_default(&sc);
-  hd_run_spec spec;
-  hd_run_spec_default(&spec);
-  spec.transient = 300;
-  spec.record = 20;
-  hd_classify_opts co;
-  hd_classify_opts_default(&co);
-  co.transient = 100;
-  co.record = 200;
-  co.benettin = 0;
+  fixture f;
+  fixture_init(&f);
+  f.spec.transient = 300;
+  f.co.transient = 100;
+  f.co.record = 200;
+  f.co.benettin = 0;
   got g;
   memset(&g, 0, sizeof g);
   char err[256] = "";
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &g, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &g, err, sizeof err), HD_OK);
   assert_int_equal(g.n, 2);
   int nfeasible = 0;
   for (int i = 0; i < g.n; ++i) {
     const hd_design_candidate *c = &g.c[i];
-    assert_int_equal(c->n_periodic + c->n_quasi + c->n_chaotic + c->n_unsettled +
-                         c->n_diverged + c->n_invalid,
+    assert_int_equal(c->n_periodic + c->n_quasi + c->n_chaotic + c->n_unsettled + c->n_diverged +
+                         c->n_invalid,
                      3);
     assert_true(fabs(c->gap_mm - (c->width_mm / 0.5 - c->width_mm)) < 1e-9);
     assert_true(isfinite(c->aw_worst) && c->aw_worst > 0);
     assert_true(fabs(c->control - c->arms_above / c->arms_inside) < 1e-12 * c->control);
     print_message("S = %g mm: feasible %d, periodic %d/3, worst a_w %.4g, control %.4g\n",
                   c->width_mm, c->feasible, c->n_periodic, c->aw_worst, c->control);
-    if (!c->feasible) continue;
+    if (!c->feasible)
+      continue;
     ++nfeasible;
     /* re-verify: classify each window speed independently from the initial condition */
     for (int k = 0; k < 3; ++k) {
-      hd_road_params r = rp;
+      hd_road_params r = f.rp;
       r.width = c->width_mm / 1000.0;
       r.gap = c->gap_mm / 1000.0;
       r.height = c->height_mm / 1000.0;
       r.speed = g.speeds[i][k] / 3.6;
       hd_model m;
-      assert_int_equal(hd_model_init(&m, &vp, &r, NULL, 0), HD_OK);
-      hd_classify_opts o2 = co;
-      o2.transient = spec.transient + spec.record + co.transient;
+      assert_int_equal(hd_model_init(&m, &f.vp, &r, NULL, 0), HD_OK);
+      hd_classify_opts o2 = f.co;
+      o2.transient = f.spec.transient + f.spec.record + f.co.transient;
       hd_classify_result res;
-      assert_int_equal(hd_classify_model(&m, &sc, &o2, NULL, 0, &res), HD_OK);
+      assert_int_equal(hd_classify_model(&m, &f.sc, &o2, NULL, 0, &res), HD_OK);
       print_message("   %.1f km/h: %s period %d, lambda1 %.4g 1/s\n", g.speeds[i][k],
                     hd_motion_name(res.motion), res.period, res.ev.lambda1);
       assert_int_equal(res.motion, HD_MOTION_PERIODIC);
@@ -164,20 +178,8 @@ static void assert_same_candidate(const hd_design_candidate *a, const hd_design_
  * (an MPI worker's chunk); first = count evaluates nothing; beyond is refused. */
 static void test_first(void **state) {
   (void)state;
-  hd_vehicle_params vp;
-  hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  hd_solver_config sc;
-  hd_solver_config_default(&sc);
-  hd_run_spec spec;
-  hd_run_spec_default(&spec);
-  spec.transient = 50;
-  spec.record = 20;
-  hd_classify_opts co;
-  hd_classify_opts_default(&co);
-  co.transient = 50;
-  co.record = 100;
+  fixture f;
+  fixture_init(&f);
   hd_design_config dc;
   small(&dc);
   dc.s_points = 3;
@@ -187,47 +189,50 @@ static void test_first(void **state) {
   got all, rest;
   memset(&all, 0, sizeof all);
   memset(&rest, 0, sizeof rest);
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &all, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &all, err, sizeof err), HD_OK);
   assert_int_equal(all.n, 6);
   dc.first = 4;
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err), HD_OK);
   assert_int_equal(rest.n, 2);
   for (int i = 0; i < 2; i++)
     assert_same_candidate(&rest.c[i], &all.c[4 + i]);
   memset(&rest, 0, sizeof rest);
   dc.first = 1;
   dc.count = 2; /* candidates 1 and 2 */
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err), HD_OK);
   assert_int_equal(rest.n, 2);
   for (int i = 0; i < 2; i++)
     assert_same_candidate(&rest.c[i], &all.c[1 + i]);
   memset(&rest, 0, sizeof rest);
   dc.first = 5;
   dc.count = 4; /* past the end: the last candidate only */
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err), HD_OK);
   assert_int_equal(rest.n, 1);
   assert_same_candidate(&rest.c[0], &all.c[5]);
   dc.count = -1;
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_EINVAL);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err),
+      HD_EINVAL);
   assert_non_null(strstr(err, "count -1"));
   dc.count = 0;
   memset(&rest, 0, sizeof rest);
   dc.first = 6;
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_OK);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err), HD_OK);
   assert_int_equal(rest.n, 0);
   dc.first = 7;
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_EINVAL);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err),
+      HD_EINVAL);
   assert_non_null(strstr(err, "first candidate 7"));
   dc.first = -1;
-  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &rest, err, sizeof err),
-                   HD_EINVAL);
+  assert_int_equal(
+      hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &rest, err, sizeof err),
+      HD_EINVAL);
 }
 
 /* A sink that stops the run after its third candidate. */
@@ -243,20 +248,8 @@ static int sink_stop3(void *ctx, const hd_design_candidate *c, const hd_point_re
  * results; a sink that stops after candidate k gets exactly k + 1 of them. */
 static void test_threads(void **state) {
   (void)state;
-  hd_vehicle_params vp;
-  hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  hd_solver_config sc;
-  hd_solver_config_default(&sc);
-  hd_run_spec spec;
-  hd_run_spec_default(&spec);
-  spec.transient = 50;
-  spec.record = 20;
-  hd_classify_opts co;
-  hd_classify_opts_default(&co);
-  co.transient = 50;
-  co.record = 100;
+  fixture f;
+  fixture_init(&f);
   char err[256] = "";
   for (int engine = 0; engine < 2; engine++) {
     hd_design_config dc;
@@ -272,11 +265,13 @@ static void test_threads(void **state) {
     memset(&one, 0, sizeof one);
     memset(&three, 0, sizeof three);
     dc.threads = 1;
-    assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &one, err, sizeof err),
-                     HD_OK);
+    assert_int_equal(
+        hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &one, err, sizeof err),
+        HD_OK);
     dc.threads = 3;
     assert_int_equal(
-        hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink, &three, err, sizeof err), HD_OK);
+        hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink, &three, err, sizeof err),
+        HD_OK);
     assert_int_equal(one.n, 6);
     assert_int_equal(three.n, 6);
     for (int i = 0; i < 6; i++) {
@@ -287,7 +282,7 @@ static void test_threads(void **state) {
     got st;
     memset(&st, 0, sizeof st);
     assert_int_equal(
-        hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, sink_stop3, &st, err, sizeof err),
+        hd_design_run(&dc, &f.vp, &f.rp, &f.sc, &f.spec, &f.co, sink_stop3, &st, err, sizeof err),
         HD_STOPPED);
     assert_int_equal(st.n, 3);
     for (int i = 0; i < 3; i++)

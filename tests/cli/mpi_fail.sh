@@ -218,6 +218,26 @@ reference() {
 
 KEPT="the journal keeps the finished points: rerun with --resume"
 
+# rank0_sigterm DESC KEPT ARGS...: rank 0 of `mpirun -np 3 humpdyn ARGS` gets SIGTERM (no
+# deadline: mpirun ends the workers after rank 0 exits), so its checks are strict: its one
+# error line ending in KEPT, no outputs or temporaries left; then a resume without mpirun
+# must match $REF.
+rank0_sigterm() {
+  local desc=$1 kept=$2
+  shift 2
+  new_case
+  local d=$CASEDIR extra=()
+  [ "$1" = bifurcation ] && extra=(--summary "$d/x.sum")
+  [ "$1" = design ] && extra=(--shortlist "$d/x.sum")
+  failed_run TERM 0 "$d" -- -np 3 "$HUMPDYN" "$@" --out "$d/x.csv" "${extra[@]}"
+  stopped "$desc" "$d"
+  check_err "$desc: rank 0 says the run was stopped and how to go on" "$d" \
+    rank0_said "$d" "the MPI run was stopped by SIGTERM (.*); $kept"
+  check "$desc: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
+  check "$desc: no --out, ${extra[0]:-second output} or temporaries left" no_leftovers "$d"
+  resumed "$desc" "$d" plain "$@"
+}
+
 echo "# bifurcation: a worker killed (mpirun ends the job)"
 reference "${BIF[@]}"
 BIFREF=$REF
@@ -250,15 +270,8 @@ stopped "design, worker SIGKILL" "$d"
 worker_killed "design, worker SIGKILL" "$d" 1 \
   "the MPI run was stopped by SIGTERM (.*); the journal keeps the finished candidates: rerun with --resume"
 resumed "design, worker SIGKILL" "$d" 2 "${DESIGN[@]}"
-new_case
-d=$CASEDIR
-failed_run TERM 0 "$d" -- -np 3 "$HUMPDYN" "${DESIGN[@]}" --out "$d/x.csv" --shortlist "$d/x.sum"
-stopped "design, rank 0 SIGTERM" "$d"
-check_err "design, rank 0 SIGTERM: rank 0 says the run was stopped and how to go on" "$d" \
-  rank0_said "$d" "the MPI run was stopped by SIGTERM (.*); the journal keeps the finished candidates: rerun with --resume"
-check "design, rank 0 SIGTERM: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
-check "design, rank 0 SIGTERM: no --out, --shortlist or temporaries left" no_leftovers "$d"
-resumed "design, rank 0 SIGTERM" "$d" plain "${DESIGN[@]}"
+rank0_sigterm "design, rank 0 SIGTERM" \
+  "the journal keeps the finished candidates: rerun with --resume" "${DESIGN[@]}"
 
 echo "# rank 0 killed"
 REF=$BIFREF
@@ -270,15 +283,7 @@ check "rank 0 SIGKILL: no --out or --summary" bash -c "[ ! -e '$d/x.csv' ] && [ 
 resumed "rank 0 SIGKILL" "$d" 3 "${BIF[@]}"
 
 echo "# rank 0 stopped by SIGTERM (no deadline: mpirun ends the workers after rank 0 exits)"
-new_case
-d=$CASEDIR
-failed_run TERM 0 "$d" -- -np 3 "$HUMPDYN" "${BIF[@]}" --out "$d/x.csv" --summary "$d/x.sum"
-stopped "rank 0 SIGTERM" "$d"
-check_err "rank 0 SIGTERM: rank 0 says the run was stopped and how to go on" "$d" \
-  rank0_said "$d" "the MPI run was stopped by SIGTERM (.*); $KEPT"
-check "rank 0 SIGTERM: one error line" test "$(grep -c '^humpdyn: error:' "$d/err")" -eq 1
-check "rank 0 SIGTERM: no --out, --summary or temporaries left" no_leftovers "$d"
-resumed "rank 0 SIGTERM" "$d" plain "${BIF[@]}"
+rank0_sigterm "rank 0 SIGTERM" "$KEPT" "${BIF[@]}"
 
 echo "# a worker that hangs: rank 0's timeout (HUMPDYN_MPI_TIMEOUT)"
 new_case
