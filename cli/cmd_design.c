@@ -188,9 +188,10 @@ static int m_cand(void *ctx, const unsigned char *p, size_t n) {
   return on_cand(a, &c, NULL);
 }
 
-/* The candidates one distributed call shares out (each uses the rank's threads itself). */
+/* The candidates one distributed call shares out: a chunk has at least one candidate per
+ * worker thread (hd_design_run runs a chunk's candidates in parallel, one thread each). */
 static cli_mpi_job design_job(dwork *d, long count) {
-  cli_mpi_job job = {count, 1, w_compute, d};
+  cli_mpi_job job = {count, d->dc.threads > 1 ? d->dc.threads : 1, w_compute, d};
   return job;
 }
 

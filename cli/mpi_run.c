@@ -17,9 +17,9 @@
  * any chunking: fresh-mode points are independent). With W workers of T threads, P
  * positions in the call and `left` of them not handed out yet:
  *   lo     = the job's unit (a sweep: CLI_MPI_SWEEP_UNIT x T, one work unit of the batched
- *            engine per worker thread; design: 1 candidate, which uses the T threads
- *            itself); (P / 4W, at least 1) when the call has fewer than 4 such chunks per
- *            worker, so that small calls still balance;
+ *            engine per worker thread; design: T candidates, one per thread); (P / 4W, at
+ *            least 1) when the call has fewer than 4 such chunks per worker, so that small
+ *            calls still balance;
  *   timed  = CLI_MPI_TARGET_S / the mean compute time per point of the chunks back so far
  *            (measured by the workers): each message carries about that much work, so rank
  *            0 handles about W / CLI_MPI_TARGET_S messages per second whatever a point
