@@ -90,7 +90,11 @@ static void test_ties(void **state) {
         same(t);
         same(nextafter(t, 0));
         same(nextafter(t, INFINITY));
-        ties++;
+        /* an exact tie: t / q an odd integer below 2^53 (t = N' 2^e exactly, and
+         * t 10^s = N' 5^s / 2 with N' 5^s odd) */
+        double nq = t / q;
+        if (nq < 9007199254740992.0 && fmod(nq, 2.0) == 1.0)
+          ties++;
       }
     }
   }
@@ -101,6 +105,7 @@ static void test_ties(void **state) {
   same(2.5e-1);
   same(0.5);
   same(1.5);
+  print_message("%ld exact ties of the 18th digit\n", ties);
   assert_true(ties > 100000);
 }
 
