@@ -237,19 +237,21 @@ static char *design_header(const cli_run *r, const hd_design_config *dc,
   return (char *)t.data;
 }
 
-/* The outputs besides --out (--shortlist, the maps of --plot) into *paths (malloc'ed).
+/* The outputs besides --out (--shortlist, --json, the maps of --plot) into *paths (malloc'ed).
  * @return CLI_CONTINUE or CLI_EXIT_FAIL (printed). */
-static int stale_paths(const hd_design_config *dc, const char *shortlist, const char *plot,
-                       char ***paths, long *n) {
-  long cap = 1 + (plot ? dc->h_points : 0);
+static int stale_paths(const hd_design_config *dc, const char *shortlist, const char *json,
+                       const char *plot, char ***paths, long *n) {
+  long cap = 2 + (plot ? dc->h_points : 0);
   *n = 0;
   *paths = calloc((size_t)cap, sizeof **paths);
   if (!*paths) {
     cli_error("out of memory");
     return CLI_EXIT_FAIL;
   }
-  if (shortlist && ((*paths)[*n] = malloc(strlen(shortlist) + 1)) != NULL)
-    strcpy((*paths)[(*n)++], shortlist);
+  const char *named[2] = {shortlist, json};
+  for (int k = 0; k < 2; k++)
+    if (named[k] && ((*paths)[*n] = malloc(strlen(named[k]) + 1)) != NULL)
+      strcpy((*paths)[(*n)++], named[k]);
   for (long ih = 0; plot && ih < dc->h_points; ih++) {
     /* the heights as hd_design_run computes them, so that the names match */
     double h = dc->h_points <= 1
@@ -298,6 +300,73 @@ static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_cl
   return cli_size_check(&p, s->force);
 }
 
+/* --json's results: the search's grid, the counts, and the best feasible candidate (the
+ * first row of --shortlist), from all the candidates (replayed and computed alike). */
+typedef struct json_ctx {
+  const hd_design_config *dc;
+  const acc *a;
+} json_ctx;
+
+static int design_json(hd_summary *j, void *vctx) {
+  const json_ctx *x = vctx;
+  const hd_design_config *dc = x->dc;
+  const acc *a = x->a;
+  long feasible = 0;
+  const hd_design_candidate *best = NULL;
+  for (long i = 0; i < a->n; i++) {
+    if (!a->c[i].feasible)
+      continue;
+    feasible++;
+    if (!best || design_rank_cmp(&a->c[i], best) < 0)
+      best = &a->c[i];
+  }
+  const struct {
+    const char *key;
+    double v;
+  } grid[] = {
+      {"window_from_kmh", dc->v_lo}, {"window_to_kmh", dc->v_hi},
+      {"above_kmh", dc->v_above},    {"width_from_mm", dc->s_from},
+      {"width_to_mm", dc->s_to},     {"duty_from_pct", dc->duty_from},
+      {"duty_to_pct", dc->duty_to},  {"height_from_mm", dc->h_from},
+      {"height_to_mm", dc->h_to},
+  };
+  const struct {
+    const char *key;
+    long v;
+  } counts[] = {
+      {"window_points", dc->v_points},
+      {"width_points", dc->s_points},
+      {"duty_points", dc->duty_points},
+      {"height_points", dc->h_points},
+  };
+  int rc = HD_OK;
+  for (size_t i = 0; rc == HD_OK && i < sizeof grid / sizeof grid[0]; i++)
+    rc = hd_summary_result_double(j, grid[i].key, grid[i].v);
+  for (size_t i = 0; rc == HD_OK && i < sizeof counts / sizeof counts[0]; i++)
+    rc = hd_summary_result_long(j, counts[i].key, counts[i].v);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "candidates", a->n);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "feasible", feasible);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "best_index", best ? best->index : -1);
+  if (best) {
+    const struct {
+      const char *key;
+      double v;
+    } b[] = {
+        {"best_width_mm", best->width_mm},     {"best_duty_pct", best->duty_pct},
+        {"best_gap_mm", best->gap_mm},         {"best_height_mm", best->height_mm},
+        {"best_aw_worst", best->aw_worst},     {"best_arms_inside", best->arms_inside},
+        {"best_arms_above", best->arms_above}, {"best_control", best->control},
+        {"best_objective", best->objective},   {"best_lambda_max", best->lambda_max},
+    };
+    for (size_t i = 0; rc == HD_OK && i < sizeof b / sizeof b[0]; i++)
+      rc = hd_summary_result_double(j, b[i].key, b[i].v);
+  }
+  return rc;
+}
+
 static void help_own(void) {
   printf("\nOptions of design:\n"
          "  --window-from KMH --window-to KMH   speed-limit window (default 50 70)\n"
@@ -316,6 +385,8 @@ static void help_own(void) {
          "control,objective,lambda_max. feasible: every window speed periodic. control: a_rms\n"
          "above the window over the mean a_rms inside. objective: control / worst a_w inside.\n"
          "--plot FILE.png draws one feasibility map per height (FILE_H<h>.png).\n"
+         "--json FILE: the settings, the grid, the counts (candidates, feasible) and the best\n"
+         "feasible candidate (best_index -1 and no best_* keys when there is none).\n"
          "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
          "kill, SIGINT or SIGTERM (exit 130/143, after the candidate in progress) or a full\n"
          "disk, the same command with --resume computes only the missing candidates and\n"
@@ -333,13 +404,20 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   long top = 10;
   const char *shortlist = NULL, *plot = NULL;
   const dopt opts[] = {
-      {"--window-from", &dc.v_lo, NULL, 1e-3, 400},   {"--window-to", &dc.v_hi, NULL, 1e-3, 400},
-      {"--window-points", NULL, &dc.v_points, 1, 1000}, {"--above", &above, NULL, 1e-3, 400},
-      {"--width-from", &dc.s_from, NULL, 1e-3, 1e5},  {"--width-to", &dc.s_to, NULL, 1e-3, 1e5},
-      {"--width-points", NULL, &dc.s_points, 1, 1000}, {"--duty-from", &dc.duty_from, NULL, 1e-6, 99.999},
-      {"--duty-to", &dc.duty_to, NULL, 1e-6, 99.999}, {"--duty-points", NULL, &dc.duty_points, 1, 1000},
-      {"--height-from", &dc.h_from, NULL, 1e-6, 200}, {"--height-to", &dc.h_to, NULL, 1e-6, 200},
-      {"--height-points", NULL, &dc.h_points, 1, 1000}, {"--top", NULL, &top, 0, 1000000},
+      {"--window-from", &dc.v_lo, NULL, 1e-3, 400},
+      {"--window-to", &dc.v_hi, NULL, 1e-3, 400},
+      {"--window-points", NULL, &dc.v_points, 1, 1000},
+      {"--above", &above, NULL, 1e-3, 400},
+      {"--width-from", &dc.s_from, NULL, 1e-3, 1e5},
+      {"--width-to", &dc.s_to, NULL, 1e-3, 1e5},
+      {"--width-points", NULL, &dc.s_points, 1, 1000},
+      {"--duty-from", &dc.duty_from, NULL, 1e-6, 99.999},
+      {"--duty-to", &dc.duty_to, NULL, 1e-6, 99.999},
+      {"--duty-points", NULL, &dc.duty_points, 1, 1000},
+      {"--height-from", &dc.h_from, NULL, 1e-6, 200},
+      {"--height-to", &dc.h_to, NULL, 1e-6, 200},
+      {"--height-points", NULL, &dc.h_points, 1, 1000},
+      {"--top", NULL, &top, 0, 1000000},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
   cli_run r;
@@ -352,7 +430,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   memset(&ac, 0, sizeof ac);
   memset(&sl, 0, sizeof sl);
   char **rest = calloc((size_t)argc + 1, sizeof *rest);
-  if (!rest) return CLI_EXIT_FAIL;
+  if (!rest)
+    return CLI_EXIT_FAIL;
   int nrest = 0, rc = CLI_EXIT_USAGE;
   rest[nrest++] = argv[0];
   for (int i = 1; i < argc; ++i) {
@@ -360,7 +439,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     size_t len = eq ? (size_t)(eq - a) : strlen(a);
     const dopt *hit = NULL;
     for (size_t k = 0; k < nopts; ++k)
-      if (strlen(opts[k].name) == len && strncmp(opts[k].name, a, len) == 0) hit = &opts[k];
+      if (strlen(opts[k].name) == len && strncmp(opts[k].name, a, len) == 0)
+        hit = &opts[k];
     int is_sl = len == 11 && strncmp(a, "--shortlist", 11) == 0;
     int is_plot = len == 6 && strncmp(a, "--plot", 6) == 0;
     if (!hit && !is_sl && !is_plot) {
@@ -372,9 +452,12 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       cli_error("%.*s needs a value (try 'humpdyn design --help')", (int)len, a);
       goto out;
     }
-    if (is_sl) shortlist = v;
-    else if (is_plot) plot = v;
-    else if (set_opt(hit, v)) goto out;
+    if (is_sl)
+      shortlist = v;
+    else if (is_plot)
+      plot = v;
+    else if (set_opt(hit, v))
+      goto out;
   }
   rc = cli_setup_run(&r, cmd, nrest, rest);
   if (rc == CLI_EXIT_OK) { /* --help */
@@ -452,10 +535,17 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     sl_open = 1;
     r.also = &sl; /* its temporary goes with --out's on an interrupt */
   }
+  if (s->json_path) {
+    if (hd_outfile_open(&r.json, s->json_path, "--json", err, sizeof err) != HD_OK) {
+      cli_error("%s", err);
+      goto out;
+    }
+    r.json_open = 1;
+  }
   /* the checkpoint journal beside --out (a new one, or with --resume the old one) */
   cli_install_signals();
   char *header = design_header(&r, &dc, &co);
-  rc = stale_paths(&dc, shortlist, plot, &extra, &nextra);
+  rc = stale_paths(&dc, shortlist, s->json_path, plot, &extra, &nextra);
   if (rc == CLI_CONTINUE)
     rc = cli_journal_open(&r, header, (const char *const *)extra, (size_t)nextra);
   free(header);
@@ -515,7 +605,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     }
     sl_open = 0;
     if (!sorted || hd_outfile_commit(&sl, "--shortlist", err, sizeof err) != HD_OK) {
-      if (!sorted) hd_outfile_abort(&sl);
+      if (!sorted)
+        hd_outfile_abort(&sl);
       cli_error("%s", sorted ? err : "out of memory");
       rc = CLI_EXIT_FAIL;
     }
@@ -531,8 +622,10 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     }
   }
   /* --out last: it appears only if all went well; then the journal has served */
-  if (rc == CLI_EXIT_OK)
-    rc = cli_finish(&r, NULL, NULL, NULL, NULL);
+  if (rc == CLI_EXIT_OK) {
+    json_ctx jx = {&dc, &ac};
+    rc = cli_finish(&r, NULL, design_json, &jx, NULL);
+  }
 out:
   for (long i = 0; i < nextra; i++)
     free(extra[i]);

@@ -160,7 +160,7 @@ static const cli_command commands[] = {
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
      "runs the scalar solver.",
      "width_mm,duty_pct,gap_mm,height_mm,feasible,...",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_QUIET | CLI_G_RESUME, 0,
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_RESUME, 0,
      "feasibility maps over S x duty, one per height", cmd_design},
 };
 

@@ -19,7 +19,7 @@ DESIGN=(design --width-points 4 --duty-points 2 --height-points 2 --window-point
 
 # outs DIR: the output options of a run into DIR.
 outs() {
-  echo --out "$1/x.csv" --shortlist "$1/x.sl" --plot "$1/map.svg"
+  echo --out "$1/x.csv" --shortlist "$1/x.sl" --plot "$1/map.svg" --json "$1/x.json"
 }
 
 # The uninterrupted run.
@@ -45,6 +45,7 @@ interrupted() {
 identical() {
   check "$1: --out byte-identical" cmp "$2/x.csv" "$REF/x.csv"
   check "$1: --shortlist byte-identical" cmp "$2/x.sl" "$REF/x.sl"
+  check "$1: --json byte-identical" cmp "$2/x.json" "$REF/x.json"
   check "$1: --plot maps byte-identical" \
     bash -c "cmp '$2/map_H3.svg' '$REF/map_H3.svg' && cmp '$2/map_H15.svg' '$REF/map_H15.svg'"
 }
@@ -251,6 +252,7 @@ if [ "$RUN_RC" -ne 0 ]; then
   echo junk >"$d/x.csv.tmp.$live"
   [ -n "$zombie" ] && echo junk >"$d/x.csv.tmp.$zombie"
   echo junk >"$d/x.sl.tmp.$dead"
+  echo junk >"$d/x.json.tmp.$dead"
   echo junk >"$d/map_H3.svg.tmp.$dead.2"
   echo keep >"$d/other.csv.tmp.$dead"
   echo keep >"$d/x.csv.tmp.notapid"
@@ -269,6 +271,7 @@ if [ "$RUN_RC" -ne 0 ]; then
   check "stale: --out's temporary of a dead pid removed" test ! -e "$d/x.csv.tmp.$dead"
   check "stale: --shortlist's temporary of a dead pid removed" test ! -e "$d/x.sl.tmp.$dead"
   check "stale: a map's temporary of a dead pid removed" test ! -e "$d/map_H3.svg.tmp.$dead.2"
+  check "stale: --json's temporary of a dead pid removed" test ! -e "$d/x.json.tmp.$dead"
   check "stale: a live process's temporary kept" test -e "$d/x.csv.tmp.$live"
   check "stale: a zombie's temporary removed (pid ${zombie:-none})" \
     bash -c "[ -n '$zombie' ] && [ ! -e '$d/x.csv.tmp.$zombie' ]"

@@ -141,6 +141,40 @@ expect_error_msg 2 "comfort --plot without a sweep" "give a sweep" comfort --plo
 expect_error 2 "--plot bad extension" bifurcation --plot "$d/x.gif"
 check "no --plot file left by the errors" test ! -e "$d/no.png"
 
+echo "# design --json: the counts and the best candidate agree with --out and --shortlist"
+new_case
+d=$CASEDIR
+rc=0
+"$HUMPDYN" design --width-points 2 --duty-points 1 --height-points 2 --threads 1 --quiet \
+  --out "$d/x.csv" --shortlist "$d/x.sl" --json "$d/x.json" 2>"$d/err" || rc=$?
+check "design --json: exit 0 (got $rc)" test "$rc" -eq 0
+check "design --json: valid JSON" json_ok "$d/x.json"
+# json_key KEY: the value of "KEY": in the summary (one per line, as it is written)
+json_key() { sed -n "s/^ *\"$1\": \(.*\),\{0,1\}\$/\1/p" "$d/x.json" | sed 's/,$//' | head -n 1; }
+rows=$(($(wc -l <"$d/x.csv") - 1))
+nfeas=$(awk -F, 'NR > 1 && $5 == 1' "$d/x.csv" | wc -l)
+check "design --json: candidates = the rows of --out ($(json_key candidates) vs $rows)" \
+  test "$(json_key candidates)" = "$rows"
+check "design --json: feasible = the feasible rows ($(json_key feasible) vs $nfeas)" \
+  test "$(json_key feasible)" = "$nfeas"
+check "design --json: names the engine" test "$(json_key engine)" = '"batch"'
+if [ "$nfeas" -gt 0 ]; then
+  best=$(sed -n 2p "$d/x.sl")
+  check "design --json: the best is the first row of --shortlist" \
+    bash -c "[ '$(json_key best_width_mm)' = '$(echo "$best" | cut -d, -f1)' ] ||
+      [ '$(json_key best_width_mm)' = '$(echo "$best" | cut -d, -f1).0' ]"
+  check "design --json: its objective, to the digit" \
+    test "$(json_key best_objective)" = "$(echo "$best" | cut -d, -f16)"
+fi
+rc=0
+"$HUMPDYN" design --width-points 1 --duty-points 1 --height-from 14 --height-to 15 \
+  --height-points 1 --window-points 3 --threads 1 --quiet --out "$d/n.csv" --json "$d/n.json" \
+  2>"$d/err" || rc=$?
+if [ "$rc" -eq 0 ] && [ "$(awk -F, 'NR > 1 && $5 == 1' "$d/n.csv" | wc -l)" -eq 0 ]; then
+  check "design --json with no feasible candidate: best_index -1, no best_*" \
+    bash -c "grep -q '\"best_index\": -1' '$d/n.json' && ! grep -q best_width '$d/n.json'"
+fi
+
 echo "# interrupts: no output, exit 128 + signal"
 new_case
 rc=0
