@@ -196,8 +196,8 @@ static cli_mpi_job design_job(dwork *d, long count) {
 }
 
 /* The journal's header: the design grid, the classification and every setting but
- * --threads. --shortlist, --top and --plot are left out: they are drawn from all the
- * candidates at the end, so a resumed run may change them. */
+ * --threads. --shortlist, --top, --plot and --json are left out: they are drawn from all
+ * the candidates at the end, so a resumed run may change them. */
 static char *design_header(const cli_run *r, const hd_design_config *dc,
                            const hd_classify_opts *co) {
   hd_bytes t = {0};
@@ -388,11 +388,11 @@ static void help_own(void) {
          "--json FILE: the settings, the grid, the counts (candidates, feasible) and the best\n"
          "feasible candidate (best_index -1 and no best_* keys when there is none).\n"
          "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
-         "kill, SIGINT or SIGTERM (exit 130/143, after the candidate in progress) or a full\n"
-         "disk, the same command with --resume computes only the missing candidates and\n"
-         "writes --out, --shortlist and --plot byte-identical to an uninterrupted run\n"
-         "(--shortlist, --top and --plot may change between the runs; anything else is\n"
-         "refused). The estimated sizes (--out, the journal, memory) are checked first.\n"
+         "kill, SIGINT or SIGTERM (exit 130/143, after the candidates in progress) or a\n"
+         "full disk, the same command with --resume computes only the missing candidates\n"
+         "and writes --out, --shortlist, --plot and --json byte-identical to an\n"
+         "uninterrupted run (--shortlist, --top, --plot and --json may change between the\n"
+         "runs; anything else is refused). The estimated sizes (--out, the journal, memory) are checked first.\n"
          "Under mpirun (a build with MPI) the candidates are shared out over the ranks;\n"
          "the outputs are byte-identical to a single process (docs/cluster.md).\n");
 }

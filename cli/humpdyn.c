@@ -155,7 +155,7 @@ static const cli_command commands[] = {
      "ISO 2631-1 weighted acceleration a_w inside the window, and the speed-control effect:\n"
      "a_rms just above the window over the mean a_rms inside. One row per candidate.\n"
      "Every finished candidate is journalled beside --out; --resume continues a run that was\n"
-     "killed or interrupted (SIGINT/SIGTERM stop after the candidate in progress).\n"
+     "killed or interrupted (SIGINT/SIGTERM stop after the candidates in progress).\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
      "runs the scalar solver.",
