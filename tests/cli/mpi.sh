@@ -59,6 +59,19 @@ same_under_mpi "design (candidates over the ranks)" design --width-points 3 --du
   --height-points 2 --threads 1 --quiet
 same_under_mpi "design, 2 threads per rank, scalar engine" design --width-points 2 \
   --duty-points 2 --height-points 1 --window-points 5 --threads 2 --engine scalar --quiet
+# design's --json (written by rank 0 from all the candidates) under -np 3
+new_case
+rc=0
+"$HUMPDYN" design --width-points 2 --duty-points 1 --height-points 2 --threads 1 --quiet \
+  --out "$CASEDIR/ref.csv" --json "$CASEDIR/ref.json" 2>"$CASEDIR/err" || rc=$?
+check "design --json: single process exit 0" test "$rc" -eq 0
+rc=0
+timeout 300 "${MPIRUN[@]}" -np 3 "$HUMPDYN" design --width-points 2 --duty-points 1 \
+  --height-points 2 --threads 1 --quiet --out "$CASEDIR/np3.csv" --json "$CASEDIR/np3.json" \
+  >/dev/null 2>"$CASEDIR/err3" || rc=$?
+check "design --json: -np 3 exit 0 (got $rc)" test "$rc" -eq 0
+check "design --json: -np 3 --json byte-identical" cmp "$CASEDIR/np3.json" "$CASEDIR/ref.json"
+
 same_under_mpi "simulate (not a sweep: rank 0 alone)" simulate --transient 5 --record 2
 
 # an error on rank 0 ends the workers too: exit 2, no hang
