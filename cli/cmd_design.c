@@ -190,8 +190,8 @@ static int m_cand(void *ctx, const unsigned char *p, size_t n) {
 
 /* The candidates one distributed call shares out: a chunk has at least one candidate per
  * worker thread (hd_design_run runs a chunk's candidates in parallel, one thread each). */
-static cli_mpi_job design_job(dwork *d, long count) {
-  cli_mpi_job job = {count, d->dc.threads > 1 ? d->dc.threads : 1, w_compute, d};
+static cli_mpi_job design_job(dwork *d, const hd_settings *s, long count) {
+  cli_mpi_job job = {count, cli_threads_of(s), w_compute, d};
   return job;
 }
 
@@ -392,7 +392,8 @@ static void help_own(void) {
          "full disk, the same command with --resume computes only the missing candidates\n"
          "and writes --out, --shortlist, --plot and --json byte-identical to an\n"
          "uninterrupted run (--shortlist, --top, --plot and --json may change between the\n"
-         "runs; anything else is refused). The estimated sizes (--out, the journal, memory) are checked first.\n"
+         "runs; anything else is refused). The estimated sizes (--out, the journal, memory)\n"
+         "are checked first.\n"
          "Under mpirun (a build with MPI) the candidates are shared out over the ranks;\n"
          "the outputs are byte-identical to a single process (docs/cluster.md).\n");
 }
@@ -505,7 +506,7 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   if (cli_mpi_worker()) { /* compute what rank 0 hands out; it writes */
     cli_mpi_worker_settings(&r.set);
     cli_install_signals();
-    cli_mpi_job job = design_job(&dw, count);
+    cli_mpi_job job = design_job(&dw, &r.set, count);
     cli_mpi_serve(&job);
     rc = CLI_EXIT_OK;
     goto out;
@@ -561,7 +562,7 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     dc.first = ac.n;
     err[0] = '\0';
     if (cli_mpi_master()) { /* the workers compute what the journal did not hold */
-      cli_mpi_job job = design_job(&dw, count);
+      cli_mpi_job job = design_job(&dw, &r.set, count);
       drc = ac.n < count ? cli_mpi_run(&job, ac.n, m_cand, &ac, err, sizeof err)
                          : cli_mpi_end_call(err, sizeof err);
     } else {

@@ -214,8 +214,7 @@ static int build_config(const cli_sweep_cmd *c, cli_config *cfg, const char *wha
   }
   /* the engine as given, decided again with what this configuration changes */
   cfg->set.solver.engine = c->r.engine_given;
-  if (hd_settings_engine_resolve(&cfg->set, cli_batch_by_default(c->r.cmd), e, sizeof e) !=
-      HD_OK) {
+  if (hd_settings_engine_resolve(&cfg->set, cli_batch_by_default(c->r.cmd), e, sizeof e) != HD_OK) {
     prefixed(err, errlen, what, e);
     return CLI_EXIT_USAGE;
   }
@@ -913,8 +912,7 @@ static int worker_point(void *v, const hd_point_result *r) {
   hd_bytes *b = v;
   size_t at = cli_mpi_frame_begin(b);
   if (at == (size_t)-1 ||
-      hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) !=
-          HD_OK)
+      hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) != HD_OK)
     return -1;
   cli_mpi_frame_end(b, at);
   return 0;
@@ -936,9 +934,8 @@ static int worker_compute(void *ctx, long first, long count, hd_bytes *b) {
 
 /* The MPI job of a fresh sweep (every rank builds the same). */
 static cli_mpi_job sweep_job(const cli_sweeper *sp, const hd_sweep *sw) {
-  long t = sp->r->set.run.threads < 1 ? 1 : sp->r->set.run.threads;
-  cli_mpi_job job = {hd_sweep_get_config(sw)->points, CLI_MPI_SWEEP_UNIT * t, worker_compute,
-                     (void *)sw};
+  cli_mpi_job job = {hd_sweep_get_config(sw)->points,
+                     CLI_MPI_SWEEP_UNIT * cli_threads_of(&sp->r->set), worker_compute, (void *)sw};
   return job;
 }
 
