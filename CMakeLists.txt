@@ -135,6 +135,24 @@ if(HD_IO_SOURCES)
   set(HD_LIBS humpdyn_io humpdyn_core)
 endif()
 
+# Position-independent copies of the two libraries, as object libraries: the shared
+# libraries and the language bindings (Python, Octave) are built from them; the static
+# libraries and the CLI stay non-PIC. Linking one of them brings its objects in.
+add_library(humpdyn_core_pic OBJECT ${HD_CORE_SOURCES})
+set_target_properties(humpdyn_core_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(humpdyn_core_pic
+  PUBLIC "${CMAKE_SOURCE_DIR}/include" PRIVATE "${CMAKE_SOURCE_DIR}/src")
+target_link_libraries(humpdyn_core_pic PUBLIC OpenMP::OpenMP_C ${MATH_LIBRARY})
+hd_target_defaults(humpdyn_core_pic)
+if(HD_IO_SOURCES)
+  add_library(humpdyn_io_pic OBJECT ${HD_IO_SOURCES})
+  set_target_properties(humpdyn_io_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(humpdyn_io_pic PUBLIC "${CMAKE_SOURCE_DIR}/include")
+  target_link_libraries(humpdyn_io_pic
+    PUBLIC PkgConfig::JANSSON PkgConfig::INIH PkgConfig::PLPLOT ${MATH_LIBRARY})
+  hd_target_defaults(humpdyn_io_pic POSIX)
+endif()
+
 # ------------------------------------------------------------------------------- CLI
 file(GLOB HD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.c")
 if(HD_CLI_SOURCES)
@@ -284,6 +302,15 @@ endif()
 # fuzz/: the harnesses (also replayed by tests/test_fuzz_regressions.c) and, with
 # -DHUMPDYN_FUZZ=ON under clang, the libFuzzer targets (make fuzz).
 add_subdirectory(fuzz)
+
+# ------------------------------------------------------------------- ways in
+# Each way into the library beyond the CLI lives in a file of its own under cmake/:
+# man pages and shell completion, the binding core (bindings/core: one command run in
+# process into a table), the Python module, the Octave MEX function.
+include("${CMAKE_SOURCE_DIR}/cmake/docs.cmake" OPTIONAL)
+include("${CMAKE_SOURCE_DIR}/cmake/bind.cmake" OPTIONAL)
+include("${CMAKE_SOURCE_DIR}/cmake/python.cmake" OPTIONAL)
+include("${CMAKE_SOURCE_DIR}/cmake/octave.cmake" OPTIONAL)
 
 # --------------------------------------------------------------------------- install
 install(TARGETS humpdyn_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
