@@ -1,5 +1,5 @@
 /*
- * batch_twin.c - the scalar reference twin of the batched engine (STYLE rule 12): the
+ * batch_twin.c - the scalar reference twin of the batched engine (docs/design.md "Twins"): the
  * batched methods as ordinary hd_solver stepper types, so that hd_trajectory_run runs
  * one lane with the same fixed-step method, the same steps and the same kink treatment
  * through the plain code path (hd_vehicle_rhs, libm pow, the driver's event location).

@@ -1,6 +1,6 @@
 /*
- * chaos.c - classification of the motion at one parameter point (SPEC §4 "Motion
- * type", §5 "Numerical trust"): settle (optionally until the Poincare sequence stops
+ * chaos.c - classification of the motion at one parameter point (docs/physics.md §4.7
+ * "Motion type", §5 "Numerical trust"): settle (optionally until the Poincare sequence stops
  * contracting, or a cap), record the Poincare samples together with the variational
  * lambda1, cross-check it with the two-trajectory estimate, detect the period, diagnose
  * the transient, run the 0-1 test on x_s, and combine. The verdict never rests on one

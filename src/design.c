@@ -1,6 +1,6 @@
 /*
- * design.c - hump design search (SPEC §4, the paper's "parameter adjustment" and its
- * "rationality analysis") and the classification hook for sweeps.
+ * design.c - hump design search (docs/physics.md §4.9, the paper's "parameter adjustment"
+ * and its "rationality analysis") and the classification hook for sweeps.
  *
  * Per candidate (S, phi, H): one speed sweep over the window with the classification
  * hook (motion and lambda1 at every speed, comfort figures from the sweep engine), and

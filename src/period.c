@@ -1,5 +1,6 @@
 /*
- * period.c - period detection and transient control on Poincare samples (SPEC §4).
+ * period.c - period detection and transient control on Poincare samples
+ * (docs/physics.md §4.7).
  *
  * Period: N is a period of the window x_0..x_{n-1} iff |x_k,i - x_{k-N},i| <= tol_i for
  * all i and all k in [N, n), i.e. the whole window repeats, every point of the orbit seen

@@ -5,7 +5,7 @@
  * Between two road breakpoints x_r is constant (rectangular train), so the field is
  * eq. (8) with that x_r and xdot_r = 0. At a breakpoint x_r jumps by dx_r; with the
  * `impulse` road-rate treatment the Dirac part of the tire damper force integrates to
- * Mu dv_u = c_u dx_r (SPEC §2), applied as a jump of v_u.
+ * Mu dv_u = c_u dx_r (docs/physics.md §2.3), applied as a jump of v_u.
  * Samples at a stop are left limits (taken before the jump).
  */
 #include <math.h>

@@ -4,7 +4,8 @@
  *
  * Values: value_i = from + i (to - from) / (points - 1) from the index (the last one is
  * `to` exactly), SI value = value / unit_div. A point is the base vehicle and road with the
- * swept parameter replaced (duty: width or period kept, SPEC §2).
+ * swept parameter replaced (duty: width or period kept,
+ * docs/physics.md §2.5).
  *
  * Work unit: hd_sweep_point_run() builds the point's model, runs hd_trajectory_run() with
  * sinks that store the Poincare samples, the per-period PSP and the body acceleration on a

@@ -26,7 +26,7 @@
  *    c_u v_u drops to 0 when the tire leaves the road: the field jumps there);
  *  - known outcomes of the rules: diverged (H = 30 mm at 50 km/h leaves the damper's
  *    dissipative range), unsettled (140 km/h after 500 periods: the Poincare sequence
- *    still contracts) and settled by --transient auto; the motion names of INTERFACE.md;
+ *    still contracts) and settled by --transient auto; the motion names of docs/cli.md §9;
  *    every error code of the API.
  */
 #include <math.h>

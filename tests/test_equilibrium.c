@@ -40,7 +40,7 @@ static void test_closed_form_matches_newton(void **state) {
   assert_int_equal(hd_static_deflection_closed(&p, &dc), HD_OK);
   assert_int_equal(hd_static_deflection_newton(&p, 0.01, &dn), HD_OK);
   assert_true(fabs(dc - dn) <= 1e-12 * dn);
-  /* SPEC value 0.0800438 m */
+  /* docs/physics.md §3.3: 0.0800438 m */
   assert_true(fabs(dc - 0.0800438) < 5e-8);
   /* eq. (5) residual at round-off level relative to Ms g */
   assert_true(fabs(eq5_residual(&p, dn)) < 1e-12 * p.ms * p.g);
@@ -64,7 +64,7 @@ static void test_tire_deflection(void **state) {
   double du = hd_static_deflection_tire(&p);
   double kt = pow(100.0, p.n - 1.0) * p.ku;
   assert_true(fabs(kt * pow(du, p.n) - (p.ms + p.mu) * p.g) < 1e-12 * (p.ms + p.mu) * p.g);
-  assert_true(fabs(du - 0.0164) < 1e-4); /* SPEC: delta_u ~ 0.0164 m */
+  assert_true(fabs(du - 0.0164) < 1e-4); /* docs/physics.md §3.3: delta_u ~ 0.0164 m */
 }
 
 static void test_equilibrium_is_rest(void **state) {

@@ -14,8 +14,8 @@
  *  - hd_sweep_run_range() pieces with the whole run (fresh and follow);
  *  - PSP and comfort fields with their definitions (PSP_k from the engine's psp sink; a_rms
  *    with hd_comfort_compute on the same samples; vs_db with 20 log10(a_rms/1e-6));
- *  - duty sweeps keeping width / period with SPEC §2's formulas; vehicle sweeps with the
- *    per-point initial condition; invalid and diverged points reported, not fatal;
+ *  - duty sweeps keeping width / period with the formulas of docs/physics.md §2.5; vehicle
+ *    sweeps with the per-point initial condition; invalid and diverged points reported, not fatal;
  *  - memory: the driver hands out at most `block` distinct result slots whatever the
  *    number of points (the peak-RSS measurement is in the report, not a unit test);
  *  - the summary hook, sink stops and every error code of hd_sweep_alloc.
@@ -214,7 +214,7 @@ static void test_values_and_params(void **state) {
   for (int i = 0; i < HD_PARAM_COUNT; ++i)
     assert_int_equal(hd_param_by_name(hd_param_info_get(i)->name), i);
 
-  /* duty: keep width S0 = S/phi - S; keep period S = phi L, S0 = L - S (SPEC §2) */
+  /* duty: keep width S0 = S/phi - S; keep period S = phi L, S0 = L - S (docs/physics.md §2.5) */
   hd_vehicle_params vp;
   hd_road_params rp;
   hd_vehicle_params_default(&vp);

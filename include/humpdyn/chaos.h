@@ -3,9 +3,9 @@
  * @brief Chaos diagnostics: period detection, transient control, Lyapunov exponents
  *        (variational with saltation, and two-trajectory Benettin), the 0-1 test, and
  *        the classification of a parameter point as periodic / quasiperiodic / chaotic /
- *        unsettled / diverged (SPEC §4, §5).
+ *        unsettled / diverged (docs/physics.md §4.7, §5).
  *
- * Rooms (STYLE "data flows one way"): these analyses sit on the solver and the coupled
+ * Rooms (docs/design.md: data flows one way): these analyses sit on the solver and the coupled
  * model (sim.h); they never do I/O. Results go to caller structs and caller arrays.
  *
  * Units: time in s, Lyapunov exponents in 1/s (and, for the vehicle model, also per
@@ -35,7 +35,7 @@ extern "C" {
  * Period detection and transient control on Poincare samples
  * ==================================================================================== */
 
-/** Largest period tried by default (SPEC §4: N_max). */
+/** Largest period tried by default (docs/physics.md §4.7: N_max). */
 #define HD_MAX_PERIOD_DEFAULT 64
 
 /** Outcome of hd_detect_period(). */
@@ -351,13 +351,13 @@ int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4
  * Classification of a parameter point
  * ==================================================================================== */
 
-/** Motion type; hd_motion_name() gives the INTERFACE.md spellings. */
+/** Motion type; hd_motion_name() gives the spellings of docs/cli.md §9. */
 typedef enum hd_motion {
   HD_MOTION_PERIODIC = 0,      /**< "periodic": Poincare samples repeat with period N */
   HD_MOTION_QUASIPERIODIC = 1, /**< "quasiperiodic": no period, lambda1 ~ 0, K small */
   HD_MOTION_CHAOTIC = 2,       /**< "chaotic": no period, lambda1 > 0, K large */
   HD_MOTION_UNSETTLED = 3,     /**< "unsettled": still in the transient, or undecided */
-  HD_MOTION_DIVERGED = 4       /**< "diverged": left the model's valid region (SPEC §3) */
+  HD_MOTION_DIVERGED = 4       /**< "diverged": left the valid region (docs/physics.md §8) */
 } hd_motion;
 
 /** "periodic", "quasiperiodic", "chaotic", "unsettled", "diverged" ("?" otherwise). */
@@ -504,7 +504,7 @@ int hd_classify_run(hd_classify_workspace *w, const hd_model *m, const double *x
 /**
  * hd_classify_run with the workspace's configuration and again with the refined one
  * (rk4: twice the steps per period; adaptive: rtol/100 and atol/100); converged = 1 iff
- * both give the same motion and period (SPEC §5). The result is the first run's, with
+ * both give the same motion and period (docs/physics.md §5). The result is the first run's, with
  * refined_* filled and the stats summed. A refined run that fails (refined_status < 0)
  * gives converged = 0 and still returns HD_OK with the first verdict.
  * @return the first run's status.

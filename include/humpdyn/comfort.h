@@ -1,6 +1,7 @@
 /**
  * @file comfort.h
- * @brief Vibration strength and ride comfort of the body acceleration (SPEC §4 "VS").
+ * @brief Vibration strength and ride comfort of the body acceleration
+ *        (docs/physics.md §4.6 "VS").
  *
  * From the body acceleration a_s (m/s^2) sampled uniformly over the recorded window:
  *  - a_rms  = sqrt(mean a_s^2)                      (m/s^2; the paper's VS, as defined here)

@@ -8,7 +8,7 @@
  * speeds spread over the speed-limit window [v_lo, v_hi], and the vibration strength is
  * measured inside the window and just above it (v_above):
  *   - feasible: every window speed is periodic (no chaotic, quasi-periodic, unsettled or
- *     diverged motion) -- SPEC §4 "no chaotic motion inside the window", made strict
+ *     diverged motion) -- docs/physics.md §4.9, "no chaotic motion inside the window", made strict
  *     because an undecided verdict is no guarantee;
  *   - aw_worst: the worst (largest) ISO 2631-1 Wk-weighted RMS a_w inside the window;
  *   - control: a_rms at v_above divided by the mean a_rms inside the window -- the

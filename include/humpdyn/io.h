@@ -263,8 +263,8 @@ extern const char *const hd_keep_names[];
 extern const char *const hd_xr_rate_names[];
 
 /**
- * Derive the road (SPEC §2): with no duty given, or a duty overridden by a width and a
- * gap both given at a higher precedence, phi = S / (S + S0). Otherwise the width and
+ * Derive the road (docs/physics.md §2.5): with no duty given, or a duty overridden by a
+ * width and a gap both given at a higher precedence, phi = S / (S + S0). Otherwise the width and
  * gap given at the same or a higher precedence than the duty count as explicit, and:
  *   - S and S0 explicit: they must agree with phi (relative 1e-9), else an error;
  *   - only S explicit: S0 = S/phi - S;   only S0 explicit: S = phi S0 / (1 - phi);

@@ -18,7 +18,7 @@ typedef enum hd_status {
   HD_STOPPED = 1,       /**< a sink callback asked to stop early (not an error) */
   HD_EINVAL = -1,       /**< invalid argument or parameter (message in caller buffer) */
   HD_ENOMEM = -2,       /**< allocation failed */
-  HD_EDIVERGED = -3,    /**< the state left the model's valid region (SPEC §3) */
+  HD_EDIVERGED = -3,    /**< the state left the model's valid region (docs/physics.md §8) */
   HD_ESTEPSIZE = -4,    /**< adaptive step size fell below the round-off floor */
   HD_EMAXSTEPS = -5,    /**< too many steps inside one smooth segment */
   HD_EROOTS = -6,       /**< static equilibrium has no or several positive roots */

@@ -1,14 +1,15 @@
 /**
  * @file sweep.h
  * @brief One-parameter sweeps: bifurcation diagrams, PSP and vibration strength against a
- *        parameter (SPEC §4), in parallel and bit-identical whatever the thread count.
+ *        parameter (docs/physics.md §4.4), in parallel and bit-identical whatever the thread count.
  *
  * A sweep varies one parameter (hd_param_id: speed, hump height/width/gap/duty, or any
  * vehicle parameter) over `points` values spaced linearly from `from` to `to`:
  *     value_i = from + i (to - from) / (points - 1),   i = 0 .. points-1,
  * computed from i (never accumulated). A point is the base vehicle and road with the swept
  * parameter replaced; a duty cycle phi keeps the width S (S0 = S/phi - S) or the period
- * L = S + S0 (S = phi L, S0 = L - S), as hd_sweep_config.keep says (SPEC §2).
+ * L = S + S0 (S = phi L, S0 = L - S), as hd_sweep_config.keep says
+ * (docs/physics.md §2.5).
  *
  * Start modes:
  *  - fresh:  every point starts from the initial condition (the paper's

@@ -1,7 +1,7 @@
 /*
  * csv.c - CSV rows: a header of column names, then numbers printed as "%.17g" does
- * (hd_format_g17, g17.c), which round-trips every double exactly. Non-finite values are refused (the CSV never
- * holds NaN or inf: a diverged run stops before, SPEC §3).
+ * (hd_format_g17, g17.c), which round-trips every double exactly. Non-finite values are
+ * refused (the CSV never holds NaN or inf: a diverged run stops before, docs/physics.md §8).
  */
 #include <math.h>
 #include <stdio.h>

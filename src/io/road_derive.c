@@ -1,5 +1,5 @@
 /*
- * road_derive.c - the road geometry from the user's inputs (SPEC §2) and the
+ * road_derive.c - the road geometry from the user's inputs (docs/physics.md §2.5) and the
  * conversion of settings to library parameters.
  *
  * L = S + S0, phi = S / L. The user may give any consistent pair of (S, S0, phi); with

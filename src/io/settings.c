@@ -4,7 +4,8 @@
  * One table (keys[] below) names, types, bounds and documents every key; the INI
  * reader (settings_ini.c), --set, the help texts of the CLI and the JSON dump
  * (summary.c) all walk it. Parsing is strict: strtod/strtol must consume the whole
- * string, NaN and infinities are refused, and every key has its range (SPEC §1-3).
+ * string, NaN and infinities are refused, and every key has its range
+ * (docs/physics.md §1-3, docs/cli.md §6).
  */
 #include "humpdyn/io.h"
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bad_input.sh - every kind of bad input named in INTERFACE.md is refused with exit 2,
+# bad_input.sh - every kind of bad input named in docs/cli.md is refused with exit 2,
 # exactly one stderr line "humpdyn: error: ..." naming the option, key or value, and no
 # output file (neither --out nor --json, nor a temporary) left behind.
 source "$(dirname "$0")/lib.bash"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # failures.sh - failures while running exit 1 (interrupts 130) with one stderr line
-# "humpdyn: error: ..." and leave no output file: a diverging state (SPEC §3: never NaN),
+# "humpdyn: error: ..." and leave no output file: a diverging state (docs/physics.md §8: never NaN),
 # an output that cannot be created or written, an interrupted run.
 source "$(dirname "$0")/lib.bash"
 

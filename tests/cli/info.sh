@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# info.sh - `humpdyn info`: the derived quantities of SPEC §2-3 (delta_s = 0.0800438 m from
-# the corrected eq. 7, delta_u = 0.0164 m, f = V/L, T, phi), the road derivation of --duty
-# with --keep width|period, the precedence defaults < config < --set < options, the
-# atomic --out file and the --json summary.
+# info.sh - `humpdyn info`: the derived quantities of docs/physics.md §2-3 (delta_s =
+# 0.0800438 m from the corrected eq. 7, delta_u = 0.0164 m, f = V/L, T, phi), the road
+# derivation of --duty with --keep width|period, the precedence defaults < config < --set <
+# options, the atomic --out file and the --json summary.
 source "$(dirname "$0")/lib.bash"
 
 d=$TMPROOT
