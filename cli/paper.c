@@ -9,7 +9,8 @@
  * Fig. 10 (vibration strength overlaid), the `ignore` road-rate treatment, what a short
  * transient or a loose tolerance would show, and (optionally) the design search.
  * Every verdict is computed from the results with the rule printed beside it; nothing
- * is tuned to agree with the paper.
+ * is tuned to agree with the paper. The rules are the judges of paper_claims.c: the
+ * stages below fill their evidence (fill_evidence) and walk the table (stage_report).
  */
 #include "paper.h"
 
@@ -29,6 +30,7 @@
 #include "humpdyn/io.h"
 #include "humpdyn/report.h"
 #include "design_out.h"
+#include "paper_claims.h"
 
 /* ---- small utilities ----------------------------------------------------------------- */
 
@@ -273,11 +275,8 @@ static int draw_bif(paper *p, const char *path, void *vctx) {
 
 /* ---- regions --------------------------------------------------------------------------- */
 
-typedef struct region {
-  double from, to;
-  const char *motion;
-  int period;
-} region;
+/* a maximal interval of one (motion, period) (cli/paper_claims.h) */
+typedef paper_region region;
 
 static int same_class(const char *m1, int p1, const char *m2, int p2) {
   return m1 && m2 && strcmp(m1, m2) == 0 && p1 == p2;
@@ -353,22 +352,8 @@ static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, i
   return 0;
 }
 
-static void region_text(const region *r, int n, char *buf, size_t len) {
-  size_t used = 0;
-  buf[0] = 0;
-  for (int i = 0; i < n && used + 80 < len; ++i) {
-    char cls[48];
-    if (strcmp(r[i].motion, "periodic") == 0) snprintf(cls, sizeof cls, "period-%d", r[i].period);
-    else snprintf(cls, sizeof cls, "%s", r[i].motion);
-    used += (size_t)snprintf(buf + used, len - used, "%s%.2f-%.2f km/h %s", i ? "; " : "",
-                             r[i].from, r[i].to, cls);
-  }
-}
-
 /* counts of motion classes among points with v in [lo, hi] */
-typedef struct counts {
-  int total, periodic, chaotic, quasi, unsettled, diverged, other, p1, maxper;
-} counts;
+typedef paper_counts counts;
 
 static counts count_in(const sweep_data *d, double lo, double hi) {
   counts c;
@@ -390,14 +375,6 @@ static counts count_in(const sweep_data *d, double lo, double hi) {
   return c;
 }
 
-static void counts_text(const counts *c, char *buf, size_t len) {
-  snprintf(buf, len,
-           "%d points: %d periodic (%d period-1, longest period %d), %d chaotic, %d "
-           "quasi-periodic, %d unsettled, %d diverged",
-           c->total, c->periodic, c->p1, c->maxper, c->chaotic, c->quasi, c->unsettled,
-           c->diverged);
-}
-
 static double mean_in(const sweep_data *d, const double *a, double lo, double hi) {
   double s = 0.0;
   long n = 0;
@@ -412,17 +389,6 @@ static double value_at(const sweep_data *d, const double *a, double v) {
     if (fabs(d->v[i] - v) < fabs(d->v[best] - v)) best = i;
   return a[best];
 }
-
-/* ---- claims ------------------------------------------------------------------------ */
-
-typedef struct claim {
-  const char *id, *paper, *verdict;
-  char computed[4096];
-} claim;
-
-static const char *V_YES = "confirmed";
-static const char *V_NO = "not confirmed";
-static const char *V_DEP = "depends on a choice the paper does not state";
 
 /* ---- the speeds of Figs. 4-6 ----------------------------------------------------------- */
 
@@ -666,11 +632,11 @@ static int run_design(paper *p, hd_design_config *dc, design_acc *acc) {
 
 /* ---- the report ---------------------------------------------------------------------------- */
 
-static void add_claims_table(hd_report *r, const claim *c, int n) {
+static void add_claims_table(hd_report *r, const paper_claim *c, int n) {
   const char *h[] = {"claim", "the paper says", "humpdyn computes", "verdict"};
   hd_report_table(r, 4, h);
   for (int i = 0; i < n; ++i) {
-    const char *row[] = {c[i].id, c[i].paper, c[i].computed, c[i].verdict};
+    const char *row[] = {c[i].id, c[i].paper, c[i].computed, paper_verdict_text(c[i].verdict)};
     hd_report_row(r, row);
   }
 }
@@ -722,7 +688,431 @@ static int mkdir_p(const char *dir) {
   return stat(dir, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
 }
 
+/* the speeds of Figs. 4-6 and the stems of their files */
+static const double speed_kmh[3] = {50.60, 58.60, 66.98};
+static const char *const speed_stem[3] = {"fig04_50.60", "fig05_58.60", "fig06_66.98"};
+
+#define MAX_REGIONS 256
+
+/* one classified bifurcation sweep and its regions */
+typedef struct fig_sweep {
+  sweep_data d;
+  region rg[MAX_REGIONS];
+  int nrg;
+} fig_sweep;
+
+/* everything paper_run computes (on the heap: the three speed runs alone take 0.5 MB) */
+typedef struct results {
+  hd_road_params base, wide, dutyw, dutyp, ign; /* Figs. 3; 7; 8 (S kept, L kept); ignore */
+  fig_sweep f3, f3i, f7, f8w, f8p;              /* the classified sweeps */
+  sweep_data f0, f3s, f3l; /* original 50-80 km/h; short transient; loose tolerance */
+  speed_run sr[3];
+  speed_verdict sv[3];
+  design_acc dacc;
+  hd_design_config dc;
+  paper_claim cl[20];
+  int ncl;
+} results;
+
+static void results_free(results *R) {
+  fig_sweep *fs[5] = {&R->f3, &R->f3i, &R->f7, &R->f8w, &R->f8p};
+  for (int i = 0; i < 5; ++i) sweep_data_free(&fs[i]->d);
+  sweep_data_free(&R->f0);
+  sweep_data_free(&R->f3s);
+  sweep_data_free(&R->f3l);
+  for (int i = 0; i < 3; ++i) free(R->sr[i].grid);
+  free(R->dacc.c);
+  free(R);
+}
+
+/* the base road and the adjusted ones */
+static void make_roads(results *R, const hd_road_params *rp) {
+  R->base = *rp;
+  R->wide = R->dutyw = R->dutyp = R->ign = R->base;
+  R->wide.width = 0.650;
+  R->dutyw.gap = R->dutyw.width / 0.424 - R->dutyw.width; /* S kept: S0 = S/phi - S */
+  double L = R->base.width + R->base.gap;                  /* L kept: S = phi L */
+  R->dutyp.width = 0.424 * L;
+  R->dutyp.gap = L - R->dutyp.width;
+  R->ign.xr_rate = HD_XR_IGNORE;
+}
+
+/* a classified sweep of o->points speeds, its regions, and its bifurcation figure */
+static int classified_sweep(paper *p, fig_sweep *f, const char *name, const char *label,
+                            const hd_road_params *rp, double from, double to, const char *title) {
+  if (run_sweep(p, &f->d, name, label, rp, from, to, p->o->points, &p->spec, &p->o->sc, 1))
+    return 1;
+  if (find_regions(p, &f->d, f->rg, &f->nrg, MAX_REGIONS)) return 1;
+  bif_fig b = {&f->d, title};
+  return both_formats(p, name, draw_bif, &b);
+}
+
+/* ---- the stages ---------------------------------------------------------------------------- */
+
+static int stage_fig3(paper *p, results *R) {
+  stage(p, "Fig. 3: bifurcation 40-70 km/h, %ld speeds, classified", p->o->points);
+  return classified_sweep(p, &R->f3, "fig03_bifurcation", "paper", &R->base, 40, 70,
+                          "Fig. 3: bifurcation diagram of x_s against V (paper's parameters)");
+}
+
+static int stage_speeds(paper *p, results *R) {
+  stage(p, "Figs. 4-6: phase plane, Poincare map and PSP at 50.60, 58.60, 66.98 km/h");
+  for (int i = 0; i < 3; ++i) {
+    R->sr[i].kmh = speed_kmh[i];
+    if (run_speed(p, &R->sr[i], &R->sv[i], speed_stem[i], 4 + i)) return 1;
+  }
+  return 0;
+}
+
+static int stage_fig7(paper *p, results *R) {
+  stage(p, "Fig. 7: S = 650 mm, bifurcation 50-80 km/h");
+  return classified_sweep(p, &R->f7, "fig07_width650", "S = 650 mm", &R->wide, 50, 80,
+                          "Fig. 7: bifurcation of x_s against V, S = 650 mm");
+}
+
+static int stage_fig8(paper *p, results *R) {
+  stage(p, "Fig. 8: duty 42.4 %%, both readings (S kept; L kept), 50-80 km/h");
+  if (classified_sweep(p, &R->f8w, "fig08a_duty42.4_keepwidth", "phi = 42.4 %, S kept",
+                       &R->dutyw, 50, 80,
+                       "Fig. 8 (reading 1): phi = 42.4 %, S = 500 mm kept, S0 = 679.2 mm"))
+    return 1;
+  return classified_sweep(p, &R->f8p, "fig08b_duty42.4_keepperiod", "phi = 42.4 %, L kept",
+                          &R->dutyp, 50, 80,
+                          "Fig. 8 (reading 2): phi = 42.4 %, L = 1000 mm kept, S = 424 mm");
+}
+
+static int stage_overlays(paper *p, results *R) {
+  stage(p, "Figs. 9-10: PSP and vibration strength of the configurations, 50-80 km/h");
+  /* the original configuration over 50-80 km/h (Figs. 9, 10 span 50-80) */
+  if (run_sweep(p, &R->f0, "fig09_10_original_50_80", "paper", &R->base, 50, 80, p->o->points,
+                &p->spec, &p->o->sc, 0))
+    return 1;
+  overlay ov = {{&R->f0, &R->f7.d, &R->f8w.d, &R->f8p.d}, 4, 0};
+  if (both_formats(p, "fig09_psp", draw_overlay, &ov)) return 1;
+  ov.vs = 1;
+  return both_formats(p, "fig10_vs", draw_overlay, &ov);
+}
+
+static int stage_ignore(paper *p, results *R) {
+  stage(p, "Road-rate treatment 'ignore': Fig. 3 again");
+  return classified_sweep(p, &R->f3i, "fig03_ignore", "ignore", &R->ign, 40, 70,
+                          "Fig. 3 with the road rate ignored at the edges (xr-rate ignore)");
+}
+
+static int stage_scatter(paper *p, results *R) {
+  char path[1024];
+  stage(p, "What would produce a scattered Fig. 3: a short transient, a loose tolerance");
+  hd_run_spec short_spec = p->spec;
+  short_spec.transient = 5;
+  if (run_sweep(p, &R->f3s, "figS1_short_transient", "transient 5", &R->base, 40, 70,
+                p->o->points, &short_spec, &p->o->sc, 0))
+    return 1;
+  hd_run_spec keep = p->spec;
+  p->spec = short_spec; /* for the subtitle */
+  bif_fig bs = {&R->f3s, "NOT THE PAPER'S MODEL SETTINGS: Fig. 3 with only 5 transient periods"};
+  int rc = both_formats(p, "figS1_short_transient", draw_bif, &bs);
+  p->spec = keep;
+  if (rc) return 1;
+  hd_solver_config loose;
+  hd_solver_config_default(&loose);
+  loose.method = hd_step_dopri5;
+  loose.rtol = 1e-3; /* MATLAB ode45's default tolerances */
+  loose.atol = 1e-6;
+  if (run_sweep(p, &R->f3l, "figS2_loose_tolerance", "rtol 1e-3", &R->base, 40, 70,
+                p->o->points, &p->spec, &loose, 0))
+    return 1;
+  hd_fig_opts fo;
+  char sub[512];
+  fig_opts(p, &fo, "NOT CONVERGED: Fig. 3 with dopri5 at rtol 1e-3, atol 1e-6 (ode45's defaults)",
+           &R->base, sub, sizeof sub);
+  hd_fig_describe(sub, sizeof sub, &R->base, 0, &loose, &p->spec);
+  fo.xlabel = "speed V (km/h)";
+  for (int fmt = 0; fmt < 2 && !rc; ++fmt)
+    rc = hd_fig_bifurcation(
+             path_in(p, fmt ? "figS2_loose_tolerance.svg" : "figS2_loose_tolerance.png", path,
+                     sizeof path),
+             &fo, R->f3l.pv, R->f3l.px, R->f3l.npx, 0, p->err, p->errlen) != HD_OK;
+  return rc;
+}
+
+static int stage_design(paper *p, results *R) {
+  if (!p->o->design) return 0;
+  stage(p, "Design: %ld candidates (S x duty x H), window 50-70 km/h",
+        p->o->design_points * p->o->design_points * 3);
+  return run_design(p, &R->dc, &R->dacc);
+}
+
+/* ---- the claims ---------------------------------------------------------------------------- */
+
+static paper_motion motion_of(const hd_classify_result *r) {
+  paper_motion m = {r->motion,       r->period, r->ev.lambda1, r->ev.lambda1_benettin,
+                    r->ev.k01,       r->converged};
+  return m;
+}
+
+/* the evidence of every claim, from the sweeps and the speed runs */
+static void fill_evidence(const results *R, paper_evidence *ev) {
+  const sweep_data *f3 = &R->f3.d, *f3i = &R->f3i.d, *f7 = &R->f7.d, *f8w = &R->f8w.d,
+                   *f8p = &R->f8p.d, *f0 = &R->f0;
+  memset(ev, 0, sizeof *ev);
+  ev->c1.a = count_in(f3, 40, 54.6);
+  ev->c1.b = count_in(f3, 54.6, 63.8);
+  ev->c1.c = count_in(f3, 63.8, 70);
+  ev->c1.regions = R->f3.rg;
+  ev->c1.nregions = R->f3.nrg;
+  for (int i = 0; i < 3; ++i) {
+    ev->speed[i].kmh = speed_kmh[i];
+    ev->speed[i].impulse = motion_of(&R->sv[i].res[0]);
+    ev->speed[i].ignore = motion_of(&R->sv[i].res[1]);
+  }
+  ev->c5.impulse = count_in(f3, 50, 70);
+  ev->c5.ignore = count_in(f3i, 50, 70);
+  ev->c6a.window = count_in(f7, 50, 70);
+  ev->c6a.regions = R->f7.rg;
+  ev->c6a.nregions = R->f7.nrg;
+  ev->c6b.above = count_in(f7, 70, 80);
+  ev->c7.keep_width = count_in(f8w, 50, 70);
+  ev->c7.keep_period = count_in(f8p, 50, 70);
+  ev->c8.original = mean_in(f0, f0->psp_spread, 50, 70);
+  ev->c8.wide = mean_in(f7, f7->psp_spread, 50, 70);
+  ev->c8.keep_width = mean_in(f8w, f8w->psp_spread, 50, 70);
+  ev->c8.keep_period = mean_in(f8p, f8p->psp_spread, 50, 70);
+  ev->c9.original = mean_in(f0, f0->arms, 50, 70);
+  ev->c9.wide = mean_in(f7, f7->arms, 50, 70);
+  ev->c9.keep_width = mean_in(f8w, f8w->arms, 50, 70);
+  ev->c9.keep_period = mean_in(f8p, f8p->arms, 50, 70);
+  const sweep_data *cfg[4] = {f0, f7, f8w, f8p}; /* the order of paper_c10_in */
+  for (int i = 0; i < 4; ++i) {
+    ev->c10.cfg[i].a50 = value_at(cfg[i], cfg[i]->arms, 50);
+    ev->c10.cfg[i].a70 = value_at(cfg[i], cfg[i]->arms, 70);
+    ev->c10.cfg[i].a80 = value_at(cfg[i], cfg[i]->arms, 80);
+  }
+  ev->c11.original = count_in(f3, 50, 70);
+  ev->c11.wide = count_in(f7, 50, 70);
+  ev->c11.keep_width = count_in(f8w, 50, 70);
+  ev->c11.keep_period = count_in(f8p, 50, 70);
+}
+
+/* ---- the report's sections ------------------------------------------------------------------ */
+
+/* source, the overall finding, the verdicts, the numerical settings */
+static void report_intro(paper *p, const results *R) {
+  const paper_opts *o = p->o;
+  hd_report *r = p->rep;
+  hd_report_para(r, "Source: \"The influence of parameters of consecutive speed control humps "
+                    "on the chaotic vibration of a 2-DOF nonlinear vehicle model\". Every number "
+                    "below was computed by humpdyn %s from the paper's equations (1)-(8) with its "
+                    "parameters (corrected eq. 7: delta_s = 0.0800438 m). The paper's claims are "
+                    "hypotheses: each verdict follows from the rule stated beside it.",
+                 hd_version());
+  /* the overall finding, from all classified sweeps */
+  const sweep_data *all[5] = {&R->f3.d, &R->f3i.d, &R->f7.d, &R->f8w.d, &R->f8p.d};
+  long npts = 0, nper = 0, np1 = 0, nch = 0, nqp = 0, nun = 0, ndv = 0;
+  double lmin = INFINITY, lmax = -INFINITY;
+  char m8[64];
+  for (int i = 0; i < 5; ++i) {
+    counts c = count_in(all[i], -1e300, 1e300);
+    npts += c.total, nper += c.periodic, np1 += c.p1, nch += c.chaotic, nqp += c.quasi;
+    nun += c.unsettled, ndv += c.diverged;
+    for (long j = 0; j < all[i]->n; ++j)
+      if (isfinite(all[i]->lyap[j])) {
+        lmin = fmin(lmin, all[i]->lyap[j]);
+        lmax = fmax(lmax, all[i]->lyap[j]);
+      }
+  }
+  hd_report_heading(r, 2, "In short");
+  hd_report_para(r,
+                 "Over the %ld classified points of Figs. 3, 7 and 8 (both road-rate "
+                 "treatments for Fig. 3): %ld periodic (%ld of them period-1), %ld chaotic, %ld "
+                 "quasi-periodic, %ld unsettled, %ld diverged. The largest Lyapunov exponent "
+                 "lies between %.4g and %.4g 1/s. With the paper's own equations and parameters "
+                 "its chaotic region is %s, and the motion at 66.98 km/h is %s (the paper: "
+                 "period-8). A bifurcation diagram that keeps the decaying transient of the "
+                 "initial condition (Fig. S1) looks scattered.",
+                 npts, nper, np1, nch, nqp, nun, ndv, lmin, lmax,
+                 nch == 0 ? "not reproduced" : "reproduced in part (see the verdicts)",
+                 motion_text(&R->sv[2].res[0], m8, sizeof m8));
+  hd_report_heading(r, 2, "Verdicts");
+  add_claims_table(r, R->cl, R->ncl);
+  hd_report_heading(r, 2, "Numerical evidence");
+  hd_report_para(r,
+                 "Integrator %s, rtol %g, atol %g (rk4: %d steps per period), exact stops at "
+                 "every hump edge, guard crossings (tire damper switch, tire contact) located. "
+                 "Every sweep point: %ld transient + %ld recorded excitation periods from the "
+                 "paper's initial condition [-delta_s, 0, -delta_u, 0]; then the classifier "
+                 "continues from the point's final state: %ld more periods, %ld recorded for "
+                 "the period test, the variational Lyapunov exponent (saltation at every "
+                 "switching, Gram-Schmidt every period) and the 0-1 test; at the three speeds "
+                 "of Figs. 4-6 also a Benettin two-trajectory estimate. The three speeds of Figs. 4-6 were also checked with rtol/100 "
+                 "(converged = the same verdict). Region boundaries were located by bisection to "
+                 "%.3g km/h. Road rate: impulse (SPEC §2) unless stated; the ignore treatment is "
+                 "reported beside it.",
+                 hd_step_type_name(o->sc.method), o->sc.rtol, o->sc.atol, o->sc.steps_per_period,
+                 o->transient, o->record, p->copts.transient, p->copts.record, o->resolution);
+  hd_report_para(r, "Command: %s", o->command ? o->command : "humpdyn paper");
+}
+
+/* Figs. 4-6: one subsection per speed */
+static void report_speeds(paper *p, const results *R) {
+  hd_report *r = p->rep;
+  hd_report_heading(r, 2, "Figs. 4-6: the three speeds");
+  for (int i = 0; i < 3; ++i) {
+    char a[256], b[256], c[256], ma[64];
+    snprintf(a, sizeof a, "%s_phase.png", speed_stem[i]);
+    snprintf(b, sizeof b, "%s_poincare.png", speed_stem[i]);
+    snprintf(c, sizeof c, "%s_psp.png", speed_stem[i]);
+    const hd_classify_result *res = &R->sv[i].res[0];
+    hd_report_heading(r, 3, "V = %.2f km/h: %s (the paper: %s)", speed_kmh[i],
+                      motion_text(res, ma, sizeof ma), paper_speed_statement(i));
+    hd_report_para(r,
+                   "lambda1 = %.5g 1/s (%.4g per period; Benettin %.5g 1/s), K = %.3g, period "
+                   "residual %.3g, settled = %d, transient used %ld periods, converged = %s "
+                   "(refined verdict: %s, period %d). Reason: %s.",
+                   res->ev.lambda1, res->ev.lambda1_per_period, res->ev.lambda1_benettin,
+                   res->ev.k01, res->ev.period_residual, res->ev.settled, res->ev.transient_used,
+                   res->converged == 1 ? "true" : "false", hd_motion_name(res->refined_motion),
+                   res->refined_period, res->ev.reason ? res->ev.reason : "-");
+    char sa[512], sb[512], sc2[512];
+    snprintf(sa, sizeof sa, "%s_phase.svg", speed_stem[i]);
+    snprintf(sb, sizeof sb, "%s_poincare.svg", speed_stem[i]);
+    snprintf(sc2, sizeof sc2, "%s_psp.svg", speed_stem[i]);
+    hd_report_figure(r, a, sa, "phase plane of the recorded window (body, wheel)");
+    hd_report_figure(r, b, sb, "Poincare map (one sample per excitation period)");
+    hd_report_figure(r, c, sc2, "PSP diagram (peak-to-peak of x_s per period)");
+  }
+}
+
+/* Figs. 3 and 7-10, and what would make Fig. 3 look scattered */
+static void report_figures(paper *p, const results *R) {
+  hd_report *r = p->rep;
+  hd_report_heading(r, 2, "Fig. 3: bifurcation diagram, 40-70 km/h");
+  hd_report_figure(r, "fig03_bifurcation.png", "fig03_bifurcation.svg",
+                   "Fig. 3: Poincare samples of x_s against the speed (impulse road rate)");
+  add_sweep_table(r, "Regions (impulse):", R->f3.rg, R->f3.nrg);
+  hd_report_figure(r, "fig03_ignore.png", "fig03_ignore.svg",
+                   "Fig. 3 with the road rate ignored at the edges");
+  add_sweep_table(r, "Regions (ignore):", R->f3i.rg, R->f3i.nrg);
+  report_speeds(p, R);
+  hd_report_heading(r, 2, "Fig. 7: hump width S = 650 mm");
+  hd_report_figure(r, "fig07_width650.png", "fig07_width650.svg",
+                   "Fig. 7: bifurcation of x_s, S = 650 mm, S0 = 500 mm");
+  add_sweep_table(r, "Regions:", R->f7.rg, R->f7.nrg);
+  hd_report_heading(r, 2, "Fig. 8: duty cycle 42.4 %%, both readings");
+  hd_report_para(r, "The paper does not say what is kept when the duty cycle changes. Reading 1 "
+                    "keeps the width S = 500 mm (S0 = S/phi - S = 679.2 mm, L = 1179.2 mm); "
+                    "reading 2 keeps the period L = 1000 mm (S = 424 mm, S0 = 576 mm).");
+  hd_report_figure(r, "fig08a_duty42.4_keepwidth.png", "fig08a_duty42.4_keepwidth.svg",
+                   "Fig. 8, reading 1 (S kept)");
+  add_sweep_table(r, "Regions (S kept):", R->f8w.rg, R->f8w.nrg);
+  hd_report_figure(r, "fig08b_duty42.4_keepperiod.png", "fig08b_duty42.4_keepperiod.svg",
+                   "Fig. 8, reading 2 (L kept)");
+  add_sweep_table(r, "Regions (L kept):", R->f8p.rg, R->f8p.nrg);
+  hd_report_heading(r, 2, "Figs. 9 and 10: PSP and vibration strength");
+  hd_report_para(r, "VS is not defined in the paper; here it is the RMS body acceleration over "
+                    "the recorded window (m/s^2); vs_rms in the *_summary.csv files. The ISO 2631-1 "
+                    "Wk-weighted a_w enters the design search below.");
+  hd_report_figure(r, "fig09_psp.png", "fig09_psp.svg", "Fig. 9: PSP against speed, overlaid");
+  hd_report_figure(r, "fig10_vs.png", "fig10_vs.svg", "Fig. 10: VS against speed, overlaid");
+
+  hd_report_heading(r, 2, "What would make Fig. 3 look scattered");
+  double m_short = mean_in(&R->f3s, R->f3s.xs_spread, 40, 70),
+         m_loose = mean_in(&R->f3l, R->f3l.xs_spread, 40, 70),
+         m_ok = mean_in(&R->f3.d, R->f3.d.xs_spread, 40, 70);
+  hd_report_para(r,
+                 "These figures are NOT the model's answer. Mean spread of the recorded x_s "
+                 "samples per speed: converged settings %.3g m; with only 5 transient periods "
+                 "%.3g m; with dopri5 at rtol 1e-3 (MATLAB ode45's default) %.3g m. A spread "
+                 "well above the converged one means the picture shows a transient or solver "
+                 "error, not an attractor.",
+                 m_ok, m_short, m_loose);
+  hd_report_figure(r, "figS1_short_transient.png", "figS1_short_transient.svg",
+                   "NOT CONVERGED: 5 transient periods only (the initial condition's transient)");
+  hd_report_figure(r, "figS2_loose_tolerance.png", "figS2_loose_tolerance.svg",
+                   "NOT CONVERGED: loose tolerance rtol 1e-3");
+}
+
+/* the ten best candidates of the design search */
+static void report_design_top(hd_report *r, const design_acc *dacc) {
+  hd_design_candidate *sorted = malloc((size_t)dacc->n * sizeof *sorted);
+  if (!sorted) return;
+  memcpy(sorted, dacc->c, (size_t)dacc->n * sizeof *sorted);
+  qsort(sorted, (size_t)dacc->n, sizeof *sorted, design_rank_cmp);
+  const char *h[] = {"rank",     "S (mm)",           "duty (%)", "S0 (mm)",  "H (mm)",
+                     "feasible", "worst a_w (m/s^2)", "control", "objective"};
+  hd_report_table(r, 9, h);
+  for (long i = 0; i < dacc->n && i < 10; ++i) {
+    char c0[32], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
+    snprintf(c0, sizeof c0, "%ld", i + 1);
+    snprintf(c1, 32, "%g", sorted[i].width_mm);
+    snprintf(c2, 32, "%g", sorted[i].duty_pct);
+    snprintf(c3, 32, "%.1f", sorted[i].gap_mm);
+    snprintf(c4, 32, "%g", sorted[i].height_mm);
+    const char *row[] = {c0, c1, c2, c3, c4, sorted[i].feasible ? "yes" : "no",
+                         num(c6, 32, "%.4g", sorted[i].aw_worst),
+                         num(c7, 32, "%.4g", sorted[i].control),
+                         num(c8, 32, "%.4g", sorted[i].objective)};
+    hd_report_row(r, row);
+  }
+  free(sorted);
+}
+
+static void report_design(paper *p, const results *R) {
+  if (!p->o->design) return;
+  hd_report *r = p->rep;
+  const hd_design_config *dc = &R->dc;
+  hd_report_heading(r, 2, "Hump design: no chaos inside 50-70 km/h");
+  long nf = 0;
+  for (long i = 0; i < R->dacc.n; ++i) nf += R->dacc.c[i].feasible;
+  hd_report_para(r,
+                 "Grid: S %g-%g mm x duty %g-%g %% x H %g-%g mm (%ld x %ld x %ld), classified "
+                 "at %ld speeds in %g-%g km/h; the speed-control effect is a_rms at %g km/h over "
+                 "the mean a_rms inside. Feasible (every window speed periodic): %ld of %ld. "
+                 "Objective = control / worst a_w inside. All candidates: design.csv.",
+                 dc->s_from, dc->s_to, dc->duty_from, dc->duty_to, dc->h_from, dc->h_to,
+                 dc->s_points, dc->duty_points, dc->h_points, dc->v_points, dc->v_lo, dc->v_hi,
+                 dc->v_above, nf, R->dacc.n);
+  report_design_top(r, &R->dacc);
+  for (long ih = 0; ih < dc->h_points; ++ih) {
+    double hmm = dc->h_points > 1 ? dc->h_from + (double)ih * (dc->h_to - dc->h_from) /
+                                                     (double)(dc->h_points - 1)
+                                  : dc->h_from;
+    char a[64], b[64], c[128];
+    snprintf(a, sizeof a, "design_H%g.png", hmm);
+    snprintf(b, sizeof b, "design_H%g.svg", hmm);
+    snprintf(c, sizeof c, "Design map at H = %g mm", hmm);
+    hd_report_figure(r, a, b, c);
+  }
+}
+
+/* judge the claims, build the report and write report.md and report.html */
+static int stage_report(paper *p, results *R) {
+  stage(p, "Judging the claims and writing the report");
+  paper_evidence ev;
+  fill_evidence(R, &ev);
+  R->ncl = paper_judge_all(&ev, R->cl, (int)(sizeof R->cl / sizeof R->cl[0]));
+  p->rep = hd_report_alloc("humpdyn: the paper's claims against the equations");
+  if (!p->rep) return fail(p, "paper: out of memory");
+  report_intro(p, R);
+  report_figures(p, R);
+  report_design(p, R);
+  hd_report_heading(p->rep, 2, "Files");
+  hd_report_para(p->rep, "Each figure is written as PNG and SVG with its CSV data beside it: "
+                         "<stem>.csv (value,k,x_s,v_s,x_u,v_u), <stem>_summary.csv "
+                         "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread).");
+  const char *dir = p->o->out_dir;
+  if (hd_report_write(p->rep, dir, "report.md", "report.html", p->err, p->errlen)) return 1;
+  if (!p->o->quiet)
+    fprintf(stderr, "humpdyn paper: done in %.1f s; report: %s/report.md and %s/report.html\n",
+            now() - p->t0, dir, dir);
+  return 0;
+}
+
+typedef int (*stage_fn)(paper *p, results *R);
+
 int paper_run(const paper_opts *o, char *err, size_t errlen) {
+  static const stage_fn stages[] = {stage_fig3,   stage_speeds, stage_fig7,
+                                    stage_fig8,   stage_overlays, stage_ignore,
+                                    stage_scatter, stage_design, stage_report};
   paper P;
   memset(&P, 0, sizeof P);
   paper *p = &P;
@@ -746,496 +1136,12 @@ int paper_run(const paper_opts *o, char *err, size_t errlen) {
   p->copts.record = 200;
   p->copts.benettin = 0;
 
+  results *R = calloc(1, sizeof *R);
+  if (!R) return fail(p, "paper: out of memory");
+  make_roads(R, &o->rp);
   int rc = 0;
-  sweep_data f3 = {0}, f3i = {0}, f7 = {0}, f8w = {0}, f8p = {0}, f3s = {0}, f3l = {0};
-  speed_run sr[3];
-  speed_verdict sv[3];
-  memset(sr, 0, sizeof sr);
-  memset(sv, 0, sizeof sv);
-  region rg3[256], rg3i[256], rg7[256], rg8w[256], rg8p[256];
-  int nrg3 = 0, nrg3i = 0, nrg7 = 0, nrg8w = 0, nrg8p = 0;
-  design_acc dacc;
-  memset(&dacc, 0, sizeof dacc);
-  hd_design_config dc;
-  claim cl[20];
-  int ncl = 0;
-  memset(cl, 0, sizeof cl);
-  char buf[4096], path[1024];
-  const long pts = o->points;
-  const long pts80 = pts; /* 50-80 km/h: the same 30 km/h span */
-
-  hd_road_params base = o->rp;
-  hd_road_params wide = base, dutyw = base, dutyp = base, ign = base;
-  wide.width = 0.650;
-  dutyw.gap = dutyw.width / 0.424 - dutyw.width; /* S kept: S0 = S/phi - S */
-  {
-    double L = base.width + base.gap;            /* L kept: S = phi L */
-    dutyp.width = 0.424 * L;
-    dutyp.gap = L - dutyp.width;
-  }
-  ign.xr_rate = HD_XR_IGNORE;
-
-  stage(p, "Fig. 3: bifurcation 40-70 km/h, %ld speeds, classified", pts);
-  if ((rc = run_sweep(p, &f3, "fig03_bifurcation", "paper", &base, 40, 70, pts, &p->spec, &o->sc,
-                      1)))
-    goto done;
-  if ((rc = find_regions(p, &f3, rg3, &nrg3, 256))) goto done;
-  bif_fig b3 = {&f3, "Fig. 3: bifurcation diagram of x_s against V (paper's parameters)"};
-  if ((rc = both_formats(p, "fig03_bifurcation", draw_bif, &b3))) goto done;
-
-  stage(p, "Figs. 4-6: phase plane, Poincare map and PSP at 50.60, 58.60, 66.98 km/h");
-  const double kmhs[3] = {50.60, 58.60, 66.98};
-  const char *stems[3] = {"fig04_50.60", "fig05_58.60", "fig06_66.98"};
-  for (int i = 0; i < 3; ++i) {
-    sr[i].kmh = kmhs[i];
-    if ((rc = run_speed(p, &sr[i], &sv[i], stems[i], 4 + i))) goto done;
-  }
-
-  stage(p, "Fig. 7: S = 650 mm, bifurcation 50-80 km/h");
-  if ((rc = run_sweep(p, &f7, "fig07_width650", "S = 650 mm", &wide, 50, 80, pts80, &p->spec,
-                      &o->sc, 1)))
-    goto done;
-  if ((rc = find_regions(p, &f7, rg7, &nrg7, 256))) goto done;
-  bif_fig b7 = {&f7, "Fig. 7: bifurcation of x_s against V, S = 650 mm"};
-  if ((rc = both_formats(p, "fig07_width650", draw_bif, &b7))) goto done;
-
-  stage(p, "Fig. 8: duty 42.4 %%, both readings (S kept; L kept), 50-80 km/h");
-  if ((rc = run_sweep(p, &f8w, "fig08a_duty42.4_keepwidth", "phi = 42.4 %, S kept", &dutyw, 50,
-                      80, pts80, &p->spec, &o->sc, 1)))
-    goto done;
-  if ((rc = find_regions(p, &f8w, rg8w, &nrg8w, 256))) goto done;
-  bif_fig b8w = {&f8w, "Fig. 8 (reading 1): phi = 42.4 %, S = 500 mm kept, S0 = 679.2 mm"};
-  if ((rc = both_formats(p, "fig08a_duty42.4_keepwidth", draw_bif, &b8w))) goto done;
-  if ((rc = run_sweep(p, &f8p, "fig08b_duty42.4_keepperiod", "phi = 42.4 %, L kept", &dutyp, 50,
-                      80, pts80, &p->spec, &o->sc, 1)))
-    goto done;
-  if ((rc = find_regions(p, &f8p, rg8p, &nrg8p, 256))) goto done;
-  bif_fig b8p = {&f8p, "Fig. 8 (reading 2): phi = 42.4 %, L = 1000 mm kept, S = 424 mm"};
-  if ((rc = both_formats(p, "fig08b_duty42.4_keepperiod", draw_bif, &b8p))) goto done;
-
-  stage(p, "Figs. 9-10: PSP and vibration strength of the configurations, 50-80 km/h");
-  /* the original configuration over 50-80 km/h (Figs. 9, 10 span 50-80) */
-  sweep_data f0 = {0};
-  if ((rc = run_sweep(p, &f0, "fig09_10_original_50_80", "paper", &base, 50, 80, pts80, &p->spec,
-                      &o->sc, 0)))
-    goto done;
-  overlay ov = {{&f0, &f7, &f8w, &f8p}, 4, 0};
-  if ((rc = both_formats(p, "fig09_psp", draw_overlay, &ov))) goto done;
-  ov.vs = 1;
-  if ((rc = both_formats(p, "fig10_vs", draw_overlay, &ov))) goto done;
-
-  stage(p, "Road-rate treatment 'ignore': Fig. 3 again");
-  if ((rc = run_sweep(p, &f3i, "fig03_ignore", "ignore", &ign, 40, 70, pts, &p->spec, &o->sc, 1)))
-    goto done;
-  if ((rc = find_regions(p, &f3i, rg3i, &nrg3i, 256))) goto done;
-  bif_fig b3i = {&f3i, "Fig. 3 with the road rate ignored at the edges (xr-rate ignore)"};
-  if ((rc = both_formats(p, "fig03_ignore", draw_bif, &b3i))) goto done;
-
-  stage(p, "What would produce a scattered Fig. 3: a short transient, a loose tolerance");
-  hd_run_spec short_spec = p->spec;
-  short_spec.transient = 5;
-  if ((rc = run_sweep(p, &f3s, "figS1_short_transient", "transient 5", &base, 40, 70, pts,
-                      &short_spec, &o->sc, 0)))
-    goto done;
-  {
-    hd_run_spec keep = p->spec;
-    p->spec = short_spec; /* for the subtitle */
-    bif_fig bs = {&f3s, "NOT THE PAPER'S MODEL SETTINGS: Fig. 3 with only 5 transient periods"};
-    rc = both_formats(p, "figS1_short_transient", draw_bif, &bs);
-    p->spec = keep;
-    if (rc) goto done;
-  }
-  hd_solver_config loose;
-  hd_solver_config_default(&loose);
-  loose.method = hd_step_dopri5;
-  loose.rtol = 1e-3; /* MATLAB ode45's default tolerances */
-  loose.atol = 1e-6;
-  if ((rc = run_sweep(p, &f3l, "figS2_loose_tolerance", "rtol 1e-3", &base, 40, 70, pts,
-                      &p->spec, &loose, 0)))
-    goto done;
-  {
-    hd_fig_opts fo;
-    char sub[512];
-    fig_opts(p, &fo, "NOT CONVERGED: Fig. 3 with dopri5 at rtol 1e-3, atol 1e-6 (ode45's "
-                     "defaults)",
-             &base, sub, sizeof sub);
-    hd_fig_describe(sub, sizeof sub, &base, 0, &loose, &p->spec);
-    fo.xlabel = "speed V (km/h)";
-    for (int fmt = 0; fmt < 2 && !rc; ++fmt)
-      rc = hd_fig_bifurcation(path_in(p, fmt ? "figS2_loose_tolerance.svg"
-                                             : "figS2_loose_tolerance.png",
-                                      path, sizeof path),
-                              &fo, f3l.pv, f3l.px, f3l.npx, 0, err, errlen) != HD_OK;
-    if (rc) goto done;
-  }
-
-  if (o->design) {
-    stage(p, "Design: %ld candidates (S x duty x H), window 50-70 km/h",
-          o->design_points * o->design_points * 3);
-    if ((rc = run_design(p, &dc, &dacc))) goto done;
-  }
-
-  stage(p, "Judging the claims and writing the report");
-  /* ---------- claims ---------- */
-  {
-    counts A = count_in(&f3, 40, 54.6), B = count_in(&f3, 54.6, 63.8), C = count_in(&f3, 63.8, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C1 (Fig. 3)";
-    c->paper = "40-70 km/h splits into region A 40-54.6 (period-N, mainly period-1), B "
-               "54.6-63.8 (chaotic), C 63.8-70 (period-N, mainly period-1)";
-    char ta[256], tb[256], tc[256], rt[1024];
-    counts_text(&A, ta, sizeof ta);
-    counts_text(&B, tb, sizeof tb);
-    counts_text(&C, tc, sizeof tc);
-    region_text(rg3, nrg3, rt, sizeof rt);
-    snprintf(c->computed, sizeof c->computed, "A: %s. B: %s. C: %s. Regions found: %s.", ta, tb,
-             tc, rt);
-    /* rule: B mostly chaotic (>= half its points) and A, C mostly periodic (>= 80 %) */
-    int ok = B.total && 2 * B.chaotic >= B.total && A.total && 5 * A.periodic >= 4 * A.total &&
-             C.total && 5 * C.periodic >= 4 * C.total;
-    c->verdict = ok ? V_YES : V_NO;
-  }
-  const char *sp_claims[3] = {"period-1 motion", "chaotic motion", "period-N motion with N = 8"};
-  const char *ids[3] = {"C2 (Fig. 4)", "C3 (Fig. 5)", "C4 (Fig. 6)"};
-  for (int i = 0; i < 3; ++i) {
-    claim *c = &cl[ncl++];
-    c->id = ids[i];
-    c->paper = sp_claims[i];
-    const hd_classify_result *a = &sv[i].res[0], *b = &sv[i].res[1];
-    char ma[64], mb[64];
-    snprintf(c->computed, sizeof c->computed,
-             "%.2f km/h, impulse: %s, lambda1 = %.4g 1/s (Benettin %.4g), K = %.3g, converged = "
-             "%s; ignore: %s, lambda1 = %.4g 1/s, converged = %s",
-             kmhs[i], motion_text(a, ma, sizeof ma), a->ev.lambda1, a->ev.lambda1_benettin,
-             a->ev.k01, a->converged == 1 ? "true" : "false", motion_text(b, mb, sizeof mb),
-             b->ev.lambda1, b->converged == 1 ? "true" : "false");
-    int ya, yb;
-    if (i == 0) {
-      ya = a->motion == HD_MOTION_PERIODIC && a->period == 1;
-      yb = b->motion == HD_MOTION_PERIODIC && b->period == 1;
-    } else if (i == 1) {
-      ya = a->motion == HD_MOTION_CHAOTIC;
-      yb = b->motion == HD_MOTION_CHAOTIC;
-    } else {
-      ya = a->motion == HD_MOTION_PERIODIC && a->period == 8;
-      yb = b->motion == HD_MOTION_PERIODIC && b->period == 8;
-    }
-    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
-  }
-  {
-    counts W = count_in(&f3, 50, 70), Wi = count_in(&f3i, 50, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C5 (Fig. 3)";
-    c->paper = "with the original humps chaotic vibration occurs inside the 50-70 km/h window";
-    char tw[256], twi[256];
-    counts_text(&W, tw, sizeof tw);
-    counts_text(&Wi, twi, sizeof twi);
-    snprintf(c->computed, sizeof c->computed, "impulse: %s; ignore: %s", tw, twi);
-    int ya = W.chaotic > 0, yb = Wi.chaotic > 0;
-    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
-  }
-  {
-    counts W = count_in(&f7, 50, 70), U = count_in(&f7, 70, 80);
-    char tw[256], tu[256], rt[1024];
-    counts_text(&W, tw, sizeof tw);
-    counts_text(&U, tu, sizeof tu);
-    region_text(rg7, nrg7, rt, sizeof rt);
-    claim *c = &cl[ncl++];
-    c->id = "C6a (Fig. 7)";
-    c->paper = "S = 650 mm: period-N (mainly period-1) motion throughout 50-70 km/h";
-    snprintf(c->computed, sizeof c->computed, "50-70 km/h: %s. Regions: %s.", tw, rt);
-    c->verdict = (W.total > 0 && W.periodic == W.total) ? V_YES : V_NO;
-    c = &cl[ncl++];
-    c->id = "C6b (Fig. 7)";
-    c->paper = "S = 650 mm: chaotic vibration exists in region B, above the 70 km/h limit";
-    snprintf(c->computed, sizeof c->computed, "70-80 km/h: %s.", tu);
-    c->verdict = U.chaotic > 0 ? V_YES : V_NO;
-  }
-  {
-    counts Ww = count_in(&f8w, 50, 70), Wp = count_in(&f8p, 50, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C7 (Fig. 8)";
-    c->paper = "phi = 42.4 %: period-N (mainly period-1) motion in 50-70 km/h, no chaos";
-    char tw[256], tp[256];
-    counts_text(&Ww, tw, sizeof tw);
-    counts_text(&Wp, tp, sizeof tp);
-    snprintf(c->computed, sizeof c->computed, "S kept (S0 = 679.2 mm): %s. L kept (S = 424 mm): %s.",
-             tw, tp);
-    int ya = Ww.periodic == Ww.total && Ww.total > 0, yb = Wp.periodic == Wp.total && Wp.total > 0;
-    c->verdict = ya && yb ? V_YES : (ya != yb ? V_DEP : V_NO);
-  }
-  {
-    /* "more stable": the spread of PSP_k over the recorded periods (0 for a periodic
-     * orbit whose period divides the record), averaged over 50-70 km/h */
-    double s0 = mean_in(&f0, f0.psp_spread, 50, 70), s1 = mean_in(&f7, f7.psp_spread, 50, 70),
-           s2 = mean_in(&f8w, f8w.psp_spread, 50, 70), s3 = mean_in(&f8p, f8p.psp_spread, 50, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C8 (Fig. 9)";
-    c->paper = "after adjusting S or phi the PSP is slightly more stable than before";
-    snprintf(c->computed, sizeof c->computed,
-             "mean spread of PSP_k over the record, 50-70 km/h (rule: adjusted < original and "
-             "original above 1e-9 m): original %.3g m, S = 650 mm %.3g m, phi S kept %.3g m, phi L "
-             "kept %.3g m",
-             s0, s1, s2, s3);
-    int ok = s0 > 1e-9 && s1 < s0 && s2 < s0 && s3 < s0;
-    c->verdict = ok ? V_YES : V_NO;
-  }
-  {
-    double v0 = mean_in(&f0, f0.arms, 50, 70), v1 = mean_in(&f7, f7.arms, 50, 70),
-           v2 = mean_in(&f8w, f8w.arms, 50, 70), v3 = mean_in(&f8p, f8p.arms, 50, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C9 (Fig. 10)";
-    c->paper = "after adjustment the vibration strength inside 50-70 km/h is much lower than before";
-    snprintf(c->computed, sizeof c->computed,
-             "mean a_rms in 50-70 km/h (rule: 'much lower' = at least 3 dB, a ratio <= 0.708, for "
-             "both adjustments): original %.4g, S = 650 mm %.4g (ratio %.3f), phi S kept %.4g "
-             "(%.3f), phi L kept %.4g (%.3f) m/s^2",
-             v0, v1, v1 / v0, v2, v2 / v0, v3, v3 / v0);
-    int y1 = v1 / v0 <= 0.708, y2 = v2 / v0 <= 0.708, y3 = v3 / v0 <= 0.708;
-    c->verdict = y1 && y2 && y3 ? V_YES : (y1 && (y2 != y3) ? V_DEP : V_NO);
-  }
-  {
-    /* above 70 km/h the vibration increases rapidly: mean slope of a_rms in 70-80 km/h at
-     * least twice its mean slope in 50-70 km/h, and positive */
-    claim *c = &cl[ncl++];
-    c->id = "C10 (Fig. 10)";
-    c->paper = "above the 70 km/h limit the vibration increases rapidly";
-    const sweep_data *ds[4] = {&f0, &f7, &f8w, &f8p};
-    const char *nm[4] = {"original", "S = 650 mm", "phi S kept", "phi L kept"};
-    size_t used = 0;
-    int all = 1;
-    used += (size_t)snprintf(c->computed + used, sizeof c->computed - used,
-                             "slope of a_rms (m/s^2 per km/h), rule: slope above >= 2 x slope "
-                             "inside and > 0: ");
-    for (int i = 0; i < 4; ++i) {
-      double a50 = value_at(ds[i], ds[i]->arms, 50), a70 = value_at(ds[i], ds[i]->arms, 70),
-             a80 = value_at(ds[i], ds[i]->arms, 80);
-      double in = (a70 - a50) / 20.0, up = (a80 - a70) / 10.0;
-      int ok = up > 0 && up >= 2.0 * in;
-      all &= ok;
-      used += (size_t)snprintf(c->computed + used, sizeof c->computed - used,
-                               "%s%s: inside %.3g, above %.3g", i ? "; " : "", nm[i], in, up);
-    }
-    c->verdict = all ? V_YES : V_NO;
-  }
-  {
-    counts W0 = count_in(&f3, 50, 70), W7 = count_in(&f7, 50, 70), W8 = count_in(&f8w, 50, 70),
-           W8p = count_in(&f8p, 50, 70);
-    claim *c = &cl[ncl++];
-    c->id = "C11 (conclusion)";
-    c->paper = "chaotic vibration in the speed-limit window is suppressed by adjusting S or phi";
-    snprintf(c->computed, sizeof c->computed,
-             "chaotic points in 50-70 km/h: original %d of %d, S = 650 mm %d, phi S kept %d, phi L "
-             "kept %d (rule: original > 0 and every adjustment 0)",
-             W0.chaotic, W0.total, W7.chaotic, W8.chaotic, W8p.chaotic);
-    c->verdict = (W0.chaotic > 0 && W7.chaotic == 0 && W8.chaotic == 0 && W8p.chaotic == 0)
-                     ? V_YES
-                     : V_NO;
-  }
-
-  /* ---------- report ---------- */
-  p->rep = hd_report_alloc("humpdyn: the paper's claims against the equations");
-  hd_report *r = p->rep;
-  if (!r) {
-    rc = fail(p, "paper: out of memory");
-    goto done;
-  }
-  hd_report_para(r, "Source: \"The influence of parameters of consecutive speed control humps "
-                    "on the chaotic vibration of a 2-DOF nonlinear vehicle model\". Every number "
-                    "below was computed by humpdyn %s from the paper's equations (1)-(8) with its "
-                    "parameters (corrected eq. 7: delta_s = 0.0800438 m). The paper's claims are "
-                    "hypotheses: each verdict follows from the rule stated beside it.",
-                 hd_version());
-  {
-    /* the overall finding, from all classified sweeps */
-    const sweep_data *all[5] = {&f3, &f3i, &f7, &f8w, &f8p};
-    long npts = 0, nper = 0, np1 = 0, nch = 0, nqp = 0, nun = 0, ndv = 0;
-    double lmin = INFINITY, lmax = -INFINITY;
-    char m8[64];
-    for (int i = 0; i < 5; ++i) {
-      counts c = count_in(all[i], -1e300, 1e300);
-      npts += c.total, nper += c.periodic, np1 += c.p1, nch += c.chaotic, nqp += c.quasi;
-      nun += c.unsettled, ndv += c.diverged;
-      for (long j = 0; j < all[i]->n; ++j)
-        if (isfinite(all[i]->lyap[j])) {
-          lmin = fmin(lmin, all[i]->lyap[j]);
-          lmax = fmax(lmax, all[i]->lyap[j]);
-        }
-    }
-    hd_report_heading(r, 2, "In short");
-    hd_report_para(r,
-                   "Over the %ld classified points of Figs. 3, 7 and 8 (both road-rate "
-                   "treatments for Fig. 3): %ld periodic (%ld of them period-1), %ld chaotic, %ld "
-                   "quasi-periodic, %ld unsettled, %ld diverged. The largest Lyapunov exponent "
-                   "lies between %.4g and %.4g 1/s. With the paper's own equations and parameters "
-                   "its chaotic region is %s, and the motion at 66.98 km/h is %s (the paper: "
-                   "period-8). A bifurcation diagram that keeps the decaying transient of the "
-                   "initial condition (Fig. S1) looks scattered.",
-                   npts, nper, np1, nch, nqp, nun, ndv, lmin, lmax,
-                   nch == 0 ? "not reproduced" : "reproduced in part (see the verdicts)",
-                   motion_text(&sv[2].res[0], m8, sizeof m8));
-  }
-  hd_report_heading(r, 2, "Verdicts");
-  add_claims_table(r, cl, ncl);
-  hd_report_heading(r, 2, "Numerical evidence");
-  hd_report_para(r,
-                 "Integrator %s, rtol %g, atol %g (rk4: %d steps per period), exact stops at "
-                 "every hump edge, guard crossings (tire damper switch, tire contact) located. "
-                 "Every sweep point: %ld transient + %ld recorded excitation periods from the "
-                 "paper's initial condition [-delta_s, 0, -delta_u, 0]; then the classifier "
-                 "continues from the point's final state: %ld more periods, %ld recorded for "
-                 "the period test, the variational Lyapunov exponent (saltation at every "
-                 "switching, Gram-Schmidt every period) and the 0-1 test; at the three speeds "
-                 "of Figs. 4-6 also a Benettin two-trajectory estimate. The three speeds of Figs. 4-6 were also checked with rtol/100 "
-                 "(converged = the same verdict). Region boundaries were located by bisection to "
-                 "%.3g km/h. Road rate: impulse (SPEC §2) unless stated; the ignore treatment is "
-                 "reported beside it.",
-                 hd_step_type_name(o->sc.method), o->sc.rtol, o->sc.atol, o->sc.steps_per_period,
-                 o->transient, o->record, p->copts.transient, p->copts.record, o->resolution);
-  hd_report_para(r, "Command: %s", o->command ? o->command : "humpdyn paper");
-
-  hd_report_heading(r, 2, "Fig. 3: bifurcation diagram, 40-70 km/h");
-  hd_report_figure(r, "fig03_bifurcation.png", "fig03_bifurcation.svg",
-                   "Fig. 3: Poincare samples of x_s against the speed (impulse road rate)");
-  add_sweep_table(r, "Regions (impulse):", rg3, nrg3);
-  hd_report_figure(r, "fig03_ignore.png", "fig03_ignore.svg",
-                   "Fig. 3 with the road rate ignored at the edges");
-  add_sweep_table(r, "Regions (ignore):", rg3i, nrg3i);
-
-  hd_report_heading(r, 2, "Figs. 4-6: the three speeds");
-  for (int i = 0; i < 3; ++i) {
-    char a[256], b[256], c[256], ma[64];
-    snprintf(a, sizeof a, "%s_phase.png", stems[i]);
-    snprintf(b, sizeof b, "%s_poincare.png", stems[i]);
-    snprintf(c, sizeof c, "%s_psp.png", stems[i]);
-    const hd_classify_result *res = &sv[i].res[0];
-    hd_report_heading(r, 3, "V = %.2f km/h: %s (the paper: %s)", kmhs[i],
-                      motion_text(res, ma, sizeof ma), sp_claims[i]);
-    hd_report_para(r,
-                   "lambda1 = %.5g 1/s (%.4g per period; Benettin %.5g 1/s), K = %.3g, period "
-                   "residual %.3g, settled = %d, transient used %ld periods, converged = %s "
-                   "(refined verdict: %s, period %d). Reason: %s.",
-                   res->ev.lambda1, res->ev.lambda1_per_period, res->ev.lambda1_benettin,
-                   res->ev.k01, res->ev.period_residual, res->ev.settled, res->ev.transient_used,
-                   res->converged == 1 ? "true" : "false", hd_motion_name(res->refined_motion),
-                   res->refined_period, res->ev.reason ? res->ev.reason : "-");
-    char sa[512], sb[512], sc2[512];
-    snprintf(sa, sizeof sa, "%s_phase.svg", stems[i]);
-    snprintf(sb, sizeof sb, "%s_poincare.svg", stems[i]);
-    snprintf(sc2, sizeof sc2, "%s_psp.svg", stems[i]);
-    hd_report_figure(r, a, sa, "phase plane of the recorded window (body, wheel)");
-    hd_report_figure(r, b, sb, "Poincare map (one sample per excitation period)");
-    hd_report_figure(r, c, sc2, "PSP diagram (peak-to-peak of x_s per period)");
-  }
-
-  hd_report_heading(r, 2, "Fig. 7: hump width S = 650 mm");
-  hd_report_figure(r, "fig07_width650.png", "fig07_width650.svg",
-                   "Fig. 7: bifurcation of x_s, S = 650 mm, S0 = 500 mm");
-  add_sweep_table(r, "Regions:", rg7, nrg7);
-  hd_report_heading(r, 2, "Fig. 8: duty cycle 42.4 %%, both readings");
-  hd_report_para(r, "The paper does not say what is kept when the duty cycle changes. Reading 1 "
-                    "keeps the width S = 500 mm (S0 = S/phi - S = 679.2 mm, L = 1179.2 mm); "
-                    "reading 2 keeps the period L = 1000 mm (S = 424 mm, S0 = 576 mm).");
-  hd_report_figure(r, "fig08a_duty42.4_keepwidth.png", "fig08a_duty42.4_keepwidth.svg",
-                   "Fig. 8, reading 1 (S kept)");
-  add_sweep_table(r, "Regions (S kept):", rg8w, nrg8w);
-  hd_report_figure(r, "fig08b_duty42.4_keepperiod.png", "fig08b_duty42.4_keepperiod.svg",
-                   "Fig. 8, reading 2 (L kept)");
-  add_sweep_table(r, "Regions (L kept):", rg8p, nrg8p);
-  hd_report_heading(r, 2, "Figs. 9 and 10: PSP and vibration strength");
-  hd_report_para(r, "VS is not defined in the paper; here it is the RMS body acceleration over "
-                    "the recorded window (m/s^2); vs_rms in the *_summary.csv files. The ISO 2631-1 "
-                    "Wk-weighted a_w enters the design search below.");
-  hd_report_figure(r, "fig09_psp.png", "fig09_psp.svg", "Fig. 9: PSP against speed, overlaid");
-  hd_report_figure(r, "fig10_vs.png", "fig10_vs.svg", "Fig. 10: VS against speed, overlaid");
-
-  hd_report_heading(r, 2, "What would make Fig. 3 look scattered");
-  {
-    double m_short = mean_in(&f3s, f3s.xs_spread, 40, 70),
-           m_loose = mean_in(&f3l, f3l.xs_spread, 40, 70),
-           m_ok = mean_in(&f3, f3.xs_spread, 40, 70);
-    hd_report_para(r,
-                   "These figures are NOT the model's answer. Mean spread of the recorded x_s "
-                   "samples per speed: converged settings %.3g m; with only 5 transient periods "
-                   "%.3g m; with dopri5 at rtol 1e-3 (MATLAB ode45's default) %.3g m. A spread "
-                   "well above the converged one means the picture shows a transient or solver "
-                   "error, not an attractor.",
-                   m_ok, m_short, m_loose);
-  }
-  hd_report_figure(r, "figS1_short_transient.png", "figS1_short_transient.svg",
-                   "NOT CONVERGED: 5 transient periods only (the initial condition's transient)");
-  hd_report_figure(r, "figS2_loose_tolerance.png", "figS2_loose_tolerance.svg",
-                   "NOT CONVERGED: loose tolerance rtol 1e-3");
-
-  if (o->design) {
-    hd_report_heading(r, 2, "Hump design: no chaos inside 50-70 km/h");
-    long nf = 0;
-    for (long i = 0; i < dacc.n; ++i) nf += dacc.c[i].feasible;
-    hd_report_para(r,
-                   "Grid: S %g-%g mm x duty %g-%g %% x H %g-%g mm (%ld x %ld x %ld), classified "
-                   "at %ld speeds in %g-%g km/h; the speed-control effect is a_rms at %g km/h over "
-                   "the mean a_rms inside. Feasible (every window speed periodic): %ld of %ld. "
-                   "Objective = control / worst a_w inside. All candidates: design.csv.",
-                   dc.s_from, dc.s_to, dc.duty_from, dc.duty_to, dc.h_from, dc.h_to, dc.s_points,
-                   dc.duty_points, dc.h_points, dc.v_points, dc.v_lo, dc.v_hi, dc.v_above, nf,
-                   dacc.n);
-    hd_design_candidate *sorted = malloc((size_t)dacc.n * sizeof *sorted);
-    if (sorted) {
-      memcpy(sorted, dacc.c, (size_t)dacc.n * sizeof *sorted);
-      qsort(sorted, (size_t)dacc.n, sizeof *sorted, design_rank_cmp);
-      const char *h[] = {"rank", "S (mm)", "duty (%)", "S0 (mm)", "H (mm)", "feasible",
-                         "worst a_w (m/s^2)", "control", "objective"};
-      hd_report_table(r, 9, h);
-      for (long i = 0; i < dacc.n && i < 10; ++i) {
-        char c0[32], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
-        snprintf(c0, sizeof c0, "%ld", i + 1);
-        snprintf(c1, 32, "%g", sorted[i].width_mm);
-        snprintf(c2, 32, "%g", sorted[i].duty_pct);
-        snprintf(c3, 32, "%.1f", sorted[i].gap_mm);
-        snprintf(c4, 32, "%g", sorted[i].height_mm);
-        const char *row[] = {c0, c1, c2, c3, c4, sorted[i].feasible ? "yes" : "no",
-                             num(c6, 32, "%.4g", sorted[i].aw_worst),
-                             num(c7, 32, "%.4g", sorted[i].control),
-                             num(c8, 32, "%.4g", sorted[i].objective)};
-        hd_report_row(r, row);
-      }
-      free(sorted);
-    }
-    for (long ih = 0; ih < dc.h_points; ++ih) {
-      double hmm = dc.h_points > 1 ? dc.h_from + (double)ih * (dc.h_to - dc.h_from) /
-                                                     (double)(dc.h_points - 1)
-                                   : dc.h_from;
-      char a[64], b[64], c[128];
-      snprintf(a, sizeof a, "design_H%g.png", hmm);
-      snprintf(b, sizeof b, "design_H%g.svg", hmm);
-      snprintf(c, sizeof c, "Design map at H = %g mm", hmm);
-      hd_report_figure(r, a, b, c);
-    }
-  }
-  hd_report_heading(r, 2, "Files");
-  hd_report_para(r, "Each figure is written as PNG and SVG with its CSV data beside it: "
-                    "<stem>.csv (value,k,x_s,v_s,x_u,v_u), <stem>_summary.csv "
-                    "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread).");
-  if (hd_report_write(r, o->out_dir, "report.md", "report.html", err, errlen)) {
-    rc = 1;
-    goto done;
-  }
-  snprintf(buf, sizeof buf, "%s/report.html", o->out_dir);
-  if (!o->quiet)
-    fprintf(stderr, "humpdyn paper: done in %.1f s; report: %s/report.md and %s\n", now() - p->t0,
-            o->out_dir, buf);
-  sweep_data_free(&f0);
-
-done:
+  for (size_t i = 0; i < sizeof stages / sizeof stages[0] && !rc; ++i) rc = stages[i](p, R);
   hd_report_free(p->rep);
-  sweep_data_free(&f3);
-  sweep_data_free(&f3i);
-  sweep_data_free(&f7);
-  sweep_data_free(&f8w);
-  sweep_data_free(&f8p);
-  sweep_data_free(&f3s);
-  sweep_data_free(&f3l);
-  for (int i = 0; i < 3; ++i) free(sr[i].grid);
-  free(dacc.c);
+  results_free(R);
   return rc;
 }
