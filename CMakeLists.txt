@@ -3,10 +3,13 @@
 # Targets:
 #   humpdyn_core  static library libhumpdyn.a   src/*.c src/solver/*.c (numerics only)
 #   humpdyn_io    static library libhumpdyn_io.a src/io/*.c (CSV, JSON, INI, PLplot)
+#   humpdyn_shared, humpdyn_io_shared   libhumpdyn.so.<major>, libhumpdyn_io.so.<major>
+#                 from the PIC objects, for installing (the CLI and tests link the static ones)
 #   humpdyn_cli   executable ${CMAKE_BINARY_DIR}/humpdyn from cli/*.c
 #   tests         tests/test_*.c, tests/cli/*.sh, examples/*.ini, examples/*.c (ctest)
 #   bench         builds and runs bench/*.c (never part of ctest)
 #   fuzz/         harnesses; libFuzzer targets with HUMPDYN_FUZZ=ON (fuzz/CMakeLists.txt)
+#   install       cmake --install (make install): cmake/install.cmake; its test tests/install/
 #
 # Options: HUMPDYN_WERROR, HUMPDYN_SANITIZE=address,undefined, HUMPDYN_NATIVE,
 #          HUMPDYN_MPI (CLI only), HUMPDYN_TEST_TIMEOUT, BUILD_TESTING.
@@ -109,7 +112,9 @@ target_include_directories(humpdyn_core
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE "${CMAKE_SOURCE_DIR}/src")
-target_link_libraries(humpdyn_core PRIVATE OpenMP::OpenMP_C ${MATH_LIBRARY})
+# libm by path in the build, as plain -lm in the installed CMake package (cmake/install.cmake)
+target_link_libraries(humpdyn_core PRIVATE OpenMP::OpenMP_C
+  $<BUILD_INTERFACE:${MATH_LIBRARY}> $<INSTALL_INTERFACE:m>)
 hd_target_defaults(humpdyn_core)
 # The batched kernels (src/batch_kernel.c, with its template src/batch_kern.h) must give the
 # same bits in every instruction-set variant and whatever the dialect or -march: no
@@ -130,7 +135,8 @@ if(HD_IO_SOURCES)
   set_target_properties(humpdyn_io PROPERTIES OUTPUT_NAME humpdyn_io)
   target_link_libraries(humpdyn_io
     PUBLIC humpdyn_core
-    PRIVATE PkgConfig::JANSSON PkgConfig::INIH PkgConfig::PLPLOT ${MATH_LIBRARY})
+    PRIVATE PkgConfig::JANSSON PkgConfig::INIH PkgConfig::PLPLOT
+            $<BUILD_INTERFACE:${MATH_LIBRARY}> $<INSTALL_INTERFACE:m>)
   hd_target_defaults(humpdyn_io POSIX)
   set(HD_LIBS humpdyn_io humpdyn_core)
 endif()
@@ -151,6 +157,45 @@ if(HD_IO_SOURCES)
   target_link_libraries(humpdyn_io_pic
     PUBLIC PkgConfig::JANSSON PkgConfig::INIH PkgConfig::PLPLOT ${MATH_LIBRARY})
   hd_target_defaults(humpdyn_io_pic POSIX)
+endif()
+
+# Shared libraries from the PIC objects: libhumpdyn.so.<major> (core) and
+# libhumpdyn_io.so.<major> (io layer, linking the core); soname libhumpdyn.so.<major> with
+# SOVERSION = the project's major version. A linker version script (cmake/humpdyn.map)
+# exports the hd_* names only; -Wl,--no-undefined (not under sanitizers, whose runtime a
+# shared library may leave to the program) makes each library name all it needs.
+# Installed with the static libraries, the CLI and the headers by cmake/install.cmake;
+# the CLI and the tests keep linking the static libraries.
+include(CheckLinkerFlag)
+set(HD_VERSION_SCRIPT "${CMAKE_SOURCE_DIR}/cmake/humpdyn.map")
+check_linker_flag(C "-Wl,--version-script=${HD_VERSION_SCRIPT}" HD_HAVE_VERSION_SCRIPT)
+check_linker_flag(C "-Wl,--no-undefined" HD_HAVE_NO_UNDEFINED)
+function(hd_shared_library tgt objects output_name)
+  add_library(${tgt} SHARED)
+  target_link_libraries(${tgt} PRIVATE ${objects})
+  set_target_properties(${tgt} PROPERTIES
+    OUTPUT_NAME ${output_name}
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR}
+    LINKER_LANGUAGE C)
+  target_include_directories(${tgt} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  if(HD_HAVE_VERSION_SCRIPT)
+    target_link_options(${tgt} PRIVATE "-Wl,--version-script=${HD_VERSION_SCRIPT}")
+    set_property(TARGET ${tgt} APPEND PROPERTY LINK_DEPENDS "${HD_VERSION_SCRIPT}")
+  endif()
+  if(HD_HAVE_NO_UNDEFINED AND NOT HUMPDYN_SANITIZE)
+    target_link_options(${tgt} PRIVATE "-Wl,--no-undefined")
+  endif()
+  hd_target_defaults(${tgt})
+endfunction()
+hd_shared_library(humpdyn_shared humpdyn_core_pic humpdyn)
+set_target_properties(humpdyn_shared PROPERTIES EXPORT_NAME humpdyn)
+if(TARGET humpdyn_io_pic)
+  hd_shared_library(humpdyn_io_shared humpdyn_io_pic humpdyn_io)
+  target_link_libraries(humpdyn_io_shared PUBLIC humpdyn_shared)
+  set_target_properties(humpdyn_io_shared PROPERTIES EXPORT_NAME humpdyn_io)
 endif()
 
 # ------------------------------------------------------------------------------- CLI
@@ -313,17 +358,10 @@ include("${CMAKE_SOURCE_DIR}/cmake/python.cmake" OPTIONAL)
 include("${CMAKE_SOURCE_DIR}/cmake/octave.cmake" OPTIONAL)
 
 # --------------------------------------------------------------------------- install
-install(TARGETS humpdyn_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-if(TARGET humpdyn_io)
-  install(TARGETS humpdyn_io ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-endif()
-if(TARGET humpdyn_cli)
-  install(TARGETS humpdyn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
-install(DIRECTORY "${CMAKE_SOURCE_DIR}/include/humpdyn" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-if(EXISTS "${CMAKE_SOURCE_DIR}/docs/humpdyn.1")
-  install(FILES "${CMAKE_SOURCE_DIR}/docs/humpdyn.1" DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
-endif()
+# The CLI, the shared and static libraries, the public headers, pkg-config files and the
+# CMake package (find_package(humpdyn)), and the install test tests/install/check.sh:
+# cmake/install.cmake. `make install` / `make uninstall` wrap it (Makefile).
+include("${CMAKE_SOURCE_DIR}/cmake/install.cmake")
 
 message(STATUS "humpdyn ${PROJECT_VERSION}: ${CMAKE_BUILD_TYPE}, WERROR=${HUMPDYN_WERROR}, "
                "SANITIZE='${HUMPDYN_SANITIZE}', MPI=${HUMPDYN_MPI}, NATIVE=${HUMPDYN_NATIVE}")

@@ -4,9 +4,17 @@
 #   make test       install, build (Release), run ctest
 #   make asan       ASan+UBSan Debug build in build-asan and its ctest; make ubsan likewise
 #   make bench      build and run bench/*.c
+#   make python     the Python package humpdyn into build/python (PYTHONPATH=build/python)
+#   make octave     the Octave function humpdyn into build/octave/humpdyn.mex (addpath there)
 #   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, each run FUZZ_SECONDS
 #                   (default 60; FUZZ_PARALLEL=1 runs them at once)
 #   make format | lint | leakcheck | clean
+#   make install    install the build in $(BUILD) (make build first) under PREFIX (default
+#                   /usr/local; DESTDIR=DIR stages it under DIR): the CLI, the shared and
+#                   static libraries, headers, humpdyn.pc / humpdyn_io.pc, the CMake package
+#                   (find_package(humpdyn)), man pages, completion, bindings
+#   make uninstall  remove exactly the files that install put there ($(BUILD)/install_manifest.txt;
+#                   give the same DESTDIR as to make install)
 #
 # Extra CMake options go in CMAKE_FLAGS, e.g. make test CMAKE_FLAGS=-DHUMPDYN_WERROR=ON
 
@@ -21,8 +29,7 @@ SAN_C_FLAGS := -g -O1
 CTEST := ctest --output-on-failure -j$(CTEST_JOBS)
 SRC_DIRS := $(wildcard include src cli tests bench examples)
 
-.PHONY: all deps build test run bench asan ubsan fuzz format lint leakcheck clean
-
+.PHONY: all deps build test run bench python octave asan ubsan fuzz format lint leakcheck clean install uninstall
 all: build
 
 deps:
@@ -41,6 +48,16 @@ run: build
 
 bench: build
 	cmake --build $(BUILD) --target bench
+
+# bindings/python over the binding core, with Debian's /usr/bin/python3 (cmake/python.cmake)
+python: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(NPROC) --target humpdyn_python
+
+# bindings/octave: a MEX file built with mkoctfile over the binding core (cmake/octave.cmake)
+octave: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j$(NPROC) --target humpdyn_octave
 
 # OpenMPI's MPI_Init leaks by design and LeakSanitizer cannot suppress it (the leaks come from
 # plugins it has unloaded), so the ASan build leaves MPI out; ubsan keeps it.
@@ -81,6 +98,23 @@ lint:
 
 leakcheck: build
 	valgrind --error-exitcode=1 --leak-check=full ./$(BUILD)/humpdyn info
+
+# install does not build (under sudo that would leave root-owned files in $(BUILD)): it
+# installs what `make build` made. cmake --install takes the prefix at install time; the
+# .pc files and the CMake package are relocatable. DESTDIR (make variable or environment)
+# stages the install under a directory.
+PREFIX ?= /usr/local
+install:
+	@test -f $(BUILD)/cmake_install.cmake || \
+	  { echo "make install: no build in $(BUILD)/; run 'make build' first" >&2; exit 2; }
+	DESTDIR="$(DESTDIR)" cmake --install $(BUILD) --prefix "$(PREFIX)"
+	@echo "installed under $(DESTDIR)$(PREFIX); files listed in $(BUILD)/install_manifest.txt" \
+	  "(make uninstall removes them; run ldconfig after installing into a system prefix)"
+
+# The manifest's paths hold the prefix of that install; give the same DESTDIR as to install.
+uninstall:
+	@cmake -DHD_MANIFEST="$(abspath $(BUILD))/install_manifest.txt" -DHD_DESTDIR="$(DESTDIR)" \
+	  -P cmake/install_uninstall.cmake
 
 clean:
 	rm -rf $(BUILD) build-asan build-ubsan build-fuzz
