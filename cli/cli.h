@@ -2,7 +2,7 @@
  * cli.h - what the humpdyn commands share: the command table entry, error printing,
  * exit codes.
  *
- * Exit codes (INTERFACE.md): 0 done; 1 a failure while running (I/O, solver, diverged);
+ * Exit codes (docs/cli.md): 0 done; 1 a failure while running (I/O, solver, diverged);
  * 2 bad usage or bad input; 128 + the signal when interrupted (130 SIGINT, 143 SIGTERM).
  * Every error is one stderr line starting "humpdyn: error: ".
  */
@@ -21,7 +21,7 @@ enum {
 
 /* Option groups a command accepts (bits). */
 enum {
-  CLI_G_PARAM = 1u << 0,       /* the common parameters of INTERFACE.md */
+  CLI_G_PARAM = 1u << 0,       /* the common parameters of docs/cli.md */
   CLI_G_OUT = 1u << 1,         /* --out */
   CLI_G_JSON = 1u << 2,        /* --json */
   CLI_G_PLOT = 1u << 3,        /* --plot */
@@ -58,6 +58,21 @@ struct cli_command {
 
 /** The command named @p name in the table of humpdyn.c, or NULL. */
 const cli_command *cli_find_command(const char *name);
+
+/** The command table of humpdyn.c: its length and entry @p i (NULL if out of range). */
+size_t cli_command_count(void);
+const cli_command *cli_command_at(size_t i);
+
+/** Texts of `humpdyn --help` (humpdyn.c), each ending in a newline: what humpdyn is; the
+ * paragraph on --out, --json, --plot and the exit status; the MPI paragraph ("" in a
+ * build without MPI). */
+extern const char cli_about_text[];
+extern const char cli_outputs_text[];
+extern const char cli_mpi_text[];
+
+/** `humpdyn --man [COMMAND]` (roff on stdout) and `humpdyn --completion bash|zsh`
+ * (docgen.c): generated from the command and option tables, for packagers. */
+int cli_docgen_main(int argc, char **argv);
 
 /** Print "humpdyn: error: MSG\n" to stderr. */
 void cli_error(const char *fmt, ...)

@@ -3,8 +3,9 @@
  *
  *   humpdyn COMMAND [OPTIONS]
  *   humpdyn --help | humpdyn COMMAND --help | humpdyn --version
+ *   humpdyn --man [COMMAND] | humpdyn --completion bash|zsh   (for packagers: docgen.c)
  *
- * The contract (command names, options, CSV columns, exit codes) is INTERFACE.md.
+ * The contract (command names, options, CSV columns, exit codes) is docs/cli.md.
  */
 #include <errno.h>
 #include <signal.h>
@@ -48,7 +49,7 @@ static const cli_command commands[] = {
      "the integrated solution (extrema located on the dense output), not from samples.",
      "k,psp", RUN_GROUPS, 0, "PSP_k against k", cmd_psp},
     {"comfort", "vibration strength at one point, or against a parameter",
-     "Vibration strength (SPEC 4 'VS') of the body acceleration a_s over the recorded window,\n"
+     "Vibration strength ('VS') of the body acceleration a_s over the recorded window,\n"
      "sampled at M f >= 2000 Hz (M samples per excitation period): a_rms = RMS of a_s (m/s^2),\n"
      "vs_db = 20 log10(a_rms / 1e-6 m/s^2) (dB), a_w = RMS of the ISO 2631-1 Wk-weighted a_s\n"
      "(m/s^2), vdv = vibration dose value (m/s^1.75), crest = max|a_w(t)| / a_w; also\n"
@@ -64,7 +65,7 @@ static const cli_command commands[] = {
      "only)",
      cmd_comfort},
     {"classify", "motion type at one point (periodic, quasiperiodic, chaotic, ...)",
-     "Classify the motion from the paper's initial condition (SPEC 4, 5): after --transient\n"
+     "Classify the motion from the paper's initial condition: after --transient\n"
      "periods (--transient auto: extended until the Poincare samples stop contracting, at\n"
      "most 20000), --record periods (500 here by default) of Poincare samples, the largest\n"
      "Lyapunov exponent (variational, with the hump edges' jumps and saltation; and the\n"
@@ -209,23 +210,40 @@ void cli_error(const char *fmt, ...) {
   }
 }
 
+/* The texts of `humpdyn --help` beside the command table: the man pages (docgen.c)
+ * print them too. */
+const char cli_about_text[] =
+    "Nonlinear dynamics of a 2-DOF quarter car driven over rows of speed humps.\n";
+const char cli_outputs_text[] =
+    "Data goes to --out FILE (CSV; '-' or none: stdout); --json FILE writes a\n"
+    "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
+    "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
+    "2 bad usage or input.\n";
+#ifdef HD_HAVE_MPI
+const char cli_mpi_text[] =
+    "Built with MPI: under mpirun or srun, bifurcation, regions, map and comfort\n"
+    "sweeps share their points out over the ranks, design its candidates (rank 0\n"
+    "writes); see docs/cluster.md.\n";
+#else
+const char cli_mpi_text[] = "";
+#endif
+
 static void print_help(FILE *fp) {
-  fprintf(fp, "usage: humpdyn COMMAND [OPTIONS]\n"
-              "       humpdyn --help | humpdyn COMMAND --help | humpdyn --version\n\n"
-              "Nonlinear dynamics of a 2-DOF quarter car driven over rows of speed humps.\n\n"
-              "Commands:\n");
+  fprintf(fp,
+          "usage: humpdyn COMMAND [OPTIONS]\n"
+          "       humpdyn --help | humpdyn COMMAND --help | humpdyn --version\n\n"
+          "%s\nCommands:\n",
+          cli_about_text);
   for (size_t i = 0; i < NCOMMANDS; i++)
     fprintf(fp, "  %-11s  %s\n", commands[i].name, commands[i].summary);
-  fprintf(fp, "\nData goes to --out FILE (CSV; '-' or none: stdout); --json FILE writes a\n"
-              "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
-              "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
-              "2 bad usage or input.\n");
-#ifdef HD_HAVE_MPI
-  fprintf(fp, "\nBuilt with MPI: under mpirun or srun, bifurcation, regions, map and comfort\n"
-              "sweeps share their points out over the ranks, design its candidates (rank 0\n"
-              "writes); see docs/cluster.md.\n");
-#endif
+  fprintf(fp, "\n%s", cli_outputs_text);
+  if (cli_mpi_text[0])
+    fprintf(fp, "\n%s", cli_mpi_text);
 }
+
+size_t cli_command_count(void) { return NCOMMANDS; }
+
+const cli_command *cli_command_at(size_t i) { return i < NCOMMANDS ? &commands[i] : NULL; }
 
 const cli_command *cli_find_command(const char *name) {
   for (size_t i = 0; i < NCOMMANDS; i++)
@@ -245,6 +263,9 @@ int main(int argc, char **argv) {
     print_help(stdout);
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
   }
+  /* for packagers, not in the help: the man pages and shell completion (docgen.c) */
+  if (strcmp(argv[1], "--man") == 0 || strcmp(argv[1], "--completion") == 0)
+    return cli_docgen_main(argc, argv);
   if (strcmp(argv[1], "--version") == 0) {
     printf("humpdyn %s\n", hd_version());
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;

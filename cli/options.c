@@ -367,9 +367,37 @@ const char *cli_param_option_key(const char *name, const char **section) {
   return NULL;
 }
 
+/* ---- the table, for the man pages and shell completion (docgen.c) ----------------- */
+
+size_t cli_option_count(void) { return NOPTIONS; }
+
+int cli_option_get(size_t i, cli_option_info *info) {
+  const cli_option *o;
+  if (i >= NOPTIONS)
+    return -1;
+  o = &options[i];
+  info->name = o->name;
+  info->metavar = o->metavar;
+  info->section = o->kind == K_KEY ? o->section : NULL;
+  info->key = o->kind == K_KEY ? o->key : NULL;
+  info->group = o->group;
+  info->help = o->help;
+  if (!info->help && o->kind == K_KEY)
+    info->help = hd_settings_find_key(o->section, o->key)->help;
+  info->repeatable = o->kind == K_CONFIG || o->kind == K_SET || o->kind == K_COMPARE;
+  return 0;
+}
+
+int cli_option_accepted(const cli_command *cmd, size_t i) {
+  return i < NOPTIONS && accepts(cmd, &options[i]);
+}
+
 /* ---- help ------------------------------------------------------------------------- */
 
-static void option_text(const cli_option *o, const hd_settings *d, char *buf, size_t len) {
+/* The text after the option's name and metavar in `humpdyn CMD --help`; with
+ * CLI_TEXT_PORTABLE nothing of the machine that prints it (the core count). */
+static void option_text(const cli_command *cmd, const cli_option *o, const hd_settings *d,
+                        unsigned flags, char *buf, size_t len) {
   char range[160], def[64];
   const hd_key *k;
   if (o->kind != K_KEY) {
@@ -380,7 +408,9 @@ static void option_text(const cli_option *o, const hd_settings *d, char *buf, si
   hd_settings_format(d, k, def, sizeof def);
   if (strcmp(o->key, "duty_pct") == 0)
     snprintf(def, sizeof def, "from width and gap");
-  if (strcmp(o->key, "threads") == 0)
+  if (strcmp(o->key, "threads") == 0 && (flags & CLI_TEXT_PORTABLE))
+    snprintf(def, sizeof def, "all cores");
+  else if (strcmp(o->key, "threads") == 0)
     snprintf(def, sizeof def, "all cores, %ld here", d->run.threads);
   if (strcmp(o->section, "sweep") == 0 &&
       (strcmp(o->key, "from") == 0 || strcmp(o->key, "to") == 0))
@@ -390,6 +420,20 @@ static void option_text(const cli_option *o, const hd_settings *d, char *buf, si
     snprintf(def + strlen(def), sizeof def - strlen(def), " mm, for height");
   snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
            def);
+  if (strcmp(o->key, "transient") == 0 && (cmd->groups & (CLI_G_CLASSIFY | CLI_G_SUMMARY)))
+    snprintf(buf + strlen(buf), len - strlen(buf),
+             "; or auto: the classification extends it until the motion settles (at "
+             "most 20000)");
+}
+
+void cli_option_help_text(const cli_command *cmd, size_t i, unsigned flags, char *buf, size_t len) {
+  hd_settings d;
+  if (i >= NOPTIONS) {
+    snprintf(buf, len, "%s", "");
+    return;
+  }
+  cli_command_defaults(cmd, &d);
+  option_text(cmd, &options[i], &d, flags, buf, len);
 }
 
 static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp) {
@@ -401,12 +445,7 @@ static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp
       continue;
     snprintf(lhs, sizeof lhs, "%s%s%s", o->name, o->metavar ? " " : "",
              o->metavar ? o->metavar : "");
-    option_text(o, d, text, sizeof text);
-    if (o->kind == K_KEY && strcmp(o->key, "transient") == 0 &&
-        (cmd->groups & (CLI_G_CLASSIFY | CLI_G_SUMMARY)))
-      snprintf(text + strlen(text), sizeof text - strlen(text),
-               "; or auto: the classification extends it until the motion settles (at "
-               "most 20000)");
+    option_text(cmd, o, d, 0, text, sizeof text);
     if (strlen(lhs) > 26)
       fprintf(fp, "  %s\n  %-26s  %s\n", lhs, "", text);
     else
@@ -414,19 +453,36 @@ static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp
   }
 }
 
-static void print_keys(const hd_settings *d, FILE *fp) {
+void cli_key_help_text(const cli_command *cmd, const hd_key *k, unsigned flags, char *buf,
+                       size_t len) {
+  hd_settings d;
+  char range[160], def[64];
+  cli_command_defaults(cmd, &d);
+  if (strcmp(k->section, "run") == 0 && strcmp(k->name, "threads") == 0 &&
+      (flags & CLI_TEXT_PORTABLE))
+    snprintf(def, sizeof def, "all cores");
+  else
+    hd_settings_format(&d, k, def, sizeof def);
+  snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
+           def);
+}
+
+static void print_keys(const cli_command *cmd, FILE *fp) {
   size_t n;
   const hd_key *k = hd_settings_keys(&n);
-  char lhs[64], range[160], def[64];
+  char lhs[64], text[400];
   fprintf(fp, "\nConfig keys (--config FILE, or --set SECTION.KEY=VALUE):\n");
   for (size_t i = 0; i < n; i++) {
     snprintf(lhs, sizeof lhs, "%s.%s", k[i].section, k[i].name);
-    fprintf(fp, "  %-26s  %s, %s (default %s)\n", lhs, k[i].help,
-            hd_key_range_text(&k[i], range, sizeof range),
-            hd_settings_format(d, &k[i], def, sizeof def));
+    cli_key_help_text(cmd, &k[i], 0, text, sizeof text);
+    fprintf(fp, "  %-26s  %s\n", lhs, text);
   }
-  fprintf(fp, "Precedence: defaults < config file < --set < explicit options.\n");
+  fprintf(fp, "%s\n", cli_precedence_text);
 }
+
+const char cli_precedence_text[] = "Precedence: defaults < config file < --set < explicit options.";
+const char cli_exit_status_text[] =
+    "Exit status: 0 done, 1 failure while running, 2 bad usage or input.";
 
 void cli_print_command_help(const cli_command *cmd, FILE *fp) {
   hd_settings d;
@@ -439,6 +495,6 @@ void cli_print_command_help(const cli_command *cmd, FILE *fp) {
   fprintf(fp, "\n");
   print_options(cmd, &d, fp);
   if (cmd->groups & CLI_G_PARAM)
-    print_keys(&d, fp);
-  fprintf(fp, "\nExit status: 0 done, 1 failure while running, 2 bad usage or input.\n");
+    print_keys(cmd, fp);
+  fprintf(fp, "\n%s\n", cli_exit_status_text);
 }

@@ -52,4 +52,42 @@ const char *cli_param_option_key(const char *name, const char **section);
 /** Levenshtein distance of two short strings (capped at 64 characters). */
 size_t cli_edit_distance(const char *a, const char *b);
 
+/* ---- the option table, read by the man pages and shell completion (docgen.c) ------ */
+
+/** One entry of the option table. */
+typedef struct cli_option_info {
+  const char *name;    /* "--speed" */
+  const char *metavar; /* "KMH", "rk4|dopri5|dop853"; NULL: a flag */
+  const char *section; /* settings key it sets ("run"), NULL if none */
+  const char *key;     /* "speed_kmh", NULL if none */
+  unsigned group;      /* CLI_G_* it belongs to (0: every command) */
+  const char *help;    /* its own help, or its key's (without range and default) */
+  int repeatable;      /* may be given more than once (--config, --set, --compare) */
+} cli_option_info;
+
+/** Number of entries of the option table. */
+size_t cli_option_count(void);
+
+/** Entry @p i (0 .. cli_option_count()-1) into @p info; -1 if out of range. */
+int cli_option_get(size_t i, cli_option_info *info);
+
+/** 1 if command @p cmd accepts option @p i. */
+int cli_option_accepted(const cli_command *cmd, size_t i);
+
+/** cli_option_help_text, cli_key_help_text: nothing of the machine (the core count). */
+#define CLI_TEXT_PORTABLE 1u
+
+/** The help of option @p i as `humpdyn CMD --help` prints it after the name and metavar:
+ * help, range, the command's default. @p flags: 0 or CLI_TEXT_PORTABLE. */
+void cli_option_help_text(const cli_command *cmd, size_t i, unsigned flags, char *buf, size_t len);
+
+/** The help of config key @p k as the "Config keys" list of `humpdyn CMD --help` prints it
+ * after SECTION.KEY: help, range, the command's default. */
+void cli_key_help_text(const cli_command *cmd, const hd_key *k, unsigned flags, char *buf,
+                       size_t len);
+
+/** The closing lines of `humpdyn CMD --help` (without their newline). */
+extern const char cli_precedence_text[];
+extern const char cli_exit_status_text[];
+
 #endif
