@@ -1,5 +1,5 @@
 /*
- * cmd_bifurcation.c - `humpdyn bifurcation`: a one-parameter sweep (SPEC §4). For every
+ * cmd_bifurcation.c - `humpdyn bifurcation`: a one-parameter sweep (docs/physics.md §4.4). For every
  * point, the Poincare samples of the recorded periods, `value,k,x_s,v_s,x_u,v_u`, value in
  * the swept parameter's user unit (km/h, mm, percent, SI for the vehicle keys) exactly as
  * the sweep computed it from --from/--to; follow mode with --direction both adds a

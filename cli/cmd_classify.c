@@ -1,10 +1,11 @@
 /*
- * cmd_classify.c - `humpdyn classify`: the motion type at one point (SPEC §4, §5) by
+ * cmd_classify.c - `humpdyn classify`: the motion type at one point (docs/physics.md §4.7, §5) by
  * hd_classify_check (chaos.h): period detection on the Poincare samples, the largest
  * Lyapunov exponent (variational with saltation, and Benettin), the 0-1 test, and the same
  * again at rtol/100, atol/100 (rk4: twice the steps) for `converged`.
  * Rows key,value: motion, period, lyapunov (1/s), k01, converged, then the evidence; an
- * empty value where there is none (JSON: null). --json holds all of it too.
+ * empty value where there is none (JSON: null; booleans are JSON true/false). --json holds
+ * all of it too.
  */
 #include <math.h>
 #include <string.h>
@@ -110,8 +111,8 @@ static int add_results(hd_summary *j, void *ctx) {
       rc = hd_summary_result_text(j, v->key, v->text);
     else if (v->type == KV_LONG)
       rc = hd_summary_result_long(j, v->key, v->l);
-    else if (v->l >= 0)
-      rc = hd_summary_result_text(j, v->key, v->l ? "true" : "false");
+    else
+      rc = hd_summary_result_bool(j, v->key, v->l < 0 ? -1 : v->l != 0);
   }
   const hd_chaos_evidence *ev = &c->res->ev;
   if (rc == HD_OK)
@@ -119,7 +120,7 @@ static int add_results(hd_summary *j, void *ctx) {
   if (rc == HD_OK)
     rc = hd_summary_result_double(j, "lambda1_sem", ev->lambda1_sem);
   if (rc == HD_OK)
-    rc = hd_summary_result_long(j, "k01_degenerate", ev->k01_degenerate);
+    rc = hd_summary_result_bool(j, "k01_degenerate", ev->k01_degenerate != 0);
   if (rc == HD_OK)
     rc = hd_summary_result_double(j, "contraction_rate", ev->contraction.rate);
   if (rc == HD_OK)

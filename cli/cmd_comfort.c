@@ -1,6 +1,6 @@
 /*
  * cmd_comfort.c - `humpdyn comfort`: the vibration strength of the body acceleration over
- * the recorded window (SPEC §4 "VS", comfort.h): a_rms, vs_db, a_w (ISO 2631-1 Wk), vdv,
+ * the recorded window (docs/physics.md §4.6 "VS", comfort.h): a_rms, vs_db, a_w (ISO 2631-1 Wk), vdv,
  * crest, sampled at M f >= HD_COMFORT_FS_MIN with M = hd_comfort_samples_per_period().
  *
  * One point: key,value rows. With --param/--from/--to/--points a sweep (the same engine

@@ -1,6 +1,6 @@
 /*
  * cmd_design.c - `humpdyn design`: hump designs with no chaos inside a speed window
- * (SPEC §4; design.h says how a candidate is judged). Options of its own:
+ * (docs/physics.md §4.9; design.h says how a candidate is judged). Options of its own:
  *   --window-from KMH --window-to KMH --window-points N   speed-limit window (50, 70, 11)
  *   --above KMH                                            speed just above it (window-to + 10)
  *   --width-from MM --width-to MM --width-points N        hump width S (300, 900, 5)
@@ -398,6 +398,35 @@ static void help_own(void) {
          "the outputs are byte-identical to a single process (docs/cluster.md).\n");
 }
 
+/* The rules between two options (each alone was range-checked by set_opt): a range's first
+ * value not above its last, and --above above the window. */
+static int check_order(const hd_design_config *dc, int above_given) {
+  const struct {
+    const char *from, *to;
+    double a, b;
+  } pairs[] = {{"--window-from", "--window-to", dc->v_lo, dc->v_hi},
+               {"--width-from", "--width-to", dc->s_from, dc->s_to},
+               {"--duty-from", "--duty-to", dc->duty_from, dc->duty_to},
+               {"--height-from", "--height-to", dc->h_from, dc->h_to}};
+  for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; ++i)
+    if (pairs[i].a > pairs[i].b) {
+      cli_error("%s %g must not be above %s %g", pairs[i].from, pairs[i].a, pairs[i].to,
+                pairs[i].b);
+      return CLI_EXIT_USAGE;
+    }
+  if (above_given && !(dc->v_above > dc->v_hi)) {
+    cli_error("--above %g must be above --window-to %g", dc->v_above, dc->v_hi);
+    return CLI_EXIT_USAGE;
+  }
+  if (!above_given && !(dc->v_above <= 400.0)) {
+    cli_error("--above defaults to --window-to + 10 = %g km/h, above the largest speed of 400 "
+              "km/h: give --above in (%g, 400]",
+              dc->v_above, dc->v_hi);
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
 int cmd_design(const cli_command *cmd, int argc, char **argv) {
   hd_design_config dc;
   hd_design_config_default(&dc);
@@ -471,6 +500,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   const hd_settings *s = &r.set;
   char err[1024];
   dc.v_above = isfinite(above) ? above : dc.v_hi + 10.0;
+  if (check_order(&dc, isfinite(above)) != CLI_CONTINUE)
+    goto out;
   if (plot && hd_fig_format_of(plot) < 0) {
     cli_error("--plot %s: the extension must be .png, .svg or .pdf", plot);
     goto out;
@@ -511,9 +542,29 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     rc = CLI_EXIT_OK;
     goto out;
   }
-  if ((rc = cli_journal_check(&r)) != CLI_CONTINUE ||
-      (rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
+  if ((rc = cli_journal_check(&r)) != CLI_CONTINUE)
     goto out;
+  if (s->resume) { /* a finished run: nothing to do (its outputs, the maps included, exist) */
+    char *hdr = design_header(&r, &dc, &co);
+    rc = stale_paths(&dc, shortlist, s->json_path, plot, &extra, &nextra);
+    if (rc == CLI_CONTINUE)
+      rc = cli_resume_complete(&r, hdr, (const char *const *)extra, (size_t)nextra);
+    free(hdr);
+    for (long i = 0; i < nextra; i++)
+      free(extra[i]);
+    free(extra);
+    extra = NULL;
+    nextra = 0;
+    if (rc != CLI_CONTINUE)
+      goto out;
+  }
+  if ((rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
+    goto out;
+  {
+    const char *const xo[] = {"--shortlist", "--plot"}, *const xp[] = {shortlist, plot};
+    if ((rc = cli_check_outputs(s, xo, xp, 2)) != CLI_CONTINUE)
+      goto out;
+  }
   ac.r = &r;
   ac.cap = count;
   ac.c = calloc((size_t)ac.cap, sizeof *ac.c);

@@ -2,7 +2,7 @@
  * cmd_info.c - `humpdyn info`: the parameters used and the derived quantities, as
  * `key,value` rows: every settings key as SECTION.KEY (the spelling of --set), then
  * f_hz T_s phi L_m S_m S0_m H_m V_ms speed_kmh delta_s_m delta_u_m derived.
- * All SI unless the name says otherwise (SPEC §1).
+ * All SI unless the name says otherwise (docs/physics.md §1).
  */
 #include <string.h>
 
@@ -57,6 +57,8 @@ int cmd_info(const cli_command *cmd, int argc, char **argv) {
   static const char *const cols[] = {"key", "value"};
   cli_run r;
   int rc = cli_setup_model(&r, cmd, argc, argv);
+  if (rc == CLI_CONTINUE)
+    rc = cli_check_outputs(&r.set, NULL, NULL, 0);
   if (rc == CLI_CONTINUE)
     rc = cli_open_out(&r, cols, 2);
   if (rc == CLI_CONTINUE)

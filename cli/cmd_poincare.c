@@ -1,7 +1,7 @@
 /*
  * cmd_poincare.c - `humpdyn poincare`: stroboscopic samples of the recorded periods,
  * `k,t,x_s,v_s,x_u,v_u` at t_k = (transient + k + phase) T, k = 0 .. record-1 (left
- * limits at hump edges, SPEC §4). Figure: v_s against x_s.
+ * limits at hump edges, docs/physics.md §4.3). Figure: v_s against x_s.
  */
 #include "cli.h"
 #include "run.h"

@@ -1,7 +1,7 @@
 /*
  * cmd_psp.c - `humpdyn psp`: the period-sampled peak-to-peak of x_s, `k,psp` with
  * PSP_k = max x_s - min x_s over [t_k, t_k+1) of recorded period k, from the dense
- * solution (SPEC §4). The JSON summary adds psp_mean, psp_min, psp_max.
+ * solution (docs/physics.md §4.5). The JSON summary adds psp_mean, psp_min, psp_max.
  * Figure: PSP_k against k.
  */
 #include <math.h>

@@ -5,7 +5,7 @@
  *
  * Stages: Fig. 3 (bifurcation 40-70 km/h), Figs. 4-6 (phase plane, Poincare map, PSP at
  * 50.60, 58.60, 66.98 km/h), Fig. 7 (S = 650 mm, 50-80 km/h), Fig. 8 (duty 42.4 %, both
- * readings of SPEC §2), Fig. 9 (PSP bifurcation of the configurations overlaid),
+ * readings of docs/physics.md §2.5), Fig. 9 (PSP bifurcation of the configurations overlaid),
  * Fig. 10 (vibration strength overlaid), the `ignore` road-rate treatment, what a short
  * transient or a loose tolerance would show, and (optionally) the design search.
  * Every verdict is computed from the results with the rule printed beside it; nothing
@@ -945,7 +945,7 @@ static void report_intro(paper *p, const results *R) {
                  "switching, Gram-Schmidt every period) and the 0-1 test; at the three speeds "
                  "of Figs. 4-6 also a Benettin two-trajectory estimate. The three speeds of Figs. 4-6 were also checked with rtol/100 "
                  "(converged = the same verdict). Region boundaries were located by bisection to "
-                 "%.3g km/h. Road rate: impulse (SPEC §2) unless stated; the ignore treatment is "
+                 "%.3g km/h. Road rate: impulse (docs/physics.md §2.3) unless stated; the ignore treatment is "
                  "reported beside it.",
                  hd_step_type_name(o->sc.method), o->sc.rtol, o->sc.atol, o->sc.steps_per_period,
                  o->transient, o->record, p->copts.transient, p->copts.record, o->resolution);

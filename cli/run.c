@@ -25,6 +25,9 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
+#ifdef __linux__
+#include <sys/xattr.h>
+#endif
 #include <unistd.h>
 
 #include "options.h"
@@ -102,6 +105,146 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     cli_error("%s", r->err[0] ? r->err : hd_strerror(rc));
     return CLI_EXIT_USAGE;
   }
+  return CLI_CONTINUE;
+}
+
+/* ---- output paths, checked before anything runs ------------------------------------- */
+
+static int dir_of(const char *path, char *dir, size_t len);
+
+/* The directory @p path goes into, as given (no symbolic link resolved): "." for a bare
+ * name, "/" for "/name". */
+static void parent_of(const char *path, char *dir, size_t len) {
+  snprintf(dir, len, "%s", path);
+  char *slash = strrchr(dir, '/');
+  while (slash && slash[1] == '\0' && slash > dir) { /* "d/" : the name is empty */
+    *slash = '\0';
+    slash = strrchr(dir, '/');
+  }
+  if (!slash)
+    snprintf(dir, len, ".");
+  else if (slash == dir)
+    dir[1] = '\0';
+  else
+    *slash = '\0';
+}
+
+/* Refuse (exit 2, one line) an output path that cannot be written, before the run: a
+ * directory, a directory that does not exist or is not one, a directory this process
+ * cannot write (permissions, a read-only file system). Devices and FIFOs are written in
+ * place and pass. */
+static int check_out_path(const char *opt, const char *path) {
+  struct stat st;
+  char dir[4096];
+  if (stat(path, &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      cli_error("%s %s: is a directory", opt, path);
+      return CLI_EXIT_USAGE;
+    }
+    if (!S_ISREG(st.st_mode))
+      return CLI_CONTINUE;
+    if (dir_of(path, dir, sizeof dir) != 0) /* the directory of a link's target */
+      return CLI_CONTINUE;
+  } else if (errno == ENOTDIR) { /* name the first part that is not a directory */
+    char part[4096];
+    parent_of(path, dir, sizeof dir);
+    while (stat(dir, &st) != 0 && errno == ENOTDIR && strcmp(dir, ".") != 0 &&
+           strcmp(dir, "/") != 0) {
+      snprintf(part, sizeof part, "%s", dir);
+      parent_of(part, dir, sizeof dir);
+    }
+    cli_error("%s %s: cannot create: '%s' is not a directory", opt, path, dir);
+    return CLI_EXIT_USAGE;
+  } else {
+    parent_of(path, dir, sizeof dir);
+  }
+  if (stat(dir, &st) != 0) {
+    if (errno == ENOENT)
+      cli_error("%s %s: cannot create: the directory '%s' does not exist", opt, path, dir);
+    else
+      cli_error("%s %s: cannot create: %s: %s", opt, path, dir, strerror(errno));
+    return CLI_EXIT_USAGE;
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    cli_error("%s %s: cannot create: '%s' is not a directory", opt, path, dir);
+    return CLI_EXIT_USAGE;
+  }
+  if (access(dir, W_OK | X_OK) != 0) {
+    cli_error("%s %s: cannot create in '%s': %s", opt, path, dir, strerror(errno));
+    return CLI_EXIT_USAGE;
+  }
+  return CLI_CONTINUE;
+}
+
+/* Whether two output paths name one regular file: the same inode when both exist (hard and
+ * symbolic links included), else the same name in the same directory (the directories
+ * compared by realpath, so "./x" and "x" agree). */
+static int same_file(const char *a, const char *b) {
+  struct stat sa, sb;
+  int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+  if (ea && eb) /* a device or FIFO (/dev/null, as MPI workers write) may take both */
+    return S_ISREG(sa.st_mode) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  if (ea != eb)
+    return 0;
+  char da[4096], db[4096];
+  parent_of(a, da, sizeof da);
+  parent_of(b, db, sizeof db);
+  const char *na = strrchr(a, '/'), *nb = strrchr(b, '/');
+  na = na ? na + 1 : a;
+  nb = nb ? nb + 1 : b;
+  if (strcmp(na, nb) != 0)
+    return 0;
+  char *ra = realpath(da, NULL), *rb = realpath(db, NULL);
+  int same = ra && rb && strcmp(ra, rb) == 0;
+  free(ra);
+  free(rb);
+  return same;
+}
+
+int cli_check_outputs(const hd_settings *s, const char *const *opts, const char *const *paths,
+                      size_t n) {
+  const char *opt[CLI_SIZE_FILES + 4], *path[CLI_SIZE_FILES + 4];
+  size_t m = 0;
+  /* --out first: stdout when not given */
+  opt[m] = "--out";
+  path[m++] = s->out_path ? s->out_path : "-";
+  const char *std_opt[] = {"--summary", "--json", "--plot"};
+  const char *std_path[] = {s->summary_path, s->json_path, s->plot_path};
+  for (size_t i = 0; i < 3; i++)
+    if (std_path[i]) {
+      opt[m] = std_opt[i];
+      path[m++] = std_path[i];
+    }
+  for (size_t i = 0; i < n && m < sizeof opt / sizeof opt[0]; i++)
+    if (paths[i]) {
+      opt[m] = opts[i];
+      path[m++] = paths[i];
+    }
+  for (size_t i = 0; i < m; i++) {
+    if (strcmp(path[i], "-") == 0)
+      continue;
+    int rc = check_out_path(opt[i], path[i]);
+    if (rc != CLI_CONTINUE)
+      return rc;
+  }
+  /* stdout carries one stream; two options may not name one file */
+  for (size_t j = 1; j < m; j++)
+    for (size_t i = 0; i < j; i++) {
+      int out_i = strcmp(path[i], "-") == 0, out_j = strcmp(path[j], "-") == 0;
+      if (out_i && out_j) {
+        cli_error("%s -: stdout already takes %s; give %s FILE or %s FILE", opt[j], opt[i],
+                  opt[i], opt[j]);
+        return CLI_EXIT_USAGE;
+      }
+      if (!out_i && !out_j && same_file(path[i], path[j])) {
+        if (strcmp(path[i], path[j]) == 0)
+          cli_error("%s and %s name the same file '%s'", opt[i], opt[j], path[i]);
+        else
+          cli_error("%s and %s name the same file ('%s' and '%s')", opt[i], opt[j], path[i],
+                    path[j]);
+        return CLI_EXIT_USAGE;
+      }
+    }
   return CLI_CONTINUE;
 }
 
@@ -309,7 +452,12 @@ int cli_setup_run(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     cli_error("%s", r->err[0] ? r->err : "cannot set up the solver");
     return CLI_EXIT_USAGE;
   }
-  return check_out_size(r);
+  rc = check_out_size(r);
+  /* the output paths after the sizes (so that --force shows it passed them); the sweeps and
+   * design check theirs after their own size estimates */
+  if (rc == CLI_CONTINUE && !cli_batch_by_default(cmd) && strcmp(cmd->name, "comfort") != 0)
+    rc = cli_check_outputs(&r->set, NULL, NULL, 0);
+  return rc;
 }
 
 int cli_check_only(const cli_command *cmd, int argc, char **argv) {
@@ -501,6 +649,13 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
   }
   if (r->out_open) {
     r->out_open = 0;
+#ifdef __linux__
+    /* a journalled run marks its finished --out, so that --resume knows it is complete
+     * (best effort: a file system without user attributes keeps no mark) */
+    if (r->journal && r->run_stamp[0] && r->out.tmp && r->out.fp)
+      (void)fsetxattr(fileno(r->out.fp), CLI_RUN_XATTR, r->run_stamp,
+                      strlen(r->run_stamp), 0);
+#endif
     if (hd_outfile_commit(&r->out, "--out", r->err, sizeof r->err) != HD_OK) {
       cli_error("%s", r->err);
       return CLI_EXIT_FAIL;

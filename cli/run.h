@@ -14,6 +14,11 @@
 #include "humpdyn/io.h"
 #include "progress.h"
 
+/** Extended attribute (Linux user namespace) in which a journalled run that finished marks
+ *  --out with the stamp of its settings (a hash of the journal header, cli_resume_complete
+ *  in sweep_run.h); a file system that keeps no user attributes keeps no mark. */
+#define CLI_RUN_XATTR "user.humpdyn.run"
+
 typedef struct cli_run {
   const cli_command *cmd;
   hd_settings set;
@@ -35,6 +40,8 @@ typedef struct cli_run {
   int engine_given; /* solver.engine as given (hd_engine_user), before the command decided */
   hd_outfile *also; /* another output of the command (bifurcation's --summary), or NULL:
                        cli_discard_outputs removes its temporary with --out's */
+  char run_stamp[64]; /* journalled runs: the stamp of the settings that cli_finish puts on
+                         --out (sweep_run.h, CLI_RUN_XATTR); "" for none */
   char err[1024];
 } cli_run;
 
@@ -47,6 +54,20 @@ int cli_batch_by_default(const cli_command *cmd);
  * for --help. @return CLI_CONTINUE, or the exit code (0 after help, 2 on bad input).
  */
 int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv);
+
+/**
+ * Refuse (exit 2, one line) before the run the outputs that cannot be right: a path that is
+ * a directory, in a directory that does not exist, is not one, or cannot be written; two
+ * outputs on stdout ("-"; --out is stdout when not given); two outputs that name one file
+ * (the same inode, or the same name in the same directory). Checks --out, --summary,
+ * --json, --plot of @p s and the @p n further outputs @p paths (NULL entries skipped) named
+ * @p opts in messages. cli_setup_run calls it after the size check, except for the commands
+ * that estimate their own sizes (the sweeps, in cli_sweep_setup, and design), which call it
+ * after theirs; info (cli_setup_model only) calls it itself.
+ * @return CLI_CONTINUE or CLI_EXIT_USAGE.
+ */
+int cli_check_outputs(const hd_settings *s, const char *const *opts, const char *const *paths,
+                      size_t n);
 
 /** cli_setup_model, then the solver and the run spec, and the --out size limit
  *  (CLI_MAX_OUT_BYTES unless --force: exit 2). Same returns. */

@@ -19,6 +19,10 @@
 #endif
 
 #include <sys/stat.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/xattr.h>
+#endif
 
 #include "humpdyn/humpdyn.h"
 #include "humpdyn/journal.h"
@@ -409,6 +413,8 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
   return cli_size_check(&p, s->force);
 }
 
+static char *journal_header(const cli_sweep_cmd *c);
+
 int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
                     unsigned flags) {
   int rc;
@@ -482,10 +488,23 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
       label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
   }
   cli_mpi_worker_settings(&c->r.set); /* an MPI worker writes nothing (mpi_run.h) */
+  if (s->resume && !c->sweeping) {
+    cli_error("--resume: %s at one point keeps no journal (only its sweeps do: --param, --from, "
+              "--to, --points); run it without --resume",
+              cmd->name);
+    return CLI_EXIT_USAGE;
+  }
   rc = cli_journal_check(&c->r);
+  if (rc == CLI_CONTINUE && s->resume && !cli_mpi_worker()) {
+    char *header = journal_header(c);
+    rc = cli_resume_complete(&c->r, header, NULL, 0);
+    free(header);
+  }
   if (rc == CLI_CONTINUE)
     rc = check_points(c, flags);
-  return rc == CLI_CONTINUE ? check_sizes(c, flags) : rc;
+  if (rc == CLI_CONTINUE)
+    rc = check_sizes(c, flags);
+  return rc == CLI_CONTINUE ? cli_check_outputs(s, NULL, NULL, 0) : rc;
 }
 
 hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, double value2) {
@@ -667,6 +686,57 @@ int cli_journal_check(const cli_run *r) {
   return CLI_EXIT_USAGE;
 }
 
+/* The stamp of a journalled run's settings (its journal header): what --out of a finished
+ * run carries in its extended attribute CLI_RUN_XATTR. */
+static void run_stamp(const char *header, char *buf, size_t len) {
+  size_t n = strlen(header);
+  snprintf(buf, len, "humpdyn-run 1 %016llx %zu",
+           (unsigned long long)hd_fnv1a64(header, n, HD_FNV64_INIT), n);
+}
+
+int cli_resume_complete(const cli_run *r, const char *header, const char *const *also,
+                        size_t nalso) {
+  const char *out = r->set.out_path;
+  struct stat st;
+  if (!r->set.resume || !journal_able(out) || !header)
+    return CLI_CONTINUE;
+  size_t n = strlen(out) + sizeof ".journal";
+  char *jpath = malloc(n);
+  if (!jpath)
+    return CLI_CONTINUE;
+  snprintf(jpath, n, "%s.journal", out);
+  int have_journal = lstat(jpath, &st) == 0 || errno != ENOENT;
+  free(jpath);
+  if (have_journal || stat(out, &st) != 0)
+    return CLI_CONTINUE; /* a run to resume, or nothing: hd_journal_resume says which */
+#ifdef __linux__
+  char want[64], got[64];
+  run_stamp(header, want, sizeof want);
+  ssize_t len = getxattr(out, CLI_RUN_XATTR, got, sizeof got - 1);
+  if (len < 0)
+    return CLI_CONTINUE; /* not known to be finished (no stamp): refused as before */
+  got[len] = '\0';
+  const char *std[] = {r->set.summary_path, r->set.json_path};
+  for (size_t i = 0; i < 2 + nalso; i++) {
+    const char *p = i < 2 ? std[i] : also[i - 2];
+    if (p && strcmp(p, "-") != 0 && stat(p, &st) != 0)
+      return CLI_CONTINUE; /* an output of the finished run is gone: not complete */
+  }
+  if (strcmp(got, want) != 0) {
+    cli_error("--resume: --out %s is complete, but was written with other settings (or by "
+              "another command); run without --resume to compute it again",
+              out);
+    return CLI_EXIT_USAGE;
+  }
+  fprintf(stderr, "humpdyn: --resume: --out %s is complete: nothing to do\n", out);
+  return CLI_EXIT_OK;
+#else
+  (void)also;
+  (void)nalso;
+  return CLI_CONTINUE;
+#endif
+}
+
 int cli_journal_open(cli_run *r, const char *header, const char *const *extra, size_t nextra) {
   const char *out = r->set.out_path;
   char *path;
@@ -692,6 +762,7 @@ int cli_journal_open(cli_run *r, const char *header, const char *const *extra, s
     cli_error("%s", r->err);
     return rc == HD_ENOMEM || !r->set.resume ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
   }
+  run_stamp(header, r->run_stamp, sizeof r->run_stamp); /* cli_finish marks --out with it */
   if (r->set.resume) {
     /* the run being resumed was killed: its temporaries are garbage now */
     const char *own[] = {out, r->set.summary_path, r->set.json_path, r->set.plot_path};
@@ -707,6 +778,8 @@ int cli_journal_open(cli_run *r, const char *header, const char *const *extra, s
 static int journal_start(cli_sweeper *sp) {
   cli_run *r = sp->r;
   const cli_sweep_cmd *c = (const cli_sweep_cmd *)(const void *)r; /* r is c->r, its first member */
+  if (!c->sweeping)
+    return CLI_CONTINUE; /* one point (comfort): nothing to resume, no journal left behind */
   char *header = journal_header(c);
   int rc = cli_journal_open(r, header, NULL, 0);
   free(header);

@@ -146,6 +146,17 @@ int cli_journal_text_settings(hd_bytes *t, const char *prefix, const hd_settings
 int cli_journal_check(const cli_run *r);
 
 /**
+ * --resume of a run that already finished: no journal beside --out, and --out carries the
+ * stamp of a finished run (CLI_RUN_XATTR), with --summary, --json and the @p nalso paths of
+ * @p also (NULL entries skipped) present. Same settings (@p header): say on stderr that it
+ * is complete and return CLI_EXIT_OK, touching nothing; other settings: refuse
+ * (CLI_EXIT_USAGE, printed). Anything else: CLI_CONTINUE (cli_journal_open then resumes
+ * or refuses). Call before any output is opened.
+ */
+int cli_resume_complete(const cli_run *r, const char *header, const char *const *also,
+                        size_t nalso);
+
+/**
  * Open r->journal beside --out (`<--out>.journal`) with @p header (NULL: out of memory): a
  * new one, or with --resume the old one, checked against @p header; then (--resume) the
  * stale temporaries a killed run left beside --out, --summary, --json, --plot and the

@@ -240,7 +240,7 @@ static void set_diverged(hd_classify_result *res, const char *why, double t, con
   res->motion = HD_MOTION_DIVERGED;
   res->period = 0;
   res->why = why ? why : "left the valid region";
-  res->ev.reason = "the state left the model's valid region (SPEC §3)";
+  res->ev.reason = "the state left the model's valid region (docs/physics.md §8)";
   res->t_final = t;
   memcpy(res->x_final, x, 4 * sizeof *x);
 }

@@ -403,6 +403,8 @@ int hd_summary_set_run(hd_summary *j, const hd_run_result *res);
 int hd_summary_result_double(hd_summary *j, const char *key, double v);
 /** Add results.<key> = integer. */
 int hd_summary_result_long(hd_summary *j, const char *key, long v);
+/** Add results.<key> = a JSON boolean (@p v 0: false, > 0: true, < 0: null, no value). */
+int hd_summary_result_bool(hd_summary *j, const char *key, int v);
 /** Add results.<key> = string. */
 int hd_summary_result_text(hd_summary *j, const char *key, const char *v);
 

@@ -100,6 +100,7 @@ typedef struct ini_ctx {
   int fail_line; /* ... at this line */
   char *err;
   size_t errlen;
+  int set_on[HD_SETTINGS_MAX_KEYS]; /* line where each key was set in this file (0: not yet) */
   char buf[HD_INI_MAX_LINE + 2]; /* one physical line, its newline and a NUL */
 } ini_ctx;
 
@@ -212,6 +213,21 @@ static int on_key(void *user, const char *section, const char *name, const char 
     c->failed = 1;
     return 0;
   }
+  /* a key set twice in one file is a mistake, not a precedence (that is between files):
+   * inih calls back again for an indented line after a key (a continuation) too */
+  size_t ki = hd_settings_key_index(k);
+  if (ki < HD_SETTINGS_MAX_KEYS && c->set_on[ki]) {
+    if (c->err)
+      snprintf(c->err, c->errlen, "%s: duplicate key %s.%s (first set on line %d)%s", where,
+               k->section, k->name, c->set_on[ki],
+               c->buf[0] == ' ' || c->buf[0] == '\t'
+                   ? "; an indented line continues the key above it: remove the indentation"
+                   : "");
+    c->failed = 1;
+    return 0;
+  }
+  if (ki < HD_SETTINGS_MAX_KEYS)
+    c->set_on[ki] = c->line;
   if (hd_settings_set(c->s, k, value, HD_SRC_CONFIG, where, c->err, c->errlen) != HD_OK) {
     c->failed = 1;
     return 0;

@@ -277,6 +277,10 @@ int hd_summary_result_long(hd_summary *j, const char *key, long v) {
   return put(j->results, key, json_integer((json_int_t)v));
 }
 
+int hd_summary_result_bool(hd_summary *j, const char *key, int v) {
+  return put(j->results, key, v < 0 ? json_null() : json_boolean(v));
+}
+
 int hd_summary_result_text(hd_summary *j, const char *key, const char *v) {
   return put(j->results, key, json_string(v));
 }

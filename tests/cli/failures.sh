@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # failures.sh - failures while running exit 1 (interrupts 130) with one stderr line
 # "humpdyn: error: ..." and leave no output file: a diverging state (docs/physics.md §8: never NaN),
-# an output that cannot be created or written, an interrupted run.
+# an output that cannot be written (one that cannot be created is refused first, exit 2), an
+# interrupted run.
 source "$(dirname "$0")/lib.bash"
 
 echo "# a run that diverges (large humps at speed drive the printed damper law unstable)"
@@ -18,16 +19,16 @@ check "diverged on stdout: exit 1" test "$rc" -eq 1
 check "diverged on stdout: says the output is incomplete" grep -q "incomplete" "$CASEDIR/err"
 check "diverged on stdout: no NaN written" no_nan "$CASEDIR/out"
 
-echo "# outputs that cannot be written"
+echo "# outputs that cannot be written: refused before the run, exit 2 (tests/cli/honest_errors.sh)"
 new_case
-expect_error_msg 1 "--out in a missing directory" "--out .*/nodir/x.csv: cannot create" \
+expect_error_msg 2 "--out in a missing directory" "--out .*/nodir/x.csv: cannot create" \
   info --out "$CASEDIR/nodir/x.csv"
 mkdir -p "$TMPROOT/adir"
-expect_error_msg 1 "--out is a directory" "--out .*/adir: is a directory" \
+expect_error_msg 2 "--out is a directory" "--out .*/adir: is a directory" \
   simulate --transient 1 --record 1 --out "$TMPROOT/adir"
-expect_error_msg 1 "--json in a missing directory" "--json .*/nodir/x.json: cannot create" \
+expect_error_msg 2 "--json in a missing directory" "--json .*/nodir/x.json: cannot create" \
   psp --transient 1 --record 1 --json "$TMPROOT/nodir/x.json"
-expect_error_msg 1 "--plot in a missing directory" "--plot .*/nodir/x.png: cannot create" \
+expect_error_msg 2 "--plot in a missing directory" "--plot .*/nodir/x.png: cannot create" \
   psp --transient 1 --record 1 --plot "$TMPROOT/nodir/x.png"
 if [ -w /dev/full ]; then
   new_case

@@ -15,9 +15,9 @@ check "info: nothing on stderr" test ! -s "$d/err"
 check "info: header key,value" test "$(head -n 1 "$d/info.csv")" = "key,value"
 check "info: no nan/inf" no_nan "$d/info.csv"
 v=$(csv_value "$d/info.csv" delta_s_m)
-check "delta_s = 0.0800438 m (SPEC §3), got $v" approx "$v" 0.0800438 1e-6
+check "delta_s = 0.0800438 m (docs/physics.md §3.3), got $v" approx "$v" 0.0800438 1e-6
 v=$(csv_value "$d/info.csv" delta_u_m)
-check "delta_u = 0.0164 m (SPEC §3), got $v" approx "$v" 0.016394773 1e-6
+check "delta_u = 0.0164 m (docs/physics.md §3.3), got $v" approx "$v" 0.016394773 1e-6
 v=$(csv_value "$d/info.csv" f_hz)
 check "f = V/L = 13.8889 Hz at 50 km/h, L = 1 m, got $v" approx "$v" 13.888888888888889 1e-12
 v=$(csv_value "$d/info.csv" T_s)
@@ -37,7 +37,7 @@ check "paper defaults: ms 315" test "$(csv_value "$d/info.csv" vehicle.ms)" = 31
 check "default method dop853" test "$(csv_value "$d/info.csv" solver.method)" = dop853
 check "default rtol 1e-10" test "$(csv_value "$d/info.csv" solver.rtol)" = 1e-10
 
-echo "# road derivation (SPEC §2)"
+echo "# road derivation (docs/physics.md §2.5)"
 road() { info "$@" >"$d/r.csv" && echo "$(csv_value "$d/r.csv" S_m) $(csv_value "$d/r.csv" S0_m) $(csv_value "$d/r.csv" derived)"; }
 read -r S G how <<<"$(road --duty 42.4)"
 check "--duty 42.4 keeps S = 0.5 m" approx "$S" 0.5 1e-15

@@ -56,14 +56,14 @@ expect_error_msg 2 "phase over 2 GiB" "phase would write about .* GB" \
   phase --record 1e7 --samples-per-period 1e4
 expect_error_msg 2 "the size check comes from a config too" "simulate would write" \
   simulate --set run.record=1e7 --set run.samples_per_period=1e5
-# --force lets the size pass: the run then starts (and is stopped at once here by a bad
-# --out directory, exit 1, so that nothing big is ever written).
+# --force lets the size pass: the output paths are checked next (and a bad --out directory
+# is refused here, exit 2 naming --out, so that nothing big is ever written).
 new_case
 rc=0
 "$HUMPDYN" simulate --transient 1e7 --record 1e7 --samples-per-period 1e5 --force --quiet \
   --out "$CASEDIR/no/such/dir/x.csv" >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
-check "--force passes the size check (then fails on --out, exit 1)" test "$rc" -eq 1
-check "... with an --out message" grep -q -- "--out" "$CASEDIR/err"
+check "--force passes the size check (then fails on --out, exit 2)" test "$rc" -eq 2
+check "... with an --out message" grep -q -- "--out .*cannot create" "$CASEDIR/err"
 new_case
 check "a normal simulate is under the limit" \
   "$HUMPDYN" simulate --transient 2 --record 1 --samples-per-period 10 --quiet --out "$CASEDIR/x.csv"
@@ -93,8 +93,8 @@ new_case
 rc=0
 "$HUMPDYN" bifurcation --points 500 --record 1e4 --quiet --out "$CASEDIR/no/such/dir/x.csv" \
   >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
-check "... while the same sweep one way, one configuration, passes (then fails on --out, exit 1)" \
-  bash -c "[ $rc -eq 1 ] && grep -q -- '--out .*cannot create' '$CASEDIR/err'"
+check "... while the same sweep one way, one configuration, passes (then fails on --out, exit 2)" \
+  bash -c "[ $rc -eq 2 ] && grep -q -- '--out .*cannot create' '$CASEDIR/err'"
 expect_error_msg 2 "comfort sweep over 2 GiB" \
   "comfort would write about 3.08 GB to --out \(20000000 rows of 7 columns\)" \
   comfort --param speed --from 40 --to 70 --points 1e7 --record 1 --mode follow --direction both
@@ -111,12 +111,12 @@ if [ "${mem_kb:-0}" -lt 900000000 ]; then
   expect_error_msg 2 "map that would not fit in memory" "map would hold about 985 GB in memory" \
     map --points 2 --points2 2 --record 1e7 --threads 1024 --out -
 fi
-# --force skips the estimates (the run then stops at the bad --out, before any work)
+# --force skips the estimates (the bad --out is then refused, exit 2, before any work)
 new_case
 rc=0
 "$HUMPDYN" bifurcation --points 1e4 --record 1e4 --force --quiet \
   --out "$CASEDIR/no/such/dir/x.csv" >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
-check "bifurcation --force passes the size check (then fails on --out, exit 1)" test "$rc" -eq 1
+check "bifurcation --force passes the size check (then fails on --out, exit 2)" test "$rc" -eq 2
 check "... with an --out message" grep -q -- "--out .*cannot create" "$CASEDIR/err"
 
 # a humpdyn under a file size limit of 2 KiB (ulimit -f counts 1024-byte blocks)

@@ -4,8 +4,8 @@
 # followed (its target gets the data, the link stays). And the sweeps (bifurcation, map,
 # design) against resources that fail: --out a directory, in a directory that cannot be
 # written, a full device (/dev/full), a file size limit (ulimit -f), a small file system
-# (tmpfs, when this user may mount one): exit 1 or 2 with one "humpdyn: error:" line, before
-# the work where that can be known, never a partial --out or a temporary; a run stopped by
+# (tmpfs, when this user may mount one): exit 2 for an output refused before the work, exit
+# 1 for a failure while writing, with one "humpdyn: error:" line, never a partial --out or a temporary; a run stopped by
 # a full disk resumes (--resume) once there is room, byte-identical.
 source "$(dirname "$0")/lib.bash"
 
@@ -122,12 +122,12 @@ for name in bif map des; do
   new_case
   d=$CASEDIR
   mkdir "$d/adir"
-  fails_cleanly 1 "$cmd: --out is a directory, before the work" "--out .*adir: is a directory" \
+  fails_cleanly 2 "$cmd: --out is a directory, refused before the work" "--out .*adir: is a directory" \
     "$d" "$HUMPDYN" "${args[@]}" "${SLOW[@]}" --out "$d/adir"
   check "$cmd: ... and no journal beside it" test ! -e "$d/adir.journal"
   if [ "$ro_ok" -eq 1 ]; then
-    fails_cleanly 1 "$cmd: --out in a directory that cannot be written, before the work" \
-      "--out .*/readonly/x.csv: cannot create: (Read-only file system|Permission denied)" \
+    fails_cleanly 2 "$cmd: --out in a directory that cannot be written, refused before the work" \
+      "--out .*/readonly/x.csv: cannot create in '[^']*readonly': (Read-only file system|Permission denied)" \
       "$RO" "$HUMPDYN" "${args[@]}" "${SLOW[@]}" --out "$RO/x.csv"
   else
     echo "skip - $cmd: no unwritable directory here (cannot mount, cannot chmod)"
