@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# readme_ways.sh - README.md's Python and Octave examples (its ```python and ```matlab
-# blocks), run as written, print what the CLI computes for the same settings:
-#   "<rows> rows of psp"            the number of data rows of `humpdyn psp --speed 58.6`
-#   "<motion> <lyapunov>"           the motion and lyapunov rows of `humpdyn classify
+# readme_ways.sh - README.md's examples of the ways in, run as written:
+#   * the tour of the CLI (the ```sh block under "A short tour of the CLI"): every line exits
+#     0, and the files it names (sim.csv, psp.png, bif.png) are written;
+#   * the Python and Octave examples (the ```python and ```matlab blocks) print what the CLI
+#     computes for the same settings:
+#       "<rows> rows of psp"        the number of data rows of `humpdyn psp --speed 58.6`
+#       "<motion> <lyapunov>"       the motion and lyapunov rows of `humpdyn classify
 #                                   --speed 58.6`, the exponent to all 17 digits
 # The expected lines are built from the CLI's output here, not written in the test.
 # The bindings are found in the build directory of $HUMPDYN (python/, octave/); a build
@@ -15,9 +18,10 @@ bindir=$(cd "$(dirname "$HUMPDYN")" && pwd)
 readme=${HD_README:-$root/README.md}
 d=$TMPROOT
 
-# block LANG: the first ```LANG block of the README
+# block LANG [HEADING]: the first ```LANG block of the README (after the line HEADING)
 block() {
-  awk -v lang="$1" '$0 == "```" lang { on = 1; next } on && /^```$/ { exit } on' "$readme"
+  awk -v lang="$1" -v head="${2:-}" 'head != "" && !seen { seen = ($0 == head); next }
+    $0 == "```" lang { on = 1; next } on && /^```$/ { exit } on' "$readme"
 }
 
 rows=$("$HUMPDYN" psp --speed 58.6 --out - --quiet | tail -n +2 | wc -l)
@@ -27,6 +31,27 @@ lyap=$(printf '%s\n' "$cls" | awk -F, '$1 == "lyapunov" { print $2 }')
 printf '%s rows of psp\n%s %s\n' "$rows" "$motion" "$lyap" >"$d/want"
 check "the CLI gives a psp table and a classify verdict (${rows} rows, ${motion} ${lyap})" \
   test "$rows" -gt 0 -a -n "$motion" -a -n "$lyap"
+
+# --- the tour of the CLI: the README's first ```sh block, each line run as written ------
+tour=$d/tour
+mkdir -p "$tour"
+ntour=0
+while IFS= read -r line; do
+  line=${line%%#*}
+  [ -n "${line// /}" ] || continue
+  case $line in humpdyn\ *) ;; *) continue ;; esac
+  read -r -a words <<<"${line#humpdyn }"
+  rc=0
+  (cd "$tour" && "$HUMPDYN" "${words[@]}") >"$tour/stdout" 2>"$tour/stderr" || rc=$?
+  check "README tour: humpdyn ${words[*]} exits 0 (status $rc)" test "$rc" -eq 0
+  ntour=$((ntour + 1))
+done < <(block sh "## A short tour of the CLI")
+check "README tour has commands (${ntour})" test "$ntour" -ge 3
+for f in sim.csv psp.png bif.png; do
+  if grep -q -- " $f" < <(block sh "## A short tour of the CLI"); then
+    check "README tour wrote $f" test -s "$tour/$f"
+  fi
+done
 
 sanitized=0
 if nm "$bindir/libhumpdyn.a" 2>/dev/null | grep -q ' U __\(asan\|ubsan\)_'; then sanitized=1; fi
