@@ -216,9 +216,9 @@ const char cli_about_text[] =
     "Nonlinear dynamics of a 2-DOF quarter car driven over rows of speed humps.\n";
 const char cli_outputs_text[] =
     "Data goes to --out FILE (CSV; '-' or none: stdout); --json FILE writes a\n"
-    "summary; --plot FILE a figure (.png .svg .pdf). 'humpdyn COMMAND --help'\n"
-    "lists a command's options. Exit status: 0 done, 1 failure while running,\n"
-    "2 bad usage or input.\n";
+    "summary; --plot FILE a figure (.png .svg .pdf), and then, without --out, no\n"
+    "CSV is written to a terminal. 'humpdyn COMMAND --help' lists a command's\n"
+    "options. Exit status: 0 done, 1 failure while running, 2 bad usage or input.\n";
 #ifdef HD_HAVE_MPI
 const char cli_mpi_text[] =
     "Built with MPI: under mpirun or srun, bifurcation, regions, map and comfort\n"

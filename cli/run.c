@@ -81,6 +81,10 @@ int cli_setup_model(cli_run *r, const cli_command *cmd, int argc, char **argv) {
     cli_error("%s", r->err);
     return CLI_EXIT_USAGE;
   }
+  /* a figure asked for without --out, stdout a terminal: the CSV would only scroll past
+   * (a pipe or a file on stdout still gets it; --out - asks for it anyway) */
+  if (r->set.plot_path && !r->set.out_path && isatty(STDOUT_FILENO))
+    r->set.out_path = "/dev/null";
   r->engine_given = r->set.solver.engine;
   if (hd_settings_engine_resolve(&r->set, cli_batch_by_default(cmd), r->err, sizeof r->err) !=
       HD_OK) {

@@ -9,6 +9,7 @@
 #     one wins, as documented);
 #   * --resume of a finished run says so and touches nothing; with other settings it is
 #     refused;
+#   * no CSV on a terminal when only a figure was asked for (a pipe still gets it);
 #   * JSON booleans are JSON true/false and numbers JSON numbers (checked with Python's json).
 # The expectations are the rules of docs/cli.md §2, §3, §6, §10 and docs/robustness.md.
 source "$(dirname "$0")/lib.bash"
@@ -127,6 +128,24 @@ check "... stdout is one JSON document and nothing else" \
   "$PY" -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['command']=='poincare'" \
   "$TMPROOT/json.out"
 check "... the CSV went to the file" test "$(head -n 1 "$d/p.csv")" = "k,t,x_s,v_s,x_u,v_u"
+# only a figure asked for, stdout a terminal (a pseudo-terminal from util-linux's script):
+# no CSV scrolls past; a pipe still gets it, and --out - asks for it on the terminal
+if command -v script >/dev/null 2>&1; then
+  for c in "simulate --transient 2 --record 2 --samples-per-period 50" "poincare ${QUICK[*]}" \
+    "bifurcation --points 3 ${QUICK[*]}"; do
+    name=${c%% *}
+    rm -f "$d/$name.png"
+    script -qec "cd '$d' && '$HUMPDYN' $c --quiet --plot $name.png" /dev/null >"$TMPROOT/tty.out" 2>&1
+    check "$name --plot on a terminal, no --out: the figure, no CSV ($(wc -c <"$TMPROOT/tty.out") bytes shown)" \
+      test -s "$d/$name.png" -a ! -s "$TMPROOT/tty.out"
+  done
+  script -qec "cd '$d' && '$HUMPDYN' poincare ${QUICK[*]} --plot p.png --out -" /dev/null >"$TMPROOT/tty.out" 2>&1
+  check "poincare --plot --out - on a terminal: the CSV is shown" grep -q '^k,t,x_s' "$TMPROOT/tty.out"
+  n=$(cd "$d" && "$HUMPDYN" poincare "${QUICK[@]}" --plot p.png | grep -c .)
+  check "poincare --plot into a pipe: the CSV, header and 2 rows (got $n lines)" test "$n" -eq 3
+else
+  echo "skip - no script(1) for a pseudo-terminal"
+fi
 
 echo "# 3. rules between two options are stated as such"
 new_case
