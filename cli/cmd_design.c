@@ -6,7 +6,8 @@
  *   --width-from MM --width-to MM --width-points N        hump width S (300, 900, 5)
  *   --duty-from PCT --duty-to PCT --duty-points N         duty cycle; S0 = S/phi - S (30, 70, 5)
  *   --height-from MM --height-to MM --height-points N     hump height H (3, 15, 3)
- *   --shortlist FILE   feasible candidates, best first (CSV); --top N of them (10; 0: all)
+ *   --aw-max MS2       largest acceptable worst a_w inside the window, m/s^2 (none)
+ *   --shortlist FILE   good candidates (design.h), best first (CSV); --top N of them (10; 0: all)
  *   --plot FILE        one map per height: FILE with _H<h> before the extension
  * --out gets every candidate, one row each, in grid order (S fastest, then duty, then H).
  * Under mpirun the candidates are shared out over the ranks (mpi_run.h): rank 0 writes,
@@ -69,15 +70,18 @@ typedef struct acc {
   hd_design_candidate *c;
   long n, cap;
   hd_bytes enc; /* scratch: one encoded candidate */
+  double aw_limit; /* the run's a_w limit: each candidate's verdict is judged again with it */
   int fail;     /* exit code of a failed write (printed), else 0 */
 } acc;
 
 /* A candidate, computed or read back from the journal: its row, kept for the short list
  * and the maps. @return 0, or an exit code (printed). */
-static int emit(acc *a, const hd_design_candidate *c) {
+static int emit(acc *a, const hd_design_candidate *cand) {
   cli_run *r = a->r;
+  hd_design_candidate judged = *cand, *c = &judged; /* a journal keeps no verdict */
+  judged.verdict = (int)hd_design_judge(cand, a->aw_limit);
   if (a->n < a->cap)
-    a->c[a->n++] = *c;
+    a->c[a->n++] = judged;
   design_csv_row(r->out.fp, c);
   if (ferror(r->out.fp))
     return cli_write_failed(r, "--out", r->set.out_path);
@@ -222,12 +226,17 @@ static char *design_header(const cli_run *r, const hd_design_config *dc,
       {"classify.transient", (double)co->transient},
       {"classify.record", (double)co->record},
   };
+  /* the a_w limit only when given, so that a journal of a run without one reads as before */
   int bad = cli_journal_text_add(&t, "journal", "", "humpdyn design candidates 1");
   bad |= cli_journal_text_add(&t, "command", "", r->cmd->name);
   bad |= cli_journal_text_add(&t, "version", "", hd_version());
   for (size_t i = 0; i < sizeof items / sizeof items[0]; i++) {
     snprintf(v, sizeof v, "%.17g", items[i].v);
     bad |= cli_journal_text_add(&t, items[i].key, "", v);
+  }
+  if (isfinite(dc->aw_limit)) {
+    snprintf(v, sizeof v, "%.17g", dc->aw_limit);
+    bad |= cli_journal_text_add(&t, "design.aw_max", "", v);
   }
   bad |= cli_journal_text_settings(&t, "", &r->set);
   if (bad || !t.data) {
@@ -300,8 +309,9 @@ static int check_sizes(const cli_run *r, const hd_design_config *dc, const hd_cl
   return cli_size_check(&p, s->force);
 }
 
-/* --json's results: the search's grid, the counts, and the best feasible candidate (the
- * first row of --shortlist), from all the candidates (replayed and computed alike). */
+/* --json's results: the search's grid, the counts (per verdict too), and the best good
+ * candidate (the first row of --shortlist), from all the candidates (replayed and computed
+ * alike). */
 typedef struct json_ctx {
   const hd_design_config *dc;
   const acc *a;
@@ -311,14 +321,17 @@ static int design_json(hd_summary *j, void *vctx) {
   const json_ctx *x = vctx;
   const hd_design_config *dc = x->dc;
   const acc *a = x->a;
-  long feasible = 0;
+  long feasible = 0, by_verdict[4] = {0, 0, 0, 0};
   const hd_design_candidate *best = NULL;
   for (long i = 0; i < a->n; i++) {
-    if (!a->c[i].feasible)
+    const hd_design_candidate *c = &a->c[i];
+    if (c->verdict >= 0 && c->verdict < 4)
+      by_verdict[c->verdict]++;
+    if (!c->feasible)
       continue;
     feasible++;
-    if (!best || design_rank_cmp(&a->c[i], best) < 0)
-      best = &a->c[i];
+    if (c->verdict == HD_DESIGN_GOOD && (!best || design_rank_cmp(c, best) < 0))
+      best = c;
   }
   const struct {
     const char *key;
@@ -348,6 +361,13 @@ static int design_json(hd_summary *j, void *vctx) {
     rc = hd_summary_result_long(j, "candidates", a->n);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "feasible", feasible);
+  for (int v = 0; rc == HD_OK && v < 4; v++) {
+    char key[48];
+    snprintf(key, sizeof key, "n_%s", hd_design_verdict_name(v));
+    rc = hd_summary_result_long(j, key, by_verdict[v]);
+  }
+  if (rc == HD_OK && isfinite(dc->aw_limit))
+    rc = hd_summary_result_double(j, "aw_max", dc->aw_limit);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "best_index", best ? best->index : -1);
   if (best) {
@@ -377,16 +397,24 @@ static void help_own(void) {
          "  --duty-from PCT --duty-to PCT --duty-points N      duty cycle, S0 = S/phi - S "
          "(default 30 70 5)\n"
          "  --height-from MM --height-to MM --height-points N  hump height H (default 3 15 3)\n"
-         "  --shortlist FILE                    feasible candidates ranked by the objective (CSV)\n"
+         "  --aw-max MS2                        largest acceptable worst a_w inside the window,\n"
+         "                                      m/s^2 (default none; ISO 2631-1: 0.315 not\n"
+         "                                      uncomfortable, 0.63 a little uncomfortable)\n"
+         "  --shortlist FILE                    good candidates ranked by the objective (CSV)\n"
          "  --top N                             rows of the short list (default 10; 0: all "
-         "feasible)\n"
+         "good)\n"
          "--out columns: width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,\n"
          "n_quasiperiodic,n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,\n"
-         "control,objective,lambda_max. feasible: every window speed periodic. control: a_rms\n"
-         "above the window over the mean a_rms inside. objective: control / worst a_w inside.\n"
+         "control,objective,lambda_max,verdict. feasible: every window speed periodic.\n"
+         "control: a_rms above the window over the mean a_rms inside. objective: control /\n"
+         "worst a_w inside. verdict: good (feasible, control > 1, a_w within --aw-max),\n"
+         "no_speed_control (feasible, control <= 1: the humps shake a speeding car no more than\n"
+         "a compliant one), too_harsh (worst a_w above --aw-max), not_periodic. Ranking: by\n"
+         "verdict in that order, then by objective: a design with control <= 1 never ranks as\n"
+         "good, whatever its a_w.\n"
          "--plot FILE.png draws one feasibility map per height (FILE_H<h>.png).\n"
-         "--json FILE: the settings, the grid, the counts (candidates, feasible) and the best\n"
-         "feasible candidate (best_index -1 and no best_* keys when there is none).\n"
+         "--json FILE: the settings, the grid, the counts (candidates, feasible, n_<verdict>)\n"
+         "and the best good candidate (best_index -1 and no best_* keys when there is none).\n"
          "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
          "kill, SIGINT or SIGTERM (exit 130/143, after the candidates in progress) or a\n"
          "full disk, the same command with --resume computes only the missing candidates\n"
@@ -448,6 +476,7 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       {"--height-to", &dc.h_to, NULL, 1e-6, 200},
       {"--height-points", NULL, &dc.h_points, 1, 1000},
       {"--top", NULL, &top, 0, 1000000},
+      {"--aw-max", &dc.aw_limit, NULL, 1e-6, 1000},
   };
   const size_t nopts = sizeof opts / sizeof opts[0];
   cli_run r;
@@ -566,6 +595,7 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       goto out;
   }
   ac.r = &r;
+  ac.aw_limit = dc.aw_limit;
   ac.cap = count;
   ac.c = calloc((size_t)ac.cap, sizeof *ac.c);
   if (!ac.c) {
@@ -651,7 +681,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       memcpy(sorted, ac.c, (size_t)ac.n * sizeof *sorted);
       qsort(sorted, (size_t)ac.n, sizeof *sorted, design_rank_cmp);
       design_csv_header(sl.fp);
-      for (long i = 0; i < ac.n && sorted[i].feasible && (top == 0 || i < top); ++i)
+      for (long i = 0; i < ac.n && sorted[i].verdict == HD_DESIGN_GOOD && (top == 0 || i < top);
+           ++i)
         design_csv_row(sl.fp, &sorted[i]);
       free(sorted);
     }

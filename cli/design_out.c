@@ -12,7 +12,7 @@
 void design_csv_header(FILE *fp) {
   fputs("width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,n_quasiperiodic,"
         "n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,control,objective,"
-        "lambda_max\n",
+        "lambda_max,verdict\n",
         fp);
 }
 
@@ -31,12 +31,13 @@ void design_csv_row(FILE *fp, const hd_design_candidate *c) {
   field(fp, c->control);
   field(fp, c->objective);
   field(fp, c->lambda_max);
-  fputc('\n', fp);
+  const char *v = hd_design_verdict_name(c->verdict);
+  fprintf(fp, ",%s\n", v ? v : "");
 }
 
 int design_rank_cmp(const void *x, const void *y) {
   const hd_design_candidate *a = x, *b = y;
-  if (a->feasible != b->feasible) return b->feasible - a->feasible;
+  if (a->verdict != b->verdict) return a->verdict < b->verdict ? -1 : 1;
   double oa = isfinite(a->objective) ? a->objective : -1.0;
   double ob = isfinite(b->objective) ? b->objective : -1.0;
   if (oa != ob) return oa < ob ? 1 : -1;

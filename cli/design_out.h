@@ -13,7 +13,8 @@
 void design_csv_header(FILE *fp);
 /** One candidate row (empty fields for values that are not finite). */
 void design_csv_row(FILE *fp, const hd_design_candidate *c);
-/** Sort order of the short list: feasible first, then objective descending, then index. */
+/** Sort order of the short list: by verdict (good first, hd_design_verdict's order), then
+ *  objective descending, then index. */
 int design_rank_cmp(const void *a, const void *b);
 /** The file of the map at height @p height_mm: PREFIX_H<h>.EXT (into @p buf). */
 char *design_map_path(char *buf, size_t len, const char *prefix, double height_mm,

@@ -138,8 +138,24 @@ void hd_design_config_default(hd_design_config *c) {
   c->h_from = 3.0;
   c->h_to = 15.0;
   c->h_points = 3;
+  c->aw_limit = INFINITY;
   c->engine = HD_SWEEP_ENGINE_SCALAR;
   hd_batch_config_default(&c->batch);
+}
+
+hd_design_verdict hd_design_judge(const hd_design_candidate *c, double aw_limit) {
+  if (!c->feasible)
+    return HD_DESIGN_NOT_PERIODIC;
+  if (!(c->control > 1.0)) /* NaN too: no evidence that it controls speed */
+    return HD_DESIGN_NO_CONTROL;
+  if (!(aw_limit == INFINITY || c->aw_worst <= aw_limit))
+    return HD_DESIGN_TOO_HARSH;
+  return HD_DESIGN_GOOD;
+}
+
+const char *hd_design_verdict_name(int v) {
+  static const char *const names[] = {"good", "no_speed_control", "too_harsh", "not_periodic"};
+  return v >= 0 && v < (int)(sizeof names / sizeof names[0]) ? names[v] : NULL;
 }
 
 long hd_design_count(const hd_design_config *c) {
@@ -289,6 +305,7 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
   cand->control = cand->arms_above / cand->arms_inside;
   cand->objective = cand->control / cand->aw_worst;
   cand->lambda_max = hd_isfinite(lmax) ? lmax : NAN;
+  cand->verdict = (int)hd_design_judge(cand, dc->aw_limit);
   return HD_OK;
 }
 
@@ -308,6 +325,9 @@ int hd_design_run(const hd_design_config *dc, const hd_vehicle_params *vp, const
     return hd_fail(err, errlen, HD_EINVAL,
                    "design: the speed above the window (%g km/h) must be in (%g, 400]", dc->v_above,
                    dc->v_hi);
+  if (!(dc->aw_limit > 0.0)) /* NaN too; INFINITY: no limit */
+    return hd_fail(err, errlen, HD_EINVAL, "design: the a_w limit (%g m/s^2) must be > 0",
+                   dc->aw_limit);
   if (dc->first < 0 || dc->first > hd_design_count(dc))
     return hd_fail(err, errlen, HD_EINVAL, "design: first candidate %ld: must be in [0, %ld]",
                    dc->first, hd_design_count(dc));

@@ -5,7 +5,10 @@
  * at each window speed an independent hd_classify_model run from the paper's initial
  * condition (its own transient, not the search's sweep) must say periodic; the counts in
  * each candidate add up to the window's points; the speed-control ratio equals the
- * separately computed a_rms ratio of single-point sweeps; bad ranges are refused.
+ * separately computed a_rms ratio of single-point sweeps; bad ranges are refused; the
+ * verdict follows the rule of design.h on hand-made candidates at and around each of its
+ * edges (control 1, the a_w limit), and every candidate of a run carries the verdict of
+ * its own fields.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -97,6 +100,10 @@ static void test_feasible_reverified(void **state) {
     assert_true(fabs(c->gap_mm - (c->width_mm / 0.5 - c->width_mm)) < 1e-9);
     assert_true(isfinite(c->aw_worst) && c->aw_worst > 0);
     assert_true(fabs(c->control - c->arms_above / c->arms_inside) < 1e-12 * c->control);
+    /* the verdict of its own fields, no a_w limit: good only if feasible with control > 1 */
+    assert_int_equal(c->verdict, !c->feasible        ? HD_DESIGN_NOT_PERIODIC
+                                 : c->control > 1.0 ? HD_DESIGN_GOOD
+                                                    : HD_DESIGN_NO_CONTROL);
     print_message("S = %g mm: feasible %d, periodic %d/3, worst a_w %.4g, control %.4g\n",
                   c->width_mm, c->feasible, c->n_periodic, c->aw_worst, c->control);
     if (!c->feasible)
@@ -153,6 +160,54 @@ static void test_bad_ranges(void **state) {
   dc.h_points = 0;
   assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
                    HD_EINVAL);
+  small(&dc);
+  dc.aw_limit = 0.0;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+  assert_non_null(strstr(err, "a_w limit"));
+  dc.aw_limit = NAN;
+  assert_int_equal(hd_design_run(&dc, &vp, &rp, &sc, &spec, NULL, sink, NULL, err, sizeof err),
+                   HD_EINVAL);
+}
+
+/* The verdict of design.h, case by case: hand-made candidates on each side of each edge
+ * (feasible or not; control above 1, exactly 1, below, unknown; a_w below, at and above
+ * the limit, unknown with a limit), against the rule as documented. */
+static void test_verdict(void **state) {
+  (void)state;
+  const struct {
+    int feasible;
+    double control, aw, limit;
+    hd_design_verdict want;
+  } cases[] = {
+      {1, 1.26, 0.52, INFINITY, HD_DESIGN_GOOD},
+      {1, 1.0 + 1e-12, 0.52, INFINITY, HD_DESIGN_GOOD},
+      {1, 1.0, 0.52, INFINITY, HD_DESIGN_NO_CONTROL}, /* as much as a compliant car: no */
+      {1, 0.67, 0.10, INFINITY, HD_DESIGN_NO_CONTROL}, /* the soft hump that calms nobody */
+      {1, NAN, 0.52, INFINITY, HD_DESIGN_NO_CONTROL},
+      {1, 1.26, 0.52, 0.52, HD_DESIGN_GOOD},          /* at the limit: acceptable */
+      {1, 1.26, 0.52, 0.5199, HD_DESIGN_TOO_HARSH},
+      {1, 1.26, NAN, 0.6, HD_DESIGN_TOO_HARSH},       /* unknown a_w under a limit */
+      {1, 1.26, NAN, INFINITY, HD_DESIGN_GOOD},       /* no limit asked for */
+      {1, 0.67, 9.0, 0.5, HD_DESIGN_NO_CONTROL},      /* both wrong: control first */
+      {0, 1.26, 0.52, INFINITY, HD_DESIGN_NOT_PERIODIC},
+      {0, 0.67, 0.52, 0.1, HD_DESIGN_NOT_PERIODIC},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    hd_design_candidate c;
+    memset(&c, 0, sizeof c);
+    c.feasible = cases[i].feasible;
+    c.control = cases[i].control;
+    c.aw_worst = cases[i].aw;
+    c.objective = c.control / c.aw_worst;
+    assert_int_equal(hd_design_judge(&c, cases[i].limit), cases[i].want);
+  }
+  assert_string_equal(hd_design_verdict_name(HD_DESIGN_GOOD), "good");
+  assert_string_equal(hd_design_verdict_name(HD_DESIGN_NO_CONTROL), "no_speed_control");
+  assert_string_equal(hd_design_verdict_name(HD_DESIGN_TOO_HARSH), "too_harsh");
+  assert_string_equal(hd_design_verdict_name(HD_DESIGN_NOT_PERIODIC), "not_periodic");
+  assert_null(hd_design_verdict_name(4));
+  assert_null(hd_design_verdict_name(-1));
 }
 
 /* Bit for bit: every field of two candidates. */
@@ -294,6 +349,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_feasible_reverified),
       cmocka_unit_test(test_bad_ranges),
+      cmocka_unit_test(test_verdict),
       cmocka_unit_test(test_first),
       cmocka_unit_test(test_threads),
   };

@@ -14,7 +14,12 @@
  *   - control: a_rms at v_above divided by the mean a_rms inside the window -- the
  *     paper's "rationality analysis": humps must still punish speeding;
  *   - objective = control / aw_worst (m^-1 s^2): speed-control effect per unit of
- *     discomfort at legal speeds; the short list ranks feasible candidates by it.
+ *     discomfort at legal speeds.
+ *   - verdict (hd_design_judge): good only when feasible, control > 1 (the humps shake a
+ *     speeding car more than a compliant one) and aw_worst within the a_w limit; the
+ *     ranking puts every good candidate first (by objective), then the feasible ones that
+ *     do not control speed or are too harsh, then the rest, so that a design with
+ *     control <= 1 never ranks as good however small its a_w.
  * Every candidate is reported, feasible or not.
  */
 #ifndef HUMPDYN_DESIGN_H
@@ -81,12 +86,22 @@ typedef struct hd_design_config {
                                    resume a run whose first candidates are known) */
   long count;                 /**< candidates evaluated from first on (0: all the rest; a
                                    range, as an MPI worker computes its chunk) */
+  double aw_limit;            /**< largest acceptable aw_worst, m/s^2 (INFINITY: none) */
   int threads;                /**< 0: all */
   int engine;                 /**< hd_sweep_engine of the window sweeps (scalar) */
   hd_batch_config batch;      /**< the batched engine's settings (hd_batch_config_default) */
 } hd_design_config;
 
 void hd_design_config_default(hd_design_config *c);
+
+/** What a candidate is worth, best first (the order of the ranking). */
+typedef enum hd_design_verdict {
+  HD_DESIGN_GOOD = 0,       /**< feasible, control > 1, aw_worst <= aw_limit */
+  HD_DESIGN_NO_CONTROL = 1, /**< feasible, but control <= 1 or not known: the humps do not
+                                 shake a speeding car more than a compliant one */
+  HD_DESIGN_TOO_HARSH = 2,  /**< feasible, control > 1, but aw_worst above aw_limit */
+  HD_DESIGN_NOT_PERIODIC = 3 /**< not feasible: some window speed is not periodic */
+} hd_design_verdict;
 
 /** Total number of candidates (s_points * duty_points * h_points). */
 long hd_design_count(const hd_design_config *c);
@@ -104,7 +119,16 @@ typedef struct hd_design_candidate {
   double control;             /**< arms_above / arms_inside */
   double objective;           /**< control / aw_worst */
   double lambda_max;          /**< largest lambda1 inside the window, 1/s */
+  int verdict;                /**< hd_design_verdict (hd_design_judge with the run's
+                                   aw_limit; not journalled: derived again on reading) */
 } hd_design_candidate;
+
+/** The verdict of @p c under the a_w limit @p aw_limit (m/s^2; INFINITY: none), from its
+ *  feasible, control and aw_worst; a limit with an unknown aw_worst counts as too harsh. */
+hd_design_verdict hd_design_judge(const hd_design_candidate *c, double aw_limit);
+
+/** "good", "no_speed_control", "too_harsh", "not_periodic" (NULL for another value). */
+const char *hd_design_verdict_name(int v);
 
 /** Called once per candidate, in index order (from hd_design_config.first on). Return 0
  *  to go on; anything else stops the run (HD_STOPPED) after this candidate. */
