@@ -2,7 +2,7 @@
  * cmd_phase.c - `humpdyn phase`: the recorded window, densely, for a phase portrait:
  * `t,x_s,v_s,x_u,v_u` every T / samples-per-period (default 200) from the start of the
  * record to its end inclusive, record * samples_per_period + 1 rows (grid_all = 0),
- * from the dense output. Figure: v_s against x_s.
+ * from the dense output. Figure: v_s (mm/s) against x_s (mm), the recorded window.
  */
 #include "cli.h"
 #include "run.h"
@@ -26,20 +26,31 @@ int cmd_phase(const cli_command *cmd, int argc, char **argv) {
   phase_state st;
   hd_sinks sinks = {0};
   hd_run_result res;
-  hd_figure fig = {"humpdyn phase: phase portrait of the body", "x#ds#u (m)", "v#ds#u (m/s)",
-                   HD_PLOT_LINE, NULL};
+  hd_solver_config sc;
+  char sub[512], title[160];
+  hd_figure fig = {0};
   int rc = cli_setup_run(&r, cmd, argc, argv);
   st.run = &r;
   sinks.ctx = &st;
   sinks.grid = on_grid;
   sinks.step = cli_step_sink;
-  fig.series = &r.series;
   if (rc == CLI_CONTINUE) {
     r.spec.grid_all = 0;
     rc = cli_plot_begin(&r);
   }
-  if (rc == CLI_CONTINUE)
+  if (rc == CLI_CONTINUE) {
+    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
+    hd_model_solver_config(&r.model, &sc);
+    snprintf(title, sizeof title, "humpdyn phase: phase portrait of the body at V = %.4g km/h",
+             hd_ms_to_kmh(r.model.road.p.speed));
+    fig.title = title;
+    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
+    fig.kind = HD_PLOT_PHASE;
+    fig.series = &r.series;
+    fig.solver = &sc;
+    fig.period = r.model.road.period;
     rc = cli_open_out(&r, cols, 5);
+  }
   if (rc == CLI_CONTINUE)
     rc = cli_execute(&r, &sinks, &res);
   if (rc == CLI_CONTINUE)

@@ -2,17 +2,24 @@
  * cmd_psp.c - `humpdyn psp`: the period-sampled peak-to-peak of x_s, `k,psp` with
  * PSP_k = max x_s - min x_s over [t_k, t_k+1) of recorded period k, from the dense
  * solution (docs/physics.md §4.5). The JSON summary adds psp_mean, psp_min, psp_max.
- * Figure: PSP_k against k.
+ * Figure: PSP_k (mm) against k, the axis at least the accuracy floor wide, a periodic PSP
+ * sequence labelled with its period (hd_fig_psp, from the first CMD_PSP_KEEP values).
  */
 #include <math.h>
+#include <stdlib.h>
 
 #include "cli.h"
 #include "run.h"
+
+/* PSP values kept whole for the figure's period label (1.6 MB). */
+#define CMD_PSP_KEEP 200000
 
 typedef struct psp_state {
   cli_run *run; /* first: cli_step_sink reads it */
   long n;
   double sum, min, max;
+  double *keep; /* the first CMD_PSP_KEEP values (with --plot) */
+  size_t nkeep;
 } psp_state;
 
 static int on_psp(void *ctx, long k, double t0, double xmin, double xmax) {
@@ -25,6 +32,8 @@ static int on_psp(void *ctx, long k, double t0, double xmin, double xmax) {
   st->sum += psp;
   st->n++;
   hd_series_push(&st->run->series, (double)k, psp);
+  if (st->keep && st->nkeep < CMD_PSP_KEEP)
+    st->keep[st->nkeep++] = psp;
   return cli_row(st->run, t0, row, 2);
 }
 
@@ -46,25 +55,51 @@ int cmd_psp(const cli_command *cmd, int argc, char **argv) {
   psp_state st = {0};
   hd_sinks sinks = {0};
   hd_run_result res;
-  hd_figure fig = {"humpdyn psp: peak-to-peak of x#ds#u per period", "period k", "PSP (m)",
-                   HD_PLOT_POINTS, NULL};
+  hd_solver_config sc;
+  char sub[512], title[160];
+  hd_figure fig = {0};
   int rc = cli_setup_run(&r, cmd, argc, argv);
   st.run = &r;
   sinks.ctx = &st;
   sinks.psp = on_psp;
   sinks.step = cli_step_sink;
-  fig.series = &r.series;
   if (rc == CLI_CONTINUE) {
     r.spec.samples_per_period = 0;
     r.spec.psp = 1;
     rc = cli_plot_begin(&r);
   }
-  if (rc == CLI_CONTINUE)
+  if (rc == CLI_CONTINUE && r.set.plot_path) {
+    long rec = r.spec.record > 0 ? r.spec.record : 1;
+    st.keep = malloc((rec < CMD_PSP_KEEP ? (size_t)rec : CMD_PSP_KEEP) * sizeof *st.keep);
+    if (!st.keep) {
+      cli_error("--plot %s: out of memory", r.set.plot_path);
+      rc = CLI_EXIT_FAIL;
+    }
+  }
+  if (rc == CLI_CONTINUE) {
+    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
+    hd_model_solver_config(&r.model, &sc);
+    snprintf(title, sizeof title,
+             "humpdyn psp: peak-to-peak body displacement per period at V = %.4g km/h",
+             hd_ms_to_kmh(r.model.road.p.speed));
+    fig.title = title;
+    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
+    fig.kind = HD_PLOT_PSP;
+    fig.series = &r.series;
+    fig.solver = &sc;
+    fig.period = r.model.road.period;
+    fig.max_period = (int)r.set.chaos.max_period;
     rc = cli_open_out(&r, cols, 2);
+  }
   if (rc == CLI_CONTINUE)
     rc = cli_execute(&r, &sinks, &res);
-  if (rc == CLI_CONTINUE)
+  if (rc == CLI_CONTINUE) {
+    fig.samples = st.keep;
+    fig.nsamples = st.nkeep;
+    fig.total = st.n;
     rc = cli_finish(&r, &res, add_results, &st, &fig);
+  }
+  free(st.keep);
   cli_cleanup(&r);
   return rc;
 }

@@ -2,46 +2,76 @@
  * cmd_simulate.c - `humpdyn simulate`: the time history over transient + record,
  * `t,x_s,v_s,x_u,v_u,x_r,a_s` every T / samples-per-period from t = 0 to the end
  * inclusive, i.e. (transient + record) * samples_per_period + 1 rows (grid_all = 1).
- * A sample on a hump edge is the left limit. Figure: x_s against t.
+ * A sample on a hump edge is the left limit. Figure: x_s (mm) and a_s against t over the
+ * recorded periods (hd_fig_in_window), from t = 0 with --plot-transient; the CSV is the
+ * same either way.
  */
 #include "cli.h"
 #include "run.h"
 
 typedef struct sim_state {
-  cli_run *run; /* first: cli_step_sink reads it */
+  cli_run *run;  /* first: cli_step_sink reads it */
+  hd_series acc; /* (t, a_s) for the figure's lower panel, pushed with run->series */
 } sim_state;
 
 static int on_grid(void *ctx, double t, const double x[4], double xr, double a_s) {
   sim_state *st = ctx;
   double row[7] = {t, x[0], x[1], x[2], x[3], xr, a_s};
-  hd_series_push(&st->run->series, t, x[0]);
+  if (st->run->set.plot_path &&
+      hd_fig_in_window(t, st->run->model.road.period, st->run->spec.transient,
+                       st->run->set.plot_transient)) {
+    hd_series_push(&st->run->series, t, x[0]);
+    hd_series_push(&st->acc, t, a_s);
+  }
   return cli_row(st->run, t, row, 7);
 }
 
 int cmd_simulate(const cli_command *cmd, int argc, char **argv) {
   static const char *const cols[] = {"t", "x_s", "v_s", "x_u", "v_u", "x_r", "a_s"};
   cli_run r;
-  sim_state st;
+  sim_state st = {0};
   hd_sinks sinks = {0};
   hd_run_result res;
-  hd_figure fig = {"humpdyn simulate: body displacement", "t (s)", "x#ds#u (m)", HD_PLOT_LINE,
-                   NULL};
+  hd_solver_config sc;
+  char sub[512], title[160];
+  hd_figure fig = {0};
   int rc = cli_setup_run(&r, cmd, argc, argv);
   st.run = &r;
   sinks.ctx = &st;
   sinks.grid = on_grid;
   sinks.step = cli_step_sink;
-  fig.series = &r.series;
+  if (rc == CLI_CONTINUE && r.set.plot_transient && !r.set.plot_path) {
+    cli_error("--plot-transient: no figure to draw it in; give --plot FILE");
+    rc = CLI_EXIT_USAGE;
+  }
   if (rc == CLI_CONTINUE) {
     r.spec.grid_all = 1;
     rc = cli_plot_begin(&r);
   }
-  if (rc == CLI_CONTINUE)
+  if (rc == CLI_CONTINUE && r.set.plot_path && hd_series_init(&st.acc, r.series.cap) != HD_OK) {
+    cli_error("--plot %s: out of memory", r.set.plot_path);
+    rc = CLI_EXIT_FAIL;
+  }
+  if (rc == CLI_CONTINUE) {
+    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
+    hd_model_solver_config(&r.model, &sc);
+    snprintf(title, sizeof title, "humpdyn simulate: time history at V = %.4g km/h, %s",
+             hd_ms_to_kmh(r.model.road.p.speed),
+             r.set.plot_transient ? "from t = 0" : "the recorded periods");
+    fig.title = title;
+    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
+    fig.kind = HD_PLOT_TIME;
+    fig.series = &r.series;
+    fig.series2 = &st.acc;
+    fig.solver = &sc;
+    fig.period = r.model.road.period;
     rc = cli_open_out(&r, cols, 7);
+  }
   if (rc == CLI_CONTINUE)
     rc = cli_execute(&r, &sinks, &res);
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&r, &res, NULL, NULL, &fig);
+  hd_series_free(&st.acc);
   cli_cleanup(&r);
   return rc;
 }

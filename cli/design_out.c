@@ -56,8 +56,9 @@ int design_maps(const char *prefix, const char *const *exts, size_t next,
   long ns = dc->s_points, nd = dc->duty_points, nh = dc->h_points;
   double *xs = malloc((size_t)ns * sizeof *xs), *ys = malloc((size_t)nd * sizeof *ys);
   double *z = malloc((size_t)(ns * nd) * sizeof *z);
+  unsigned char *mark = malloc((size_t)(ns * nd));
   int rc = 0;
-  if (!xs || !ys || !z) {
+  if (!xs || !ys || !z || !mark) {
     snprintf(err, errlen, "design: out of memory");
     rc = -1;
   }
@@ -69,24 +70,26 @@ int design_maps(const char *prefix, const char *const *exts, size_t next,
         xs[i] = k->width_mm;
         ys[j] = k->duty_pct;
         z[j * ns + i] = k->feasible ? k->objective : NAN;
+        mark[j * ns + i] = k->feasible && k->verdict != HD_DESIGN_GOOD;
         hmm = k->height_mm;
       }
     for (size_t fmt = 0; fmt < next && rc == 0; ++fmt) {
       char path[1024], title[160];
       design_map_path(path, sizeof path, prefix, hmm, exts[fmt]);
-      snprintf(title, sizeof title, "Hump designs at H = %g mm: feasible (S, phi), white: chaos "
-                                    "or undecided in %g-%g km/h",
+      snprintf(title, sizeof title, "Hump designs at H = %g mm; hatched: not periodic at some "
+                                    "speed in %g-%g km/h",
                hmm, dc->v_lo, dc->v_hi);
-      char sub[200];
+      char sub[256];
       snprintf(sub, sizeof sub, "colour: objective = (a_rms at %g km/h / mean a_rms inside) / "
-                                "worst a_w inside",
-               dc->v_above);
+                                "worst a_w inside; cross: feasible but not good (control <= 1%s)",
+               dc->v_above, isfinite(dc->aw_limit) ? " or a_w above --aw-max" : "");
       hd_fig_opts fo;
       hd_fig_opts_default(&fo);
       fo.title = title;
       fo.subtitle = sub;
       fo.xlabel = "hump width S (mm)";
       fo.ylabel = "duty cycle phi (%)";
+      fo.cell_mark = mark;
       if (hd_fig_map_values(path, &fo, xs, (size_t)ns, ys, (size_t)nd, z,
                             "objective (s#u2#d/m)", err, errlen) != 0)
         rc = -1;
@@ -95,5 +98,6 @@ int design_maps(const char *prefix, const char *const *exts, size_t next,
   free(xs);
   free(ys);
   free(z);
+  free(mark);
   return rc;
 }

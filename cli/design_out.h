@@ -20,7 +20,8 @@ int design_rank_cmp(const void *a, const void *b);
 char *design_map_path(char *buf, size_t len, const char *prefix, double height_mm,
                       const char *ext);
 /**
- * One map of the objective over S x duty per height (infeasible cells white), written to
+ * One map of the objective over S x duty per height (not periodic: hatched grey; feasible but
+ * not good: a cross), written to
  * PREFIX_H<h>.EXT for each of the @p next extensions ("png", "svg", "pdf"). @p c holds all
  * candidates in index order. @return 0 or -1 with a message in @p err.
  */

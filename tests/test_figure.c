@@ -11,7 +11,12 @@
  *  - each PDF with "%PDF-" at the start and "%%EOF" at the end;
  *  - failures with the documented codes, leaving no file and no temporary behind;
  *  - concurrent calls from several threads (serialised by the lock) with single-thread
- *    output validity, and more figures than PLplot has streams (streams are released).
+ *    output validity, and more figures than PLplot has streams (streams are released);
+ *  - the axis range rule (hd_fig_axis_range, hd_fig_min_span) with hand-computed ranges;
+ *    the period tolerances with the classification's documented formula (chaos.h); the
+ *    period label with sample sets built to be period 1, period 3 and chaotic (logistic
+ *    map); simulate's window with the count of grid samples in the recorded periods;
+ *  - hd_plot_write (the single-point commands' back-end) for every kind and format.
  * Set HD_FIG_OUT=dir to keep the figures (to look at them); otherwise they go to a
  * temporary directory that is removed.
  */
@@ -639,6 +644,280 @@ static void test_threads_and_streams(void **state) {
   check_no_temporaries();
 }
 
+
+/* ---- axis floors, period labels, simulate's window, the single-point back-end ------- */
+
+/* |a - b| <= eps, in double (cmocka's assert_float_equal works in float) */
+#define assert_near(a, b, eps) assert_true(fabs((double)(a) - (double)(b)) <= (double)(eps))
+
+/* The automatic range against hand-computed cases (the rule of hd_fig_axis_range: widen to
+ * max(min_span, 1e-5 max|v|) about the centre, pad 4 % each side; all equal: +-10 %). */
+static void test_axis_range(void **state) {
+  (void)state;
+  double lo, hi;
+  double a[3] = {1.0, 2.0, 3.0};
+  hd_fig_axis_range(a, 3, 1, 0.0, &lo, &hi); /* span 2, pad 0.08 */
+  assert_near(lo, 0.92, 1e-15);
+  assert_near(hi, 3.08, 1e-15);
+  /* a period-1 cloud of round-off: 3e-15 wide at -3.204e-3 */
+  double c[2] = {-3.204e-3, -3.204e-3 + 3e-15}, mid = 0.5 * (c[0] + c[1]);
+  hd_fig_axis_range(c, 2, 1, 0.0, &lo, &hi); /* relative floor 1e-5 * 3.204e-3 */
+  assert_near(hi - lo, 1.08 * 3.204e-8, 1e-17); /* rounding of values ~3e-3: 4e-19 */
+  assert_near(0.5 * (lo + hi), mid, 1e-17);
+  hd_fig_axis_range(c, 2, 1, 1e-6, &lo, &hi); /* the accuracy floor is wider */
+  assert_near(hi - lo, 1.08e-6, 1e-17);
+  assert_near(0.5 * (lo + hi), mid, 1e-17);
+  hd_fig_axis_range(a, 3, 1, 10.0, &lo, &hi); /* span 2 < 10: widened about 2 */
+  assert_near(lo, 2.0 - 5.4, 1e-14);
+  assert_near(hi, 2.0 + 5.4, 1e-14);
+  double e[3] = {5.0, 5.0, 5.0};
+  hd_fig_axis_range(e, 3, 1, 0.0, &lo, &hi); /* +-10 % */
+  assert_near(lo, 4.5, 1e-15);
+  assert_near(hi, 5.5, 1e-15);
+  hd_fig_axis_range(e, 3, 1, 4.0, &lo, &hi); /* +-0.54 * 4 */
+  assert_near(lo, 5.0 - 2.16, 1e-14);
+  assert_near(hi, 5.0 + 2.16, 1e-14);
+  double z[2] = {0.0, 0.0}, nan2[2] = {NAN, INFINITY};
+  hd_fig_axis_range(z, 2, 1, 0.0, &lo, &hi);
+  assert_near(lo, -1.0, 0.0);
+  assert_near(hi, 1.0, 0.0);
+  hd_fig_axis_range(nan2, 2, 1, 0.0, &lo, &hi);
+  assert_near(lo, -1.0, 0.0);
+  assert_near(hi, 1.0, 0.0);
+  /* strided: the second column of rows of 4 */
+  double rows[12] = {0, 10, 0, 0, 0, 20, 0, 0, 0, 30, 0, 0};
+  hd_fig_axis_range(rows + 1, 3, 4, 0.0, &lo, &hi);
+  assert_near(lo, 9.2, 1e-14);
+  assert_near(hi, 30.8, 1e-14);
+  /* the floor of a Poincare axis: 10 tolerances or 1e-5 of the magnitude */
+  assert_near(hd_fig_min_span(1e-6, 2.353), 2.353e-5, 1e-20);
+  assert_near(hd_fig_min_span(1e-4, 32.04), 1e-3, 1e-18);
+  assert_near(hd_fig_min_span(0.0, 0.0), 0.0, 0.0);
+}
+
+/* A period-1 orbit's samples, as the CLI's poincare at 60 km/h gives them (x_s 2.353 mm,
+ * v_s -32.04 mm/s), the odd ones off by @p dx (m) and @p dv (m/s). */
+static void period1_rows(double *x, size_t n, double dx, double dv) {
+  for (size_t k = 0; k < n; k++) {
+    x[4 * k] = 2.3531536826735719e-3 + (k % 2 ? dx : 0.0);
+    x[4 * k + 1] = -0.032042102452971712 + (k % 2 ? dv : 0.0);
+    x[4 * k + 2] = -3.4027975006526278e-3;
+    x[4 * k + 3] = -0.12179663915323996;
+  }
+}
+
+static void test_poincare_floor(void **state) {
+  (void)state;
+  enum { N = 100 };
+  double x[4 * N], tol[4];
+  const double T = 0.06; /* 60 km/h over L = 1 m */
+  period1_rows(x, N, 3e-15, 5e-14);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc); /* dop853, rtol 1e-10, atol 1e-12 */
+  /* the classification's rule (chaos.h): tol_i = max(1e3 rtol max|x_i|, floor_i), floor
+   * 1e-9 m, 1e-9 m * 2 pi / T */
+  hd_fig_period_tolerance(x, N, 4, &sc, T, tol);
+  assert_near(tol[0], 1e-9, 1e-24);                            /* 2.35e-10 < 1e-9 */
+  assert_near(tol[1], 1e-9 * 2.0 * 3.14159265358979 / T, 1e-20); /* 1.05e-7 */
+  assert_near(tol[3], fmax(1e-7 * 0.12179663915323996, 1e-9 * 2.0 * 3.14159265358979 / T),
+                     1e-20);
+  /* rk4: the floors alone */
+  hd_solver_config rk = sc;
+  rk.method = hd_step_rk4;
+  double tr[4];
+  hd_fig_period_tolerance(x, N, 4, &rk, T, tr);
+  assert_near(tr[3], 1e-9 * 2.0 * 3.14159265358979 / T, 1e-20);
+  /* the y axis (v_s in mm/s) of the figure spans at least the floor: 10 tolerances */
+  double ymin = hd_fig_min_span(1e3 * tol[1], 32.042102452971712);
+  assert_near(ymin, 10.0 * 1e3 * tol[1], 1e-15); /* 1.05e-3 > 3.2e-4 mm/s */
+  double vs[N];
+  for (size_t k = 0; k < N; k++)
+    vs[k] = 1e3 * x[4 * k + 1];
+  double lo, hi;
+  hd_fig_axis_range(vs, N, 1, ymin, &lo, &hi);
+  assert_true(hi - lo >= ymin);
+  assert_true(hi - lo <= 1.09 * ymin); /* the floor, padded, not more */
+  /* and the figure is written in all three formats */
+  hd_fig_opts o;
+  char err[512];
+  title(&o, "Poincare map, period 1 at 60 km/h", 60, 500, N);
+  o.solver = &sc;
+  o.period = T;
+  assert_int_equal(hd_fig_poincare(out("p1.png"), &o, x, N, err, sizeof err), HD_OK);
+  assert_int_equal(hd_fig_poincare(out("p1.svg"), &o, x, N, err, sizeof err), HD_OK);
+  assert_int_equal(hd_fig_poincare(out("p1.pdf"), &o, x, N, err, sizeof err), HD_OK);
+  check_png(out("p1.png"), 1200, 900, 15000);
+  check_svg(out("p1.svg"), 10);
+  check_pdf(out("p1.pdf"));
+  double psp[N];
+  for (size_t k = 0; k < N; k++)
+    psp[k] = 7.163817e-4 + (k % 2 ? 2e-15 : 0.0);
+  assert_int_equal(hd_fig_psp(out("psp1.png"), &o, psp, N, err, sizeof err), HD_OK);
+  assert_int_equal(hd_fig_psp(out("psp1.svg"), &o, psp, N, err, sizeof err), HD_OK);
+  check_png(out("psp1.png"), 1200, 900, 15000);
+  check_svg(out("psp1.svg"), 10);
+  check_no_temporaries();
+}
+
+static void test_orbit_label(void **state) {
+  (void)state;
+  enum { N = 100 };
+  static const char *const units[2] = {"m", "m/s"};
+  double x[4 * N], tol[4] = {1e-9, 1e-7, 1e-9, 1e-7};
+  char buf[256];
+  /* period 1, the odd samples 3e-15 m and 5e-14 m/s off */
+  period1_rows(x, N, 3e-15, 5e-14);
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, x, N, 4, tol, 64, "samples", units, 2), 1);
+  assert_string_equal(buf, "period 1: the 100 samples lie within 3e-15 m, 5e-14 m/s");
+  /* period 3: three points in turn (99 samples), each repeated exactly */
+  static const double pts[3][4] = {{0.01, -0.2, 0.003, 0.1},
+                                   {-0.02, 0.3, -0.001, -0.4},
+                                   {0.005, 0.1, 0.002, 0.2}};
+  for (size_t k = 0; k < 99; k++)
+    memcpy(x + 4 * k, pts[k % 3], sizeof pts[0]);
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, x, 99, 4, tol, 64, "samples", units, 2), 3);
+  assert_string_equal(buf, "period 3: the 99 samples lie on 3 points, each within 0 m, 0 m/s");
+  /* the same with a period limit below 3: no label */
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, x, 99, 4, tol, 2, "samples", units, 2), 0);
+  assert_string_equal(buf, "");
+  /* a chaotic-looking spread: the logistic map at r = 4 (never repeats within 1e-9) */
+  double u = 0.1234;
+  for (size_t k = 0; k < N; k++) {
+    u = 4.0 * u * (1.0 - u);
+    x[4 * k] = 1e-2 * u;
+    x[4 * k + 1] = 0.1 * (1.0 - 2.0 * u);
+    x[4 * k + 2] = 1e-3 * u;
+    x[4 * k + 3] = 0.05 * u;
+  }
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, x, N, 4, tol, 64, "samples", units, 2), 0);
+  assert_string_equal(buf, "");
+  assert_null(strstr(buf, "period"));
+  /* PSP values (dim 1) alternating between two values */
+  double psp[10];
+  for (size_t k = 0; k < 10; k++)
+    psp[k] = k % 2 ? 2e-4 : 3e-4;
+  static const char *const m[1] = {"m"};
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, psp, 10, 1, tol, 64, "PSP values", m, 1),
+                   2);
+  assert_string_equal(buf, "period 2: the 10 PSP values take 2 values, each within 0 m");
+  /* too few samples, truncation */
+  assert_int_equal(hd_fig_orbit_label(buf, sizeof buf, psp, 1, 1, tol, 64, "PSP values", m, 1), 0);
+  period1_rows(x, N, 0, 0);
+  assert_int_equal(hd_fig_orbit_label(buf, 12, x, N, 4, tol, 64, "samples", units, 2), 1);
+  assert_int_equal(strlen(buf), 11);
+}
+
+/* simulate's figure: the recorded window by default. Grid t_k = k T / spp, k = 0 ..
+ * (transient + record) spp, as cmd_simulate computes them: the window keeps record spp + 1
+ * of them (t >= transient T), all with --plot-transient. */
+static void test_sim_window(void **state) {
+  (void)state;
+  const double T = 1.0 / (50.0 / 3.6); /* 50 km/h, L = 1 m */
+  const long tr = 500, rec = 100, spp = 50;
+  long kept = 0, all = 0, first = -1;
+  for (long k = 0; k <= (tr + rec) * spp; k++) {
+    double t = (double)k * T / (double)spp;
+    if (hd_fig_in_window(t, T, tr, 0)) {
+      kept++;
+      if (first < 0)
+        first = k;
+    }
+    all += hd_fig_in_window(t, T, tr, 1);
+  }
+  assert_int_equal(kept, rec * spp + 1);
+  assert_int_equal(first, tr * spp);
+  assert_int_equal(all, (tr + rec) * spp + 1);
+  assert_false(hd_fig_in_window(0.0, T, tr, 0));           /* the 80 mm start */
+  assert_false(hd_fig_in_window(499.9 * T, T, tr, 0));     /* late transient */
+  assert_true(hd_fig_in_window(500.0 * T * (1 - 1e-15), T, tr, 0)); /* rounding */
+  assert_true(hd_fig_in_window(0.0, T, 0, 0));              /* no transient */
+}
+
+/* hd_plot_write, the single-point commands' back-end: every kind in every format. */
+static void test_plot_write(void **state) {
+  (void)state;
+  enum { N = 400 };
+  hd_series a, b;
+  char err[512], sub[256];
+  assert_int_equal(hd_series_init(&a, 1000), HD_OK);
+  assert_int_equal(hd_series_init(&b, 1000), HD_OK);
+  hd_solver_config sc;
+  hd_solver_config_default(&sc);
+  hd_road_params rp;
+  hd_road_params_default(&rp);
+  hd_fig_describe(sub, sizeof sub, &rp, 1, &sc, NULL);
+  assert_non_null(strstr(sub, "dop853, rtol 1e-10, atol 1e-12"));
+  assert_non_null(strstr(sub, "V = 50 km/h"));
+  hd_figure fig = {0};
+  fig.title = "plot_write";
+  fig.subtitle = sub;
+  fig.solver = &sc;
+  fig.period = 0.072;
+  /* nothing to draw yet */
+  fig.kind = HD_PLOT_TIME;
+  fig.series = &a;
+  fig.series2 = &b;
+  assert_int_equal(hd_plot_write(&fig, out("t.png"), err, sizeof err), HD_EINVAL);
+  assert_non_null(strstr(err, "--plot "));
+  assert_non_null(strstr(err, "nothing to draw"));
+  for (int i = 0; i < N; i++) {
+    double t = 36.0 + 0.01 * i;
+    hd_series_push(&a, t, 2e-3 + 3e-4 * sin(87.0 * t));
+    hd_series_push(&b, t, 2.4 * cos(87.0 * t));
+  }
+  static const char *const ext[3] = {"png", "svg", "pdf"};
+  static const int kinds[4] = {HD_PLOT_TIME, HD_PLOT_PHASE, HD_PLOT_POINCARE, HD_PLOT_PSP};
+  double rows[4 * 50], psp[50];
+  period1_rows(rows, 50, 3e-15, 5e-14);
+  for (int k = 0; k < 50; k++)
+    psp[k] = 7.16e-4;
+  for (int k = 0; k < 4; k++)
+    for (int e = 0; e < 3; e++) {
+      char name[64];
+      snprintf(name, sizeof name, "kind%d.%s", kinds[k], ext[e]);
+      fig.kind = kinds[k];
+      fig.samples = kinds[k] == HD_PLOT_POINCARE ? rows : (kinds[k] == HD_PLOT_PSP ? psp : NULL);
+      fig.nsamples = fig.samples ? 50 : 0;
+      fig.total = (long)fig.nsamples;
+      assert_int_equal(hd_plot_write(&fig, out(name), err, sizeof err), HD_OK);
+      if (e == 0)
+        check_png(out(name), 1200, 900, 15000);
+      else if (e == 1)
+        check_svg(out(name), 10);
+      else
+        check_pdf(out(name));
+    }
+  /* a thinned record (total > nsamples): drawn from the series, no label, still written */
+  fig.kind = HD_PLOT_POINCARE;
+  fig.samples = rows;
+  fig.nsamples = 50;
+  fig.total = 5000;
+  assert_int_equal(hd_plot_write(&fig, out("thin.png"), err, sizeof err), HD_OK);
+  check_png(out("thin.png"), 1200, 900, 15000);
+  /* the plain x-y kind, and the path checks */
+  fig.kind = HD_PLOT_XY;
+  fig.style = HD_PLOT_POINTS;
+  assert_int_equal(hd_plot_write(&fig, out("xy.svg"), err, sizeof err), HD_OK);
+  check_svg(out("xy.svg"), 10);
+  assert_int_equal(hd_plot_write(&fig, out("xy.gif"), err, sizeof err), HD_EINVAL);
+  assert_non_null(strstr(err, "unknown format"));
+  assert_int_equal(hd_plot_check(out("ok.png"), err, sizeof err), HD_OK);
+  assert_int_equal(hd_plot_check(out("ok.jpg"), err, sizeof err), HD_EINVAL);
+  assert_int_equal(hd_plot_check("/nonexistent-dir/x.png", err, sizeof err), HD_EIO);
+  assert_non_null(strstr(err, "--plot /nonexistent-dir/x.png: cannot create"));
+  assert_true(hd_plot_format_ok("a.PDF"));
+  assert_false(hd_plot_format_ok("a.pdfx"));
+  /* the series thins itself: 1000 slots, 400 + 2000 pushes keep an even coverage */
+  for (int i = 0; i < 2000; i++)
+    hd_series_push(&a, (double)i, 0.0);
+  assert_true(a.n <= a.cap);
+  assert_int_equal(a.stride, 4);
+  hd_series_free(&a);
+  hd_series_free(&b);
+  hd_series_free(&a); /* safe twice */
+  check_no_temporaries();
+}
+
 static int rm_dir(void) {
   DIR *d = opendir(outdir);
   if (!d)
@@ -674,6 +953,11 @@ int main(void) {
       cmocka_unit_test(test_maps),
       cmocka_unit_test(test_errors),
       cmocka_unit_test(test_threads_and_streams),
+      cmocka_unit_test(test_axis_range),
+      cmocka_unit_test(test_poincare_floor),
+      cmocka_unit_test(test_orbit_label),
+      cmocka_unit_test(test_sim_window),
+      cmocka_unit_test(test_plot_write),
   };
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   if (!keep_files)

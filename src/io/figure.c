@@ -32,6 +32,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "humpdyn/chaos.h"
 #include "humpdyn/figure.h"
 #include "humpdyn/status.h"
 
@@ -224,22 +225,31 @@ static void range_add(range *r, double v) {
     r->hi = v;
 }
 
-/* Smallest span of an automatic range, relative to its magnitude: far above the solver's
- * tolerances (differences below it are round-off and integration error, e.g. a period-1
- * Poincare point "spiralling" at 1e-10), and what 6-digit tick labels can still resolve. */
-#define MIN_REL_SPAN 1e-5
+/* Smallest span of an automatic range (HD_FIG_MIN_REL_SPAN, relative to its magnitude):
+ * what 6-digit tick labels can still resolve. Poincare and PSP figures add a floor from
+ * the solver's accuracy (hd_fig_min_span): differences below the period tolerance are
+ * round-off and integration error, e.g. a period-1 point "spiralling" at 1e-15 m. */
 
-/* Pad a data range by 4 % (a degenerate one by 10 % of its value, or +-1). */
-static void range_finish(range *r, double fixed_lo, double fixed_hi) {
+/* Widen a data range to at least max(min_span, HD_FIG_MIN_REL_SPAN * magnitude) about its
+ * centre and pad it by 4 % (a degenerate one by 10 % of its value, or +-1); fixed ends
+ * (finite) replace the automatic ones. */
+static void range_finish_span(range *r, double fixed_lo, double fixed_hi, double min_span) {
   if (!(r->lo <= r->hi))
     r->lo = r->hi = 0.0;
+  if (!(min_span > 0.0) || !isfinite(min_span))
+    min_span = 0.0;
   double big = fmax(fabs(r->lo), fabs(r->hi));
-  if (r->hi > r->lo && r->hi - r->lo < MIN_REL_SPAN * big) {
+  double floor_span = fmax(HD_FIG_MIN_REL_SPAN * big, min_span);
+  if (r->hi > r->lo && r->hi - r->lo < floor_span) {
     double c = 0.5 * (r->lo + r->hi);
-    r->lo = c - 0.5 * MIN_REL_SPAN * big;
-    r->hi = c + 0.5 * MIN_REL_SPAN * big;
+    r->lo = c - 0.5 * floor_span;
+    r->hi = c + 0.5 * floor_span;
   }
-  double pad = r->hi > r->lo ? 0.04 * (r->hi - r->lo) : (r->lo != 0.0 ? 0.1 * fabs(r->lo) : 1.0);
+  double pad;
+  if (r->hi > r->lo)
+    pad = 0.04 * (r->hi - r->lo);
+  else
+    pad = fmax(r->lo != 0.0 ? 0.1 * fabs(r->lo) : 1.0, 0.54 * min_span);
   r->lo -= pad;
   r->hi += pad;
   if (isfinite(fixed_lo))
@@ -248,6 +258,103 @@ static void range_finish(range *r, double fixed_lo, double fixed_hi) {
     r->hi = fixed_hi;
   if (!(r->hi > r->lo))
     r->hi = r->lo + 1.0;
+}
+
+static void range_finish(range *r, double fixed_lo, double fixed_hi) {
+  range_finish_span(r, fixed_lo, fixed_hi, 0.0);
+}
+
+void hd_fig_axis_range(const double *v, size_t n, size_t stride, double min_span, double *lo,
+                       double *hi) {
+  range r = {HUGE_VAL, -HUGE_VAL};
+  for (size_t i = 0; v && i < n; i++)
+    range_add(&r, val(v, i, stride));
+  if (!(r.lo <= r.hi)) { /* no finite value */
+    r.lo = -1.0;
+    r.hi = 1.0;
+  } else {
+    range_finish_span(&r, NAN, NAN, min_span);
+  }
+  *lo = r.lo;
+  *hi = r.hi;
+}
+
+double hd_fig_min_span(double tol, double magnitude) {
+  double a = isfinite(tol) && tol > 0 ? HD_FIG_TOL_SPANS * tol : 0.0;
+  double b = isfinite(magnitude) ? HD_FIG_MIN_REL_SPAN * fabs(magnitude) : 0.0;
+  return fmax(a, b);
+}
+
+void hd_fig_period_tolerance(const double *x, size_t n, size_t dim, const hd_solver_config *sc,
+                             double T, double *tol) {
+  hd_classify_opts co;
+  hd_solver_config def;
+  hd_classify_opts_default(&co);
+  if (!sc) {
+    hd_solver_config_default(&def);
+    sc = &def;
+  }
+  double rel = sc->method && hd_step_type_is_adaptive(sc->method) ? co.tol_factor * sc->rtol : 0.0;
+  double f = co.tol_floor, fv = T > 0 && isfinite(T) ? f * 2.0 * 3.14159265358979323846 / T : f;
+  double floor[4] = {f, fv, f, fv};
+  double fl[64];
+  for (size_t i = 0; i < dim && i < 64; i++)
+    fl[i] = dim == 1 ? f : floor[i % 4];
+  hd_period_tolerance(x, n, dim, rel, fl, tol);
+}
+
+int hd_fig_orbit_label(char *buf, size_t len, const double *x, size_t n, size_t dim,
+                       const double *tol, int max_period, const char *noun,
+                       const char *const *units, size_t nshow) {
+  if (buf && len)
+    buf[0] = '\0';
+  if (!buf || !len || !x || !tol || dim == 0 || dim > 64 || n < 2)
+    return 0;
+  hd_period_result pr;
+  if (hd_detect_period(x, n, dim, max_period > 0 ? max_period : HD_MAX_PERIOD_DEFAULT, tol, &pr) !=
+          HD_OK ||
+      pr.period < 1)
+    return 0;
+  size_t N = (size_t)pr.period;
+  if (nshow > dim)
+    nshow = dim;
+  double spread[64] = {0};
+  for (size_t c = 0; c < nshow; c++)
+    for (size_t r = 0; r < N && r < n; r++) {
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (size_t k = r; k < n; k += N) {
+        double v = x[k * dim + c];
+        lo = fmin(lo, v);
+        hi = fmax(hi, v);
+      }
+      if (hi - lo > spread[c])
+        spread[c] = hi - lo;
+    }
+  size_t used = 0;
+  int k;
+  if (N == 1)
+    k = snprintf(buf, len, "period 1: the %zu %s lie within ", n, noun ? noun : "samples");
+  else if (dim == 1)
+    k = snprintf(buf, len, "period %zu: the %zu %s take %zu values, each within ", N, n,
+                 noun ? noun : "samples", N);
+  else
+    k = snprintf(buf, len, "period %zu: the %zu %s lie on %zu points, each within ", N, n,
+                 noun ? noun : "samples", N);
+  used = k > 0 ? (size_t)k : 0;
+  for (size_t c = 0; c < nshow && used < len; c++) {
+    k = snprintf(buf + used, len - used, "%s%.1g %s", c ? ", " : "", spread[c],
+                 units && units[c] ? units[c] : "");
+    used += k > 0 ? (size_t)k : 0;
+  }
+  if (used >= len)
+    buf[len - 1] = '\0';
+  return pr.period;
+}
+
+int hd_fig_in_window(double t, double T, long transient, int with_transient) {
+  if (with_transient || transient <= 0)
+    return 1;
+  return t >= ((double)transient - 1e-9) * T;
 }
 
 /* An axis with our own ticks: a 1-2-5 step giving 4..8 labels, labels with exactly the
@@ -419,7 +526,9 @@ static void titles_plan(const page *pg, const hd_fig_opts *o, titles *t) {
 /* Base character heights from the frame top: the top tick label's upper half and a gap,
  * the subtitle lines, the title, a margin. */
 #define TITLE_GAP 1.25
-#define LINE_SPACING 1.6 /* baseline to baseline, in the line's heights */
+/* baseline to baseline, in the line's heights (room for a subscript such as S#d0#u above
+ * the next line) */
+#define LINE_SPACING 1.75
 #define TITLE_SEP 0.55   /* above the subtitle's glyphs, below the title's baseline */
 static double titles_height(const titles *t) {
   double h = TITLE_GAP;
@@ -777,8 +886,8 @@ static int check_series(const char *path, const hd_fig_series *s, size_t ns, cha
 static void ranges_for(const hd_fig_opts *o, const hd_fig_series *s, size_t ns, panel *p) {
   range rx, ry;
   series_ranges(s, ns, &rx, &ry);
-  range_finish(&rx, o->xmin, o->xmax);
-  range_finish(&ry, o->ymin, o->ymax);
+  range_finish_span(&rx, o->xmin, o->xmax, o->xspan_min);
+  range_finish_span(&ry, o->ymin, o->ymax, o->yspan_min);
   panel_ranges(p, rx, ry);
 }
 
@@ -837,9 +946,26 @@ int hd_fig_xy(const char *path, const hd_fig_opts *o, const hd_fig_series *s, si
     p.vy1 = 1.0 - margin_top(&pg, o);
     if (automatic)
       legend = legend_auto(&pg, &p, o, s, ns);
+    double note_scale = 0.0;
+    if (o->note) {
+      note_scale = fit_scale(&pg, o->note, 0.9, 0.94 * (p.vx1 - p.vx0));
+      /* a band of 2 note heights under the frame top: data there raises the top */
+      double fh = 2.0 * note_scale * pg.ch_y / (p.vy1 - p.vy0);
+      if (fh < 0.5 && !isfinite(o->ymax) && points_in(&p, s, ns, 0, 1, 1 - fh, 1) > 0) {
+        range r = {p.y.lo, p.y.lo + (p.y.hi - p.y.lo) / (1.0 - fh)};
+        axis_make(&p.y, r);
+      }
+    }
     /* the left margin follows the (possibly raised) y axis labels */
     p.vx0 = margin_left(&pg, &p);
     rc = draw_xy_panel(&pg, &p, s, ns, legend);
+    if (o->note) {
+      plvpor(p.vx0, p.vx1, p.vy0, p.vy1);
+      plcol0(COL_BLACK);
+      set_chr(&pg, note_scale);
+      plmtex("t", -1.5, 0.5, 0.5, o->note);
+      set_chr(&pg, 1.0);
+    }
     draw_titles(&pg, o, p.vy1);
     int rc2 = page_close(&pg, err, errlen);
     if (rc == HD_OK)
@@ -934,9 +1060,9 @@ int hd_fig_phase(const char *path, const hd_fig_opts *o, const double *x, size_t
   }
   if (!x || n < 2)
     return fig_fail(err, errlen, HD_EINVAL, path, "nothing to draw");
-  /* display units: displacements in mm, velocities in m/s */
-  double *xs = scaled(x, n, 4, 1e3), *vs = scaled(x + 1, n, 4, 1.0);
-  double *xu = scaled(x + 2, n, 4, 1e3), *vu = scaled(x + 3, n, 4, 1.0);
+  /* display units: displacements in mm, velocities in mm/s */
+  double *xs = scaled(x, n, 4, 1e3), *vs = scaled(x + 1, n, 4, 1e3);
+  double *xu = scaled(x + 2, n, 4, 1e3), *vu = scaled(x + 3, n, 4, 1e3);
   int rc = xs && vs && xu && vu ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
   hd_fig_series sb = {NULL, xs, vs, n, 1, HD_FIG_LINE, 0, 1.0, 0};
   hd_fig_series sw = {NULL, xu, vu, n, 1, HD_FIG_LINE, 1, 1.0, 0};
@@ -954,7 +1080,7 @@ int hd_fig_phase(const char *path, const hd_fig_opts *o, const double *x, size_t
       memset(&b, 0, sizeof b);
       ranges_for(o, &sb, 1, &a);
       a.xlabel = or_default(o->xlabel, "x#ds#u (mm)");
-      a.ylabel = or_default(o->ylabel, "v#ds#u (m/s)");
+      a.ylabel = or_default(o->ylabel, "v#ds#u (mm/s)");
       a.xnum = b.xnum = 1;
       double ytop = 1.0 - margin_top(&pg, o), ybot = margin_bottom(&pg);
       a.vx0 = margin_left(&pg, &a);
@@ -965,7 +1091,7 @@ int hd_fig_phase(const char *path, const hd_fig_opts *o, const double *x, size_t
         ob.xmin = ob.xmax = ob.ymin = ob.ymax = NAN;
         ranges_for(&ob, &sw, 1, &b);
         b.xlabel = "x#du#u (mm)";
-        b.ylabel = "v#du#u (m/s)";
+        b.ylabel = "v#du#u (mm/s)";
         b.vx1 = 1.0 - margin_right(&pg, &b);
         double w = 0.5 * (b.vx1 - a.vx0 - margin_left(&pg, &b) - margin_right(&pg, &a));
         a.vx1 = a.vx0 + w;
@@ -1002,14 +1128,34 @@ int hd_fig_poincare(const char *path, const hd_fig_opts *o, const double *x, siz
   double *xs = scaled(x, n, 4, 1e3);
   if (!xs)
     return fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
-  double *vs = scaled(x + 1, n, 4, 1.0);
+  double *vs = scaled(x + 1, n, 4, 1e3);
   int rc = vs ? HD_OK : fig_fail(err, errlen, HD_ENOMEM, path, "out of memory");
   if (rc == HD_OK) {
     hd_fig_series s = {
         NULL, xs, vs, n, 1, n > 20000 ? HD_FIG_DOTS : HD_FIG_MARKERS, 0, n > 2000 ? 0.6 : 1.0, 0};
     hd_fig_opts oo = *o;
     oo.xlabel = or_default(o->xlabel, "x#ds#u (mm)");
-    oo.ylabel = or_default(o->ylabel, "v#ds#u (m/s)");
+    oo.ylabel = or_default(o->ylabel, "v#ds#u (mm/s)");
+    char label[256];
+    if (o->solver) {
+      /* the accuracy floor of both axes and the label of a periodic orbit, from the
+       * library's period tolerances (display units: mm, mm/s) */
+      static const char *const units[2] = {"m", "m/s"};
+      double tol[4];
+      hd_fig_period_tolerance(x, n, 4, o->solver, o->period, tol);
+      range rx = {HUGE_VAL, -HUGE_VAL}, ry = {HUGE_VAL, -HUGE_VAL};
+      for (size_t i = 0; i < n; i++) {
+        range_add(&rx, xs[i]);
+        range_add(&ry, vs[i]);
+      }
+      double mx = fmax(fabs(rx.lo), fabs(rx.hi)), my = fmax(fabs(ry.lo), fabs(ry.hi));
+      oo.xspan_min = fmax(o->xspan_min, hd_fig_min_span(1e3 * tol[0], isfinite(mx) ? mx : 0));
+      oo.yspan_min = fmax(o->yspan_min, hd_fig_min_span(1e3 * tol[1], isfinite(my) ? my : 0));
+      if (o->period > 0 &&
+          hd_fig_orbit_label(label, sizeof label, x, n, 4, tol, o->max_period, "samples", units,
+                             2) > 0)
+        oo.note = label;
+    }
     rc = hd_fig_xy(path, &oo, &s, 1, err, errlen);
   }
   free(xs);
@@ -1040,6 +1186,22 @@ int hd_fig_psp(const char *path, const hd_fig_opts *o, const double *psp, size_t
     hd_fig_opts oo = *o;
     oo.xlabel = or_default(o->xlabel, "period k");
     oo.ylabel = or_default(o->ylabel, "PSP#dk#u (mm)");
+    char label[256];
+    if (o->solver) {
+      /* the accuracy floor of the PSP axis and the label of a periodic PSP sequence, with the
+       * displacement tolerance of the period test (PSP_k in m) */
+      static const char *const units[1] = {"m"};
+      double tol;
+      hd_fig_period_tolerance(psp, n, 1, o->solver, o->period, &tol);
+      range r = {HUGE_VAL, -HUGE_VAL};
+      for (size_t i = 0; i < n; i++)
+        range_add(&r, mm[i]);
+      double mag = fmax(fabs(r.lo), fabs(r.hi));
+      oo.yspan_min = fmax(o->yspan_min, hd_fig_min_span(1e3 * tol, isfinite(mag) ? mag : 0));
+      if (o->period > 0 && hd_fig_orbit_label(label, sizeof label, psp, n, 1, &tol,
+                                              o->max_period, "PSP values", units, 1) > 0)
+        oo.note = label;
+    }
     rc = hd_fig_xy(path, &oo, &s, 1, err, errlen);
   }
   free(k);
@@ -1047,9 +1209,9 @@ int hd_fig_psp(const char *path, const hd_fig_opts *o, const double *psp, size_t
   return rc;
 }
 
-static const char *const comp_label[4] = {"x#ds#u (mm)", "v#ds#u (m/s)", "x#du#u (mm)",
-                                          "v#du#u (m/s)"};
-static const double comp_scale[4] = {1e3, 1.0, 1e3, 1.0};
+static const char *const comp_label[4] = {"x#ds#u (mm)", "v#ds#u (mm/s)", "x#du#u (mm)",
+                                          "v#du#u (mm/s)"};
+static const double comp_scale[4] = {1e3, 1e3, 1e3, 1e3};
 
 int hd_fig_bifurcation(const char *path, const hd_fig_opts *o, const double *value, const double *y,
                        size_t n, int component, char *err, size_t errlen) {
@@ -1373,11 +1535,30 @@ int hd_fig_map_values(const char *path, const hd_fig_opts *o, const double *x, s
     for (size_t j = 0; j < ny; j++)
       for (size_t i = 0; i < nx; i++) {
         double v = z[j * nx + i];
-        if (!isfinite(v))
+        if (!isfinite(v)) { /* no value: hatched grey, unlike any colour of the scale */
+          plcol0(COL_LIGHT);
+          fill_rect(g.ex[i], g.ex[i + 1], g.ey[j], g.ey[j + 1]);
+          plcol0(COL_GREY);
+          plpsty(3);
+          fill_rect(g.ex[i], g.ex[i + 1], g.ey[j], g.ey[j + 1]);
+          plpsty(0);
           continue;
+        }
         plcol1(colour_pos(v, rz, diverging));
         fill_rect(g.ex[i], g.ex[i + 1], g.ey[j], g.ey[j + 1]);
       }
+    if (o->cell_mark) { /* a cross over each flagged cell, corner to corner at 30 % inset */
+      plcol0(COL_BLACK);
+      plwidth(2.0 * (double)pg.h / 900.0);
+      for (size_t j = 0; j < ny; j++)
+        for (size_t i = 0; i < nx; i++) {
+          if (!o->cell_mark[j * nx + i])
+            continue;
+          double dx = 0.3 * (g.ex[i + 1] - g.ex[i]), dy = 0.3 * (g.ey[j + 1] - g.ey[j]);
+          pljoin(g.ex[i] + dx, g.ey[j] + dy, g.ex[i + 1] - dx, g.ey[j + 1] - dy);
+          pljoin(g.ex[i] + dx, g.ey[j + 1] - dy, g.ex[i + 1] - dx, g.ey[j] + dy);
+        }
+    }
     plcol0(COL_BLACK);
     plwidth(1.5 * (double)pg.h / 900.0);
     plbox("bcst", p.x.step, p.x.nsub, "bcst", p.y.step, p.y.nsub);
@@ -1406,6 +1587,181 @@ int hd_fig_map_values(const char *path, const hd_fig_opts *o, const double *x, s
   return rc;
 }
 
+/* ---- the single-point commands' figures (simulate, phase, poincare, psp) ------------ */
+
+int hd_series_init(hd_series *s, size_t cap) {
+  memset(s, 0, sizeof *s);
+  if (cap < 2)
+    cap = 2;
+  cap += cap % 2; /* even: thinning keeps the spacing regular */
+  s->x = malloc(cap * sizeof *s->x);
+  s->y = malloc(cap * sizeof *s->y);
+  if (!s->x || !s->y) {
+    hd_series_free(s);
+    return HD_ENOMEM;
+  }
+  s->cap = cap;
+  s->stride = 1;
+  return HD_OK;
+}
+
+static void series_thin(hd_series *s) {
+  size_t j = 0;
+  for (size_t i = 0; i < s->n; i += 2, j++) {
+    s->x[j] = s->x[i];
+    s->y[j] = s->y[i];
+  }
+  s->n = j;
+  s->stride *= 2;
+}
+
+void hd_series_push(hd_series *s, double x, double y) {
+  if (!s->x)
+    return;
+  if (s->n > 0 && ++s->skip < s->stride)
+    return;
+  s->skip = 0;
+  if (s->n == s->cap)
+    series_thin(s);
+  s->x[s->n] = x;
+  s->y[s->n] = y;
+  s->n++;
+}
+
+void hd_series_free(hd_series *s) {
+  free(s->x);
+  free(s->y);
+  memset(s, 0, sizeof *s);
+}
+
+int hd_plot_format_ok(const char *path) { return hd_fig_format_of(path) >= 0; }
+
+int hd_plot_check(const char *path, char *err, size_t errlen) {
+  int fmt = hd_fig_format_of(path);
+  if (fmt < 0) {
+    if (err && errlen)
+      snprintf(err, errlen, "--plot %s: unknown format (use .png, .svg or .pdf)",
+               path ? path : "(null)");
+    return HD_EINVAL;
+  }
+  hd_fig_lock();
+  int have = device_available(fig_dev[fmt]);
+  hd_fig_unlock();
+  if (!have) {
+    if (err && errlen)
+      snprintf(err, errlen, "--plot %s: PLplot device %s is not installed", path, fig_dev[fmt]);
+    return HD_EIO;
+  }
+  size_t len = strlen(path) + 32;
+  char *tmp = malloc(len);
+  if (!tmp)
+    return HD_ENOMEM;
+  snprintf(tmp, len, "%s.tmp.%ld", path, (long)getpid());
+  FILE *fp = fopen(tmp, "w"); /* PLplot would exit() on a file it cannot open */
+  if (!fp) {
+    int e = errno;
+    free(tmp);
+    if (err && errlen)
+      snprintf(err, errlen, "--plot %s: cannot create: %s", path, strerror(e));
+    return HD_EIO;
+  }
+  fclose(fp);
+  unlink(tmp);
+  free(tmp);
+  return HD_OK;
+}
+
+/* "figure PATH: what" (fig_fail) as "--plot PATH: what". */
+static int plot_fail(int rc, const char *path, const char *msg, char *err, size_t errlen) {
+  if (rc == HD_OK || !err || !errlen)
+    return rc;
+  char prefix[64];
+  const char *what = msg;
+  snprintf(prefix, sizeof prefix, "figure ");
+  if (strncmp(msg, prefix, strlen(prefix)) == 0 && strncmp(msg + 7, path, strlen(path)) == 0 &&
+      strncmp(msg + 7 + strlen(path), ": ", 2) == 0)
+    what = msg + 7 + strlen(path) + 2;
+  snprintf(err, errlen, "--plot %s: %s", path, what);
+  return rc;
+}
+
+int hd_plot_write(const hd_figure *fig, const char *path, char *err, size_t errlen) {
+  const hd_series *s = fig ? fig->series : NULL;
+  int kind = fig ? fig->kind : -1;
+  int full = fig && fig->samples && fig->nsamples > 0 &&
+             (fig->total <= 0 || (size_t)fig->total <= fig->nsamples);
+  size_t n = s ? s->n : 0;
+  if (!fig || kind < HD_PLOT_XY || kind > HD_PLOT_PSP ||
+      (!(n > 0 && n <= (size_t)INT_MAX) && !full) ||
+      (kind == HD_PLOT_TIME && (!fig->series2 || fig->series2->n != n))) {
+    if (err && errlen)
+      snprintf(err, errlen, "--plot %s: nothing to draw", path ? path : "(null)");
+    return HD_EINVAL;
+  }
+  hd_fig_opts o;
+  hd_fig_opts_default(&o);
+  o.title = fig->title;
+  o.subtitle = fig->subtitle;
+  o.xlabel = fig->xlabel;
+  o.ylabel = fig->ylabel;
+  o.solver = fig->solver;
+  o.period = fig->period;
+  o.max_period = fig->max_period;
+  char msg[1024] = "";
+  int rc;
+  double *rows = NULL;
+  switch (kind) {
+  case HD_PLOT_TIME:
+    rc = hd_fig_time_history(path, &o, s->x, s->y, fig->series2->y, n, msg, sizeof msg);
+    break;
+  case HD_PLOT_PHASE:
+  case HD_PLOT_POINCARE:
+    if (kind == HD_PLOT_POINCARE && full) {
+      rc = hd_fig_poincare(path, &o, fig->samples, fig->nsamples, msg, sizeof msg);
+      break;
+    }
+    rows = malloc(4 * n * sizeof *rows);
+    if (!rows) {
+      rc = fig_fail(msg, sizeof msg, HD_ENOMEM, path, "out of memory");
+      break;
+    }
+    for (size_t i = 0; i < n; i++) {
+      rows[4 * i] = s->x[i];
+      rows[4 * i + 1] = s->y[i];
+      rows[4 * i + 2] = rows[4 * i + 3] = 0.0;
+    }
+    if (kind == HD_PLOT_PHASE) {
+      rc = hd_fig_phase(path, &o, rows, n, 0, msg, sizeof msg);
+    } else {
+      o.period = 0.0; /* a thinned record: the axis floor, but no period label */
+      rc = hd_fig_poincare(path, &o, rows, n, msg, sizeof msg);
+    }
+    break;
+  case HD_PLOT_PSP:
+    if (full) {
+      rc = hd_fig_psp(path, &o, fig->samples, fig->nsamples, msg, sizeof msg);
+    } else { /* a thinned record: PSP_k (mm) at its own k, the relative floor only */
+      rows = scaled(s->y, n, 1, 1e3);
+      if (!rows) {
+        rc = fig_fail(msg, sizeof msg, HD_ENOMEM, path, "out of memory");
+        break;
+      }
+      hd_fig_series ps = {NULL, s->x, rows, n, 1, HD_FIG_MARKERS, 0, 0.5, 0};
+      o.xlabel = or_default(o.xlabel, "period k");
+      o.ylabel = or_default(o.ylabel, "PSP#dk#u (mm)");
+      rc = hd_fig_xy(path, &o, &ps, 1, msg, sizeof msg);
+    }
+    break;
+  default: {
+    hd_fig_series xy = {NULL, s->x, s->y, n, 1,
+                        fig->style == HD_PLOT_POINTS ? HD_FIG_MARKERS : HD_FIG_LINE, 0, 1.0, 0};
+    rc = hd_fig_xy(path, &o, &xy, 1, msg, sizeof msg);
+  } break;
+  }
+  free(rows);
+  return plot_fail(rc, path, msg, err, errlen);
+}
+
 /* ---- descriptions ------------------------------------------------------------------ */
 
 char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed_too,
@@ -1432,9 +1788,9 @@ char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed
   if (sc && sc->method) {
     const char *name = hd_step_type_name(sc->method);
     if (hd_step_type_is_adaptive(sc->method))
-      PUT("%s%s rtol %.0e", used ? "; " : "", name, sc->rtol);
+      PUT("%s%s, rtol %.0e, atol %.0e", used ? "; " : "", name, sc->rtol, sc->atol);
     else
-      PUT("%s%s %d steps/period", used ? "; " : "", name, sc->steps_per_period);
+      PUT("%s%s, %d steps/period", used ? "; " : "", name, sc->steps_per_period);
   }
   if (spec)
     PUT("%stransient %ld, record %ld", used ? ", " : "", spec->transient, spec->record);
@@ -1442,4 +1798,115 @@ char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed
   if (used >= len)
     buf[len - 1] = '\0';
   return buf;
+}
+
+/* ---- stacked panels ---------------------------------------------------------------- */
+
+int hd_fig_stack(const char *path, const hd_fig_opts *o, const hd_fig_panel *pn, size_t np,
+                 char *err, size_t errlen) {
+  hd_fig_opts def;
+  if (!o) {
+    hd_fig_opts_default(&def);
+    o = &def;
+  }
+  if (!pn || np == 0 || np > HD_FIG_MAX_PANELS)
+    return fig_fail(err, errlen, HD_EINVAL, path, "1 to 4 panels");
+  for (size_t i = 0; i < np; i++) {
+    int rc = check_series(path, pn[i].s, pn[i].ns, err, errlen);
+    if (rc)
+      return rc;
+    if (pn[i].nh > 0 && !pn[i].hlines)
+      return fig_fail(err, errlen, HD_EINVAL, path, "reference lines without values");
+  }
+  hd_fig_lock();
+  page pg;
+  int rc = page_open(&pg, path, o, err, errlen);
+  if (rc == HD_OK) {
+    panel p[HD_FIG_MAX_PANELS];
+    range rx = {HUGE_VAL, -HUGE_VAL};
+    for (size_t i = 0; i < np; i++) {
+      range x, y;
+      series_ranges(pn[i].s, pn[i].ns, &x, &y);
+      range_add(&rx, x.lo);
+      range_add(&rx, x.hi);
+    }
+    range_finish(&rx, o->xmin, o->xmax);
+    int chars = 0;
+    for (size_t i = 0; i < np; i++) {
+      range x, y;
+      memset(&p[i], 0, sizeof p[i]);
+      series_ranges(pn[i].s, pn[i].ns, &x, &y);
+      range_add(&y, pn[i].ylo);
+      range_add(&y, pn[i].yhi);
+      range_finish(&y, NAN, NAN);
+      panel_ranges(&p[i], rx, y);
+      p[i].ylabel = pn[i].ylabel ? pn[i].ylabel : "y";
+      p[i].xnum = i + 1 == np;
+      p[i].xlabel = o->xlabel ? o->xlabel : "x";
+      if (p[i].y.chars > chars)
+        chars = p[i].y.chars;
+    }
+    double ytop = 1.0 - margin_top(&pg, o), ybot = margin_bottom(&pg), gap = 0.025;
+    double h = (ytop - ybot - gap * (double)(np - 1)) / (double)np;
+    int legend[HD_FIG_MAX_PANELS];
+    for (size_t i = 0; i < np; i++) {
+      p[i].vx1 = 1.0 - margin_right(&pg, &p[np - 1]);
+      p[i].vy1 = ytop - (double)i * (h + gap);
+      p[i].vy0 = p[i].vy1 - h;
+      p[i].vx0 = margin_left(&pg, &p[i]);
+      legend[i] = pn[i].legend && o->legend && has_names(pn[i].s, pn[i].ns)
+                      ? legend_auto(&pg, &p[i], o, pn[i].s, pn[i].ns)
+                      : -1;
+      if (p[i].y.chars > chars)
+        chars = p[i].y.chars;
+    }
+    /* every y label at the same distance from the frame; room for a superscript */
+    double lm = 0.0;
+    for (size_t i = 0; i < np; i++) {
+      p[i].y.chars = chars;
+      lm = fmax(lm, margin_left(&pg, &p[i]) + (strstr(p[i].ylabel, "#u") ? 0.5 * pg.ch_x : 0.0));
+    }
+    for (size_t i = 0; i < np && rc == HD_OK; i++) {
+      p[i].vx0 = lm;
+      rc = draw_xy_panel(&pg, &p[i], pn[i].s, pn[i].ns, legend[i]);
+      /* reference lines: grey, dashed; the names of the intervals they bound at the right,
+       * each in the middle of its visible part where a line of text fits */
+      if (pn[i].nh > 0) {
+        plvpor(p[i].vx0, p[i].vx1, p[i].vy0, p[i].vy1);
+        plwind(p[i].x.lo, p[i].x.hi, p[i].y.lo, p[i].y.hi);
+        plcol0(COL_GREY);
+        plwidth(1.2 * (double)pg.h / 900.0);
+        const double rel = 0.62;
+        set_chr(&pg, rel);
+        double span = p[i].y.hi - p[i].y.lo;
+        double line_h = 1.3 * rel * pg.ch_y / (p[i].vy1 - p[i].vy0) * span;
+        for (size_t j = 0; j <= pn[i].nh; j++) {
+          double yv = j < pn[i].nh ? pn[i].hlines[j] : NAN;
+          if (j < pn[i].nh && yv > p[i].y.lo && yv < p[i].y.hi) {
+            PLFLT lx[2] = {p[i].x.lo, p[i].x.hi}, ly[2] = {yv, yv};
+            pllsty(3);
+            plline(2, lx, ly);
+            pllsty(1);
+          }
+          if (!pn[i].hlabels || !pn[i].hlabels[j])
+            continue;
+          double b0 = j > 0 ? pn[i].hlines[j - 1] : -HUGE_VAL, b1 = j < pn[i].nh ? yv : HUGE_VAL;
+          b0 = fmax(b0, p[i].y.lo);
+          b1 = fmin(b1, p[i].y.hi);
+          if (!(b1 - b0 >= line_h))
+            continue;
+          plptex(p[i].x.hi - 0.012 * (p[i].x.hi - p[i].x.lo), 0.5 * (b0 + b1) - 0.3 * line_h, 1.0,
+                 0.0, 1.0, pn[i].hlabels[j]);
+        }
+        set_chr(&pg, 1.0);
+        plcol0(COL_BLACK);
+      }
+    }
+    draw_titles(&pg, o, p[0].vy1);
+    int rc2 = page_close(&pg, err, errlen);
+    if (rc == HD_OK)
+      rc = rc2;
+  }
+  hd_fig_unlock();
+  return rc;
 }
