@@ -3,24 +3,38 @@
  * the recorded window (docs/physics.md §4.6 "VS", comfort.h): a_rms, vs_db, a_w (ISO 2631-1 Wk), vdv,
  * crest, sampled at M f >= HD_COMFORT_FS_MIN with M = hd_comfort_samples_per_period().
  *
+ * Beside the measured vdv (over the recorded window) it states the VDV for an exposure
+ * (--exposure SECONDS or --humps N, [comfort] exposure_s / humps; default 100 humps):
+ * vdv_exposure = vdv (T_exp / T_rec)^(1/4) (hd_comfort_vdv_exposure), and the ISO 2631-1
+ * Annex C comfort category of a_w (hd_comfort_category_of).
+ *
  * One point: key,value rows. With --param/--from/--to/--points a sweep (the same engine
  * as bifurcation, so a swept value gives the same bits as the one-point run there):
- * `value,a_rms,vs_db,a_w,vdv,crest` (+ direction for follow + both, + config with
- * --compare), empty fields for a diverged point. Figure (sweep): a_rms against the value,
- * one curve per configuration (the paper's Fig. 10).
+ * `value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category`
+ * (+ direction for follow + both, + config with --compare), empty fields for a diverged
+ * point. Figure (sweep): a_rms, a_w (with the category boundaries) and vdv_exposure against
+ * the value in three panels, one curve per configuration (a_rms: the paper's Fig. 10).
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "humpdyn/comfort.h"
 #include "humpdyn/figure.h"
 #include "sweep_run.h"
 
 typedef struct curve {
-  double *x, *y;
+  double *x, *y[3]; /* a_rms, a_w, vdv_exposure */
   size_t n, cap;
 } curve;
+
+/* The exposure of one configuration: a number of humps (one per excitation period) or a
+ * time. */
+typedef struct exposure {
+  int by_humps;
+  double humps, seconds;
+} exposure;
 
 typedef struct comfort_state {
   cli_sweep_cmd *c;
@@ -30,10 +44,39 @@ typedef struct comfort_state {
   hd_point_result one; /* the one-point result */
   int have_one;
   curve cv[1 + HD_SETTINGS_MAX_COMPARE][2]; /* per configuration: up, down */
+  exposure ex[1 + HD_SETTINGS_MAX_COMPARE];
+  int worst; /* highest comfort category over the sweep (HD_COMFORT_CAT_NONE: none) */
   int oom;
 } comfort_state;
 
-static void curve_push(comfort_state *st, curve *cv, double x, double y) {
+/* The exposure of settings @p s: --exposure when given, else --humps (at most one of them
+ * may be given). @return CLI_CONTINUE or CLI_EXIT_USAGE (message written). */
+static int exposure_of(const hd_settings *s, exposure *ex) {
+  const hd_key *ke = hd_settings_find_key("comfort", "exposure_s");
+  const hd_key *kh = hd_settings_find_key("comfort", "humps");
+  /* 0 is the key's "not set" (its default): a stored settings dump reads back */
+  int set_e = s->source[hd_settings_key_index(ke)] != HD_SRC_DEFAULT && s->comfort.exposure_s > 0;
+  int set_h = s->source[hd_settings_key_index(kh)] != HD_SRC_DEFAULT;
+  if (set_e && set_h) {
+    cli_error("comfort.exposure_s = %g (--exposure) and comfort.humps = %ld (--humps) are both "
+              "set: give at most one of them",
+              s->comfort.exposure_s, s->comfort.humps);
+    return CLI_EXIT_USAGE;
+  }
+  ex->by_humps = !set_e;
+  ex->humps = (double)s->comfort.humps;
+  ex->seconds = s->comfort.exposure_s;
+  return CLI_CONTINUE;
+}
+
+/* Exposure time (s) and VDV for it of one point of excitation frequency @p freq. */
+static void exposure_point(const exposure *ex, const hd_comfort *f, double freq, double *t_exp,
+                           double *vdv_exp) {
+  *t_exp = ex->by_humps ? (isfinite(freq) && freq > 0.0 ? ex->humps / freq : NAN) : ex->seconds;
+  *vdv_exp = hd_comfort_vdv_exposure(f->vdv, f->duration, *t_exp);
+}
+
+static void curve_push(comfort_state *st, curve *cv, double x, const double y[3]) {
   if (cv->n == cv->cap) {
     size_t cap = cv->cap ? 2 * cv->cap : 256;
     double *nx = realloc(cv->x, cap * sizeof *nx), *ny;
@@ -42,16 +85,19 @@ static void curve_push(comfort_state *st, curve *cv, double x, double y) {
       return;
     }
     cv->x = nx;
-    ny = realloc(cv->y, cap * sizeof *ny);
-    if (!ny) {
-      st->oom = 1;
-      return;
+    for (int i = 0; i < 3; i++) {
+      ny = realloc(cv->y[i], cap * sizeof *ny);
+      if (!ny) {
+        st->oom = 1;
+        return;
+      }
+      cv->y[i] = ny;
     }
-    cv->y = ny;
     cv->cap = cap;
   }
   cv->x[cv->n] = x;
-  cv->y[cv->n] = y;
+  for (int i = 0; i < 3; i++)
+    cv->y[i][cv->n] = y[i];
   cv->n++;
 }
 
@@ -60,7 +106,10 @@ static int on_point(void *ctx, const hd_point_result *p) {
   cli_run *r = &st->c->r;
   const hd_comfort *f = &p->comfort;
   int ok = p->status == HD_OK;
+  double t_exp, vdv_exp;
+  hd_comfort_category cat = ok ? hd_comfort_category_of(f->a_w) : HD_COMFORT_CAT_NONE;
   cli_csv csv;
+  exposure_point(&st->ex[st->k], f, p->freq, &t_exp, &vdv_exp);
   st->points++;
   if (!ok && st->diverged++ == 0)
     st->first_diverged = p->value;
@@ -80,14 +129,21 @@ static int on_point(void *ctx, const hd_point_result *p) {
   cli_csv_num(&csv, ok ? f->a_w : NAN);
   cli_csv_num(&csv, ok ? f->vdv : NAN);
   cli_csv_num(&csv, ok ? f->crest : NAN);
+  cli_csv_num(&csv, ok ? vdv_exp : NAN);
+  cli_csv_num(&csv, ok ? t_exp : NAN);
+  cli_csv_text(&csv, hd_comfort_category_name(cat));
+  if ((int)cat > st->worst)
+    st->worst = (int)cat;
   if (st->both)
     cli_csv_text(&csv, p->direction == HD_DIR_DOWN ? "down" : "up");
   if (st->compare)
     cli_csv_long(&csv, st->k);
   if (cli_csv_end(&csv) != 0)
     return cli_write_failed(r, "--out", r->set.out_path);
-  if (r->set.plot_path)
-    curve_push(st, &st->cv[st->k][p->direction == HD_DIR_DOWN], p->value, ok ? f->a_rms : NAN);
+  if (r->set.plot_path) {
+    double y[3] = {ok ? f->a_rms : NAN, ok ? f->a_w : NAN, ok ? vdv_exp : NAN};
+    curve_push(st, &st->cv[st->k][p->direction == HD_DIR_DOWN], p->value, y);
+  }
   return 0;
 }
 
@@ -95,6 +151,8 @@ static int write_one(comfort_state *st) {
   cli_run *r = &st->c->r;
   const hd_comfort *f = &st->one.comfort;
   FILE *fp = r->out.fp;
+  double t_exp, vdv_exp;
+  exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
   if (st->one.status != HD_OK) {
     cli_error("the state diverged at t = %.9g s (%s); no output written (the model is not "
               "valid there: try a lower --height or --speed)",
@@ -105,7 +163,11 @@ static int write_one(comfort_state *st) {
       cli_kv_num(fp, "a_w", f->a_w) || cli_kv_num(fp, "vdv", f->vdv) ||
       cli_kv_num(fp, "crest", f->crest) || cli_kv_num(fp, "peak_w", f->peak) ||
       cli_kv_num(fp, "a_mean", f->a_mean) || cli_kv_num(fp, "fs_hz", f->fs) ||
-      cli_kv_num(fp, "samples", (double)f->n) || cli_kv_num(fp, "duration_s", f->duration))
+      cli_kv_num(fp, "samples", (double)f->n) || cli_kv_num(fp, "duration_s", f->duration) ||
+      cli_kv_num(fp, "exposure_s", t_exp) ||
+      cli_kv_num(fp, "exposure_humps", t_exp * st->one.freq) ||
+      cli_kv_num(fp, "vdv_exposure", vdv_exp) ||
+      cli_kv_text(fp, "comfort_category", hd_comfort_category_name(hd_comfort_category_of(f->a_w))))
     return cli_write_failed(r, "--out", r->set.out_path);
   return CLI_CONTINUE;
 }
@@ -127,6 +189,21 @@ static int add_results(hd_summary *j, void *ctx) {
       rc = hd_summary_result_double(j, "crest", f->crest);
     if (rc == HD_OK)
       rc = hd_summary_result_double(j, "fs_hz", f->fs);
+    double t_exp, vdv_exp;
+    exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
+    if (rc == HD_OK)
+      rc = hd_summary_result_double(j, "duration_s", f->duration);
+    if (rc == HD_OK)
+      rc = hd_summary_result_double(j, "exposure_s", t_exp);
+    if (rc == HD_OK)
+      rc = hd_summary_result_double(j, "exposure_humps", t_exp * st->one.freq);
+    if (rc == HD_OK)
+      rc = hd_summary_result_text(j, "exposure_from", st->ex[0].by_humps ? "humps" : "exposure_s");
+    if (rc == HD_OK)
+      rc = hd_summary_result_double(j, "vdv_exposure", vdv_exp);
+    if (rc == HD_OK)
+      rc = hd_summary_result_text(j, "comfort_category",
+                                  hd_comfort_category_name(hd_comfort_category_of(f->a_w)));
     return rc;
   }
   rc = hd_summary_result_text(j, "param", c->info->name);
@@ -136,6 +213,14 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "points", st->points);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK)
+    rc = hd_summary_result_text(j, "exposure_from", st->ex[0].by_humps ? "humps" : "exposure_s");
+  if (rc == HD_OK)
+    rc = st->ex[0].by_humps ? hd_summary_result_double(j, "exposure_humps", st->ex[0].humps)
+                            : hd_summary_result_double(j, "exposure_s", st->ex[0].seconds);
+  if (rc == HD_OK)
+    rc = hd_summary_result_text(j, "comfort_category_worst",
+                                hd_comfort_category_name((hd_comfort_category)st->worst));
   for (int k = 1; rc == HD_OK && k < c->nconfig; k++) {
     char key[32];
     snprintf(key, sizeof key, "config_%d", k);
@@ -144,41 +229,103 @@ static int add_results(hd_summary *j, void *ctx) {
   return rc;
 }
 
+/* The y range of the a_w panel: the data's, widened to the category boundaries just below
+ * its lowest and just above its highest value, so that the bands it lies in show. */
+static void aw_range(const comfort_state *st, double *lo, double *hi) {
+  double dlo = HUGE_VAL, dhi = -HUGE_VAL;
+  for (int k = 0; k <= HD_SETTINGS_MAX_COMPARE; k++)
+    for (int d = 0; d < 2; d++)
+      for (size_t i = 0; i < st->cv[k][d].n; i++) {
+        double v = st->cv[k][d].y[1][i];
+        if (isfinite(v)) {
+          dlo = fmin(dlo, v);
+          dhi = fmax(dhi, v);
+        }
+      }
+  *lo = *hi = NAN;
+  if (!(dlo <= dhi))
+    return;
+  hd_comfort_category clo = hd_comfort_category_of(dlo), chi = hd_comfort_category_of(dhi);
+  *lo = hd_comfort_category_lower(clo);
+  *hi = chi + 1 < HD_COMFORT_NCATEGORIES ? hd_comfort_category_lower((hd_comfort_category)(chi + 1))
+                                         : dhi;
+}
+
 static int draw(comfort_state *st) {
   cli_sweep_cmd *c = st->c;
   cli_run *r = &c->r;
   hd_fig_opts o;
-  hd_fig_series s[2 * (1 + HD_SETTINGS_MAX_COMPARE)];
-  char sub[512], title[160], names[1 + HD_SETTINGS_MAX_COMPARE][2][160], err[1024];
+  hd_fig_series s[3][2 * (1 + HD_SETTINGS_MAX_COMPARE)];
+  hd_fig_panel pn[3];
+  double lines[HD_COMFORT_NCATEGORIES - 1];
+  const char *labels[HD_COMFORT_NCATEGORIES];
+  char sub[512], title[320], names[1 + HD_SETTINGS_MAX_COMPARE][2][160], err[1024];
+  char vdv_what[160];
   size_t ns = 0;
   if (st->oom) {
     cli_error("--plot %s: out of memory", r->set.plot_path);
     return CLI_EXIT_FAIL;
   }
   hd_fig_opts_default(&o);
-  snprintf(title, sizeof title, "humpdyn comfort: vibration strength against %s", c->info->name);
-  o.title = title;
-  o.subtitle = cli_sweep_describe(c, 0, sub, sizeof sub);
+
   o.xlabel = c->info->label;
-  o.ylabel = "VS = RMS a#ds#u (m/s#u2#d)";
+  /* three panels: a taller page, the type as on the 900 px figures */
+  o.height = 1500;
+  o.font_scale = 900.0 / 1500.0;
   for (int k = 0; k < c->nconfig; k++)
     for (int d = 0; d < 2; d++) {
       curve *cv = &st->cv[k][d];
       if (!cv->n)
         continue;
-      memset(&s[ns], 0, sizeof s[ns]);
       snprintf(names[k][d], sizeof names[k][d], "%s%s", c->cfg[k].label,
                st->both ? (d ? ", down" : ", up") : "");
-      s[ns].name = c->nconfig > 1 || st->both ? names[k][d] : NULL;
-      s[ns].x = cv->x;
-      s[ns].y = cv->y;
-      s[ns].n = cv->n;
-      s[ns].style = cv->n > 60 ? HD_FIG_LINE : HD_FIG_LINE_MARKERS;
-      s[ns].color = k;
-      s[ns].dashed = d;
+      for (int i = 0; i < 3; i++) {
+        memset(&s[i][ns], 0, sizeof s[i][ns]);
+        s[i][ns].name = i == 0 && (c->nconfig > 1 || st->both) ? names[k][d] : NULL;
+        s[i][ns].x = cv->x;
+        s[i][ns].y = cv->y[i];
+        s[i][ns].n = cv->n;
+        s[i][ns].style = cv->n > 60 ? HD_FIG_LINE : HD_FIG_LINE_MARKERS;
+        s[i][ns].color = k;
+        s[i][ns].dashed = d;
+      }
       ns++;
     }
-  if (hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err) != HD_OK) {
+  for (int i = 0; i < HD_COMFORT_NCATEGORIES; i++) {
+    if (i + 1 < HD_COMFORT_NCATEGORIES)
+      lines[i] = hd_comfort_category_lower((hd_comfort_category)(i + 1));
+    labels[i] = hd_comfort_category_name((hd_comfort_category)i);
+  }
+  const exposure *ex = &st->ex[0];
+  int same = 1; /* every configuration has the base's exposure */
+  for (int k = 1; k < c->nconfig; k++)
+    same = same && st->ex[k].by_humps == ex->by_humps &&
+           (ex->by_humps ? st->ex[k].humps == ex->humps : st->ex[k].seconds == ex->seconds);
+  if (!same)
+    snprintf(vdv_what, sizeof vdv_what, "VDV for each configuration's exposure");
+  else if (ex->by_humps)
+    snprintf(vdv_what, sizeof vdv_what, "VDV for %.6g humps", ex->humps);
+  else
+    snprintf(vdv_what, sizeof vdv_what, "VDV for %.6g s", ex->seconds);
+  snprintf(title, sizeof title, "humpdyn comfort: VS, ISO 2631-1 weighted RMS and %s against %s",
+           vdv_what, c->info->name);
+  o.title = title;
+  o.subtitle = cli_sweep_describe(c, 0, sub, sizeof sub);
+  memset(pn, 0, sizeof pn);
+  pn[0].ylabel = "VS = RMS a#ds#u (m/s²)";
+  pn[1].ylabel = "a#dw#u (m/s²)";
+  pn[2].ylabel = "VDV (m/s#u1.75#d)";
+  for (int i = 0; i < 3; i++) {
+    pn[i].s = s[i];
+    pn[i].ns = ns;
+    pn[i].ylo = pn[i].yhi = NAN;
+  }
+  pn[0].legend = 1;
+  pn[1].hlines = lines;
+  pn[1].hlabels = labels;
+  pn[1].nh = HD_COMFORT_NCATEGORIES - 1;
+  aw_range(st, &pn[1].ylo, &pn[1].yhi);
+  if (hd_fig_stack(r->set.plot_path, &o, pn, 3, err, sizeof err) != HD_OK) {
     cli_error("%s", err);
     return CLI_EXIT_FAIL;
   }
@@ -187,12 +334,14 @@ static int draw(comfort_state *st) {
 
 int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
   static const char *const kv_cols[] = {"key", "value"};
-  static const char *const base_cols[] = {"value", "a_rms", "vs_db",     "a_w",
-                                          "vdv",   "crest", "direction", "config"};
+  static const char *const base_cols[] = {"value",        "a_rms",      "vs_db",
+                                          "a_w",          "vdv",        "crest",
+                                          "vdv_exposure", "exposure_s", "comfort_category",
+                                          "direction",    "config"};
   cli_sweep_cmd *c = calloc(1, sizeof *c);
   comfort_state st;
   cli_sweeper sp;
-  const char *cols[8];
+  const char *cols[11];
   size_t ncols = 0;
   int rc;
   if (!c) {
@@ -201,6 +350,7 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
   }
   memset(&st, 0, sizeof st);
   st.c = c;
+  st.worst = HD_COMFORT_CAT_NONE;
   rc = cli_sweep_setup(c, cmd, argc, argv, 0);
   if (rc == CLI_CONTINUE && !c->sweeping && c->nconfig > 1) {
     cli_error("--compare: only with a sweep (give --param, --from, --to, --points)");
@@ -211,18 +361,20 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
               "--to, --points)");
     rc = CLI_EXIT_USAGE;
   }
+  for (int k = 0; rc == CLI_CONTINUE && k < c->nconfig; k++)
+    rc = exposure_of(&c->cfg[k].set, &st.ex[k]);
   if (rc == CLI_CONTINUE) {
     const hd_settings *s = &c->r.set;
     st.both = c->sweeping && s->sweep.mode == HD_SWEEP_USER_FOLLOW &&
               s->sweep.direction == HD_SWEEP_USER_BOTH;
     st.compare = c->nconfig > 1;
     if (c->sweeping) {
-      for (size_t i = 0; i < 6; i++)
+      for (size_t i = 0; i < 9; i++)
         cols[ncols++] = base_cols[i];
       if (st.both)
-        cols[ncols++] = base_cols[6];
+        cols[ncols++] = base_cols[9];
       if (st.compare)
-        cols[ncols++] = base_cols[7];
+        cols[ncols++] = base_cols[10];
       rc = cli_open_out(&c->r, cols, ncols);
     } else {
       rc = cli_open_out(&c->r, kv_cols, 2);
@@ -257,7 +409,8 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
   for (int k = 0; k <= HD_SETTINGS_MAX_COMPARE; k++)
     for (int d = 0; d < 2; d++) {
       free(st.cv[k][d].x);
-      free(st.cv[k][d].y);
+      for (int i = 0; i < 3; i++)
+        free(st.cv[k][d].y[i]);
     }
   cli_sweep_cleanup(c);
   free(c);

@@ -318,3 +318,57 @@ int hd_comfort_compute(const double *a, size_t n, double fs, const hd_comfort_co
   out->crest = out->a_w > 0.0 ? peak / out->a_w : NAN;
   return HD_OK;
 }
+
+/* ---- exposure and comfort categories ----------------------------------------------- */
+
+double hd_comfort_vdv_exposure(double vdv, double t_rec, double t_exp) {
+  if (!hd_isfinite(vdv) || !(vdv >= 0.0) || !hd_isfinite(t_rec) || !(t_rec > 0.0) ||
+      !hd_isfinite(t_exp) || !(t_exp > 0.0))
+    return NAN;
+  return vdv * pow(t_exp / t_rec, 0.25);
+}
+
+/* ISO 2631-1:1997 Annex C: the bands of the six categories, m/s^2. */
+static const double band_lo[HD_COMFORT_NCATEGORIES] = {0.0, 0.315, 0.5, 0.8, 1.25, 2.0};
+static const double band_hi[HD_COMFORT_NCATEGORIES] = {0.315, 0.63, 1.0, 1.6, 2.5, INFINITY};
+static const char *const category_names[HD_COMFORT_NCATEGORIES] = {
+    "not uncomfortable", "a little uncomfortable", "fairly uncomfortable",
+    "uncomfortable",     "very uncomfortable",     "extremely uncomfortable"};
+
+static int category_ok(hd_comfort_category c) {
+  return (int)c >= 0 && (int)c < HD_COMFORT_NCATEGORIES;
+}
+
+double hd_comfort_category_lower(hd_comfort_category c) {
+  if (!category_ok(c))
+    return NAN;
+  int i = (int)c;
+  if (i == 0)
+    return 0.0;
+  /* where band i-1 ends above band i's start they overlap: the geometric mean of the
+   * overlap; else (0.315, where the bands meet) the common edge */
+  return band_hi[i - 1] > band_lo[i] ? sqrt(band_lo[i] * band_hi[i - 1]) : band_lo[i];
+}
+
+hd_comfort_category hd_comfort_category_of(double a_w) {
+  if (!hd_isfinite(a_w) || !(a_w >= 0.0))
+    return HD_COMFORT_CAT_NONE;
+  int c = 0;
+  while (c + 1 < HD_COMFORT_NCATEGORIES &&
+         a_w >= hd_comfort_category_lower((hd_comfort_category)(c + 1)))
+    c++;
+  return (hd_comfort_category)c;
+}
+
+const char *hd_comfort_category_name(hd_comfort_category c) {
+  return category_ok(c) ? category_names[(int)c] : "";
+}
+
+int hd_comfort_category_band(hd_comfort_category c, double *lo, double *hi) {
+  int ok = category_ok(c);
+  if (lo)
+    *lo = ok ? band_lo[(int)c] : NAN;
+  if (hi)
+    *hi = ok ? band_hi[(int)c] : NAN;
+  return ok ? HD_OK : HD_EINVAL;
+}

@@ -15,6 +15,16 @@
  *  - a_w of a simulated body acceleration (50 km/h, the paper's road) from the IIR filter
  *    with a_w from the analog |W| applied to the window's spectrum by GSL's real FFT
  *    (Parseval), an independent frequency-domain computation (within 0.2 %; 1e-5 seen);
+ *  - the VDV for an exposure, hd_comfort_vdv_exposure: from a 2 s window of a sine whose
+ *    weighted amplitude A is known (|W_d| x input), the VDV for 60 s and for 3600 s against
+ *    the closed form (3 T_exp / 8)^(1/4) A (within 1e-7: the filter's settle level), and
+ *    against hd_comfort_compute on a 60 s window of the same sine (within 1e-7);
+ *  - the comfort category of ISO 2631-1 Annex C, hd_comfort_category_of: every band of the
+ *    standard's table (typed in here, not taken from the library) sampled at 400 points
+ *    on a log scale: a value in only one band gets that band, a value in an overlap one of
+ *    the two bands and there the one on its side of the overlap's geometric mean (computed
+ *    here); the edges 0.315 (in "a little"), just below and above each boundary; monotone;
+ *    NaN, negative and infinite input;
  *  - every error code on purpose.
  */
 #include <math.h>
@@ -290,11 +300,130 @@ static void test_errors(void **state) {
   assert_true(c.a_rms == 0.0 && isinf(c.vs_db) && c.vs_db < 0 && isnan(c.crest));
 }
 
+static void test_vdv_exposure(void **state) {
+  (void)state;
+  const double fs = 2000.0, f0 = 4.0, A0 = 0.9;
+  const size_t n_short = (size_t)(2.0 * fs), n_long = (size_t)(60.0 * fs);
+  double *a = malloc(n_long * sizeof *a);
+  assert_non_null(a);
+  hd_weighting w;
+  hd_weighting_wk(&w);
+  hd_wfilter flt;
+  assert_int_equal(hd_wfilter_init(&flt, &w, fs, NULL, 0), HD_OK);
+  const double A = hd_wfilter_gain(&flt, f0) * A0; /* amplitude of a_w(t) = A sin */
+  sine(a, n_short, A0, f0, fs);
+  hd_comfort c2;
+  assert_int_equal(hd_comfort_compute(a, n_short, fs, NULL, &c2, NULL, 0), HD_OK);
+  assert_true(c2.duration == 2.0);
+  /* VDV over T of A sin: (int A^4 sin^4 dt)^(1/4) = (3T/8)^(1/4) A */
+  const double texp[] = {60.0, 3600.0, 2.0, 0.5};
+  for (size_t i = 0; i < sizeof texp / sizeof texp[0]; i++) {
+    double v = hd_comfort_vdv_exposure(c2.vdv, c2.duration, texp[i]);
+    double closed = pow(3.0 * texp[i] / 8.0, 0.25) * A;
+    printf("# vdv for %6g s from a 2 s window: %.9g, closed form %.9g\n", texp[i], v, closed);
+    assert_true(fabs(v / closed - 1.0) < 1e-7);
+  }
+  /* the measured VDV of a 60 s window of the same motion */
+  sine(a, n_long, A0, f0, fs);
+  hd_comfort c60;
+  assert_int_equal(hd_comfort_compute(a, n_long, fs, NULL, &c60, NULL, 0), HD_OK);
+  assert_true(fabs(hd_comfort_vdv_exposure(c2.vdv, c2.duration, 60.0) / c60.vdv - 1.0) < 1e-7);
+  /* the same exposure as the window: the measured VDV itself */
+  assert_true(hd_comfort_vdv_exposure(c60.vdv, 60.0, 60.0) == c60.vdv);
+  /* no value from bad input */
+  assert_true(isnan(hd_comfort_vdv_exposure(NAN, 1.0, 1.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(-1.0, 1.0, 1.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(1.0, 0.0, 1.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(1.0, 1.0, 0.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(1.0, 1.0, -5.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(1.0, INFINITY, 1.0)));
+  assert_true(isnan(hd_comfort_vdv_exposure(1.0, 1.0, INFINITY)));
+  assert_true(hd_comfort_vdv_exposure(0.0, 1.0, 2.0) == 0.0);
+  free(a);
+}
+
+/* ISO 2631-1:1997 Annex C, as printed: the six bands (m/s^2) and their words. */
+static const double iso_lo[6] = {0.0, 0.315, 0.5, 0.8, 1.25, 2.0};
+static const double iso_hi[6] = {0.315, 0.63, 1.0, 1.6, 2.5, INFINITY};
+static const char *const iso_words[6] = {"not uncomfortable",    "a little uncomfortable",
+                                         "fairly uncomfortable", "uncomfortable",
+                                         "very uncomfortable",   "extremely uncomfortable"};
+
+static int in_band(double v, int b) { return v >= iso_lo[b] && v < iso_hi[b]; }
+
+static void test_comfort_category(void **state) {
+  (void)state;
+  /* names and bands */
+  for (int b = 0; b < 6; b++) {
+    assert_string_equal(hd_comfort_category_name((hd_comfort_category)b), iso_words[b]);
+    double lo, hi;
+    assert_int_equal(hd_comfort_category_band((hd_comfort_category)b, &lo, &hi), HD_OK);
+    assert_true(lo == iso_lo[b] && hi == iso_hi[b]);
+  }
+  assert_string_equal(hd_comfort_category_name(HD_COMFORT_CAT_NONE), "");
+  assert_string_equal(hd_comfort_category_name((hd_comfort_category)6), "");
+  double lo, hi;
+  assert_int_equal(hd_comfort_category_band(HD_COMFORT_CAT_NONE, &lo, &hi), HD_EINVAL);
+  assert_true(isnan(lo) && isnan(hi));
+  /* boundaries: 0.315, then the geometric means of the overlaps */
+  const double bound[6] = {
+      0.0, 0.315, sqrt(0.5 * 0.63), sqrt(0.8 * 1.0), sqrt(1.25 * 1.6), sqrt(2.0 * 2.5)};
+  for (int b = 0; b < 6; b++)
+    assert_true(fabs(hd_comfort_category_lower((hd_comfort_category)b) - bound[b]) <
+                1e-15 * (1.0 + bound[b]));
+  assert_true(isnan(hd_comfort_category_lower(HD_COMFORT_CAT_NONE)));
+  /* the table's edges */
+  assert_int_equal(hd_comfort_category_of(0.0), HD_COMFORT_NOT_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(0.3149), HD_COMFORT_NOT_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(0.315), HD_COMFORT_A_LITTLE_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(0.4999), HD_COMFORT_A_LITTLE_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(0.5), HD_COMFORT_A_LITTLE_UNCOMFORTABLE); /* overlap */
+  assert_int_equal(hd_comfort_category_of(0.63), HD_COMFORT_FAIRLY_UNCOMFORTABLE);  /* overlap */
+  assert_int_equal(hd_comfort_category_of(0.6301), HD_COMFORT_FAIRLY_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(0.7999), HD_COMFORT_FAIRLY_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(1.0001), HD_COMFORT_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(1.2499), HD_COMFORT_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(1.6001), HD_COMFORT_VERY_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(1.9999), HD_COMFORT_VERY_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(2.5001), HD_COMFORT_EXTREMELY_UNCOMFORTABLE);
+  assert_int_equal(hd_comfort_category_of(100.0), HD_COMFORT_EXTREMELY_UNCOMFORTABLE);
+  for (int b = 2; b < 6; b++) {
+    assert_int_equal(hd_comfort_category_of(bound[b] * (1 - 1e-12)), b - 1);
+    assert_int_equal(hd_comfort_category_of(bound[b]), b);
+  }
+  /* a log sweep over 0.1 .. 10 m/s^2 */
+  int prev = 0;
+  for (int i = 0; i <= 400; i++) {
+    double v = 0.1 * pow(100.0, i / 400.0);
+    int c = (int)hd_comfort_category_of(v);
+    assert_true(c >= 0 && c < 6);
+    assert_true(c >= prev); /* monotone */
+    prev = c;
+    assert_true(in_band(v, c)); /* always one of the standard's bands */
+    int nb = 0, first = -1;
+    for (int b = 0; b < 6; b++)
+      if (in_band(v, b)) {
+        nb++;
+        if (first < 0)
+          first = b;
+      }
+    assert_true(nb == 1 || nb == 2);
+    if (nb == 1)
+      assert_int_equal(c, first);
+    else /* in the overlap of bands first and first + 1 */
+      assert_int_equal(c, v < sqrt(iso_lo[first + 1] * iso_hi[first]) ? first : first + 1);
+  }
+  assert_int_equal(hd_comfort_category_of(NAN), HD_COMFORT_CAT_NONE);
+  assert_int_equal(hd_comfort_category_of(-0.1), HD_COMFORT_CAT_NONE);
+  assert_int_equal(hd_comfort_category_of(INFINITY), HD_COMFORT_CAT_NONE);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_wk_matches_table),      cmocka_unit_test(test_digital_gain),
       cmocka_unit_test(test_sinusoid_closed_forms), cmocka_unit_test(test_iir_matches_fft),
       cmocka_unit_test(test_samples_per_period),    cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_vdv_exposure),          cmocka_unit_test(test_comfort_category),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

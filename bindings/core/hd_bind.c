@@ -225,7 +225,7 @@ static int read_num(const char *s, double *v) {
 static int text_name(const char *name) {
   static const char *const names[] = {"key",     "motion",       "direction", "reason",
                                       "derived", "refined_motion", "converged", "settled",
-                                      "lambda_agree"};
+                                      "lambda_agree", "comfort_category", "verdict"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
     if (strcmp(name, names[i]) == 0)
       return 1;

@@ -174,6 +174,71 @@ int hd_comfort_samples_per_period(double freq, double fs_min);
 int hd_comfort_compute(const double *a, size_t n, double fs, const hd_comfort_config *cfg,
                        hd_comfort *out, char *err, size_t errlen);
 
+/**
+ * Vibration dose value for an exposure of @p t_exp seconds from one measured over
+ * @p t_rec seconds: VDV_exp = vdv (t_exp / t_rec)^(1/4). This is the estimated VDV of
+ * ISO 2631-1 (its eVDV = 1.4 a_w T^(1/4) scales the same way with T) applied to the
+ * measured fourth-power dose: the dose integral of a steady (periodic or statistically
+ * stationary) motion grows in proportion to the time, so its fourth root grows as T^(1/4).
+ * @return VDV_exp, m/s^1.75; NaN when vdv is not finite or negative, or a time is not
+ *         finite or not > 0.
+ */
+double hd_comfort_vdv_exposure(double vdv, double t_rec, double t_exp);
+
+/**
+ * Comfort categories of ISO 2631-1:1997 Annex C (C.2.3, public transport), from the
+ * weighted RMS acceleration a_w:
+ *   less than 0.315 m/s^2      not uncomfortable
+ *   0.315 to 0.63 m/s^2        a little uncomfortable
+ *   0.5 to 1 m/s^2             fairly uncomfortable
+ *   0.8 to 1.6 m/s^2           uncomfortable
+ *   1.25 to 2.5 m/s^2          very uncomfortable
+ *   greater than 2 m/s^2       extremely uncomfortable
+ * The standard's bands overlap (0.5-0.63, 0.8-1, 1.25-1.6, 2-2.5). Rule here: where two
+ * bands overlap the boundary is the geometric mean of the overlap, the middle of it on the
+ * logarithmic scale the bands are laid out on: sqrt(0.5 * 0.63) = 0.5612,
+ * sqrt(0.8 * 1) = 0.8944, sqrt(1.25 * 1.6) = 1.4142, sqrt(2 * 2.5) = 2.2361 m/s^2; the first
+ * boundary (no overlap) is 0.315. A value on a boundary belongs to the upper category.
+ * So every a_w falls in one of the standard's bands for its category, and the boundaries
+ * step by a nearly constant ratio (1.78, then 1.59, 1.58, 1.58).
+ */
+typedef enum hd_comfort_category {
+  HD_COMFORT_CAT_NONE = -1,          /**< a_w not finite or negative: no category */
+  HD_COMFORT_NOT_UNCOMFORTABLE = 0,  /**< a_w < 0.315 */
+  HD_COMFORT_A_LITTLE_UNCOMFORTABLE, /**< [0.315, 0.5612) */
+  HD_COMFORT_FAIRLY_UNCOMFORTABLE,   /**< [0.5612, 0.8944) */
+  HD_COMFORT_UNCOMFORTABLE,          /**< [0.8944, 1.4142) */
+  HD_COMFORT_VERY_UNCOMFORTABLE,     /**< [1.4142, 2.2361) */
+  HD_COMFORT_EXTREMELY_UNCOMFORTABLE /**< >= 2.2361 */
+} hd_comfort_category;
+
+/** Number of comfort categories (HD_COMFORT_NOT_UNCOMFORTABLE .. _EXTREMELY_...). */
+#define HD_COMFORT_NCATEGORIES 6
+
+/** The category of a weighted RMS acceleration @p a_w (m/s^2), by the rule above. */
+hd_comfort_category hd_comfort_category_of(double a_w);
+
+/**
+ * The standard's words for @p c: "not uncomfortable", "a little uncomfortable", "fairly
+ * uncomfortable", "uncomfortable", "very uncomfortable", "extremely uncomfortable";
+ * "" for HD_COMFORT_CAT_NONE or any other value.
+ */
+const char *hd_comfort_category_name(hd_comfort_category c);
+
+/**
+ * Lower boundary of category @p c used by hd_comfort_category_of(), m/s^2 (0 for
+ * HD_COMFORT_NOT_UNCOMFORTABLE; NaN for no category). The upper boundary of c is the
+ * lower one of c + 1 (+inf for the last).
+ */
+double hd_comfort_category_lower(hd_comfort_category c);
+
+/**
+ * The standard's own band of category @p c (Annex C), m/s^2, into @p lo and @p hi (0 for
+ * the first band's lower end, +inf for the last band's upper end). @return HD_OK, or
+ * HD_EINVAL for no category (lo, hi then NaN).
+ */
+int hd_comfort_category_band(hd_comfort_category c, double *lo, double *hi);
+
 #ifdef __cplusplus
 }
 #endif

@@ -123,6 +123,10 @@ static const hd_key keys[] = {
      "largest period N tried by the classification"},
     {"chaos", "transient_auto", HD_KEY_BOOL, OFF(chaos.transient_auto), 0, 1, 0, 0, NULL, "",
      "extend the transient until the motion settles (--transient auto)"},
+    {"comfort", "exposure_s", HD_KEY_DOUBLE, OFF(comfort.exposure_s), 0, 1e9, 0, 0, NULL, "s",
+     "exposure time of the VDV (0: not set, comfort.humps gives it; not with comfort.humps)"},
+    {"comfort", "humps", HD_KEY_LONG, OFF(comfort.humps), 1, 1e9, 0, 0, NULL, "",
+     "exposure of the VDV as humps passed (not with comfort.exposure_s)"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -176,6 +180,8 @@ void hd_settings_default(hd_settings *s) {
   s->sweep.resolution = 0.05;
   s->chaos.max_period = 64;
   s->chaos.transient_auto = 0;
+  s->comfort.exposure_s = 0; /* not set: the exposure is comfort.humps */
+  s->comfort.humps = 100;
 }
 
 /* ---- message subjects ------------------------------------------------------------- */

@@ -19,7 +19,8 @@
 #include "humpdyn/io.h"
 #include "humpdyn/status.h"
 
-static const char *const sections[] = {"vehicle", "road", "solver", "run", "sweep", "chaos", NULL};
+static const char *const sections[] = {"vehicle", "road",  "solver",  "run",
+                                        "sweep",   "chaos", "comfort", NULL};
 
 static int known_section(const char *name) {
   for (size_t i = 0; sections[i]; i++)
@@ -48,7 +49,8 @@ static const hd_key *find_or_explain(const char *section, const char *name, char
   char known[256];
   const hd_key *k;
   if (!known_section(section)) {
-    snprintf(why, len, "unknown section [%s] (sections: vehicle, road, solver, run, sweep, chaos)",
+    snprintf(why, len, "unknown section [%s] (sections: vehicle, road, solver, run, sweep, chaos, "
+             "comfort)",
              section);
     return NULL;
   }
@@ -201,7 +203,7 @@ static int on_key(void *user, const char *section, const char *name, const char 
     if (c->err)
       snprintf(c->err, c->errlen,
                "%s: key '%s' outside any section (sections: vehicle, road, "
-               "solver, run, sweep, chaos)",
+               "solver, run, sweep, chaos, comfort)",
                where, name);
     c->failed = 1;
     return 0;

@@ -110,7 +110,7 @@ check "comfort: vs_db = 20 log10(a_rms / 1e-6)" \
   awk -F, '$1 == "a_rms" { a = $2 } $1 == "vs_db" { v = $2 } END { d = v - 20 * log(a / 1e-6) / log(10); exit !(d < 1e-9 && d > -1e-9) }' "$d/k.csv"
 "$HUMPDYN" comfort --points 3 --from 58.6 --to 60.6 --transient 50 --record 20 --out "$d/ks.csv" \
   --plot "$d/k.png" --compare gap=650
-check "comfort sweep: header" test "$(head -n 1 "$d/ks.csv")" = "value,a_rms,vs_db,a_w,vdv,crest,config"
+check "comfort sweep: header" test "$(head -n 1 "$d/ks.csv")" = "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,config"
 check "comfort sweep: 2 configurations x 3 rows" test "$(rows "$d/ks.csv")" -eq 6
 check "comfort sweep at 58.6 = comfort --speed 58.6 (same bits)" \
   test "$(awk -F, 'NR == 2 { print $2 }' "$d/ks.csv")" = "$(csv_value "$d/k.csv" a_rms)"

@@ -239,9 +239,11 @@ comfort = _command(
     "comfort", "Vibration strength at one point, or a sweep (humpdyn comfort).",
     "Also, for a sweep: param, from_, to, points, mode ('fresh'|'follow'), direction\n"
     "    ('up'|'down'|'both'), compare (a spec or a list of specs).",
-    "one point: keys a_rms, vs_db, a_w, vdv, crest, peak_w, fs_hz, samples,\n"
-    "    duration_s; a sweep: columns value, a_rms, vs_db, a_w, vdv, crest [, direction]\n"
-    "    [, config].")
+    "one point: keys a_rms, vs_db, a_w, vdv, crest, peak_w, a_mean, fs_hz, samples,\n"
+    "    duration_s, exposure_s, exposure_humps, vdv_exposure, comfort_category; a sweep:\n"
+    "    columns value, a_rms, vs_db, a_w, vdv, crest, vdv_exposure, exposure_s,\n"
+    "    comfort_category [, direction] [, config]. exposure= (s) or humps= sets the VDV's\n"
+    "    exposure.")
 classify = _command(
     "classify", "Motion type at one point with its evidence (humpdyn classify).",
     "Also: max_period; transient='auto'; record defaults to 500 here.",
