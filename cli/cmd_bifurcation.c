@@ -13,7 +13,12 @@
  * value (a diverged point).
  *
  * Figure: the x_s samples against the swept value, as dots; with --compare one colour per
- * configuration, with a legend.
+ * configuration, with a legend that says what differs (cli_config.label).
+ *
+ * --json: results.data holds the --out rows and results.summary the --summary rows, as
+ * objects named by the CSV columns (or, past CLI_JSON_INLINE_ROWS rows, data_file and
+ * summary_file name the CSV files); with --summary also unsettled_points, and more than a
+ * tenth of the points unsettled is a warning (cli_warn_unsettled).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -40,7 +45,9 @@ typedef struct bif_state {
   int compare;    /* config column */
   hd_outfile sum; /* --summary */
   int sum_open;
-  long rows, points, diverged, undecided;
+  long rows, points, diverged, undecided, unsettled;
+  hd_summary_table *tab, *stab; /* --json: the rows of --out and of --summary */
+  cli_fig_text fig;             /* --json: what the figure says */
   double first_diverged;
   long kmax, pstride, pcount; /* figure: samples per point, every pstride-th point */
   plot_data plot[1 + HD_SETTINGS_MAX_COMPARE];
@@ -76,7 +83,7 @@ static void tail_fields(bif_state *st, cli_csv *csv, const hd_point_result *p) {
 static int summary_row(bif_state *st, const hd_point_result *p) {
   cli_csv csv;
   int ok = p->status == HD_OK;
-  cli_csv_begin(&csv, st->sum.fp);
+  cli_csv_begin_table(&csv, st->sum.fp, st->stab);
   cli_csv_value(&csv, p->value);
   cli_csv_text(&csv, ok ? p->summary.motion : "diverged");
   cli_csv_long(&csv, ok ? p->summary.period : 0);
@@ -98,10 +105,12 @@ static int on_point(void *ctx, const hd_point_result *p) {
   } else {
     if (cli_summary_undecided(&p->summary))
       st->undecided++;
+    if (st->sum_open && cli_summary_unsettled(&p->summary))
+      st->unsettled++;
     for (long k = 0; k < p->nsec; k++) {
       const double *x = p->poincare + 4 * k;
       cli_csv csv;
-      cli_csv_begin(&csv, r->out.fp);
+      cli_csv_begin_table(&csv, r->out.fp, st->tab);
       cli_csv_value(&csv, p->value);
       cli_csv_long(&csv, k);
       for (int j = 0; j < 4; j++)
@@ -133,6 +142,14 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "rows", st->rows);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK && st->stab)
+    rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
+  if (rc == HD_OK)
+    rc = cli_json_table_add(j, "data", st->tab, c->r.set.out_path);
+  if (rc == HD_OK)
+    rc = cli_json_table_add(j, "summary", st->stab, c->r.set.summary_path);
+  if (rc == HD_OK)
+    rc = cli_json_figure(j, &st->fig);
   for (int k = 1; rc == HD_OK && k < c->nconfig; k++) {
     snprintf(key, sizeof key, "config_%d", k);
     rc = hd_summary_result_text(j, key, c->cfg[k].compare);
@@ -186,6 +203,10 @@ static int draw(bif_state *st) {
     cli_error("%s", err);
     return CLI_EXIT_FAIL;
   }
+  st->fig.drawn = 1;
+  snprintf(st->fig.subtitle, sizeof st->fig.subtitle, "%s", sub);
+  for (size_t i = 0; i < ns && s[i].name; i++)
+    snprintf(st->fig.legend[st->fig.nlegend++], sizeof st->fig.legend[0], "%s", s[i].name);
   return CLI_CONTINUE;
 }
 
@@ -230,7 +251,7 @@ static int open_summary(bif_state *st) {
   r->also = &st->sum; /* its temporary goes with --out's on an interrupt */
   if (hd_csv_header(st->sum.fp, cols, n) != HD_OK)
     return cli_write_failed(r, "--summary", r->set.summary_path);
-  return CLI_CONTINUE;
+  return cli_json_table(r, cols, n, &st->stab);
 }
 
 int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
@@ -269,6 +290,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
       cols[ncols++] = base_cols[7];
     rc = cli_open_out(&c->r, cols, ncols);
     if (rc == CLI_CONTINUE)
+      rc = cli_json_table(&c->r, cols, ncols, &st.tab);
+    if (rc == CLI_CONTINUE)
       rc = open_summary(&st);
     if (rc == CLI_CONTINUE) {
       cli_sweeper_start(&sp, &c->r, total);
@@ -287,6 +310,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
             "humpdyn: warning: the classification of %ld points hit a solver error: "
             "motion unsettled in --summary\n",
             st.undecided);
+  if (rc == CLI_CONTINUE)
+    cli_warn_unsettled(c, st.unsettled, st.points);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE && st.sum_open) {
@@ -300,6 +325,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
     rc = cli_finish(&c->r, NULL, add_results, &st, NULL);
   if (st.sum_open)
     hd_outfile_abort(&st.sum);
+  hd_summary_table_free(st.tab);
+  hd_summary_table_free(st.stab);
   for (int k = 0; k <= HD_SETTINGS_MAX_COMPARE; k++) {
     free(st.plot[k].x);
     free(st.plot[k].y);

@@ -4,6 +4,8 @@
  * every point classified from the initial condition (as `regions` does). Rows
  * `value1,value2,motion,period,lyapunov`, value1 fastest (lyapunov 1/s, empty when there
  * is none). Figure: the categorical map of the classes (hd_fig_map), one colour each.
+ * --json: the rows in results.data (cli_json_table), unsettled_points; more than a tenth
+ * unsettled is a warning (cli_warn_unsettled).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -20,7 +22,9 @@ typedef struct map_state {
   int *cat;          /* nx * ny class indices (figure) */
   char names[HD_FIG_MAX_SERIES][32];
   size_t ncat;
-  long undecided, diverged;
+  long undecided, diverged, unsettled;
+  hd_summary_table *tab; /* --json: the rows of --out */
+  cli_fig_text fig;      /* --json: what the figure says */
 } map_state;
 
 static int category(map_state *st, const char *motion, int period) {
@@ -42,7 +46,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
   const char *motion = ok ? p->summary.motion : "diverged";
   int period = ok ? p->summary.period : 0;
   cli_csv csv;
-  cli_csv_begin(&csv, r->out.fp);
+  cli_csv_begin_table(&csv, r->out.fp, st->tab);
   cli_csv_value(&csv, p->value);
   cli_csv_value(&csv, st->value2);
   cli_csv_text(&csv, motion);
@@ -51,6 +55,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
   if (cli_csv_end(&csv) != 0)
     return cli_write_failed(r, "--out", r->set.out_path);
   st->undecided += ok && cli_summary_undecided(&p->summary);
+  st->unsettled += ok && cli_summary_unsettled(&p->summary);
   st->diverged += strcmp(motion, "diverged") == 0;
   if (st->cat && p->index >= 0 && p->index < st->nx)
     st->cat[st->j * st->nx + p->index] = category(st, motion, period);
@@ -65,7 +70,17 @@ static int add_results(hd_summary *j, void *ctx) {
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "points", st->nx * st->ny);
   if (rc == HD_OK)
+    rc = hd_summary_result_text(j, "value1_unit", st->c->info->user_unit);
+  if (rc == HD_OK)
+    rc = hd_summary_result_text(j, "value2_unit", st->c->info2->user_unit);
+  if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
+  if (rc == HD_OK)
+    rc = cli_json_table_add(j, "data", st->tab, st->c->r.set.out_path);
+  if (rc == HD_OK)
+    rc = cli_json_figure(j, &st->fig);
   return rc;
 }
 
@@ -100,6 +115,9 @@ static int draw(map_state *st) {
                  st->ncat ? st->ncat : 1, err, sizeof err) != HD_OK) {
     cli_error("%s", err);
     rc = CLI_EXIT_FAIL;
+  } else {
+    st->fig.drawn = 1;
+    snprintf(st->fig.subtitle, sizeof st->fig.subtitle, "%s", sub);
   }
   free(x);
   free(y);
@@ -141,6 +159,8 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
   }
   if (rc == CLI_CONTINUE)
     rc = cli_open_out(&c->r, cols, 5);
+  if (rc == CLI_CONTINUE)
+    rc = cli_json_table(&c->r, cols, 5, &st.tab);
   if (rc == CLI_CONTINUE) {
     const hd_settings *s = &c->r.set;
     cli_classify_hook_init(&hook, &c->cfg[0], 0, 0);
@@ -167,11 +187,14 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
             "humpdyn: warning: the classification of %ld points hit a solver error: "
             "motion unsettled\n",
             st.undecided);
+  if (rc == CLI_CONTINUE)
+    cli_warn_unsettled(c, st.unsettled, st.nx * st.ny);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&c->r, NULL, add_results, &st, NULL);
   free(st.cat);
+  hd_summary_table_free(st.tab);
   cli_sweep_cleanup(c);
   free(c);
   return rc;

@@ -14,7 +14,9 @@
  *     final bracket, so the intervals are contiguous and cover [min(from,to), max(from,to)].
  * Rows `from,to,motion,period` (period 0 unless periodic). Figure: the intervals as
  * coloured bars in a strip, above them the largest Lyapunov exponent of every classified
- * value, coloured by class.
+ * value, coloured by class. --json: the rows in results.data (cli_json_table),
+ * unsettled_points (grid and midpoints); more than a tenth of the classified values
+ * unsettled is a warning (cli_warn_unsettled).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -46,7 +48,9 @@ typedef struct regions_state {
   size_t nmid;
   interval *iv; /* the result */
   size_t niv;
-  long classified, undecided;
+  long classified, undecided, unsettled;
+  hd_summary_table *tab; /* --json: the rows of --out */
+  cli_fig_text fig;      /* --json: what the figure says */
   int failed; /* a midpoint's model could not be built */
   char why[600];
 } regions_state;
@@ -75,6 +79,7 @@ static int on_grid(void *ctx, const hd_point_result *p) {
   x->lyap = p->status == HD_OK ? p->summary.lyapunov : NAN;
   st->classified++;
   st->undecided += p->status == HD_OK && cli_summary_undecided(&p->summary);
+  st->unsettled += p->status == HD_OK && cli_summary_unsettled(&p->summary);
   return 0;
 }
 
@@ -126,6 +131,8 @@ static int mid_compute(void *ctx, void *ws, long i) {
   x->lyap = sum.lyapunov;
   if (cli_summary_undecided(&sum))
     x->period = -1; /* counted in mid_done */
+  else if (cli_summary_unsettled(&sum))
+    x->period = -2; /* counted in mid_done */
   return HD_OK;
 }
 
@@ -133,8 +140,11 @@ static int mid_done(void *ctx, long i) {
   regions_state *st = ctx;
   st->classified++;
   if (st->mid[i].period < 0) {
+    if (st->mid[i].period == -1)
+      st->undecided++;
+    else
+      st->unsettled++;
     st->mid[i].period = 0;
-    st->undecided++;
   }
   return 0;
 }
@@ -222,7 +232,7 @@ static int write_rows(regions_state *st) {
   cli_run *r = &st->c->r;
   for (size_t i = 0; i < st->niv; i++) {
     cli_csv csv;
-    cli_csv_begin(&csv, r->out.fp);
+    cli_csv_begin_table(&csv, r->out.fp, st->tab);
     cli_csv_value(&csv, st->iv[i].from);
     cli_csv_value(&csv, st->iv[i].to);
     cli_csv_text(&csv, st->iv[i].motion);
@@ -243,7 +253,13 @@ static int add_results(hd_summary *j, void *ctx) {
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "classified_points", st->classified);
   if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
+  if (rc == HD_OK)
     rc = hd_summary_result_double(j, "resolution", st->c->r.set.sweep.resolution);
+  if (rc == HD_OK)
+    rc = cli_json_table_add(j, "data", st->tab, st->c->r.set.out_path);
+  if (rc == HD_OK)
+    rc = cli_json_figure(j, &st->fig);
   return rc;
 }
 
@@ -344,6 +360,9 @@ static int draw(regions_state *st) {
     if (hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err) != HD_OK) {
       cli_error("%s", err);
       rc = CLI_EXIT_FAIL;
+    } else {
+      st->fig.drawn = 1;
+      snprintf(st->fig.subtitle, sizeof st->fig.subtitle, "%s", sub);
     }
   }
   free(mx);
@@ -368,6 +387,8 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
   rc = cli_sweep_setup(c, cmd, argc, argv, CLI_SW_REQUIRED | CLI_SW_MIN2);
   if (rc == CLI_CONTINUE)
     rc = cli_open_out(&c->r, cols, 4);
+  if (rc == CLI_CONTINUE)
+    rc = cli_json_table(&c->r, cols, 4, &st.tab);
   if (rc == CLI_CONTINUE) {
     hd_sweep *sw;
     cli_classify_hook_init(&st.hook, &c->cfg[0], 0, 0);
@@ -395,6 +416,8 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
             "counted as unsettled\n",
             st.undecided);
   if (rc == CLI_CONTINUE)
+    cli_warn_unsettled(c, st.unsettled, st.classified);
+  if (rc == CLI_CONTINUE)
     rc = make_intervals(&st);
   if (rc == CLI_CONTINUE)
     rc = write_rows(&st);
@@ -405,6 +428,7 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
   free(st.iv);
   free(st.s);
   free(st.mid);
+  hd_summary_table_free(st.tab);
   cli_sweep_cleanup(c);
   free(c);
   return rc;

@@ -444,6 +444,9 @@ static int draw_speed_figs(paper *p, speed_run *s, const char *stem, int fignum)
     hd_fig_opts fo;
     hd_fig_opts_default(&fo);
     fo.subtitle = hd_fig_describe(sub, sizeof sub, &rp, 1, &p->o->sc, &p->spec);
+    /* the Poincare and PSP axes' accuracy floor and period label, as the commands draw them */
+    fo.solver = &p->o->sc;
+    fo.period = (rp.width + rp.gap) / rp.speed;
     snprintf(title, sizeof title, "Fig. %d(a): phase plane at V = %.2f km/h", fignum, s->kmh);
     fo.title = title;
     snprintf(fn, sizeof fn, "%s_phase.%s", stem, ext);
@@ -632,11 +635,12 @@ static int run_design(paper *p, hd_design_config *dc, design_acc *acc) {
 
 /* ---- the report ---------------------------------------------------------------------------- */
 
-static void add_claims_table(hd_report *r, const paper_claim *c, int n) {
+static void add_claims_table(hd_report *r, const paper_claim *c, const char (*verdict)[128],
+                             int n) {
   const char *h[] = {"claim", "the paper says", "humpdyn computes", "verdict"};
   hd_report_table(r, 4, h);
   for (int i = 0; i < n; ++i) {
-    const char *row[] = {c[i].id, c[i].paper, c[i].computed, paper_verdict_text(c[i].verdict)};
+    const char *row[] = {c[i].id, c[i].paper, c[i].computed, verdict[i]};
     hd_report_row(r, row);
   }
 }
@@ -711,6 +715,7 @@ typedef struct results {
   design_acc dacc;
   hd_design_config dc;
   paper_claim cl[20];
+  char verdict[20][128]; /* the verdict column: paper_verdict_text, or undecided (quick) */
   int ncl;
 } results;
 
@@ -933,7 +938,7 @@ static void report_intro(paper *p, const results *R) {
                  nch == 0 ? "not reproduced" : "reproduced in part (see the verdicts)",
                  motion_text(&R->sv[2].res[0], m8, sizeof m8));
   hd_report_heading(r, 2, "Verdicts");
-  add_claims_table(r, R->cl, R->ncl);
+  add_claims_table(r, R->cl, R->verdict, R->ncl);
   hd_report_heading(r, 2, "Numerical evidence");
   hd_report_para(r,
                  "Integrator %s, rtol %g, atol %g (rk4: %d steps per period), exact stops at "
@@ -1037,9 +1042,9 @@ static void report_design_top(hd_report *r, const design_acc *dacc) {
   if (!sorted) return;
   memcpy(sorted, dacc->c, (size_t)dacc->n * sizeof *sorted);
   qsort(sorted, (size_t)dacc->n, sizeof *sorted, design_rank_cmp);
-  const char *h[] = {"rank",     "S (mm)",           "duty (%)", "S0 (mm)",  "H (mm)",
-                     "feasible", "worst a_w (m/s^2)", "control", "objective"};
-  hd_report_table(r, 9, h);
+  const char *h[] = {"rank",     "S (mm)",           "duty (%)", "S0 (mm)",   "H (mm)",
+                     "feasible", "worst a_w (m/s^2)", "control",  "objective", "verdict"};
+  hd_report_table(r, 10, h);
   for (long i = 0; i < dacc->n && i < 10; ++i) {
     char c0[32], c1[32], c2[32], c3[32], c4[32], c6[32], c7[32], c8[32];
     snprintf(c0, sizeof c0, "%ld", i + 1);
@@ -1050,7 +1055,8 @@ static void report_design_top(hd_report *r, const design_acc *dacc) {
     const char *row[] = {c0, c1, c2, c3, c4, sorted[i].feasible ? "yes" : "no",
                          num(c6, 32, "%.4g", sorted[i].aw_worst),
                          num(c7, 32, "%.4g", sorted[i].control),
-                         num(c8, 32, "%.4g", sorted[i].objective)};
+                         num(c8, 32, "%.4g", sorted[i].objective),
+                         hd_design_verdict_name(sorted[i].verdict)};
     hd_report_row(r, row);
   }
   free(sorted);
@@ -1061,16 +1067,22 @@ static void report_design(paper *p, const results *R) {
   hd_report *r = p->rep;
   const hd_design_config *dc = &R->dc;
   hd_report_heading(r, 2, "Hump design: no chaos inside 50-70 km/h");
-  long nf = 0;
-  for (long i = 0; i < R->dacc.n; ++i) nf += R->dacc.c[i].feasible;
+  long nf = 0, ng = 0;
+  for (long i = 0; i < R->dacc.n; ++i) {
+    nf += R->dacc.c[i].feasible;
+    ng += R->dacc.c[i].verdict == HD_DESIGN_GOOD;
+  }
   hd_report_para(r,
                  "Grid: S %g-%g mm x duty %g-%g %% x H %g-%g mm (%ld x %ld x %ld), classified "
                  "at %ld speeds in %g-%g km/h; the speed-control effect is a_rms at %g km/h over "
                  "the mean a_rms inside. Feasible (every window speed periodic): %ld of %ld. "
-                 "Objective = control / worst a_w inside. All candidates: design.csv.",
+                 "Objective = control / worst a_w inside. Good (feasible and control > 1: the "
+                 "humps shake a speeding car more than a compliant one): %ld; the ranking puts "
+                 "them first, then the feasible designs that do not control speed "
+                 "(no_speed_control), whatever their objective. All candidates: design.csv.",
                  dc->s_from, dc->s_to, dc->duty_from, dc->duty_to, dc->h_from, dc->h_to,
                  dc->s_points, dc->duty_points, dc->h_points, dc->v_points, dc->v_lo, dc->v_hi,
-                 dc->v_above, nf, R->dacc.n);
+                 dc->v_above, nf, R->dacc.n, ng);
   report_design_top(r, &R->dacc);
   for (long ih = 0; ih < dc->h_points; ++ih) {
     double hmm = dc->h_points > 1 ? dc->h_from + (double)ih * (dc->h_to - dc->h_from) /
@@ -1084,14 +1096,105 @@ static void report_design(paper *p, const results *R) {
   }
 }
 
+/* ---- what a quick run cannot decide -------------------------------------------------------- */
+
+static int unsettled_in(const sweep_data *d, double lo, double hi) {
+  return count_in(d, lo, hi).unsettled;
+}
+
+static int motion_unsettled(const paper_motion *m) { return m->motion == HD_MOTION_UNSETTLED; }
+
+/* Unsettled points among the evidence of claim @p name (a judge of paper_claims.c): the
+ * classified points of its speed windows, or its classifications at one speed. C8-C10 rest
+ * on means of unclassified columns too; their count is that of the classified sweeps of
+ * the same configurations and windows (Fig. 3's for the original humps). */
+static int claim_unsettled(const char *name, const paper_evidence *ev, const results *R) {
+  const sweep_data *f3 = &R->f3.d, *f7 = &R->f7.d, *f8w = &R->f8w.d, *f8p = &R->f8p.d;
+  if (strcmp(name, "C1") == 0) return ev->c1.a.unsettled + ev->c1.b.unsettled + ev->c1.c.unsettled;
+  for (int i = 0; i < 3; ++i) {
+    static const char *const speed[3] = {"C2", "C3", "C4"};
+    if (strcmp(name, speed[i]) == 0)
+      return motion_unsettled(&ev->speed[i].impulse) + motion_unsettled(&ev->speed[i].ignore);
+  }
+  if (strcmp(name, "C5") == 0) return ev->c5.impulse.unsettled + ev->c5.ignore.unsettled;
+  if (strcmp(name, "C6a") == 0) return ev->c6a.window.unsettled;
+  if (strcmp(name, "C6b") == 0) return ev->c6b.above.unsettled;
+  if (strcmp(name, "C7") == 0) return ev->c7.keep_width.unsettled + ev->c7.keep_period.unsettled;
+  if (strcmp(name, "C11") == 0)
+    return ev->c11.original.unsettled + ev->c11.wide.unsettled + ev->c11.keep_width.unsettled +
+           ev->c11.keep_period.unsettled;
+  double hi = strcmp(name, "C10") == 0 ? 80 : 70; /* C8, C9: 50-70 km/h; C10: 50-80 */
+  return unsettled_in(f3, 50, 70) + unsettled_in(f7, 50, hi) + unsettled_in(f8w, 50, hi) +
+         unsettled_in(f8p, 50, hi);
+}
+
+/* The verdict column: the judge's verdict; in a quick run, a verdict other than confirmed
+ * whose evidence holds unsettled points is undecided (more transient could change it). A
+ * full run's verdicts are the judges' as they are. */
+static void verdict_texts(const paper *p, const paper_evidence *ev, results *R) {
+  for (int i = 0; i < R->ncl; ++i) {
+    int nu = claim_unsettled(paper_judges[i].name, ev, R);
+    if (p->o->quick && nu > 0 && R->cl[i].verdict != PAPER_CONFIRMED)
+      snprintf(R->verdict[i], sizeof R->verdict[i],
+               "undecided (quick run: %d unsettled classification%s in its evidence)", nu,
+               nu == 1 ? "" : "s");
+    else
+      snprintf(R->verdict[i], sizeof R->verdict[i], "%s", paper_verdict_text(R->cl[i].verdict));
+  }
+}
+
+/* Unsettled points over the classified sweeps of Figs. 3, 7, 8 (*total: their points). */
+static long sweeps_unsettled(const results *R, long *total) {
+  const sweep_data *all[5] = {&R->f3.d, &R->f3i.d, &R->f7.d, &R->f8w.d, &R->f8p.d};
+  long nu = 0;
+  *total = 0;
+  for (int i = 0; i < 5; ++i) {
+    counts c = count_in(all[i], -1e300, 1e300);
+    nu += c.unsettled;
+    *total += c.total;
+  }
+  return nu;
+}
+
+/* The quick run's banner, first in the report, and its one stderr warning line; a full run
+ * with more than a tenth of its points unsettled gets the warning only. */
+static void quick_banner(paper *p, const results *R) {
+  long total, nu = sweeps_unsettled(R, &total);
+  int nspeed = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int t = 0; t < 2; ++t) nspeed += R->sv[i].res[t].motion == HD_MOTION_UNSETTLED;
+  if (p->o->quick) {
+    hd_report_banner(p->rep,
+                     "Quick run (--quick): this report cannot decide the paper's claims. %ld of "
+                     "%ld classified sweep points and %d of the 6 classifications at the speeds "
+                     "of Figs. 4-6 did not settle within the short transient (%ld periods); a "
+                     "claim whose evidence holds unsettled points is marked undecided. For the "
+                     "verdicts run the full report: humpdyn paper (301 speeds per sweep, "
+                     "transient 500, record 100; make run).",
+                     nu, total, nspeed, p->o->transient);
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points did not settle within the transient (%ld "
+            "periods): the quick run cannot decide the claims; run humpdyn paper without "
+            "--quick\n",
+            nu, total, p->o->transient);
+  } else if (nu * 10 > total) {
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points did not settle within the transient (%ld "
+            "periods): give a larger --transient\n",
+            nu, total, p->o->transient);
+  }
+}
+
 /* judge the claims, build the report and write report.md and report.html */
 static int stage_report(paper *p, results *R) {
   stage(p, "Judging the claims and writing the report");
   paper_evidence ev;
   fill_evidence(R, &ev);
   R->ncl = paper_judge_all(&ev, R->cl, (int)(sizeof R->cl / sizeof R->cl[0]));
+  verdict_texts(p, &ev, R);
   p->rep = hd_report_alloc("humpdyn: the paper's claims against the equations");
   if (!p->rep) return fail(p, "paper: out of memory");
+  quick_banner(p, R);
   report_intro(p, R);
   report_figures(p, R);
   report_design(p, R);

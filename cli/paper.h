@@ -18,6 +18,7 @@ typedef struct paper_opts {
   long design_points;     /* grid points per design axis (S, duty); heights 3 */
   int threads;            /* 0: all cores */
   int quiet;              /* no stage lines on stderr */
+  int quick;              /* 1: --quick (the report says it cannot decide the claims) */
   hd_solver_config sc;    /* integrator of every run */
   hd_vehicle_params vp;   /* the vehicle (paper's by default) */
   hd_road_params rp;      /* the base road (paper's by default) */

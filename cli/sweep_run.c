@@ -288,7 +288,8 @@ static int check_points(const cli_sweep_cmd *c, unsigned flags) {
         if (hd_sweep_point_model(sw, i, &m, err, sizeof err) != HD_OK) {
           char v[40];
           fmt_value(v, sizeof v, hd_sweep_value(sw, i));
-          cli_error("%s%s%s = %s %s%s: %s", k ? c->cfg[k].label : "", k ? ": " : "", c->info->name,
+          cli_error("%s%s%s%s = %s %s%s: %s", k ? "--compare " : "", k ? c->cfg[k].compare : "",
+                    k ? ": " : "", c->info->name,
                     v, c->info->user_unit, (flags & CLI_SW_MAP) ? " (and the --param2 value)" : "",
                     err);
           hd_sweep_free(sw);
@@ -414,6 +415,7 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
 }
 
 static char *journal_header(const cli_sweep_cmd *c);
+static void make_labels(cli_sweep_cmd *c);
 
 int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **argv,
                     unsigned flags) {
@@ -482,11 +484,7 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
       return rc;
     c->nconfig++;
   }
-  if (c->ntouched) {
-    base->label[0] = '\0';
-    for (int i = 0; i < c->ntouched; i++)
-      label_add(base->label, sizeof base->label, &base->set, c->touched[i]);
-  }
+  make_labels(c); /* the legends: what differs between the configurations */
   cli_mpi_worker_settings(&c->r.set); /* an MPI worker writes nothing (mpi_run.h) */
   if (s->resume && !c->sweeping) {
     cli_error("--resume: %s at one point keeps no journal (only its sweeps do: --param, --from, "
@@ -573,41 +571,180 @@ static int varies(const cli_sweep_cmd *c, int q) {
   return 0;
 }
 
-char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len) {
+/* ---- descriptions: subtitles and legends ---------------------------------------------- */
+
+/* The extreme values of --param (and --param2 for a map) of configuration @p k: its
+ * models at the corners of the swept range (2, or 4 for a map; 1 without a sweep). */
+static int corner_models(const cli_sweep_cmd *c, int k, hd_model *m) {
+  const cli_config *cfg = &c->cfg[k];
+  const hd_settings *s = &cfg->set;
+  int two = (c->r.cmd->groups & CLI_G_SWEEP2) != 0, n = 0;
+  for (int e = 0; e < (c->sweeping ? 2 : 1); e++)
+    for (int e2 = 0; e2 < (two ? 2 : 1); e2++) {
+      hd_vehicle_params vp = cfg->vp;
+      hd_road_params rp = cfg->rp;
+      char err[256];
+      if (two)
+        hd_param_apply(c->param2, (e2 ? s->sweep.to2 : s->sweep.from2) / c->info2->user_div,
+                       s->road.keep, &vp, &rp);
+      if (c->sweeping)
+        hd_param_apply(c->param, (e ? s->sweep.to : s->sweep.from) / c->info->user_div,
+                       s->road.keep, &vp, &rp);
+      if (hd_model_init(&m[n], &vp, &rp, err, sizeof err) == HD_OK)
+        n++;
+    }
+  return n;
+}
+
+char *cli_sweep_solver_text(const cli_sweep_cmd *c, int k, char *buf, size_t len) {
+  const hd_settings *s = &c->cfg[k].set;
+  if (s->solver.engine == HD_ENGINE_BATCH) {
+    /* what the lanes take: max(N, ceil(steps_per_wheel T / T_u)), at the sweep's ends */
+    hd_batch_config bc;
+    hd_model m[4];
+    int stages = 0, lo = 0, hi = 0;
+    hd_settings_batch_config(s, &bc);
+    const char *name = hd_batch_method_name(bc.method, &stages);
+    int n = corner_models(c, k, m);
+    for (int i = 0; i < n; i++) {
+      int st = hd_batch_lane_steps(&bc, &m[i]);
+      if (st > 0 && (lo == 0 || st < lo))
+        lo = st;
+      if (st > hi)
+        hi = st;
+    }
+    if (lo == 0)
+      lo = hi = bc.steps_per_period;
+    if (lo == hi)
+      snprintf(buf, len, "batched %s, %d steps/period", name ? name : "?", lo);
+    else
+      snprintf(buf, len, "batched %s, %d-%d steps/period", name ? name : "?", lo, hi);
+  } else if (s->solver.method == HD_METHOD_RK4) {
+    snprintf(buf, len, "rk4, %ld steps/period", s->solver.steps_per_period);
+  } else {
+    snprintf(buf, len, "%s, rtol %.0e, atol %.0e", hd_method_names[s->solver.method],
+             s->solver.rtol, s->solver.atol);
+  }
+  return buf;
+}
+
+/* The parts of a description, in order. */
+enum { D_HEIGHT, D_WIDTH, D_GAP, D_DUTY, D_SPEED, D_SOLVER, D_PERIODS, D_NPARTS };
+
+/* Part @p i of configuration @p k's description into @p buf ("" when the run varies it). */
+static void describe_part(const cli_sweep_cmd *c, int k, int i, char *buf, size_t len) {
+  static const int quantity[] = {HD_PARAM_HEIGHT, HD_PARAM_WIDTH, HD_PARAM_GAP, HD_PARAM_DUTY,
+                                 HD_PARAM_SPEED};
   const hd_settings *s = &c->cfg[k].set;
   const hd_road_user *u = &s->road;
+  buf[0] = '\0';
+  if (i < D_SOLVER && varies(c, quantity[i]))
+    return;
+  switch (i) {
+  case D_HEIGHT:
+    snprintf(buf, len, "H = %.4g mm", u->height_mm);
+    break;
+  case D_WIDTH:
+    snprintf(buf, len, "S = %.4g mm", u->width_mm);
+    break;
+  case D_GAP:
+    snprintf(buf, len, "S#d0#u = %.4g mm", u->gap_mm);
+    break;
+  case D_DUTY:
+    snprintf(buf, len, "#gf = %.4g %%", u->duty_pct);
+    break;
+  case D_SPEED:
+    snprintf(buf, len, "V = %.4g km/h", s->run.speed_kmh);
+    break;
+  case D_SOLVER:
+    cli_sweep_solver_text(c, k, buf, len);
+    break;
+  default:
+    if (s->chaos.transient_auto && (c->r.cmd->groups & CLI_G_CLASSIFY))
+      snprintf(buf, len, "transient auto (from %ld), record %ld", s->run.transient, s->run.record);
+    else
+      snprintf(buf, len, "transient %ld, record %ld", s->run.transient, s->run.record);
+  }
+}
+
+/* 1 when part @p i is the same in every configuration. */
+static int part_common(const cli_sweep_cmd *c, int i) {
+  char a[200], b[200];
+  describe_part(c, 0, i, a, sizeof a);
+  for (int k = 1; k < c->nconfig; k++) {
+    describe_part(c, k, i, b, sizeof b);
+    if (strcmp(a, b) != 0)
+      return 0;
+  }
+  return 1;
+}
+
+char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len) {
   size_t used = 0;
   buf[0] = '\0';
-#define PUT(...)                                                                                   \
-  do {                                                                                             \
-    if (used < len) {                                                                              \
-      int k_ = snprintf(buf + used, len - used, __VA_ARGS__);                                      \
-      if (k_ > 0)                                                                                  \
-        used += (size_t)k_;                                                                        \
-    }                                                                                              \
-  } while (0)
-  if (!varies(c, HD_PARAM_HEIGHT))
-    PUT("H = %.4g mm", u->height_mm);
-  if (!varies(c, HD_PARAM_WIDTH))
-    PUT("%sS = %.4g mm", used ? ", " : "", u->width_mm);
-  if (!varies(c, HD_PARAM_GAP))
-    PUT("%sS#d0#u = %.4g mm", used ? ", " : "", u->gap_mm);
-  if (!varies(c, HD_PARAM_DUTY))
-    PUT("%s#gf = %.4g %%", used ? ", " : "", u->duty_pct);
-  if (!varies(c, HD_PARAM_SPEED))
-    PUT("%sV = %.4g km/h", used ? ", " : "", s->run.speed_kmh);
-  if (s->solver.method == HD_METHOD_RK4)
-    PUT("%srk4 %ld steps/period", used ? "; " : "", s->solver.steps_per_period);
-  else
-    PUT("%s%s rtol %.0e", used ? "; " : "", hd_method_names[s->solver.method], s->solver.rtol);
-  if (s->chaos.transient_auto && (c->r.cmd->groups & CLI_G_CLASSIFY))
-    PUT(", transient auto (from %ld), record %ld", s->run.transient, s->run.record);
-  else
-    PUT(", transient %ld, record %ld", s->run.transient, s->run.record);
-#undef PUT
+  for (int i = 0; i < D_NPARTS && used < len; i++) {
+    char part[200];
+    if (!part_common(c, i))
+      continue; /* each legend entry carries it (cli_config.label) */
+    describe_part(c, k, i, part, sizeof part);
+    if (!part[0])
+      continue;
+    int n = snprintf(buf + used, len - used, "%s%s", used ? (i >= D_SOLVER ? "; " : ", ") : "",
+                     part);
+    if (n > 0)
+      used += (size_t)n;
+  }
   if (used >= len)
     buf[len - 1] = '\0';
   return buf;
+}
+
+/* The keys of a description part that a --compare may name (its label then says it). */
+static int key_in_part(const hd_key *k, int i) {
+  static const char *const road[] = {"height_mm", "width_mm", "gap_mm", "duty_pct"};
+  if (i <= D_DUTY)
+    return strcmp(k->section, "road") == 0 && strcmp(k->name, road[i]) == 0;
+  if (i == D_SPEED)
+    return strcmp(k->section, "run") == 0 && strcmp(k->name, "speed_kmh") == 0;
+  if (i == D_SOLVER)
+    return strcmp(k->section, "solver") == 0;
+  return strcmp(k->section, "run") == 0 &&
+         (strcmp(k->name, "transient") == 0 || strcmp(k->name, "record") == 0);
+}
+
+/* Every configuration's legend label: the keys the --compare specs set (the base run: its
+ * values of them), but the solver keys, then each part of the description that differs
+ * between the configurations and no such key names (a derived duty cycle, the engine). */
+static void make_labels(cli_sweep_cmd *c) {
+  if (c->nconfig < 2)
+    return;
+  for (int k = 0; k < c->nconfig; k++) {
+    cli_config *cfg = &c->cfg[k];
+    cfg->label[0] = '\0';
+    for (int t = 0; t < c->ntouched; t++)
+      if (!key_in_part(c->touched[t], D_SOLVER))
+        label_add(cfg->label, sizeof cfg->label, &cfg->set, c->touched[t]);
+    for (int i = 0; i < D_NPARTS; i++) {
+      char part[200];
+      int named = 0;
+      for (int t = 0; t < c->ntouched && i != D_SOLVER; t++)
+        named |= key_in_part(c->touched[t], i);
+      if (named || part_common(c, i))
+        continue;
+      describe_part(c, k, i, part, sizeof part);
+      if (!part[0])
+        continue;
+      /* append ", PART", cut to the label's size */
+      size_t used = strlen(cfg->label), room = sizeof cfg->label - 1;
+      const char *add[2] = {used ? ", " : "", part};
+      for (int a = 0; a < 2; a++)
+        for (const char *q = add[a]; *q && used < room; q++)
+          cfg->label[used++] = *q;
+      cfg->label[used] = '\0';
+    }
+    if (!cfg->label[0])
+      snprintf(cfg->label, sizeof cfg->label, "%s", k ? cfg->compare : "base");
+  }
 }
 
 /* ---- driving points ------------------------------------------------------------------- */
@@ -1209,6 +1346,30 @@ static void hook_free(void *ctx, void *ws) {
 
 int cli_summary_undecided(const hd_point_summary *s) { return s->motion == motion_undecided; }
 
+int cli_summary_unsettled(const hd_point_summary *s) {
+  return s->motion && s->motion != motion_undecided && strcmp(s->motion, "unsettled") == 0;
+}
+
+void cli_warn_unsettled(const cli_sweep_cmd *c, long unsettled, long total) {
+  const hd_settings *s = &c->r.set;
+  if (total <= 0 || unsettled * 10 <= total)
+    return;
+  if (s->chaos.transient_auto) {
+    hd_classify_opts o;
+    cli_classify_opts(s, &o);
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points are unsettled although --transient auto "
+            "extended the transient up to %ld periods: give a larger --record, or run "
+            "'humpdyn classify' at one of them to see the reason\n",
+            unsettled, total, o.transient_cap);
+  } else {
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points did not settle within the transient (%ld "
+            "periods): give --transient auto or a larger --transient\n",
+            unsettled, total, s->run.transient);
+  }
+}
+
 void cli_summary_from(hd_point_summary *s, const hd_classify_result *res) {
   if (res->status != HD_OK) {
     s->motion = motion_undecided;
@@ -1282,8 +1443,11 @@ int cli_class_color(const char *motion, int period) {
 
 /* ---- CSV fields ----------------------------------------------------------------------- */
 
-void cli_csv_begin(cli_csv *c, FILE *fp) {
+void cli_csv_begin(cli_csv *c, FILE *fp) { cli_csv_begin_table(c, fp, NULL); }
+
+void cli_csv_begin_table(cli_csv *c, FILE *fp, hd_summary_table *tab) {
   c->fp = fp;
+  c->tab = tab;
   c->n = 0;
   c->bad = 0;
   c->len = 0;
@@ -1322,6 +1486,8 @@ static void sep(cli_csv *c) {
 
 void cli_csv_num(cli_csv *c, double v) {
   char buf[HD_G17_BUF];
+  if (c->tab)
+    hd_summary_table_num(c->tab, v);
   sep(c);
   if (isfinite(v))
     put(c, buf, hd_format_g17(buf, v));
@@ -1333,6 +1499,8 @@ void cli_csv_value(cli_csv *c, double v) {
   static _Thread_local double last = NAN;
   static _Thread_local char buf[40];
   static _Thread_local size_t blen;
+  if (c->tab)
+    hd_summary_table_num(c->tab, v);
   sep(c);
   if (!isfinite(v))
     return;
@@ -1347,6 +1515,8 @@ void cli_csv_value(cli_csv *c, double v) {
 void cli_csv_long(cli_csv *c, long v) {
   char buf[24], *p = buf + sizeof buf;
   unsigned long u = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
+  if (c->tab)
+    hd_summary_table_long(c->tab, v);
   sep(c);
   do {
     *--p = (char)('0' + u % 10);
@@ -1358,6 +1528,8 @@ void cli_csv_long(cli_csv *c, long v) {
 }
 
 void cli_csv_text(cli_csv *c, const char *s) {
+  if (c->tab)
+    hd_summary_table_text(c->tab, s);
   sep(c);
   if (!strpbrk(s, ",\"\n\r")) {
     put(c, s, strlen(s));
@@ -1376,7 +1548,38 @@ int cli_csv_end(cli_csv *c) {
   put1(c, '\n');
   flush(c);
   c->n = 0;
+  if (c->tab && hd_summary_table_end_row(c->tab) != HD_OK) {
+    errno = ENOMEM;
+    return -1;
+  }
   return c->bad ? -1 : 0;
+}
+
+int cli_json_table(const cli_run *r, const char *const *cols, size_t n, hd_summary_table **t) {
+  *t = NULL;
+  if (!r->set.json_path)
+    return CLI_CONTINUE;
+  *t = hd_summary_table_alloc(cols, n, CLI_JSON_INLINE_ROWS);
+  if (!*t) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+int cli_json_figure(hd_summary *j, const cli_fig_text *f) {
+  const char *names[1 + HD_SETTINGS_MAX_COMPARE];
+  if (!f->drawn)
+    return HD_OK;
+  for (size_t i = 0; i < f->nlegend; i++)
+    names[i] = f->legend[i];
+  int rc = hd_summary_result_text(j, "figure_subtitle", f->subtitle);
+  return rc == HD_OK ? hd_summary_result_texts(j, "figure_legend", names, f->nlegend) : rc;
+}
+
+int cli_json_table_add(hd_summary *j, const char *key, const hd_summary_table *t,
+                       const char *path) {
+  return t ? hd_summary_result_table(j, key, t, path ? path : "-") : HD_OK;
 }
 
 int cli_kv_num(FILE *fp, const char *key, double v) {

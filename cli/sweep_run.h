@@ -105,10 +105,19 @@ double cli_axis_value(double from, double to, long n, long i);
 
 /**
  * A one-line description of configuration @p k for figure subtitles (PLplot escapes): the
- * road and speed without what the run varies, the solver, transient and record. Returns
- * @p buf.
+ * road and speed without what the run varies, the engine that runs the points
+ * (cli_sweep_solver_text), transient and record. With --compare only what every
+ * configuration shares: what differs is in each one's label (cli_config.label, the
+ * legend). Returns @p buf.
  */
 char *cli_sweep_describe(const cli_sweep_cmd *c, int k, char *buf, size_t len);
+
+/**
+ * The engine that runs configuration @p k's points, once: "batched dp8, 8 steps/period"
+ * (the steps a lane takes at the ends of the swept range, "53-70 steps/period" where they
+ * differ), "rk4, 200 steps/period" or "dop853, rtol 1e-10, atol 1e-12". Returns @p buf.
+ */
+char *cli_sweep_solver_text(const cli_sweep_cmd *c, int k, char *buf, size_t len);
 
 /** Release everything of @p c (and its run). */
 void cli_sweep_cleanup(cli_sweep_cmd *c);
@@ -247,6 +256,19 @@ void cli_summary_from(hd_point_summary *s, const hd_classify_result *res);
 /** 1 when the summary is "unsettled" because the classification hit a solver error. */
 int cli_summary_undecided(const hd_point_summary *s);
 
+/** 1 when the summary is "unsettled" as a classification's verdict (the transient had not
+ *  died out, or the evidence disagreed), not because of a solver error. */
+int cli_summary_unsettled(const hd_point_summary *s);
+
+/**
+ * The warning of a classifying sweep with more than a tenth of its points unsettled
+ * (@p unsettled of @p total, cli_summary_unsettled): one stderr line saying how many and
+ * what to give (--transient auto or a larger --transient; with auto, a larger --record or
+ * `classify` at one point for the reason). Printed under --quiet too (it is a warning, not
+ * progress); nothing at or below a tenth.
+ */
+void cli_warn_unsettled(const cli_sweep_cmd *c, long unsettled, long total);
+
 /* ---- classes: a motion type and its period ------------------------------------------- */
 
 /** Text of a class for figures: "period 2", "period > 4", "chaotic", ... (into @p buf). */
@@ -262,6 +284,7 @@ int cli_class_color(const char *motion, int period);
  *  assembled in buf and goes to fp in one fwrite (at cli_csv_end, or when it outgrows buf). */
 typedef struct cli_csv {
   FILE *fp;
+  hd_summary_table *tab; /* NULL, or the --json table that gets every field too */
   int n;      /* fields written in this row */
   int bad;    /* a write failed */
   size_t len; /* bytes in buf */
@@ -269,6 +292,37 @@ typedef struct cli_csv {
 } cli_csv;
 
 void cli_csv_begin(cli_csv *c, FILE *fp);
+/** As cli_csv_begin, and every field also goes to @p tab (NULL: none), the row ends there at
+ *  cli_csv_end: the --json data of a sweep holds what its CSV holds. */
+void cli_csv_begin_table(cli_csv *c, FILE *fp, hd_summary_table *tab);
+
+/** A sweep's --json carries its CSV rows inline up to this many rows; past it, the name of
+ *  the CSV file instead (hd_summary_result_table, docs/cli.md §3). */
+#define CLI_JSON_INLINE_ROWS 10000L
+
+/**
+ * The --json table of a CSV output with columns @p cols: NULL in *@p t without --json
+ * (nothing to collect). @return CLI_CONTINUE, or CLI_EXIT_FAIL out of memory (printed).
+ */
+int cli_json_table(const cli_run *r, const char *const *cols, size_t n, hd_summary_table **t);
+
+/** What a sweep's figure says, kept for --json (results.figure_subtitle, figure_legend):
+ *  the texts as drawn, in PLplot's escapes (#gf for phi, #d..#u for a subscript). */
+typedef struct cli_fig_text {
+  int drawn;
+  char subtitle[512];
+  char legend[1 + HD_SETTINGS_MAX_COMPARE][160];
+  size_t nlegend;
+} cli_fig_text;
+
+/** Add results.figure_subtitle and results.figure_legend of @p f (nothing unless drawn).
+ *  @return HD_OK or HD_ENOMEM. */
+int cli_json_figure(hd_summary *j, const cli_fig_text *f);
+
+/** Add results.<key> from @p t (NULL: nothing) and the file that holds its rows
+ *  (@p path, "-" for stdout). @return HD_OK or HD_ENOMEM. */
+int cli_json_table_add(hd_summary *j, const char *key, const hd_summary_table *t,
+                       const char *path);
 void cli_csv_num(cli_csv *c, double v); /* "%.17g", empty when not finite */
 /* A parameter value: the shortest of %.15g %.16g %.17g that reads back exactly ("58.6",
  * not "58.600000000000001"), empty when not finite. */

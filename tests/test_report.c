@@ -3,7 +3,8 @@
  *
  * Compares: the rendered files with what was put in (headings, escaped text, tables,
  * figure links); the embedded base64 figure decodes back to the PNG's bytes (RFC 4648
- * decoding written here independently of the encoder).
+ * decoding written here independently of the encoder); a banner's place and markup, and
+ * its absence from a report without one.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -118,7 +119,51 @@ static void test_report_roundtrip(void **state) {
   assert_int_equal(system(cmd), 0);
 }
 
+/* A banner: right after the title, a bold block quote on one line in Markdown, a framed
+ * note in HTML, escaped; a report without one has neither. */
+static void test_report_banner(void **state) {
+  (void)state;
+  char dir[] = "/tmp/hd-report-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  char path[256], err[256] = "";
+  hd_report *r = hd_report_alloc("T");
+  hd_report_banner(r, "Quick run: %d of %d <points> & more", 119, 155);
+  hd_report_para(r, "body");
+  assert_int_equal(hd_report_write(r, dir, "b.md", "b.html", err, sizeof err), 0);
+  hd_report_free(r);
+  snprintf(path, sizeof path, "%s/b.md", dir);
+  char *md = slurp(path, NULL);
+  assert_non_null(md);
+  assert_string_equal(md, "# T\n\n> **Quick run: 119 of 155 <points> & more**\n\nbody\n\n");
+  snprintf(path, sizeof path, "%s/b.html", dir);
+  char *html = slurp(path, NULL);
+  assert_non_null(html);
+  const char *want = "<h1>T</h1>\n<div class=\"banner\" role=\"note\"><strong>Quick run: 119 of "
+                     "155 &lt;points&gt; &amp; more</strong></div>\n<p>body</p>";
+  assert_non_null(strstr(html, want));
+  assert_non_null(strstr(html, ".banner{")); /* the style it is framed with */
+  free(md);
+  free(html);
+
+  r = hd_report_alloc("T");
+  hd_report_para(r, "body");
+  assert_int_equal(hd_report_write(r, dir, "n.md", "n.html", err, sizeof err), 0);
+  hd_report_free(r);
+  snprintf(path, sizeof path, "%s/n.md", dir);
+  md = slurp(path, NULL);
+  assert_string_equal(md, "# T\n\nbody\n\n");
+  snprintf(path, sizeof path, "%s/n.html", dir);
+  html = slurp(path, NULL);
+  assert_null(strstr(html, "<div class=\"banner\""));
+  free(md);
+  free(html);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(test_report_roundtrip)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(test_report_roundtrip),
+                                     cmocka_unit_test(test_report_banner)};
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

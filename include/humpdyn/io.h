@@ -6,8 +6,8 @@
  * Everything here uses only the public library headers; all file and text I/O of the
  * project lives in this layer or in cli/. Nothing here keeps state in globals: every
  * function works on caller storage and is safe to call from several threads on
- * distinct objects, except hd_plot_write() and hd_plot_check(): PLplot keeps global
- * state, so figures are drawn from one thread at a time.
+ * distinct objects. Figures (humpdyn/figure.h, included here) serialise their PLplot calls
+ * under one process-wide lock.
  *
  * Settings: one table of keys (hd_settings_keys()) drives the INI parser, the
  * `--set SECTION.KEY=VALUE` overrides, the help texts and the JSON dump, so that a key
@@ -37,6 +37,7 @@
 #include <stdio.h>
 
 #include "humpdyn/batch.h"
+#include "humpdyn/figure.h"
 #include "humpdyn/road.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
@@ -147,6 +148,14 @@ typedef struct hd_chaos_user {
   int transient_auto; /**< 1: extend the transient until settled (`--transient auto`) */
 } hd_chaos_user;
 
+/** Exposure of the comfort figures ([comfort]): the time over which `comfort` states the
+ *  vibration dose value (docs/physics.md §4.6). At most one of the two is set. */
+typedef struct hd_comfort_user {
+  double exposure_s; /**< exposure time, s, in (0, 1e9]; 0 (the default): not set, the
+                          exposure is `humps` humps */
+  long humps;        /**< exposure as a number of humps passed, in [1, 1e9] (100) */
+} hd_comfort_user;
+
 /** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */
 extern const char *const hd_sweep_param_names[];
 /** Names of hd_sweep_mode_user and hd_sweep_dir_user values (NULL-terminated lists). */
@@ -167,6 +176,7 @@ typedef struct hd_settings {
   hd_run_user run;                              /**< [run] */
   hd_sweep_user sweep;                          /**< [sweep] */
   hd_chaos_user chaos;                          /**< [chaos] */
+  hd_comfort_user comfort;                      /**< [comfort] */
   unsigned char source[HD_SETTINGS_MAX_KEYS];   /**< hd_source of each key, table order */
   int quiet;                                    /**< 1: no progress output */
   int force;                                    /**< 1: --force, run past the CLI's size limits */
@@ -178,6 +188,7 @@ typedef struct hd_settings {
   int ncompare;                                 /**< of them */
   int resume;                                   /**< 1: --resume */
   int spectrum;                                 /**< 1: --spectrum (all Lyapunov exponents) */
+  int plot_transient;                           /**< 1: --plot-transient (simulate's figure) */
 } hd_settings;
 
 /** Value type of a key. */
@@ -407,6 +418,39 @@ int hd_summary_result_long(hd_summary *j, const char *key, long v);
 int hd_summary_result_bool(hd_summary *j, const char *key, int v);
 /** Add results.<key> = string. */
 int hd_summary_result_text(hd_summary *j, const char *key, const char *v);
+/** Add results.<key> = an array of the @p n strings of @p v. */
+int hd_summary_result_texts(hd_summary *j, const char *key, const char *const *v, size_t n);
+
+/**
+ * A table for a JSON summary: the rows of a CSV output, collected field by field as they
+ * are written (the same values, the same column names), to be put into the summary with
+ * hd_summary_result_table(). At most @p max_rows rows are kept; past that only the rows
+ * are counted. Opaque; jansson inside.
+ */
+typedef struct hd_summary_table hd_summary_table;
+
+/** New table with @p ncols columns (names copied). NULL on ENOMEM. */
+hd_summary_table *hd_summary_table_alloc(const char *const *cols, size_t ncols, long max_rows);
+/** Free; NULL is a no-op. */
+void hd_summary_table_free(hd_summary_table *t);
+/** The next field of the current row: a number (non-finite: null), an integer, a text
+ *  (NULL: null). A field past the last column is ignored. */
+void hd_summary_table_num(hd_summary_table *t, double v);
+void hd_summary_table_long(hd_summary_table *t, long v);
+void hd_summary_table_text(hd_summary_table *t, const char *v);
+/** End the current row. @return HD_OK or HD_ENOMEM (the table is then unusable). */
+int hd_summary_table_end_row(hd_summary_table *t);
+/** Rows ended so far (kept or only counted). */
+long hd_summary_table_rows(const hd_summary_table *t);
+
+/**
+ * Add results.<key>_columns (the column names), results.<key>_rows (the count) and either
+ * results.<key> = [{column: value, ...}, ...] (every row, in order) when there were at
+ * most max_rows rows, or results.<key>_file = @p file (the CSV that holds them; NULL:
+ * null) when there were more.
+ */
+int hd_summary_result_table(hd_summary *j, const char *key, const hd_summary_table *t,
+                            const char *file);
 
 /** Write the JSON text (and a final newline) to @p fp. @return HD_OK or HD_EIO. */
 int hd_summary_dump(const hd_summary *j, FILE *fp);
@@ -414,60 +458,8 @@ int hd_summary_dump(const hd_summary *j, FILE *fp);
 /** Write atomically to @p path ("-": stdout). @return HD_OK or HD_EIO with a message. */
 int hd_summary_write(const hd_summary *j, const char *path, char *err, size_t errlen);
 
-/* ------------------------------------------------------------------------------------ */
-/* Figures (PLplot)                                                                      */
-/* ------------------------------------------------------------------------------------ */
-
-/**
- * A bounded series of (x, y) points for a figure. When it holds @c cap points it drops
- * every other one and keeps only every 2nd following point, and so on: memory stays
- * bounded whatever the run length, and the figure keeps an even coverage.
- */
-typedef struct hd_series {
-  double *x, *y;
-  size_t n, cap;
-  size_t stride; /**< keep one point of every @c stride pushed */
-  size_t skip;   /**< pushes since the last kept point */
-} hd_series;
-
-/** Allocate room for @p cap points (cap >= 2). @return HD_OK or HD_ENOMEM. */
-int hd_series_init(hd_series *s, size_t cap);
-/** Add a point. */
-void hd_series_push(hd_series *s, double x, double y);
-/** Release; safe on a zeroed or freed series. */
-void hd_series_free(hd_series *s);
-
-/** How a series is drawn. */
-typedef enum hd_plot_style {
-  HD_PLOT_LINE = 0,
-  HD_PLOT_POINTS = 1
-} hd_plot_style;
-
-/** One figure: a single x-y panel. */
-typedef struct hd_figure {
-  const char *title;
-  const char *xlabel;
-  const char *ylabel;
-  hd_plot_style style;
-  const hd_series *series;
-} hd_figure;
-
-/** 1 if @p path ends in .png, .svg or .pdf (case-insensitive), else 0. */
-int hd_plot_format_ok(const char *path);
-
-/**
- * Check before a run that @p path can take a figure: known extension, PLplot device
- * installed, temporary creatable in its directory (created and removed again).
- * @return HD_OK, HD_EINVAL (extension) or HD_EIO, with a message.
- */
-int hd_plot_check(const char *path, char *err, size_t errlen);
-
-/**
- * Draw @p fig into @p path; the device follows the extension (.png pngcairo, .svg
- * svgcairo, .pdf pdfcairo). Written atomically (temporary name, then rename).
- * @return HD_OK, HD_EINVAL (unknown extension, empty series), HD_EIO.
- */
-int hd_plot_write(const hd_figure *fig, const char *path, char *err, size_t errlen);
+/* Figures (PLplot): hd_series, hd_figure, hd_plot_check(), hd_plot_write() and the typed
+ * figures are declared in humpdyn/figure.h, included above. */
 
 #ifdef __cplusplus
 }

@@ -38,6 +38,17 @@ void hd_report_para(hd_report *r, const char *fmt, ...)
 #endif
     ;
 
+/**
+ * A banner: a paragraph set apart from the text (Markdown: a block quote in bold; HTML: a
+ * framed box, role "note"), for what a reader must see first, e.g. that a run cannot
+ * decide what the report judges.
+ */
+void hd_report_banner(hd_report *r, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
 /** A preformatted block (monospace, no wrapping). */
 void hd_report_code(hd_report *r, const char *text);
 

@@ -11,13 +11,13 @@
 #include "humpdyn/io.h"
 #include "humpdyn/report.h"
 
-enum { B_HEAD, B_PARA, B_CODE, B_TABLE, B_ROW, B_FIG };
+enum { B_HEAD, B_PARA, B_CODE, B_TABLE, B_ROW, B_FIG, B_BANNER };
 
 typedef struct block {
   int kind, level;
   size_t ncols;
   char **cells; /* B_TABLE: headers; B_ROW: cells; B_FIG: png, svg, caption */
-  char *text;   /* B_HEAD, B_PARA, B_CODE */
+  char *text;   /* B_HEAD, B_PARA, B_CODE, B_BANNER */
 } block;
 
 struct hd_report {
@@ -124,6 +124,16 @@ void hd_report_para(hd_report *r, const char *fmt, ...) {
   if (!b->text) r->oom = 1;
 }
 
+void hd_report_banner(hd_report *r, const char *fmt, ...) {
+  block *b = push(r, B_BANNER);
+  if (!b) return;
+  va_list ap;
+  va_start(ap, fmt);
+  b->text = vformat(fmt, ap);
+  va_end(ap);
+  if (!b->text) r->oom = 1;
+}
+
 void hd_report_code(hd_report *r, const char *text) {
   block *b = push(r, B_CODE);
   if (!b) return;
@@ -177,6 +187,11 @@ static void render_md(const hd_report *r, FILE *fp) {
       break;
     case B_CODE:
       fprintf(fp, "```\n%s\n```\n\n", b->text);
+      break;
+    case B_BANNER: /* a block quote, bold, one line (a newline would end the quote) */
+      fputs("> **", fp);
+      md_cell(fp, b->text);
+      fputs("**\n\n", fp);
       break;
     case B_TABLE:
     case B_ROW:
@@ -246,6 +261,7 @@ static int render_html(const hd_report *r, const char *dir, FILE *fp, char *err,
         "padding:.25em .6em;text-align:left;vertical-align:top}th{background:#eee}\n"
         "figure{margin:1.5em 0}img{max-width:100%;border:1px solid #ddd}"
         "figcaption{font-style:italic}pre{background:#f4f4f4;padding:.6em;overflow-x:auto}\n"
+        ".banner{border:2px solid #b35900;background:#fff3e0;padding:.6em 1em;margin:1em 0}\n"
         "</style></head><body>\n<h1>",
         fp);
   html_text(fp, r->title);
@@ -262,6 +278,11 @@ static int render_html(const hd_report *r, const char *dir, FILE *fp, char *err,
       fputs("<p>", fp);
       html_text(fp, b->text);
       fputs("</p>\n", fp);
+      break;
+    case B_BANNER:
+      fputs("<div class=\"banner\" role=\"note\"><strong>", fp);
+      html_text(fp, b->text);
+      fputs("</strong></div>\n", fp);
       break;
     case B_CODE:
       fputs("<pre>", fp);

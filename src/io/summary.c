@@ -8,9 +8,12 @@
  *   "derived":    { f_hz, T_s, phi, L_m, S_m, S0_m, H_m, V_ms, delta_s_m, delta_u_m,
  *                   derived_road },
  *   "solver":     { engine, method, adaptive, order, rtol, atol | steps_per_period,
- *                   transient, record, phase },
+ *                   transient, record, phase } (batched: engine, method, adaptive, order,
+ *                   steps_per_period, steps_per_wheel_period, fallback_method,
+ *                   fallback_rtol, fallback_atol, ...),
  *   "results":    { status, t_reached_s, x_final, solver_stats {...}, ... }
  * }
+ * A sweep's results may carry a table (hd_summary_table): its CSV rows as objects.
  * The four parameter sections come from the key table, so every key is dumped with
  * the value used. Non-finite numbers become null (JSON has no NaN).
  */
@@ -155,10 +158,12 @@ static int add_scalar(json_t *o, const hd_settings *s, int batch) {
     if (rc == HD_OK && t)
       rc = put(o, "order", json_integer(hd_step_type_order(t)));
   }
+  /* with the batched engine the scalar one is the fallback: its tolerances are named so,
+   * so that "rtol" never stands beside a fixed-step method */
   if (rc == HD_OK && adaptive)
-    rc = put(o, "rtol", jnum(s->solver.rtol));
+    rc = put(o, batch ? "fallback_rtol" : "rtol", jnum(s->solver.rtol));
   if (rc == HD_OK && adaptive)
-    rc = put(o, "atol", jnum(s->solver.atol));
+    rc = put(o, batch ? "fallback_atol" : "atol", jnum(s->solver.atol));
   if (rc == HD_OK && !adaptive && !batch)
     rc = put(o, "steps_per_period", json_integer((json_int_t)s->solver.steps_per_period));
   return rc;
@@ -283,6 +288,119 @@ int hd_summary_result_bool(hd_summary *j, const char *key, int v) {
 
 int hd_summary_result_text(hd_summary *j, const char *key, const char *v) {
   return put(j->results, key, json_string(v));
+}
+
+int hd_summary_result_texts(hd_summary *j, const char *key, const char *const *v, size_t n) {
+  json_t *a = json_array();
+  int rc = put(j->results, key, a);
+  for (size_t i = 0; i < n && rc == HD_OK; i++)
+    rc = json_array_append_new(a, json_string(v[i] ? v[i] : "")) == 0 ? HD_OK : HD_ENOMEM;
+  return rc;
+}
+
+/* ---- tables ------------------------------------------------------------------------- */
+
+struct hd_summary_table {
+  json_t *cols; /* array of the names */
+  json_t *rows; /* array of row objects; NULL past max_rows */
+  json_t *row;  /* the row being filled */
+  size_t ncols, field;
+  long nrows, max_rows;
+  int oom;
+};
+
+hd_summary_table *hd_summary_table_alloc(const char *const *cols, size_t ncols, long max_rows) {
+  hd_summary_table *t = calloc(1, sizeof *t);
+  if (!t)
+    return NULL;
+  t->cols = json_array();
+  t->rows = json_array();
+  t->ncols = ncols;
+  t->max_rows = max_rows < 0 ? 0 : max_rows;
+  int bad = !t->cols || !t->rows;
+  for (size_t i = 0; i < ncols && !bad; i++)
+    bad = json_array_append_new(t->cols, json_string(cols[i])) != 0;
+  if (bad) {
+    hd_summary_table_free(t);
+    return NULL;
+  }
+  return t;
+}
+
+void hd_summary_table_free(hd_summary_table *t) {
+  if (!t)
+    return;
+  json_decref(t->cols);
+  json_decref(t->rows);
+  json_decref(t->row);
+  free(t);
+}
+
+static void table_field(hd_summary_table *t, json_t *v) {
+  if (t->oom || !t->rows || t->field >= t->ncols) { /* not kept, or past the columns */
+    json_decref(v);
+    t->field++;
+    return;
+  }
+  if (!t->row && !(t->row = json_object()))
+    t->oom = 1;
+  const char *name = json_string_value(json_array_get(t->cols, t->field++));
+  if (!v || !t->row || json_object_set_new(t->row, name, v) != 0)
+    t->oom = 1;
+}
+
+void hd_summary_table_num(hd_summary_table *t, double v) { table_field(t, jnum(v)); }
+
+void hd_summary_table_long(hd_summary_table *t, long v) {
+  table_field(t, json_integer((json_int_t)v));
+}
+
+void hd_summary_table_text(hd_summary_table *t, const char *v) {
+  table_field(t, v ? json_string(v) : json_null());
+}
+
+int hd_summary_table_end_row(hd_summary_table *t) {
+  if (t->oom)
+    return HD_ENOMEM;
+  t->field = 0;
+  t->nrows++;
+  if (t->rows && t->nrows > t->max_rows) { /* too many: only count them from now on */
+    json_decref(t->rows);
+    t->rows = NULL;
+  }
+  if (t->rows) {
+    if (!t->row && !(t->row = json_object()))
+      return (t->oom = 1, HD_ENOMEM);
+    if (json_array_append_new(t->rows, t->row) != 0) {
+      t->row = NULL;
+      return (t->oom = 1, HD_ENOMEM);
+    }
+  } else {
+    json_decref(t->row);
+  }
+  t->row = NULL;
+  return HD_OK;
+}
+
+long hd_summary_table_rows(const hd_summary_table *t) { return t->nrows; }
+
+int hd_summary_result_table(hd_summary *j, const char *key, const hd_summary_table *t,
+                            const char *file) {
+  char k[128];
+  if (t->oom)
+    return HD_ENOMEM;
+  snprintf(k, sizeof k, "%s_columns", key);
+  int rc = put(j->results, k, json_deep_copy(t->cols));
+  snprintf(k, sizeof k, "%s_rows", key);
+  if (rc == HD_OK)
+    rc = put(j->results, k, json_integer((json_int_t)t->nrows));
+  if (rc == HD_OK && t->rows) {
+    rc = put(j->results, key, json_incref(t->rows));
+  } else if (rc == HD_OK) {
+    snprintf(k, sizeof k, "%s_file", key);
+    rc = put(j->results, k, file ? json_string(file) : json_null());
+  }
+  return rc;
 }
 
 int hd_summary_dump(const hd_summary *j, FILE *fp) {

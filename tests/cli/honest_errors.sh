@@ -108,8 +108,8 @@ check "the file behind the links kept its bytes" test "$(cat "$d/a.csv")" = old
 rc=0
 "$HUMPDYN" bifurcation --points 2 "${QUICK[@]}" --out /dev/null --summary /dev/null \
   --json /dev/null 2>"$d/null.err" || rc=$?
-check "bifurcation with --out, --summary and --json all /dev/null: exit 0 (got $rc)" \
-  test "$rc" -eq 0 -a ! -s "$d/null.err"
+check "bifurcation with --out, --summary and --json all /dev/null: exit 0 (got $rc), no error" \
+  test "$rc" -eq 0 -a -z "$(grep -v '^humpdyn: warning: ' "$d/null.err")"
 
 echo "# 8. stdout carries one stream"
 new_case

@@ -63,8 +63,8 @@ LIM_map=$LIM_bif
 LIM_des=$(limited 4)
 
 # fails_cleanly CODE DESC PATTERN DIR BIN ARGS...: run BIN ARGS (a 60 s timeout) with DIR
-# holding the outputs: exit CODE, one stderr line "humpdyn: error: ..." matching PATTERN,
-# nothing on stdout, no --out (DIR/x.csv) and no temporary in DIR; the leftovers
+# holding the outputs: exit CODE, one stderr line "humpdyn: error: ..." matching PATTERN
+# (beside it only "humpdyn: warning: ..." lines about the points computed), nothing on stdout, no --out (DIR/x.csv) and no temporary in DIR; the leftovers
 # (a journal) are in $LEFT.
 fails_cleanly() {
   local code=$1 desc=$2 pattern=$3 dir=$4 bin=$5
@@ -75,7 +75,8 @@ fails_cleanly() {
   LEFT=$(ls -A "$dir" 2>/dev/null | tr '\n' ' ')
   if [ "$rc" -ne "$code" ]; then
     fail "$desc: exit $rc, want $code" "stderr: $(head -c 300 "$log/stderr")"
-  elif [ "$(wc -l <"$log/stderr")" -ne 1 ] || ! grep -qE -- "^humpdyn: error: .*$pattern" "$log/stderr"; then
+  elif [ "$(grep -cv '^humpdyn: warning: ' "$log/stderr")" -ne 1 ] ||
+    ! grep -qE -- "^humpdyn: error: .*$pattern" "$log/stderr"; then
     fail "$desc: stderr is not one line matching /$pattern/" "stderr: $(cat "$log/stderr")"
   elif [ -s "$log/stdout" ]; then
     fail "$desc: wrote to stdout"
