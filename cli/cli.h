@@ -10,6 +10,7 @@
 #define HUMPDYN_CLI_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 enum {
   CLI_EXIT_OK = 0,
@@ -36,7 +37,9 @@ enum {
   CLI_G_CLASSIFY = 1u << 12,   /* classifying commands: --max-period, --transient auto and a
                                 default --record of CLI_CLASSIFY_RECORD */
   CLI_G_RESOLUTION = 1u << 13, /* --resolution (regions) */
-  CLI_G_SPECTRUM = 1u << 14    /* --spectrum (lyapunov) */
+  CLI_G_SPECTRUM = 1u << 14,   /* --spectrum (lyapunov) */
+  CLI_G_EXPOSURE = 1u << 15,   /* --exposure --humps (comfort) */
+  CLI_G_PLOT_TRANSIENT = 1u << 16 /* --plot-transient (simulate) */
 };
 
 /* --record default of the CLI_G_CLASSIFY commands (the 0-1 test wants >= 200 samples). */
@@ -54,6 +57,13 @@ struct cli_command {
   long default_samples;    /* samples_per_period default of this command (0: the global) */
   const char *figure;      /* what --plot draws (NULL: no figure) */
   int (*main)(const cli_command *cmd, int argc, char **argv);
+  /* Options the command parses itself (design, paper): one line each, "--NAME META" (or
+   * several such), a tab, its help; NULL: none. */
+  const char *own_options;
+  /* Worked examples, one command line a line, each starting "humpdyn NAME" (at least 2) */
+  const char *examples;
+  /* More description, for the man page only (NULL: none) */
+  const char *details;
 };
 
 /** The command named @p name in the table of humpdyn.c, or NULL. */
@@ -69,10 +79,16 @@ const cli_command *cli_command_at(size_t i);
 extern const char cli_about_text[];
 extern const char cli_outputs_text[];
 extern const char cli_mpi_text[];
+/** The "Help:" list of `humpdyn --help` (help, help COMMAND, help config, --version). */
+extern const char cli_help_topics_text[];
 
 /** `humpdyn --man [COMMAND]` (roff on stdout) and `humpdyn --completion bash|zsh`
  * (docgen.c): generated from the command and option tables, for packagers. */
 int cli_docgen_main(int argc, char **argv);
+
+/** `humpdyn help config`: the config keys with their options, help, range and default,
+ * and the precedence line (options.c). */
+void cli_print_config_help(FILE *fp);
 
 /** Print "humpdyn: error: MSG\n" to stderr. */
 void cli_error(const char *fmt, ...)

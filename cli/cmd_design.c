@@ -387,45 +387,6 @@ static int design_json(hd_summary *j, void *vctx) {
   return rc;
 }
 
-static void help_own(void) {
-  printf("\nOptions of design:\n"
-         "  --window-from KMH --window-to KMH   speed-limit window (default 50 70)\n"
-         "  --window-points N                   speeds classified inside it (default 11)\n"
-         "  --above KMH                         speed just above the window for the "
-         "speed-control effect (default window-to + 10)\n"
-         "  --width-from MM --width-to MM --width-points N     hump width S (default 300 900 5)\n"
-         "  --duty-from PCT --duty-to PCT --duty-points N      duty cycle, S0 = S/phi - S "
-         "(default 30 70 5)\n"
-         "  --height-from MM --height-to MM --height-points N  hump height H (default 3 15 3)\n"
-         "  --aw-max MS2                        largest acceptable worst a_w inside the window,\n"
-         "                                      m/s^2 (default none; ISO 2631-1: 0.315 not\n"
-         "                                      uncomfortable, 0.63 a little uncomfortable)\n"
-         "  --shortlist FILE                    good candidates ranked by the objective (CSV)\n"
-         "  --top N                             rows of the short list (default 10; 0: all "
-         "good)\n"
-         "--out columns: width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,\n"
-         "n_quasiperiodic,n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,\n"
-         "control,objective,lambda_max,verdict. feasible: every window speed periodic.\n"
-         "control: a_rms above the window over the mean a_rms inside. objective: control /\n"
-         "worst a_w inside. verdict: good (feasible, control > 1, a_w within --aw-max),\n"
-         "no_speed_control (feasible, control <= 1: the humps shake a speeding car no more than\n"
-         "a compliant one), too_harsh (worst a_w above --aw-max), not_periodic. Ranking: by\n"
-         "verdict in that order, then by objective: a design with control <= 1 never ranks as\n"
-         "good, whatever its a_w.\n"
-         "--plot FILE.png draws one feasibility map per height (FILE_H<h>.png).\n"
-         "--json FILE: the settings, the grid, the counts (candidates, feasible, n_<verdict>)\n"
-         "and the best good candidate (best_index -1 and no best_* keys when there is none).\n"
-         "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
-         "kill, SIGINT or SIGTERM (exit 130/143, after the candidates in progress) or a\n"
-         "full disk, the same command with --resume computes only the missing candidates\n"
-         "and writes --out, --shortlist, --plot and --json byte-identical to an\n"
-         "uninterrupted run (--shortlist, --top, --plot and --json may change between the\n"
-         "runs; anything else is refused). The estimated sizes (--out, the journal, memory)\n"
-         "are checked first.\n"
-         "Under mpirun (a build with MPI) the candidates are shared out over the ranks;\n"
-         "the outputs are byte-identical to a single process (docs/cluster.md).\n");
-}
-
 /* The rules between two options (each alone was range-checked by set_opt): a range's first
  * value not above its last, and --above above the window. */
 static int check_order(const hd_design_config *dc, int above_given) {
@@ -519,10 +480,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
       goto out;
   }
   rc = cli_setup_run(&r, cmd, nrest, rest);
-  if (rc == CLI_EXIT_OK) { /* --help */
-    help_own();
+  if (rc == CLI_EXIT_OK) /* --help (its own options are in the command table) */
     goto out;
-  }
   if (rc != CLI_CONTINUE)
     goto out;
   rc = CLI_EXIT_USAGE;

@@ -66,19 +66,6 @@ static int given(const hd_settings *s, const char *section, const char *key) {
   return k && s->source[hd_settings_key_index(k)] != HD_SRC_DEFAULT;
 }
 
-static void print_own_help(void) {
-  printf("\nOptions of paper:\n"
-         "  --out-dir DIR               where the figures, CSV files and reports go "
-         "(default results/paper)\n"
-         "  --points N                  speeds per 30 km/h sweep, in [2, 100000] (default 301)\n"
-         "  --resolution KMH            region boundaries located by bisection to this, in "
-         "[1e-4, 10] (default 0.05)\n"
-         "  --design-points N           design grid points per axis (S, duty), in [0, 50]; 0: "
-         "no design (default 5)\n"
-         "  --quick                     reduced run (31 points, transient 100, record 20, "
-         "design 2 x 2 x 3)\n");
-}
-
 int cmd_paper(const cli_command *cmd, int argc, char **argv) {
   paper_opts po;
   paper_opts_default(&po);
@@ -128,8 +115,7 @@ int cmd_paper(const cli_command *cmd, int argc, char **argv) {
     goto usage;
   }
   if (help) {
-    cli_print_command_help(cmd, stdout);
-    print_own_help();
+    cli_print_command_help(cmd, stdout); /* with its own options (the command table) */
     free(rest);
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
   }
@@ -143,6 +129,7 @@ int cmd_paper(const cli_command *cmd, int argc, char **argv) {
   po.record = spec.record;
   po.threads = (int)s.run.threads;
   po.quiet = s.quiet;
+  po.quick = quick;
   if (quick) {
     if (!have_points) po.points = 31;
     if (!have_dp) po.design_points = 2;

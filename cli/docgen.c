@@ -1,8 +1,10 @@
 /*
  * docgen.c - man pages and shell completion, generated from the tables the help prints.
  *
- *   humpdyn --man            humpdyn(1): the commands, the config keys, exit status
- *   humpdyn --man COMMAND    humpdyn-COMMAND(1): its description, columns, options
+ *   humpdyn --man            humpdyn(1): the commands, the help topics, exit status
+ *   humpdyn --man COMMAND    humpdyn-COMMAND(1): its description, columns, options,
+ *                            examples
+ *   humpdyn --man config     humpdyn-config(1): the config keys (`humpdyn help config`)
  *   humpdyn --completion bash|zsh
  *
  * For packagers (cmake/docs.cmake runs them at build time); `humpdyn --help` does not
@@ -26,7 +28,8 @@
 /* Characters of @p s escaped for roff text: backslash, hyphens (as minus signs, so that
  * an option copied from the page is what the program reads), quotes and the characters
  * groff would turn into typographic ones; a control character at the start of an
- * output line (. or ') is protected by \&. No newline is written. */
+ * output line (. or ') is protected by \&; a comma inside a word may be a line break
+ * (\:), so that a long list of CSV columns fits the page. No newline is written. */
 static void roff_chars(FILE *fp, const char *s, size_t n, int at_line_start) {
   for (size_t i = 0; i < n; i++) {
     char c = s[i];
@@ -54,6 +57,9 @@ static void roff_chars(FILE *fp, const char *s, size_t n, int at_line_start) {
       break;
     case '\t':
       fputc(' ', fp);
+      break;
+    case ',': /* a column list a,b,c may break after a comma (\: a zero-width break) */
+      fputs(i + 1 < n && s[i + 1] != ' ' ? ",\\:" : ",", fp);
       break;
     default:
       if ((unsigned char)c < 0x20 || c == 0x7f)
@@ -146,11 +152,12 @@ static void man_exit_status(FILE *fp) {
           CLI_EXIT_INTERRUPTED, 128 + 15);
 }
 
-static void man_see_also(FILE *fp, const cli_command *self) {
+/* @p self: the page's command (NULL: humpdyn(1) or, with @p self_config, humpdyn-config(1)) */
+static void man_see_also_of(FILE *fp, const cli_command *self, int self_config) {
   size_t n = cli_command_count();
   int first = 1;
   fputs(".SH \"SEE ALSO\"\n", fp);
-  if (self) {
+  if (self || self_config) {
     roff_ref(fp, NULL);
     first = 0;
   }
@@ -163,41 +170,32 @@ static void man_see_also(FILE *fp, const cli_command *self) {
     roff_ref(fp, c->name);
     first = 0;
   }
+  if (!self_config) {
+    fputs(",\n", fp);
+    roff_ref(fp, "config");
+  }
   fputc('\n', fp);
 }
 
-/* The defaults most commands start from: those of a command with no defaults of its own
- * (cli_command_defaults). */
-static const cli_command plain_command = {"", "", "", NULL, CLI_G_PARAM, 0, NULL, NULL};
+/* The config keys, for humpdyn-config(1): the text of `humpdyn help config`. */
+static void man_see_also(FILE *fp, const cli_command *self) { man_see_also_of(fp, self, 0); }
 
-static void man_keys(FILE *fp, const cli_command *cmd) {
+static void man_config_page(FILE *fp) {
   size_t n;
   const hd_key *k = hd_settings_keys(&n);
   char text[512];
-  fputs(".SH \"CONFIG KEYS\"\n", fp);
-  fputs("Each key is a \\fB[\\fISECTION\\fB]\\fR \\fIKEY\\fR = \\fIVALUE\\fR line of a "
-        "\\fB\\-\\-config\\fR \\fIFILE\\fR (INI) or an override \\fB\\-\\-set\\fR "
-        "\\fISECTION\\fB.\\fIKEY\\fB=\\fIVALUE\\fR.\n",
+  man_header(fp, "config", "the config keys of the humpdyn commands, with their options");
+  fputs(".SH SYNOPSIS\n.B humpdyn\n\\fICOMMAND\\fR \\fB\\-\\-config\\fR \\fIFILE\\fR "
+        "\\fB\\-\\-set\\fR \\fISECTION\\fB.\\fIKEY\\fB=\\fIVALUE\\fR [\\fIOPTIONS\\fR]\n.br\n"
+        ".B humpdyn help config\n",
         fp);
+  fputs(".SH DESCRIPTION\n", fp);
+  roff_para(fp, cli_config_intro_text);
+  fputs(".PP\n", fp);
   roff_para(fp, cli_precedence_text);
-  if (cmd) {
-    fputs(".PP\nThe keys are listed in ", fp);
-    roff_ref(fp, NULL);
-    fputs(" with the defaults of most commands.\n", fp);
-  }
-  int differs = 0;
+  fputs(".SH \"CONFIG KEYS\"\n", fp);
   for (size_t i = 0; i < n; i++) {
-    char here[512];
-    cli_key_help_text(&plain_command, &k[i], CLI_TEXT_PORTABLE, text, sizeof text);
-    if (cmd) {
-      cli_key_help_text(cmd, &k[i], CLI_TEXT_PORTABLE, here, sizeof here);
-      if (strcmp(here, text) == 0)
-        continue;
-      if (!differs)
-        fprintf(fp, "For %s they differ:\n", cmd->name);
-      differs = 1;
-      snprintf(text, sizeof text, "%s", here);
-    }
+    cli_config_key_text(&k[i], CLI_TEXT_PORTABLE, text, sizeof text);
     fputs(".TP\n\\fB", fp);
     roff_str(fp, k[i].section);
     fputc('.', fp);
@@ -205,8 +203,18 @@ static void man_keys(FILE *fp, const cli_command *cmd) {
     fputs("\\fR\n", fp);
     roff_para(fp, text);
   }
-  if (cmd && !differs)
-    fprintf(fp, "They are the same for %s.\n", cmd->name);
+  man_exit_status(fp);
+  man_see_also_of(fp, NULL, 1);
+}
+
+/* The pointer of a page to the config keys. */
+static void man_keys_pointer(FILE *fp) {
+  fputs(".SH \"CONFIG KEYS\"\nEvery option that sets a value sets a config key; the keys "
+        "(for \\fB\\-\\-config\\fR \\fIFILE\\fR and \\fB\\-\\-set\\fR "
+        "\\fISECTION\\fB.\\fIKEY\\fB=\\fIVALUE\\fR), with their ranges and defaults, are in ",
+        fp);
+  roff_ref(fp, "config");
+  fputs(" and \\fBhumpdyn help config\\fR.\n", fp);
 }
 
 static void man_main_page(FILE *fp) {
@@ -214,6 +222,7 @@ static void man_main_page(FILE *fp) {
   man_header(fp, NULL, cli_about_text);
   fputs(".SH SYNOPSIS\n"
         ".B humpdyn\n\\fICOMMAND\\fR [\\fIOPTIONS\\fR]\n.br\n"
+        ".B humpdyn help\n[\\fICOMMAND\\fR | \\fBconfig\\fR]\n.br\n"
         ".B humpdyn\n\\fICOMMAND\\fR \\fB\\-\\-help\\fR\n.br\n"
         ".B humpdyn\n\\fB\\-\\-help\\fR | \\fB\\-\\-version\\fR\n",
         fp);
@@ -237,25 +246,51 @@ static void man_main_page(FILE *fp) {
     fputs(".\n", fp);
   }
   fputs(".SH OPTIONS\n", fp);
-  fputs(".TP\n\\fB\\-\\-help\\fR, \\fB\\-h\\fR, \\fBhelp\\fR\nthe commands (as above)\n", fp);
-  fputs(".TP\n\\fB\\-\\-version\\fR\nthe version: humpdyn X.Y.Z\n", fp);
-  fputs(".PP\nThe options of a command are listed in its page and by "
-        "\\fBhumpdyn\\fR \\fICOMMAND\\fR \\fB\\-\\-help\\fR.\n",
+  fputs(".TP\n\\fBhelp\\fR, \\fB\\-\\-help\\fR, \\fB\\-h\\fR\nthe commands (as above)\n", fp);
+  fputs(".TP\n\\fBhelp\\fR \\fICOMMAND\\fR, \\fICOMMAND\\fR \\fB\\-\\-help\\fR\na command's "
+        "options and examples (its page, in short)\n",
         fp);
-  man_keys(fp, NULL);
+  fputs(".TP\n\\fBhelp config\\fR\nthe config keys (", fp);
+  roff_ref(fp, "config");
+  fputs(")\n", fp);
+  fputs(".TP\n\\fB\\-\\-version\\fR\nthe version: humpdyn X.Y.Z\n", fp);
+  man_keys_pointer(fp);
   man_exit_status(fp);
   man_see_also(fp, NULL);
 }
 
+/* An option of the table or of a command's own list: ".TP", the name(s) and metavar(s)
+ * (bold names, italic metavars), the text. */
+static void man_option(FILE *fp, const char *lhs, const char *text) {
+  fputs(".TP\n", fp);
+  for (const char *p = lhs; *p;) {
+    size_t m = strcspn(p, " ");
+    fputs(*p == '-' ? "\\fB" : "\\fI", fp);
+    roff_chars(fp, p, m, 0);
+    fputs("\\fR", fp);
+    p += m;
+    if (*p == ' ') {
+      fputc(' ', fp);
+      p++;
+    }
+  }
+  fputc('\n', fp);
+  roff_para(fp, text);
+}
+
 static void man_command_page(FILE *fp, const cli_command *cmd) {
   size_t n = cli_option_count();
-  char text[1024];
+  char text[1024], lhs[128];
   man_header(fp, cmd->name, cmd->summary);
   fputs(".SH SYNOPSIS\n.B humpdyn ", fp);
   roff_str(fp, cmd->name);
   fputs("\n[\\fIOPTIONS\\fR]\n", fp);
   fputs(".SH DESCRIPTION\n", fp);
   roff_para(fp, cmd->description);
+  if (cmd->details) {
+    fputs(".PP\nIn detail:\n", fp);
+    roff_para(fp, cmd->details);
+  }
   if (cmd->columns || cmd->figure)
     fputs(".PP\n", fp);
   if (cmd->columns) {
@@ -275,20 +310,30 @@ static void man_command_page(FILE *fp, const cli_command *cmd) {
     cli_option_info o;
     if (cli_option_get(i, &o) != 0 || !cli_option_accepted(cmd, i))
       continue;
-    fputs(".TP\n\\fB", fp);
-    roff_str(fp, o.name);
-    fputs("\\fR", fp);
-    if (o.metavar) {
-      fputs(" \\fI", fp);
-      roff_str(fp, o.metavar);
-      fputs("\\fR", fp);
-    }
-    fputc('\n', fp);
+    snprintf(lhs, sizeof lhs, "%s%s%s", o.name, o.metavar ? " " : "", o.metavar ? o.metavar : "");
     cli_option_help_text(cmd, i, CLI_TEXT_PORTABLE, text, sizeof text);
-    roff_para(fp, text);
+    man_option(fp, lhs, text);
   }
-  if (cmd->groups & CLI_G_PARAM)
-    man_keys(fp, cmd);
+  for (const char *p = cmd->own_options ? cmd->own_options : ""; *p;) {
+    size_t m = strcspn(p, "\n"), t = strcspn(p, "\t");
+    if (t > m)
+      t = m;
+    snprintf(lhs, sizeof lhs, "%.*s", (int)t, p);
+    snprintf(text, sizeof text, "%.*s", t < m ? (int)(m - t - 1) : 0, p + t + (t < m));
+    man_option(fp, lhs, text);
+    p += m + (p[m] == '\n');
+  }
+  if (cmd->examples) {
+    fputs(".SH EXAMPLES\n.nf\n", fp);
+    for (const char *p = cmd->examples; *p;) {
+      size_t m = strcspn(p, "\n");
+      roff_chars(fp, p, m, 1);
+      fputc('\n', fp);
+      p += m + (p[m] == '\n');
+    }
+    fputs(".fi\n", fp);
+  }
+  man_keys_pointer(fp);
   man_exit_status(fp);
   man_see_also(fp, cmd);
 }
@@ -325,6 +370,45 @@ static int key_values(const hd_key *k, char *buf, size_t len) {
   return option_values(&o, buf, len);
 }
 
+/* The options a command parses itself (its own_options lines "--A META --B META\tHELP"):
+ * entry @p k of command @p cmd into @p o (name, metavar or NULL, help; @p name and @p meta
+ * hold the text); -1 past the last. */
+static int own_option(const cli_command *cmd, size_t k, cli_option_info *o, char *name, char *meta,
+                      char *help, size_t len) {
+  size_t at = 0;
+  for (const char *p = cmd->own_options ? cmd->own_options : ""; *p;) {
+    size_t m = strcspn(p, "\n"), t = strcspn(p, "\t");
+    if (t > m)
+      t = m;
+    for (size_t i = 0; i < t;) { /* "--NAME [META] --NAME [META] ..." */
+      size_t w = strcspn(p + i, " \t");
+      if (w > t - i)
+        w = t - i;
+      if (p[i] == '-' && at++ == k) {
+        size_t j = i + w + (i + w < t), v = 0;
+        snprintf(name, len, "%.*s", (int)w, p + i);
+        if (j < t && p[j] != '-') {
+          v = strcspn(p + j, " \t");
+          if (v > t - j)
+            v = t - j;
+        }
+        snprintf(meta, len, "%.*s", (int)v, p + j);
+        snprintf(help, len, "%.*s", t < m ? (int)(m - t - 1) : 0, p + t + (t < m));
+        memset(o, 0, sizeof *o);
+        o->name = name;
+        o->metavar = v ? meta : NULL;
+        o->help = help;
+        return 0;
+      }
+      i += w;
+      while (i < t && p[i] == ' ')
+        i++;
+    }
+    p += m + (p[m] == '\n');
+  }
+  return -1;
+}
+
 static int is_file(const cli_option_info *o) { return o->metavar && !strcmp(o->metavar, "FILE"); }
 static int is_set(const cli_option_info *o) { return !strcmp(o->name, "--set"); }
 
@@ -356,7 +440,14 @@ static void completion_bash(FILE *fp) {
   fputs("  if (( COMP_CWORD == 1 )); then\n    COMPREPLY=($(compgen -W '", fp);
   for (size_t i = 0; i < nc; i++)
     fprintf(fp, "%s ", cli_command_at(i)->name);
-  fputs("--help --version' -- \"$cur\"))\n    return 0\n  fi\n", fp);
+  fputs("help --help --version' -- \"$cur\"))\n    return 0\n  fi\n", fp);
+  /* humpdyn help TOPIC: a command or config */
+  fputs("  if [[ ${COMP_WORDS[1]} == help ]]; then\n"
+        "    (( COMP_CWORD == 2 )) && COMPREPLY=($(compgen -W '",
+        fp);
+  for (size_t i = 0; i < nc; i++)
+    fprintf(fp, "%s ", cli_command_at(i)->name);
+  fputs("config' -- \"$cur\"))\n    return 0\n  fi\n", fp);
   /* the value of --set KEY=VALUE */
   fputs("  if [[ $pprev == --set && $prev == *.* ]]; then\n    key=$prev\n"
         "  elif [[ $prev == --set && $cur == *=* ]]; then\n"
@@ -392,6 +483,32 @@ static void completion_bash(FILE *fp) {
       fprintf(fp, "    %s) return 0 ;;\n", o.name);
     }
   }
+  /* the values of the options some commands parse themselves: files, directories or nothing */
+  for (size_t c = 0; c < nc; c++) {
+    char name[128], meta[128], help[512];
+    for (size_t e = 0; own_option(cli_command_at(c), e, &o, name, meta, help, sizeof name) == 0;
+         e++) {
+      int seen = 0;
+      for (size_t i = 0; i < no && !seen; i++) {
+        cli_option_info t;
+        seen = cli_option_get(i, &t) == 0 && strcmp(t.name, o.name) == 0;
+      }
+      if (seen || !o.metavar)
+        continue; /* the table's case above has it */
+      if (is_file(&o))
+        fprintf(fp,
+                "    %s)\n      local IFS=$'\\n'\n      compopt -o filenames 2>/dev/null\n"
+                "      COMPREPLY=($(compgen -P \"$pfx\" -f -- \"$cur\"))\n      return 0 ;;\n",
+                o.name);
+      else if (strcmp(o.metavar, "DIR") == 0)
+        fprintf(fp,
+                "    %s)\n      local IFS=$'\\n'\n      compopt -o filenames 2>/dev/null\n"
+                "      COMPREPLY=($(compgen -P \"$pfx\" -d -- \"$cur\"))\n      return 0 ;;\n",
+                o.name);
+      else
+        fprintf(fp, "    %s) return 0 ;;\n", o.name);
+    }
+  }
   fputs("  esac\n", fp);
   /* the options of the command */
   fputs("  local opts\n  case ${COMP_WORDS[1]} in\n", fp);
@@ -404,6 +521,11 @@ static void completion_bash(FILE *fp) {
         fprintf(fp, "%s%s", first ? "" : " ", o.name);
         first = 0;
       }
+    {
+      char name[128], meta[128], help[512];
+      for (size_t e = 0; own_option(cmd, e, &o, name, meta, help, sizeof name) == 0; e++)
+        fprintf(fp, " %s", o.name);
+    }
     fputs("' ;;\n", fp);
   }
   fputs("    *) return 0 ;;\n  esac\n"
@@ -461,11 +583,16 @@ static void completion_zsh(FILE *fp) {
     zsh_text(fp, cmd->summary, ":");
     fputs("'\n", fp);
   }
+  fputs("    'help:the page of a command, or the config keys'\n", fp);
   fputs("  )\n  if (( CURRENT == 2 )); then\n"
         "    if [[ $PREFIX == -* ]]; then\n      compadd -- --help --version\n"
         "    else\n      _describe -t commands 'humpdyn command' cmds\n    fi\n    return\n"
         "  fi\n  local cmd=$words[2]\n  shift words\n  (( CURRENT-- ))\n  case $cmd in\n",
         fp);
+  fputs("    help)\n      (( CURRENT == 2 )) && compadd --", fp);
+  for (size_t c = 0; c < nc; c++)
+    fprintf(fp, " %s", cli_command_at(c)->name);
+  fputs(" config\n      ;;\n", fp);
   for (size_t c = 0; c < nc; c++) {
     const cli_command *cmd = cli_command_at(c);
     fprintf(fp, "    %s)\n      _arguments -S", cmd->name);
@@ -498,6 +625,24 @@ static void completion_zsh(FILE *fp) {
       }
       fputc('\'', fp);
     }
+    {
+      char name[128], meta[128], help[512];
+      for (size_t e = 0; own_option(cmd, e, &o, name, meta, help, sizeof name) == 0; e++) {
+        fputs(" \\\n        '", fp);
+        zsh_spec_text(fp, o.name);
+        if (o.metavar)
+          fputc('=', fp);
+        fputc('[', fp);
+        zsh_descr_text(fp, o.help);
+        fputc(']', fp);
+        if (o.metavar) {
+          fputc(':', fp);
+          zsh_spec_text(fp, o.metavar);
+          fputs(is_file(&o) ? ":_files" : strcmp(o.metavar, "DIR") == 0 ? ":_files -/" : ": ", fp);
+        }
+        fputc('\'', fp);
+      }
+    }
     fputs("\n      ;;\n", fp);
   }
   fputs("  esac\n}\n\n_humpdyn \"$@\"\n", fp);
@@ -513,11 +658,12 @@ int cli_docgen_main(int argc, char **argv) {
       cli_error("--man: at most one command (got '%s' after '%s')", argv[3], argv[2]);
       return CLI_EXIT_USAGE;
     }
-    if (argc == 3 && !(cmd = cli_find_command(argv[2]))) {
+    if (argc == 3 && strcmp(argv[2], "config") == 0) {
+      man_config_page(fp);
+    } else if (argc == 3 && !(cmd = cli_find_command(argv[2]))) {
       cli_error("--man: unknown command '%s' (try 'humpdyn --help')", argv[2]);
       return CLI_EXIT_USAGE;
-    }
-    if (cmd)
+    } else if (cmd)
       man_command_page(fp, cmd);
     else
       man_main_page(fp);

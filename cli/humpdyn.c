@@ -2,7 +2,8 @@
  * humpdyn.c - the humpdyn command line: dispatch to one command, --help, --version.
  *
  *   humpdyn COMMAND [OPTIONS]
- *   humpdyn --help | humpdyn COMMAND --help | humpdyn --version
+ *   humpdyn --help | humpdyn help [COMMAND | config] | humpdyn COMMAND --help
+ *   humpdyn --version
  *   humpdyn --man [COMMAND] | humpdyn --completion bash|zsh   (for packagers: docgen.c)
  *
  * The contract (command names, options, CSV columns, exit codes) is docs/cli.md.
@@ -26,45 +27,88 @@ static const cli_command commands[] = {
      "Print the parameters used and the derived quantities: excitation frequency f and\n"
      "period T, duty cycle phi, road period L, the road in SI, the static deflections\n"
      "delta_s and delta_u, and which road quantity was derived from the others.",
-     "key,value", CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET, 0, NULL, cmd_info},
+     "key,value", CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET, 0, NULL, cmd_info, NULL,
+     "humpdyn info --speed 58.6\n"
+     "humpdyn info --duty 40 --keep period --json info.json\n"
+     "humpdyn info --set vehicle.ms=400 --out info.csv\n",
+     NULL},
     {"simulate", "time history over transient + record",
      "Integrate from the paper's initial condition [-delta_s, 0, -delta_u, 0] over\n"
      "transient + record excitation periods and write the state, the road height and the\n"
      "body acceleration every T / samples-per-period, from t = 0 to the end inclusive:\n"
      "(transient + record) * samples-per-period + 1 rows. A sample on a hump edge is the\n"
      "left limit (before the edge's jump).",
-     "t,x_s,v_s,x_u,v_u,x_r,a_s", RUN_GROUPS | CLI_G_SAMPLES, 50, "x_s against t", cmd_simulate},
+     "t,x_s,v_s,x_u,v_u,x_r,a_s", RUN_GROUPS | CLI_G_SAMPLES | CLI_G_PLOT_TRANSIENT, 50,
+     "x_s and a_s against t over the recorded periods (with --plot-transient from t = 0)",
+     cmd_simulate, NULL,
+     "humpdyn simulate --speed 58.6 --transient 0 --record 40 --plot sim.png\n"
+     "humpdyn simulate --speed 30 --height 8 --record 5 --out sim.csv\n",
+     NULL},
     {"poincare", "stroboscopic samples of the recorded periods",
      "Sample the state once per excitation period at t_k = (transient + k + phase) T,\n"
      "k = 0 .. record-1, after the transient (left limits at hump edges).",
-     "k,t,x_s,v_s,x_u,v_u", RUN_GROUPS, 0, "the Poincare section, v_s against x_s", cmd_poincare},
+     "k,t,x_s,v_s,x_u,v_u", RUN_GROUPS, 0, "the Poincare section, v_s against x_s", cmd_poincare,
+     NULL,
+     "humpdyn poincare --speed 58.6 --plot poin.png\n"
+     "humpdyn poincare --speed 58.6 --record 2000 --phase 0.5 --out poin.csv\n",
+     NULL},
     {"phase", "the recorded window, densely, for a phase portrait",
      "Write the state over the recorded window, every T / samples-per-period from the\n"
      "start of the record to its end inclusive (record * samples-per-period + 1 rows),\n"
      "from the solver's dense output.",
      "t,x_s,v_s,x_u,v_u", RUN_GROUPS | CLI_G_SAMPLES, 200, "the phase portrait, v_s against x_s",
-     cmd_phase},
+     cmd_phase, NULL,
+     "humpdyn phase --speed 58.6 --record 50 --plot phase.png\n"
+     "humpdyn phase --speed 43 --record 1 --samples-per-period 1000 --out phase.csv\n",
+     NULL},
     {"psp", "peak-to-peak of x_s per recorded period",
      "For each recorded period k, PSP_k = max x_s - min x_s over [t_k, t_k+1), taken from\n"
      "the integrated solution (extrema located on the dense output), not from samples.",
-     "k,psp", RUN_GROUPS, 0, "PSP_k against k", cmd_psp},
+     "k,psp", RUN_GROUPS, 0, "PSP_k against k", cmd_psp, NULL,
+     "humpdyn psp --speed 58.6 --plot psp.png\n"
+     "humpdyn psp --speed 50 --height 10 --out psp.csv\n",
+     NULL},
     {"comfort", "vibration strength at one point, or against a parameter",
+     "Vibration strength ('VS') of the body acceleration a_s over the recorded window:\n"
+     "a_rms, vs_db, the ISO 2631-1 weighted a_w, vdv, crest, the VDV for an exposure\n"
+     "(--humps, --exposure), the comfort category and more, as key,value rows\n"
+     "at one point; with --param/--from/--to/--points a sweep, one row per point\n"
+     "(--compare: one more curve per configuration).",
+     "key,value (one point) | "
+     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category (sweep)",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE | CLI_G_RESUME | CLI_G_EXPOSURE, 0,
+     "three panels against the swept parameter: VS (RMS of a_s, m/s^2), a_w (m/s^2) with the "
+     "comfort categories' boundaries, VDV for the exposure (m/s^1.75); one curve per "
+     "configuration (sweep only)",
+     cmd_comfort, NULL,
+     "humpdyn comfort --speed 50 --json vs.json\n"
+     "humpdyn comfort --from 20 --to 80 --points 61 --out vs.csv\n"
+     "humpdyn comfort --from 20 --to 80 --compare height=8 --plot c.png\n",
      "Vibration strength ('VS') of the body acceleration a_s over the recorded window,\n"
      "sampled at M f >= 2000 Hz (M samples per excitation period): a_rms = RMS of a_s (m/s^2),\n"
      "vs_db = 20 log10(a_rms / 1e-6 m/s^2) (dB), a_w = RMS of the ISO 2631-1 Wk-weighted a_s\n"
-     "(m/s^2), vdv = vibration dose value (m/s^1.75), crest = max|a_w(t)| / a_w; also\n"
-     "peak_w (m/s^2), fs_hz, samples, duration_s. Rows key,value at one point.\n"
+     "(m/s^2), vdv = vibration dose value over the window (m/s^1.75), crest = max|a_w(t)| / a_w;\n"
+     "also peak_w (m/s^2), fs_hz, samples, duration_s, and for an exposure of --humps N humps\n"
+     "passed (default 100) or --exposure SECONDS: exposure_s, exposure_humps, vdv_exposure =\n"
+     "vdv (exposure_s / duration_s)^(1/4) (ISO 2631-1's estimated VDV); comfort_category: the\n"
+     "ISO 2631-1 Annex C words for a_w (overlapping bands split at the geometric mean of the\n"
+     "overlap). Rows key,value at one point.\n"
      "With --param/--from/--to/--points it is a sweep: one row per point,\n"
-     "value,a_rms,vs_db,a_w,vdv,crest (value in the parameter's unit: km/h, mm, percent, SI),\n"
-     "empty fields for a point that diverged; follow mode with --direction both adds a\n"
-     "direction column (up, down), --compare a config column (0 the base run, 1.. the\n"
-     "--compare specs in order).",
-     "key,value (one point) | value,a_rms,vs_db,a_w,vdv,crest (sweep)",
-     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE | CLI_G_RESUME, 0,
-     "VS (RMS of a_s, m/s^2) against the swept parameter, one curve per configuration (sweep "
-     "only)",
-     cmd_comfort},
+     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category (value in the\n"
+     "parameter's unit: km/h, mm, percent, SI), empty fields for a point that diverged; follow\n"
+     "mode with --direction both adds a direction column (up, down), --compare a config column\n"
+     "(0 the base run, 1.. the --compare specs in order)."},
     {"classify", "motion type at one point (periodic, quasiperiodic, chaotic, ...)",
+     "Classify the motion from the paper's initial condition: periodic (with its period),\n"
+     "quasiperiodic, chaotic, unsettled or diverged, from the Poincare samples, the\n"
+     "largest Lyapunov exponent and the 0-1 test; the run is repeated at tighter\n"
+     "tolerances (converged: both agree). Rows key,value: motion, period, lyapunov\n"
+     "(1/s), k01, converged, then the evidence.",
+     "key,value (motion, period, lyapunov, k01, converged, evidence)",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_CLASSIFY, 0, NULL, cmd_classify,
+     NULL,
+     "humpdyn classify --speed 58.6\n"
+     "humpdyn classify --speed 50 --height 8 --transient auto --json cls.json\n",
      "Classify the motion from the paper's initial condition: after --transient\n"
      "periods (--transient auto: extended until the Poincare samples stop contracting, at\n"
      "most 20000), --record periods (500 here by default) of Poincare samples, the largest\n"
@@ -76,10 +120,18 @@ static const cli_command commands[] = {
      "period. Rows key,value: motion, period, lyapunov (1/s), k01, converged, then the\n"
      "evidence: lyapunov_per_period, lambda1_benettin (1/s), lambda1_unc (1/s), settled,\n"
      "transient_used, record, period_residual, refined_motion, refined_period,\n"
-     "refined_lyapunov, reason (empty values where there is none).",
-     "key,value (motion, period, lyapunov, k01, converged, evidence)",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_CLASSIFY, 0, NULL, cmd_classify},
+     "refined_lyapunov, reason (empty values where there is none)."},
     {"lyapunov", "largest Lyapunov exponent at one point (--spectrum: all four)",
+     "The largest Lyapunov exponent from the paper's initial condition over --record\n"
+     "periods after --transient: variational equations with the hump edges' jumps and\n"
+     "saltation, and the two-trajectory (Benettin) estimate. Rows key,value:\n"
+     "lyapunov_per_s (1/s), lyapunov_per_period, lyapunov_benettin_per_s,\n"
+     "uncertainty_per_s, ...; --spectrum adds lambda_1..lambda_4 (1/s).",
+     "key,value (lyapunov_per_s, lyapunov_per_period, ...)",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_SPECTRUM, 0, NULL, cmd_lyapunov,
+     NULL,
+     "humpdyn lyapunov --speed 58.6\n"
+     "humpdyn lyapunov --speed 58.6 --spectrum --record 2000 --json lyap.json\n",
      "The largest Lyapunov exponent from the paper's initial condition: --transient periods\n"
      "(the last 20 align the tangent vector), then the variational equations over --record\n"
      "periods (500 here by default), renormalised once per excitation period, with the hump\n"
@@ -88,10 +140,19 @@ static const cli_command commands[] = {
      "lyapunov_per_s (1/s), lyapunov_per_period (lambda T), lyapunov_benettin_per_s,\n"
      "uncertainty_per_s (max(spread/2, 2 standard errors) of the running estimate), spread_per_s,\n"
      "sem_per_s; with --spectrum also lambda_1..lambda_4 (1/s), sum (1/s) and trace_avg (1/s,\n"
-     "the time average of the divergence: equals sum, a check).",
-     "key,value (lyapunov_per_s, lyapunov_per_period, ...)",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_SPECTRUM, 0, NULL, cmd_lyapunov},
+     "the time average of the divergence: equals sum, a check)."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
+     "Sweep --param over --points values from --from to --to; each point runs --transient\n"
+     "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"
+     "from the previous point's final state (--direction both: a hysteresis loop).",
+     "value,k,x_s,v_s,x_u,v_u [,direction] [,config]",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_SUMMARY | CLI_G_COMPARE | CLI_G_RESUME, 0,
+     "x_s Poincare samples (mm) against the swept parameter, dots; a colour per --compare "
+     "configuration",
+     cmd_bifurcation, NULL,
+     "humpdyn bifurcation --from 40 --to 70 --points 301 --plot bif.png\n"
+     "humpdyn bifurcation --from 55 --to 62 --mode follow --direction both\n"
+     "humpdyn bifurcation --param height --from 3 --to 15 --summary s.csv\n",
      "Sweep --param from --from to --to over --points evenly spaced values (in the parameter's\n"
      "unit: speed km/h, height/width/gap mm, duty percent, vehicle keys SI; a width or gap\n"
      "sweep keeps the other, a duty sweep follows --keep). --mode fresh starts every point\n"
@@ -108,13 +169,19 @@ static const cli_command commands[] = {
      "empty fields where there is no value. Rows are the same for any --threads.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
-     "runs the scalar solver.",
-     "value,k,x_s,v_s,x_u,v_u [,direction] [,config]",
-     RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_SUMMARY | CLI_G_COMPARE | CLI_G_RESUME, 0,
-     "x_s Poincare samples (mm) against the swept parameter, dots; with --compare one colour "
-     "per configuration",
-     cmd_bifurcation},
+     "runs the scalar solver."},
     {"regions", "sweep merged into intervals of one motion type",
+     "Classify the motion (as 'classify' does, without the convergence rerun) at --points\n"
+     "values of --param, then locate every change of class (motion type and period) by\n"
+     "bisection to --resolution. Rows from,to,motion,period: the intervals of one class,\n"
+     "covering the range.",
+     "from,to,motion,period",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_CLASSIFY | CLI_G_RESOLUTION | CLI_G_RESUME, 0,
+     "the intervals as bars in a strip at the bottom and, above, the largest Lyapunov exponent "
+     "(1/s) of every classified value, both coloured by class",
+     cmd_regions, NULL,
+     "humpdyn regions --from 40 --to 70 --plot regions.png\n"
+     "humpdyn regions --param height --from 3 --to 15 --points 25 --out regions.csv\n",
      "Classify the motion (as 'classify' does, without the convergence rerun) at --points\n"
      "evenly spaced values of --param, then locate every change of class (motion type and\n"
      "period) by bisection between neighbouring values of different class, classifying each\n"
@@ -125,31 +192,65 @@ static const cli_command commands[] = {
      "A class between two grid values can only be found if bisection meets it.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
-     "runs the scalar solver.",
-     "from,to,motion,period",
-     RUN_GROUPS | CLI_G_SWEEP | CLI_G_CLASSIFY | CLI_G_RESOLUTION | CLI_G_RESUME, 0,
-     "the intervals as bars in a strip at the bottom and, above, the largest Lyapunov exponent "
-     "(1/s) of every classified value, both coloured by class",
-     cmd_regions},
+     "runs the scalar solver."},
     {"map", "two-parameter sweep: motion type over a grid",
+     "Classify the motion (as 'regions' does) on the grid of --param (--from, --to,\n"
+     "--points) and --param2 (--from2, --to2, --points2). Rows\n"
+     "value1,value2,motion,period,lyapunov, value1 varying fastest.",
+     "value1,value2,motion,period,lyapunov",
+     RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
+     "the map of classes (motion type and period), one colour each, with a legend", cmd_map, NULL,
+     "humpdyn map --from 40 --to 70 --points 31 --plot map.png\n"
+     "humpdyn map --param2 duty --from2 30 --to2 70 --points2 9 --out map.csv\n",
      "Classify the motion (as 'regions' does) on the grid of --param (--from, --to, --points)\n"
      "and --param2 (--from2, --to2, --points2; height 3..15 mm in 13 values by default).\n"
      "Rows value1,value2,motion,period,lyapunov (values in their parameters' units, lyapunov\n"
      "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
-     "runs the scalar solver.",
-     "value1,value2,motion,period,lyapunov",
-     RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
-     "the map of classes (motion type and period), one colour each, with a legend", cmd_map},
+     "runs the scalar solver."},
     {"paper", "reproduces the source paper's figures and writes a report",
      "Compute every figure of the source paper with its parameters (Figs. 3-10), classify\n"
      "the motion at every point from numbers (period, Lyapunov exponent, 0-1 test), judge\n"
      "the paper's claims one by one, search hump designs without chaos in 50-70 km/h, and\n"
      "write PNG + SVG figures, CSV data, report.md and a self-contained report.html into\n"
-     "--out-dir. `make run` runs it with the defaults.",
-     "(files in --out-dir)", CLI_G_PARAM | CLI_G_QUIET, 0, NULL, cmd_paper},
+     "--out-dir.",
+     "(files in --out-dir)", CLI_G_PARAM | CLI_G_QUIET, 0, NULL, cmd_paper,
+     "--out-dir DIR\twhere the figures, CSV files and reports go (default results/paper)\n"
+     "--points N\tspeeds per 30 km/h sweep, in [2, 100000] (default 301)\n"
+     "--resolution KMH\tregion boundaries located by bisection to this, in [1e-4, 10] "
+     "(default 0.05)\n"
+     "--design-points N\tdesign grid points per axis (S, duty), in [0, 50]; 0: no design "
+     "(default 5)\n"
+     "--quick\treduced run (31 points, transient 100, record 20, design 2 x 2 x 3)\n",
+     "humpdyn paper --out-dir results/paper\n"
+     "humpdyn paper --quick --out-dir quick\n",
+     NULL},
     {"design", "hump designs with no chaos inside a speed window",
+     "For every candidate hump design on a grid of width S, duty cycle phi and height H:\n"
+     "classify the motion at speeds across the speed-limit window (feasible: every speed\n"
+     "periodic), the worst ISO 2631-1 weighted acceleration a_w inside the window and the\n"
+     "speed-control effect (a_rms just above the window over the mean a_rms inside).\n"
+     "Good: feasible, control > 1 and a_w within --aw-max; ranked by verdict, then by\n"
+     "control / worst a_w. One row per candidate; --resume continues a killed run.",
+     "width_mm,duty_pct,gap_mm,height_mm,feasible,...,verdict",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_RESUME, 0,
+     "feasibility maps over S x duty, one per height", cmd_design,
+     "--window-from KMH --window-to KMH\tspeed-limit window (default 50 70)\n"
+     "--window-points N\tspeeds classified inside it (default 11)\n"
+     "--above KMH\tspeed just above the window for the speed-control effect (default "
+     "window-to + 10)\n"
+     "--width-from MM --width-to MM --width-points N\thump width S (default 300 900 5)\n"
+     "--duty-from PCT --duty-to PCT --duty-points N\tduty cycle, S0 = S/phi - S (default 30 70 "
+     "5)\n"
+     "--height-from MM --height-to MM --height-points N\thump height H (default 3 15 3)\n"
+     "--aw-max MS2\tlargest acceptable worst a_w inside the window, m/s^2 (default none)\n"
+     "--shortlist FILE\tthe good candidates ranked by the objective (CSV)\n"
+     "--top N\trows of the short list (default 10; 0: all good)\n"
+     "--plot FILE\tone feasibility map per height, FILE_H<h>.png\n",
+     "humpdyn design --out designs.csv --shortlist best.csv\n"
+     "humpdyn design --window-from 30 --window-to 50 --height-points 5 --plot d.png\n"
+     "humpdyn design --aw-max 0.63 --shortlist comfortable.csv --out all.csv\n",
      "For every candidate hump design on a grid of width S, duty cycle phi (S0 = S/phi - S)\n"
      "and height H: classify the motion at speeds across the speed-limit window (any\n"
      "chaotic, quasi-periodic, unsettled or diverged motion makes it infeasible), the worst\n"
@@ -159,10 +260,32 @@ static const cli_command commands[] = {
      "killed or interrupted (SIGINT/SIGTERM stop after the candidates in progress).\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
-     "runs the scalar solver.",
-     "width_mm,duty_pct,gap_mm,height_mm,feasible,...",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_RESUME, 0,
-     "feasibility maps over S x duty, one per height", cmd_design},
+     "runs the scalar solver.\n"
+     "\n"
+     "--out columns: width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,\n"
+     "n_quasiperiodic,n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,\n"
+     "control,objective,lambda_max,verdict. feasible: every window speed periodic.\n"
+     "control: a_rms above the window over the mean a_rms inside. objective: control /\n"
+     "worst a_w inside. verdict: good (feasible, control > 1, a_w within --aw-max),\n"
+     "no_speed_control (feasible, control <= 1: the humps shake a speeding car no more\n"
+     "than a compliant one), too_harsh (worst a_w above --aw-max), not_periodic. The\n"
+     "ranking goes by verdict in that order, then by objective, so a design with\n"
+     "control <= 1 never ranks as good however small its a_w; --shortlist holds the good.\n"
+     "--plot FILE.png draws one map per height (FILE_H<h>.png): the objective in colour,\n"
+     "cells not periodic hatched grey, feasible but not good ones crossed.\n"
+     "--json FILE: the settings, the grid, the counts (candidates, feasible, n_good,\n"
+     "n_no_speed_control, n_too_harsh, n_not_periodic) and the best good candidate\n"
+     "(best_index -1 and no best_* keys when there is none).\n"
+     "\n"
+     "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"
+     "kill, SIGINT or SIGTERM (exit 130/143, after the candidates in progress) or a\n"
+     "full disk, the same command with --resume computes only the missing candidates\n"
+     "and writes --out, --shortlist, --plot and --json byte-identical to an\n"
+     "uninterrupted run (--shortlist, --top, --plot and --json may change between the\n"
+     "runs; anything else is refused). The estimated sizes (--out, the journal, memory)\n"
+     "are checked first.\n"
+     "Under mpirun (a build with MPI) the candidates are shared out over the ranks;\n"
+     "the outputs are byte-identical to a single process."},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -217,28 +340,69 @@ const char cli_about_text[] =
 const char cli_outputs_text[] =
     "Data goes to --out FILE (CSV; '-' or none: stdout); --json FILE writes a\n"
     "summary; --plot FILE a figure (.png .svg .pdf), and then, without --out, no\n"
-    "CSV is written to a terminal. 'humpdyn COMMAND --help' lists a command's\n"
-    "options. Exit status: 0 done, 1 failure while running, 2 bad usage or input.\n";
+    "CSV is written to a terminal. --quiet: no progress bar. --force: run even\n"
+    "when the estimated output or memory exceeds the limits.\n"
+    "Exit status: 0 done, 1 failure while running, 2 bad usage or input.\n";
 #ifdef HD_HAVE_MPI
 const char cli_mpi_text[] =
     "Built with MPI: under mpirun or srun, bifurcation, regions, map and comfort\n"
     "sweeps share their points out over the ranks, design its candidates (rank 0\n"
-    "writes); see docs/cluster.md.\n";
+    "writes the outputs, the same bytes as one process).\n";
 #else
 const char cli_mpi_text[] = "";
 #endif
+/* The help topics, after the commands in `humpdyn --help` */
+const char cli_help_topics_text[] =
+    "Help:\n"
+    "  help           this list\n"
+    "  help COMMAND   a command's options and examples (or: humpdyn COMMAND --help)\n"
+    "  help config    the config keys, with their options, ranges and defaults\n"
+    "  --version      the version\n";
 
 static void print_help(FILE *fp) {
   fprintf(fp,
           "usage: humpdyn COMMAND [OPTIONS]\n"
-          "       humpdyn --help | humpdyn COMMAND --help | humpdyn --version\n\n"
+          "       humpdyn help [COMMAND | config] | humpdyn --version\n\n"
           "%s\nCommands:\n",
           cli_about_text);
   for (size_t i = 0; i < NCOMMANDS; i++)
     fprintf(fp, "  %-11s  %s\n", commands[i].name, commands[i].summary);
-  fprintf(fp, "\n%s", cli_outputs_text);
+  fprintf(fp, "\n%s\n%s", cli_help_topics_text, cli_outputs_text);
   if (cli_mpi_text[0])
     fprintf(fp, "\n%s", cli_mpi_text);
+  fprintf(fp, "\nWhere installed: man humpdyn, man humpdyn-COMMAND, man humpdyn-config.\n");
+}
+
+/* `humpdyn help [TOPIC]`: TOPIC a command or "config". */
+static int help_main(int argc, char **argv) {
+  const char *topic = argc > 2 ? argv[2] : NULL;
+  const cli_command *cmd;
+  if (argc > 3) {
+    cli_error("help: one topic at most (got '%s' after '%s')", argv[3], argv[2]);
+    return CLI_EXIT_USAGE;
+  }
+  if (!topic || strcmp(topic, "--help") == 0 || strcmp(topic, "-h") == 0 ||
+      strcmp(topic, "help") == 0)
+    print_help(stdout);
+  else if (strcmp(topic, "config") == 0)
+    cli_print_config_help(stdout);
+  else if ((cmd = cli_find_command(topic)) != NULL)
+    cli_print_command_help(cmd, stdout);
+  else {
+    const char *best = "config";
+    size_t d = cli_edit_distance(topic, best);
+    for (size_t i = 0; i < NCOMMANDS; i++) {
+      size_t e = cli_edit_distance(topic, commands[i].name);
+      if (e < d) {
+        d = e;
+        best = commands[i].name;
+      }
+    }
+    cli_error("help: no topic '%s'; did you mean '%s'? (topics: a command, or config)", topic,
+              best);
+    return CLI_EXIT_USAGE;
+  }
+  return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
 }
 
 size_t cli_command_count(void) { return NCOMMANDS; }
@@ -258,11 +422,12 @@ int main(int argc, char **argv) {
     cli_error("no command given (try 'humpdyn --help')");
     return CLI_EXIT_USAGE;
   }
-  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-      strcmp(argv[1], "help") == 0) {
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
     print_help(stdout);
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_FAIL;
   }
+  if (strcmp(argv[1], "help") == 0)
+    return help_main(argc, argv);
   /* for packagers, not in the help: the man pages and shell completion (docgen.c) */
   if (strcmp(argv[1], "--man") == 0 || strcmp(argv[1], "--completion") == 0)
     return cli_docgen_main(argc, argv);

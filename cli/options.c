@@ -28,6 +28,7 @@ typedef enum opt_kind {
   K_COMPARE,
   K_RESUME,
   K_SPECTRUM,
+  K_PLOT_TRANSIENT,
   K_HELP
 } opt_kind;
 
@@ -52,8 +53,8 @@ static const cli_option options[] = {
     KEY("--keep", "width|period", "road", "keep", CLI_G_PARAM),
     KEY("--xr-rate", "impulse|ignore", "road", "xr_rate", CLI_G_PARAM),
     {"--config", "FILE", K_CONFIG, NULL, NULL, CLI_G_PARAM,
-     "INI file, sections [vehicle] [road] [solver] [run] [sweep] [chaos] (repeatable, read "
-     "in order)"},
+     "INI file, sections [vehicle] [road] [solver] [run] [sweep] [chaos] [comfort] "
+     "(repeatable, read in order)"},
     {"--set", "SECTION.KEY=VALUE", K_SET, NULL, NULL, CLI_G_PARAM,
      "override one key of the config (repeatable), e.g. --set vehicle.ms=300"},
     KEY("--engine", "auto|batch|scalar", "solver", "engine", CLI_G_PARAM),
@@ -78,20 +79,24 @@ static const cli_option options[] = {
     KEY("--points2", "N", "sweep", "points2", CLI_G_SWEEP2),
     KEY("--resolution", "X", "sweep", "resolution", CLI_G_RESOLUTION),
     KEY("--max-period", "N", "chaos", "max_period", CLI_G_CLASSIFY | CLI_G_SUMMARY),
+    KEY("--exposure", "SECONDS", "comfort", "exposure_s", CLI_G_EXPOSURE),
+    KEY("--humps", "N", "comfort", "humps", CLI_G_EXPOSURE),
     {"--compare", "SPEC", K_COMPARE, NULL, NULL, CLI_G_COMPARE,
-     "one more configuration run the same way, e.g. \"width=650,height=8\" (option names "
-     "without --, or SECTION.KEY; repeatable, at most 8)"},
+     "one more configuration, e.g. \"width=650,height=8\" (options without --, or "
+     "SECTION.KEY; repeatable, up to 8)"},
     {"--spectrum", NULL, K_SPECTRUM, NULL, NULL, CLI_G_SPECTRUM,
      "all four Lyapunov exponents, not only the largest"},
     {"--out", "FILE", K_OUT, NULL, NULL, CLI_G_OUT, "CSV output ('-': stdout)"},
     {"--summary", "FILE", K_SUMMARY, NULL, NULL, CLI_G_SUMMARY,
      "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms (CSV)"},
     {"--resume", NULL, K_RESUME, NULL, NULL, CLI_G_RESUME,
-     "continue the run that was writing the same --out (refused if its settings differ); "
-     "stale temporaries of a killed run are removed"},
+     "continue a killed run of the same --out (refused if the settings differ; stale "
+     "temporaries are removed)"},
     {"--json", "FILE", K_JSON, NULL, NULL, CLI_G_JSON,
      "machine-readable summary: parameters, derived quantities, results, solver"},
     {"--plot", "FILE", K_PLOT, NULL, NULL, CLI_G_PLOT, "the command's figure: .png, .svg or .pdf"},
+    {"--plot-transient", NULL, K_PLOT_TRANSIENT, NULL, NULL, CLI_G_PLOT_TRANSIENT,
+     "the figure shows the transient too (default: the recorded periods only)"},
     {"--quiet", NULL, K_QUIET, NULL, NULL, CLI_G_QUIET, "no progress bar on stderr"},
     {"--force", NULL, K_FORCE, NULL, NULL, 0,
      "run even when the estimated output exceeds the size limit (" CLI_MAX_OUT_TEXT
@@ -266,6 +271,8 @@ static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind ki
       s->resume = 1;
     if (kind == K_SPECTRUM)
       s->spectrum = 1;
+    if (kind == K_PLOT_TRANSIENT)
+      s->plot_transient = 1;
     if (kind == K_COMPARE) {
       if (s->ncompare >= HD_SETTINGS_MAX_COMPARE) {
         snprintf(err, errlen, "--compare given more than %d times", HD_SETTINGS_MAX_COMPARE);
@@ -332,7 +339,8 @@ void cli_command_defaults(const cli_command *cmd, hd_settings *s) {
 int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings *s, int *help,
                       char *err, size_t errlen) {
   static const opt_kind order[] = {K_CONFIG, K_SET,   K_KEY,     K_OUT,     K_JSON,   K_PLOT,
-                                   K_QUIET,  K_FORCE, K_SUMMARY, K_COMPARE, K_RESUME, K_SPECTRUM};
+                                   K_QUIET,  K_FORCE, K_SUMMARY, K_COMPARE, K_RESUME, K_SPECTRUM,
+                                   K_PLOT_TRANSIENT};
   pending *list;
   size_t n = 0;
   int rc;
@@ -394,11 +402,13 @@ int cli_option_accepted(const cli_command *cmd, size_t i) {
 
 /* ---- help ------------------------------------------------------------------------- */
 
-/* The text after the option's name and metavar in `humpdyn CMD --help`; with
- * CLI_TEXT_PORTABLE nothing of the machine that prints it (the core count). */
+/* The text after the option's name and metavar in `humpdyn CMD --help`: its help and the
+ * command's default (the range of its key, and the names of an enum NAME, are in
+ * `humpdyn help config`); with CLI_TEXT_PORTABLE nothing of the machine that prints it
+ * (the core count). */
 static void option_text(const cli_command *cmd, const cli_option *o, const hd_settings *d,
                         unsigned flags, char *buf, size_t len) {
-  char range[160], def[64];
+  char def[64];
   const hd_key *k;
   if (o->kind != K_KEY) {
     snprintf(buf, len, "%s", o->help);
@@ -418,12 +428,14 @@ static void option_text(const cli_command *cmd, const cli_option *o, const hd_se
   if (strcmp(o->section, "sweep") == 0 &&
       (strcmp(o->key, "from2") == 0 || strcmp(o->key, "to2") == 0))
     snprintf(def + strlen(def), sizeof def - strlen(def), " mm, for height");
-  snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
-           def);
+  /* the range, and the names a NAME stands for, are in `humpdyn help config` */
+  if (k->type == HD_KEY_ENUM && !strchr(o->metavar, '|'))
+    snprintf(buf, len, "%s (default %s; names in help config)", k->help, def);
+  else
+    snprintf(buf, len, "%s (default %s)", k->help, def);
   if (strcmp(o->key, "transient") == 0 && (cmd->groups & (CLI_G_CLASSIFY | CLI_G_SUMMARY)))
     snprintf(buf + strlen(buf), len - strlen(buf),
-             "; or auto: the classification extends it until the motion settles (at "
-             "most 20000)");
+             "; auto: until the motion settles (at most 20000)");
 }
 
 void cli_option_help_text(const cli_command *cmd, size_t i, unsigned flags, char *buf, size_t len) {
@@ -436,21 +448,118 @@ void cli_option_help_text(const cli_command *cmd, size_t i, unsigned flags, char
   option_text(cmd, &options[i], &d, flags, buf, len);
 }
 
+/* ---- help layout ------------------------------------------------------------------ */
+
+/* Help lines are at most CLI_HELP_WIDTH columns (a terminal of 80 shows each as one). */
+#define CLI_HELP_WIDTH 79
+
+/* Write @p text from column @p col on, broken at blanks so that no line passes
+ * CLI_HELP_WIDTH; continuation lines start with @p indent blanks. Ends with a newline. */
+static void wrap(FILE *fp, size_t col, const char *text, size_t indent) {
+  const char *p = text;
+  while (*p) {
+    size_t room = col < CLI_HELP_WIDTH ? CLI_HELP_WIDTH - col : 0, n = strlen(p);
+    if (n > room) { /* the last blank that fits, else the first one after */
+      size_t cut = 0;
+      for (size_t m = 0; m <= room && m < n; m++)
+        if (p[m] == ' ')
+          cut = m;
+      if (cut == 0)
+        cut = strcspn(p, " ");
+      n = cut;
+    }
+    fwrite(p, 1, n, fp);
+    p += n;
+    while (*p == ' ')
+      p++;
+    fputc('\n', fp);
+    if (*p)
+      fprintf(fp, "%*s", (int)indent, "");
+    col = indent;
+  }
+}
+
+/* "  LHS   text": LHS padded to @p width, the text wrapped beside it (or below it when LHS
+ * is wider). */
+static void entry(FILE *fp, const char *lhs, size_t width, const char *text) {
+  size_t indent = 2 + width + 2;
+  if (strlen(lhs) > width) {
+    fprintf(fp, "  %s\n%*s", lhs, (int)indent, "");
+  } else {
+    fprintf(fp, "  %-*s  ", (int)width, lhs);
+  }
+  wrap(fp, indent, text, indent);
+}
+
+#define OPT_WIDTH 22
+#define KEY_WIDTH 24
+
+/* The defaults most commands start from: a command with no defaults of its own. */
+static const cli_command plain_command = {
+    .name = "", .summary = "", .description = "", .groups = CLI_G_PARAM};
+
+/* Options every command of its kind takes, listed by name only on a command's page: the
+ * run parameters, the outputs and the flags of every command. */
+#define COMMON_GROUPS (CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET)
+
+int cli_option_own(const cli_command *cmd, size_t i) {
+  hd_settings d, p;
+  char here[512], plain[512];
+  const cli_option *o;
+  if (i >= NOPTIONS || !accepts(cmd, &options[i]))
+    return 0;
+  o = &options[i];
+  if (o->group != 0 && (o->group & ~(unsigned)COMMON_GROUPS) != 0)
+    return 1;
+  cli_command_defaults(cmd, &d);
+  cli_command_defaults(&plain_command, &p);
+  option_text(cmd, o, &d, CLI_TEXT_PORTABLE, here, sizeof here);
+  option_text(&plain_command, o, &p, CLI_TEXT_PORTABLE, plain, sizeof plain);
+  return strcmp(here, plain) != 0;
+}
+
 static void print_options(const cli_command *cmd, const hd_settings *d, FILE *fp) {
-  char lhs[64], text[400];
-  fprintf(fp, "Options:\n");
+  char lhs[64], text[512];
+  size_t col = 0;
+  int any = 0;
   for (size_t i = 0; i < NOPTIONS; i++) {
     const cli_option *o = &options[i];
-    if (!accepts(cmd, o))
+    if (!cli_option_own(cmd, i))
       continue;
+    if (!any)
+      fprintf(fp, "\nOptions:\n");
+    any = 1;
     snprintf(lhs, sizeof lhs, "%s%s%s", o->name, o->metavar ? " " : "",
              o->metavar ? o->metavar : "");
     option_text(cmd, o, d, 0, text, sizeof text);
-    if (strlen(lhs) > 26)
-      fprintf(fp, "  %s\n  %-26s  %s\n", lhs, "", text);
-    else
-      fprintf(fp, "  %-26s  %s\n", lhs, text);
+    entry(fp, lhs, OPT_WIDTH, text);
   }
+  if (cmd->own_options) { /* lines "LHS\tTEXT" */
+    if (!any)
+      fprintf(fp, "\nOptions:\n");
+    for (const char *p = cmd->own_options; *p;) {
+      size_t m = strcspn(p, "\n"), t = strcspn(p, "\t");
+      if (t > m)
+        t = m;
+      snprintf(lhs, sizeof lhs, "%.*s", (int)t, p);
+      snprintf(text, sizeof text, "%.*s", t < m ? (int)(m - t - 1) : 0, p + t + (t < m));
+      entry(fp, lhs, OPT_WIDTH, text);
+      p += m + (p[m] == '\n');
+    }
+  }
+  fprintf(fp, "\nCommon options (see 'humpdyn help' and 'humpdyn help config'):\n");
+  for (size_t i = 0; i < NOPTIONS; i++) {
+    const cli_option *o = &options[i];
+    if (!accepts(cmd, o) || cli_option_own(cmd, i))
+      continue;
+    snprintf(lhs, sizeof lhs, "%s", o->name); /* the metavar is in `help config` */
+    if (col > 0 && col + 2 + strlen(lhs) > CLI_HELP_WIDTH) {
+      fputc('\n', fp);
+      col = 0;
+    }
+    col += (size_t)fprintf(fp, "  %s", lhs);
+  }
+  fputc('\n', fp);
 }
 
 void cli_key_help_text(const cli_command *cmd, const hd_key *k, unsigned flags, char *buf,
@@ -461,23 +570,57 @@ void cli_key_help_text(const cli_command *cmd, const hd_key *k, unsigned flags, 
   if (strcmp(k->section, "run") == 0 && strcmp(k->name, "threads") == 0 &&
       (flags & CLI_TEXT_PORTABLE))
     snprintf(def, sizeof def, "all cores");
+  else if (strcmp(k->section, "run") == 0 && strcmp(k->name, "threads") == 0)
+    snprintf(def, sizeof def, "all cores, %ld here", d.run.threads);
   else
     hd_settings_format(&d, k, def, sizeof def);
   snprintf(buf, len, "%s, %s (default %s)", k->help, hd_key_range_text(k, range, sizeof range),
            def);
 }
 
-static void print_keys(const cli_command *cmd, FILE *fp) {
+const char *cli_key_option(const hd_key *k) {
+  for (size_t i = 0; i < NOPTIONS; i++)
+    if (options[i].kind == K_KEY && strcmp(options[i].section, k->section) == 0 &&
+        strcmp(options[i].key, k->name) == 0)
+      return options[i].name;
+  return NULL;
+}
+
+void cli_config_key_text(const hd_key *k, unsigned flags, char *buf, size_t len) {
+  const char *opt = NULL, *meta = NULL;
+  size_t n = 0;
+  for (size_t i = 0; i < NOPTIONS && !opt; i++)
+    if (options[i].kind == K_KEY && strcmp(options[i].section, k->section) == 0 &&
+        strcmp(options[i].key, k->name) == 0) {
+      opt = options[i].name;
+      meta = options[i].metavar;
+    }
+  if (opt)
+    n = (size_t)snprintf(buf, len, "%s %s: ", opt, meta);
+  if (n >= len)
+    n = len ? len - 1 : 0;
+  cli_key_help_text(&plain_command, k, flags, buf + n, len - n);
+}
+
+const char cli_config_intro_text[] =
+    "Every setting of a run is a config key SECTION.KEY: a line KEY = VALUE under\n"
+    "[SECTION] in an INI file read with --config FILE (repeatable, read in order),\n"
+    "or --set SECTION.KEY=VALUE (repeatable). The option named before a key's help\n"
+    "sets it too. Defaults are those of most commands; a command's page ('humpdyn\n"
+    "help COMMAND') lists the options whose default differs there.\n";
+
+void cli_print_config_help(FILE *fp) {
   size_t n;
   const hd_key *k = hd_settings_keys(&n);
-  char lhs[64], text[400];
-  fprintf(fp, "\nConfig keys (--config FILE, or --set SECTION.KEY=VALUE):\n");
+  char lhs[64], text[512];
+  fprintf(fp, "usage: humpdyn COMMAND --config FILE --set SECTION.KEY=VALUE [OPTIONS]\n\n%s%s\n",
+          cli_config_intro_text, cli_precedence_text);
+  fprintf(fp, "\nConfig keys:\n");
   for (size_t i = 0; i < n; i++) {
     snprintf(lhs, sizeof lhs, "%s.%s", k[i].section, k[i].name);
-    cli_key_help_text(cmd, &k[i], 0, text, sizeof text);
-    fprintf(fp, "  %-26s  %s\n", lhs, text);
+    cli_config_key_text(&k[i], 0, text, sizeof text);
+    entry(fp, lhs, KEY_WIDTH, text);
   }
-  fprintf(fp, "%s\n", cli_precedence_text);
 }
 
 const char cli_precedence_text[] = "Precedence: defaults < config file < --set < explicit options.";
@@ -486,15 +629,36 @@ const char cli_exit_status_text[] =
 
 void cli_print_command_help(const cli_command *cmd, FILE *fp) {
   hd_settings d;
+  char line[512];
   cli_command_defaults(cmd, &d);
-  fprintf(fp, "usage: humpdyn %s [OPTIONS]\n\n%s\n", cmd->name, cmd->description);
-  if (cmd->columns)
-    fprintf(fp, "\n--out CSV columns: %s\n", cmd->columns);
-  if (cmd->figure)
-    fprintf(fp, "--plot draws: %s\n", cmd->figure);
-  fprintf(fp, "\n");
+  char para[2048];
+  size_t n = 0;
+  /* the description refilled to the width (its line breaks are soft, as in the man page) */
+  for (const char *p = cmd->description; *p && n + 1 < sizeof para; p++)
+    para[n++] = *p == '\n' ? ' ' : *p;
+  para[n] = '\0';
+  fprintf(fp, "usage: humpdyn %s [OPTIONS]\n\n", cmd->name);
+  wrap(fp, 0, para, 0);
+  if (cmd->columns || cmd->figure)
+    fputc('\n', fp);
+  if (cmd->columns) {
+    snprintf(line, sizeof line, "--out CSV columns: %s", cmd->columns);
+    wrap(fp, 0, line, 2);
+  }
+  if (cmd->figure) {
+    snprintf(line, sizeof line, "--plot draws: %s", cmd->figure);
+    wrap(fp, 0, line, 2);
+  }
   print_options(cmd, &d, fp);
-  if (cmd->groups & CLI_G_PARAM)
-    print_keys(cmd, fp);
-  fprintf(fp, "\n%s\n", cli_exit_status_text);
+  if (cmd->examples) {
+    fprintf(fp, "\nExamples:\n");
+    for (const char *p = cmd->examples; *p;) {
+      size_t m = strcspn(p, "\n");
+      fprintf(fp, "  %.*s\n", (int)m, p);
+      p += m + (p[m] == '\n');
+    }
+  }
+  fprintf(fp, "\n%s\n", cli_config_pointer_text);
 }
+
+const char cli_config_pointer_text[] = "Config keys: humpdyn help config";

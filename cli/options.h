@@ -3,8 +3,9 @@
  *
  * One table (options.c) lists every option: its name, value placeholder, the settings
  * key it sets (if any), the group it belongs to and its help. A command accepts the
- * groups of its cli_command entry; `humpdyn CMD --help` prints exactly those options,
- * with their defaults, units and ranges taken from the settings key table.
+ * groups of its cli_command entry; `humpdyn CMD --help` prints exactly those options:
+ * its own with their help and defaults (from the settings key table), the
+ * common ones by name. `humpdyn help config` lists the keys once.
  *
  * Precedence: defaults (with the command's own) < --config files (in order) < --set
  * (in order) < explicit options (in order).
@@ -78,16 +79,33 @@ int cli_option_accepted(const cli_command *cmd, size_t i);
 #define CLI_TEXT_PORTABLE 1u
 
 /** The help of option @p i as `humpdyn CMD --help` prints it after the name and metavar:
- * help, range, the command's default. @p flags: 0 or CLI_TEXT_PORTABLE. */
+ * help and the command's default (no range: that is in `humpdyn help config`). @p flags:
+ * 0 or CLI_TEXT_PORTABLE. */
 void cli_option_help_text(const cli_command *cmd, size_t i, unsigned flags, char *buf, size_t len);
 
-/** The help of config key @p k as the "Config keys" list of `humpdyn CMD --help` prints it
- * after SECTION.KEY: help, range, the command's default. */
+/** The help of config key @p k: help, range, the default of command @p cmd. */
 void cli_key_help_text(const cli_command *cmd, const hd_key *k, unsigned flags, char *buf,
                        size_t len);
 
-/** The closing lines of `humpdyn CMD --help` (without their newline). */
+/** 1 if command @p cmd accepts option @p i and its page (`humpdyn CMD --help`) lists it
+ * with its help under "Options:": an option of a few commands, or one whose text (the
+ * default) differs there from most commands'. The others are named, without their help,
+ * under "Common options:" (their keys' help is in `humpdyn help config`). */
+int cli_option_own(const cli_command *cmd, size_t i);
+
+/** The option that sets config key @p k ("--speed"), or NULL. */
+const char *cli_key_option(const hd_key *k);
+
+/** The text of key @p k in `humpdyn help config` after SECTION.KEY: "--OPTION META: " when
+ * an option sets it, then help, range and the default of most commands. */
+void cli_config_key_text(const hd_key *k, unsigned flags, char *buf, size_t len);
+
+/** Texts of the help (without a final newline unless said): the precedence line; the exit
+ * status line; the paragraph of `humpdyn help config` before the keys (each line ending in
+ * a newline); the last line of `humpdyn CMD --help`. */
 extern const char cli_precedence_text[];
 extern const char cli_exit_status_text[];
+extern const char cli_config_intro_text[];
+extern const char cli_config_pointer_text[];
 
 #endif

@@ -2,10 +2,11 @@
 # CMakeLists.txt after the CLI target humpdyn_cli.
 #
 # Both are generated at build time by the freshly built binary from the same tables that
-# print `humpdyn --help` and `humpdyn COMMAND --help` (cli/docgen.c), so the pages cannot
-# say other things than the help:
+# print `humpdyn --help`, `humpdyn COMMAND --help` and `humpdyn help config`
+# (cli/docgen.c), so the pages cannot say other things than the help:
 #   humpdyn --man              > ${CMAKE_BINARY_DIR}/man/humpdyn.1
 #   humpdyn --man COMMAND      > ${CMAKE_BINARY_DIR}/man/humpdyn-COMMAND.1 (one per command)
+#   humpdyn --man config       > ${CMAKE_BINARY_DIR}/man/humpdyn-config.1 (the config keys)
 #   humpdyn --completion bash  > ${CMAKE_BINARY_DIR}/completion/humpdyn
 #   humpdyn --completion zsh   > ${CMAKE_BINARY_DIR}/completion/_humpdyn
 # Target: humpdyn_docs (part of `all`). Read a page before installing with
@@ -93,6 +94,9 @@ foreach(_c IN LISTS HD_DOC_COMMANDS)
   _hd_generate("${HD_MAN_DIR}/humpdyn-${_c}.1" --man ${_c})
   list(APPEND HD_MAN_PAGES "${HD_MAN_DIR}/humpdyn-${_c}.1")
 endforeach()
+# the config keys (`humpdyn help config`)
+_hd_generate("${HD_MAN_DIR}/humpdyn-config.1" --man config)
+list(APPEND HD_MAN_PAGES "${HD_MAN_DIR}/humpdyn-config.1")
 _hd_generate("${HD_COMPLETION_DIR}/humpdyn" --completion bash)
 _hd_generate("${HD_COMPLETION_DIR}/_humpdyn" --completion zsh)
 

@@ -9,8 +9,8 @@ function varargout = humpdyn(varargin)
 %   COMMAND is one of simulate, poincare, phase, psp, comfort, classify, lyapunov,
 %   bifurcation, regions, map, info. NAME is an option of the humpdyn program
 %   without the leading '--' ('speed', 'samples_per_period' or 'samples-per-period')
-%   or a config key 'SECTION.KEY' ('vehicle.ms'); `humpdyn COMMAND --help` in a shell
-%   lists them.
+%   or a config key 'SECTION.KEY' ('vehicle.ms'); `humpdyn COMMAND --help` and
+%   `humpdyn help config` in a shell list them.
 %   VALUE is a real scalar, a logical scalar (true / false) or a char row vector, in
 %   the program's units (km/h, mm, percent). Defaults, checks and results are the
 %   program's: r holds the numbers its CSV output would hold, bit for bit.

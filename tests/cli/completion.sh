@@ -6,13 +6,14 @@
 #   zsh:  `zsh -n`, loading under compinit with nothing on stderr, then real completion
 #         in an interactive zsh on a pseudo-terminal (zsh/zpty): the line is typed, TAB
 #         pressed, and the matches collected (compadd wrapped to print them).
-# Compares against what the help says: the commands of `humpdyn --help`, the options of
-# `humpdyn CMD --help` (exactly those, so an option of one command is not offered for
-# another), the values of a metavar a|b|c, the "one of ..." list of --param's help, the
-# config keys listed by `humpdyn info --help` and their "one of ..." values, and files
-# in a directory made here. Also: the scripts built beside the binary
-# ($(dirname $HUMPDYN)/completion) are those the binary writes now, and bad use of
-# --completion is one error line and exit 2.
+# Compares against what the help says: the commands of `humpdyn --help` (and the help
+# topics: `humpdyn help <TAB>` offers the commands and config), the options `humpdyn CMD
+# --help` names (its own ones with their help, and the common ones: exactly those, so an
+# option of one command is not offered for another), the values of a metavar a|b|c, the
+# config keys of `humpdyn help config` with their options' metavars and their "one of ..."
+# values (--param's names among them), and files in a directory made here. Also: the
+# scripts built beside the binary ($(dirname $HUMPDYN)/completion) are those the binary
+# writes now, and bad use of --completion is one error line and exit 2.
 source "$(dirname "$0")/lib.bash"
 
 d=$TMPROOT
@@ -45,15 +46,38 @@ check "--help lists commands (${#commands[@]})" test "${#commands[@]}" -ge 10
 for c in "${commands[@]}"; do
   "$HUMPDYN" "$c" --help >"$d/help.$c"
 done
-# options CMD: the option names of `humpdyn CMD --help`
-options() { awk '/^Options:/ { s = 1; next } s && /^$/ { exit } s && /^  --/ { print $1 }' "$d/help.$1"; }
-# metavar CMD OPTION
-metavar() { awk -v o="$2" '/^Options:/ { s = 1; next } s && $1 == o { print $2; exit }' "$d/help.$1"; }
+"$HUMPDYN" help config >"$d/help.config"
+# options CMD: the option names `humpdyn CMD --help` gives: those before the help of each
+# entry under "Options:" (an entry may name several, --a A --b B), and every name under
+# "Common options"
+options() {
+  awk '/^(Options|Common options)/ { s = 1; c = ($1 == "Common"); next } s && /^$/ { s = 0 }
+       s && c { for (i = 1; i <= NF; i++) if ($i ~ /^--/) print $i }
+       s && !c && /^  -/ { sub(/^  /, ""); n = split($0, a, "  "); m = split(a[1], w, " ");
+                           for (i = 1; i <= m; i++) if (w[i] ~ /^--/) print w[i] }' "$d/help.$1"
+}
+# the entries of `help config` ("SECTION.KEY text", a wrapped entry joined)
+key_entries() {
+  awk '/^Config keys:/ { s = 1; next } s && /^  [a-z]/ { if (e != "") print e; e = $0; next }
+       s && /^   / { e = e " " $0 } END { if (e != "") print e }' "$d/help.config" |
+    sed -E 's/^ +//; s/ +/ /g'
+}
+# metavar CMD OPTION: after the name on the command's page, else in `help config`
+# ("--speed KMH: ..."), else the word after it in the help texts ("--out FILE", "--config FILE")
+metavar() {
+  local m
+  m=$(awk -v o="$2" '/^Options:/ { s = 1; next } s && /^$/ { exit }
+        s && /^  -/ { sub(/^  /, ""); n = split($0, a, "  "); m = split(a[1], w, " ");
+                      for (i = 1; i < m; i++) if (w[i] == o && w[i + 1] !~ /^--/) { print w[i + 1]; exit } }' "$d/help.$1")
+  [ -n "$m" ] || m=$(key_entries | awk -v o="$2" '$2 == o { sub(/:$/, "", $3); print $3; exit }')
+  [ -n "$m" ] || m=$(cat "$d/help" "$d/help.config" | grep -oE -- "$2 [A-Z]+" | head -n 1 | awk '{ print $2 }')
+  printf '%s\n' "$m"
+}
 # one_of TEXT: the list of "one of a, b, c (default ...)" or "one of a, b, c" in TEXT
 one_of() { sed -nE 's/.*one of ([^()]*[^ (]) \(default.*/\1/p; t; s/.*one of ([^()]*)$/\1/p' <<<"$1" | tr -d ',' | tr ' ' '\n'; }
-# the config keys of `humpdyn info --help`, and the line of one
-keys() { awk '/^Config keys/ { s = 1; next } s && !/^  / { exit } s { print $1 }' "$d/help.info"; }
-key_line() { awk -v k="$1" '/^Config keys/ { s = 1; next } s && $1 == k { print; exit }' "$d/help.info"; }
+# the config keys of `help config`, and the entry of one
+keys() { key_entries | awk '{ print $1 }'; }
+key_line() { key_entries | awk -v k="$1" '$1 == k { print; exit }'; }
 # prefix P WORDS...: the words starting with P, sorted
 prefix() { local p=$1 w; shift; for w in "$@"; do [[ $w == "$p"* ]] && printf '%s\n' "$w"; done | sort; }
 
@@ -97,7 +121,10 @@ bcase() {
   same "bash: $desc" "$d/got" "$d/exp"
 }
 
-bcase "command names" "$(prefix "" "${commands[@]}" --help --version)" ""
+bcase "command names" "$(prefix "" "${commands[@]}" help --help --version)" ""
+bcase "help: the commands and config" "$(prefix "" "${commands[@]}" config)" help ""
+bcase "help co: config and the commands from 'co'" "$(prefix co "${commands[@]}" config)" help co
+EMPTY_OK=1 bcase "help TOPIC: nothing more" "" help info ""
 bcase "commands from 'p'" "$(prefix p "${commands[@]}")" p
 bcase "commands from 'si'" "$(prefix si "${commands[@]}")" si
 for c in "${commands[@]}"; do
@@ -122,19 +149,21 @@ bcase "--method=d, one word" "$(prefix d "${methods[@]}" | sed 's/^/--method=/')
 # every option whose metavar lists its values, in the first command that has it
 declare -A seen=()
 for c in "${commands[@]}"; do
-  while read -r o mv; do
-    [[ $mv == *'|'* && -z ${seen[$o]:-} ]] || continue
+  while read -r o; do
+    [ -z "${seen[$o]:-}" ] || continue
+    mv=$(metavar "$c" "$o")
+    [[ $mv == *'|'* ]] || continue
     seen[$o]=1
     mapfile -t vals < <(tr '|' '\n' <<<"$mv")
     bcase "$c $o: the values of $mv" "$(prefix "" "${vals[@]}")" "$c" "$o" ""
-  done < <(awk '/^Options:/ { s = 1; next } s && /^$/ { exit } s && /^  --/ { print $1, $2 }' "$d/help.$c")
+  done < <(options "$c")
 done
 check "bash: enumerated options found (${#seen[@]})" test "${#seen[@]}" -ge 6
 
 # --param / --param2: the names the help lists
-for pc in "bifurcation --param" "map --param2"; do
+for pc in "bifurcation --param sweep.param" "map --param2 sweep.param2"; do
   set -- $pc
-  line=$(grep -E -- "^  $2 " "$d/help.$1")
+  line=$(key_line "$3")
   mapfile -t names < <(one_of "$line")
   bcase "$1 $2: the $((${#names[@]})) parameter names of its help" "$(prefix "" "${names[@]}")" "$1" "$2" ""
   bcase "$1 $2 h" "$(prefix h "${names[@]}")" "$1" "$2" h
@@ -155,12 +184,12 @@ while read -r o mv; do
   (cd "$d/files" && bcomp bifurcation "$o" al) >"$d/got"
   printf '%s\n' "alpha two.ini" alpha.csv >"$d/exp"
   same "bash: bifurcation $o al: files" "$d/got" "$d/exp"
-done < <(awk '/^Options:/ { s = 1; next } s && /^$/ { exit } s && /^  --/ { print $1, $2 }' "$d/help.bifurcation")
+done < <(options bifurcation | while read -r o; do echo "$o $(metavar bifurcation "$o")"; done)
 check "bash: FILE options of bifurcation found ($nfile)" test "$nfile" -ge 5
 
 # --set SECTION.KEY=VALUE
 mapfile -t allkeys < <(keys)
-check "info --help lists config keys (${#allkeys[@]})" test "${#allkeys[@]}" -ge 30
+check "help config lists config keys (${#allkeys[@]})" test "${#allkeys[@]}" -ge 30
 bcase "--set vehicle.m: keys" "$(prefix vehicle.m "${allkeys[@]}" | sed 's/$/=/')" simulate --set vehicle.m
 bcase "--set '': every key" "$(prefix "" "${allkeys[@]}" | sed 's/$/=/')" simulate --set ""
 mapfile -t kmethods < <(one_of "$(key_line solver.method)")
@@ -213,8 +242,11 @@ EOF
 
 zcases=() zexp=()
 zcase() { zcases+=("$1"); zexp+=("$2"); }
-zcase "humpdyn " "$(prefix "" "${commands[@]}")"
+zcase "humpdyn " "$(prefix "" "${commands[@]}" help)"
+zcase "humpdyn help " "$(prefix "" "${commands[@]}" config)"
+zcase "humpdyn help c" "$(prefix c "${commands[@]}" config)"
 zcase "humpdyn p" "$(prefix p "${commands[@]}")"
+zcase "humpdyn h" "$(prefix h "${commands[@]}" help)"
 zcase "humpdyn -" "$(prefix - --help --version)"
 for c in "${commands[@]}"; do
   mapfile -t opts < <(options "$c")
@@ -224,8 +256,7 @@ zcase "humpdyn info --sa" ""
 zcase "humpdyn simulate --sa" "$(prefix --sa "${opts_sim[@]}")"
 zcase "humpdyn simulate --method d" "$(prefix d "${methods[@]}")"
 zcase "humpdyn simulate --method=d" "$(prefix d "${methods[@]}")"
-line=$(grep -E -- "^  --param " "$d/help.bifurcation")
-mapfile -t names < <(one_of "$line")
+mapfile -t names < <(one_of "$(key_line sweep.param)")
 zcase "humpdyn bifurcation --param " "$(prefix "" "${names[@]}")"
 zcase "humpdyn bifurcation --param=h" "$(prefix h "${names[@]}")"
 zcase "humpdyn simulate --set vehicle.m" "$(prefix vehicle.m "${allkeys[@]}")"

@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
-# man.sh - the man pages `humpdyn --man [COMMAND]` writes (cmake/docs.cmake installs them):
-#   - one page per command that `humpdyn --help` lists, plus humpdyn(1);
+# man.sh - the man pages `humpdyn --man [COMMAND | config]` writes (cmake/docs.cmake
+# installs them):
+#   - one page per command that `humpdyn --help` lists, plus humpdyn(1) and
+#     humpdyn-config(1);
 #   - each renders with man-db's `man -l` and groff's warnings all on (-ww) with nothing
 #     on stderr (a bad escape, an unknown macro, a line that cannot be broken all warn);
-#   - no drift: what `humpdyn CMD --help` prints (description, CSV columns, figure, every
-#     option with its help, range and default, the config keys) is in the rendered page,
-#     and the page lists no option the help does not. The only expected difference: the
-#     help gives this machine's core count as the default of --threads / run.threads, the
-#     page says "all cores";
+#   - no drift: what `humpdyn CMD --help` prints (description, CSV columns, figure, its own
+#     options with their help and default, the names of the common options, the examples)
+#     is in the rendered page, and the page lists no option the help does not name; what
+#     `humpdyn help config` prints (every key with its option, help, range and default, the
+#     precedence line) is in humpdyn-config(1). The only expected difference: the help
+#     gives this machine's core count as the default of --threads / run.threads, the page
+#     says "all cores";
 #   - the pages built beside the binary ($(dirname $HUMPDYN)/man) are those the binary
 #     writes now;
 #   - bad use of --man is one error line and exit 2.
-# Compares against: the output of `humpdyn --help` and `humpdyn CMD --help`, rendered by man.
+# Compares against: the output of `humpdyn --help`, `humpdyn CMD --help` and
+# `humpdyn help config`, rendered by man.
 source "$(dirname "$0")/lib.bash"
 
 d=$TMPROOT
@@ -20,15 +25,17 @@ if ! command -v man >/dev/null 2>&1 || ! command -v groff >/dev/null 2>&1; then
   exit 1
 fi
 
-# one line: runs of blanks and newlines made one space, none at either end
-norm() { tr '\n\t' '  ' | tr -s ' ' | sed 's/^ //; s/ $//'; }
+# one line: runs of blanks and newlines made one space, none at either end, none after a
+# comma (a page may break a column list a,b,c after a comma)
+norm() { tr '\n\t' '  ' | tr -s ' ' | sed 's/^ //; s/ $//; s/, /,/g'; }
 # the same for the string $1, into REPLY (no process: it runs for every option)
 normstr() {
   local t=${1//$'\n'/ }
   t=${t//$'\t'/ }
   while [[ $t == *"  "* ]]; do t=${t//  / }; done
   t=${t# }
-  REPLY=${t% }
+  t=${t% }
+  REPLY=${t//, /,}
 }
 
 # the rendered text of page NAME.1 (the rendering section below writes it)
@@ -47,7 +54,7 @@ mkdir -p "$d/man"
 rc=0
 "$HUMPDYN" --man >"$d/man/humpdyn.1" 2>"$d/err" || rc=$?
 check "--man exits 0, nothing on stderr" test "$rc" -eq 0 -a ! -s "$d/err"
-for c in "${commands[@]}"; do
+for c in "${commands[@]}" config; do
   rc=0
   "$HUMPDYN" --man "$c" >"$d/man/humpdyn-$c.1" 2>"$d/err" || rc=$?
   check "--man $c exits 0, nothing on stderr" test "$rc" -eq 0 -a ! -s "$d/err"
@@ -60,7 +67,8 @@ if [ -d "$built" ]; then
   done
   n_built=$(ls "$built"/*.1 | wc -l)
   n_now=$(ls "$d"/man/*.1 | wc -l)
-  check "built pages: one per command + humpdyn.1 ($n_built, $n_now)" test "$n_built" -eq "$n_now"
+  check "built pages: one per command + humpdyn.1 + humpdyn-config.1 ($n_built, $n_now)" \
+    test "$n_built" -eq "$n_now" -a "$n_now" -eq $((${#commands[@]} + 2))
 else
   echo "note: no $built (HUMPDYN_DOCS=OFF?): only the pages the binary writes are checked"
 fi
@@ -77,7 +85,12 @@ for p in "$d"/man/*.1; do
   [ -s "$d/err" ] && head -5 "$d/err"
   check "$(basename "$p"): renders text" test "$(wc -l <"$d/out")" -gt 20
   text=$'\n'$(cat "$d/out")$'\n'
-  for s in NAME SYNOPSIS DESCRIPTION OPTIONS "EXIT STATUS" "SEE ALSO"; do
+  case $(basename "$p") in
+    humpdyn-config.1) sections=(NAME SYNOPSIS DESCRIPTION "CONFIG KEYS" "SEE ALSO") ;;
+    humpdyn.1) sections=(NAME SYNOPSIS DESCRIPTION COMMANDS OPTIONS "EXIT STATUS" "SEE ALSO") ;;
+    *) sections=(NAME SYNOPSIS DESCRIPTION OPTIONS EXAMPLES "CONFIG KEYS" "EXIT STATUS" "SEE ALSO") ;;
+  esac
+  for s in "${sections[@]}"; do
     check "$(basename "$p"): section $s" test "$text" != "${text/$'\n'"$s"$'\n'/}"
   done
   src=$(cat "$p")
@@ -104,27 +117,39 @@ para=$(awk '/^Data goes to/ { s = 1 } s && /^$/ { exit } s' "$d/help" | norm)
 check "humpdyn(1) DESCRIPTION has the help's paragraph on outputs" \
   test "$desc_main" != "${desc_main/"$para"/}" -a -n "$para"
 see_main=$(section "$d/main.txt" "SEE ALSO" | norm)
-for c in "${commands[@]}"; do
+for c in "${commands[@]}" config; do
   check "humpdyn(1) SEE ALSO humpdyn-$c(1)" test "$see_main" != "${see_main/"humpdyn-$c(1)"/}"
 done
 
-# Config keys: `humpdyn info --help` lists them with the defaults of most commands.
-# key_entries FILE: "SECTION.KEY text" per key of a help text, run.threads' default (this
-# machine's core count) written "all cores" as the pages do.
+# ---- no drift: humpdyn-config(1) against `humpdyn help config` --------------------------
+# key_entries FILE: "SECTION.KEY text" per key of `help config` (a wrapped entry joined),
+# run.threads' default (this machine's core count) written "all cores" as the pages do.
 key_entries() {
-  awk '/^Config keys/ { s = 1; next } s && !/^  / { s = 0 } s' "$1" | sed -E \
+  awk '/^Config keys:/ { s = 1; next } s && /^  [a-z]/ { if (e != "") print e; e = $0; next }
+       s && /^   / { e = e " " $0 } END { if (e != "") print e }' "$1" | sed -E \
     -e 's/^ +//' -e 's/ +/ /g' \
-    -e 's/^(run\.threads .*\(default )[0-9]+\)$/\1all cores)/'
+    -e 's/\(default all cores, [0-9]+ here\)$/(default all cores)/' -e 's/, /,/g'
 }
-"$HUMPDYN" info --help >"$d/info.help"
-key_entries "$d/info.help" >"$d/keys.plain"
-check "info --help lists config keys ($(wc -l <"$d/keys.plain"))" test "$(wc -l <"$d/keys.plain")" -ge 30
-keys_main=" $(section "$d/main.txt" "CONFIG KEYS" | norm) "
+"$HUMPDYN" help config >"$d/config.help"
+key_entries "$d/config.help" >"$d/keys.plain"
+check "help config lists config keys ($(wc -l <"$d/keys.plain"))" test "$(wc -l <"$d/keys.plain")" -ge 30
+render "$d/man/humpdyn-config.1" >"$d/config.txt"
+keys_page=" $(section "$d/config.txt" "CONFIG KEYS" | norm) "
 while read -r e; do
-  check "humpdyn(1) CONFIG KEYS: ${e%% *}" test "$keys_main" != "${keys_main/" $e "/}"
+  check "humpdyn-config(1) CONFIG KEYS: ${e%% *}" test "$keys_page" != "${keys_page/" $e "/}"
 done <"$d/keys.plain"
-prec=$(grep '^Precedence:' "$d/info.help")
-check "humpdyn(1) CONFIG KEYS: the help's precedence line" test "$keys_main" != "${keys_main/"$prec"/}"
+n_page=$(section "$d/config.txt" "CONFIG KEYS" | grep -cE '^       [a-z]+\.[a-z0-9_]+$')
+check "humpdyn-config(1) lists as many keys as help config ($n_page)" \
+  test "$n_page" -eq "$(wc -l <"$d/keys.plain")"
+desc_config=" $(section "$d/config.txt" DESCRIPTION | norm) "
+prec=$(grep '^Precedence:' "$d/config.help")
+check "humpdyn-config(1): the help's precedence line" test -n "$prec" -a "$desc_config" != "${desc_config/"$prec"/}"
+intro=$(awk 'NR > 2 && /^Precedence:/ { exit } NR > 2' "$d/config.help" | norm)
+check "humpdyn-config(1): the help's paragraph" test -n "$intro" -a "$desc_config" != "${desc_config/"$intro"/}"
+cfg_see=$(section "$d/config.txt" "SEE ALSO" | norm)
+check "humpdyn-config(1) SEE ALSO humpdyn(1)" test "$cfg_see" != "${cfg_see/"humpdyn(1)"/}"
+status_main=$(grep '^Exit status:' "$d/help" | sed 's/^Exit status: //' | norm)
+check "--help has an exit status line" test -n "$status_main"
 
 # ---- no drift: humpdyn-CMD(1) against `humpdyn CMD --help` ----------------------------
 for c in "${commands[@]}"; do
@@ -136,14 +161,15 @@ for c in "${commands[@]}"; do
   desc=$(awk 'NR > 2 && /^$/ { exit } NR > 2' "$d/h" | norm)
   page_desc=" $(section "$d/page" DESCRIPTION | norm) "
   check "$c: description as in --help" test -n "$desc" -a "$page_desc" != "${page_desc/"$desc"/}"
-  for label in "--out CSV columns:" "--plot draws:"; do
-    line=$(grep -F -- "$label" "$d/h" | head -1 | norm)
-    [ -n "$line" ] || continue
-    check "$c: '$label' as in --help" test "$page_desc" != "${page_desc/"$line"/}"
-  done
-  # every option of the help, with its text, in OPTIONS; and as many options there
+  # the CSV columns and the figure: the block after the description (a wrapped line joined)
+  cols=$(awk 'NR > 2 && /^$/ { n++; next } n == 1' "$d/h" | norm)
+  case $cols in
+    "--out CSV columns:"* | "--plot draws:"*)
+      check "$c: columns and figure as in --help" test "$page_desc" != "${page_desc/"$cols"/}" ;;
+  esac
+  # its own options, with their text, in OPTIONS
   awk '/^Options:/ { s = 1; next } s && /^$/ { exit } s' "$d/h" >"$d/opts"
-  mapfile -t entries < <(awk '/^  --/ { if (e != "") print e; e = $0; next } { e = e " " $0 }
+  mapfile -t entries < <(awk '/^  -/ { if (e != "") print e; e = $0; next } { e = e " " $0 }
                              END { if (e != "") print e }' "$d/opts")
   page_opts=" $(section "$d/page" OPTIONS | norm) "
   nopt=0
@@ -156,21 +182,28 @@ for c in "${commands[@]}"; do
     nopt=$((nopt + 1))
     check "$c: ${e%% *} as in --help" test "$page_opts" != "${page_opts/" $e "/}"
   done
-  n_page=$(section "$d/page" OPTIONS | grep -cE '^       --[a-z]')
-  check "$c: OPTIONS lists as many options as --help ($n_page, $nopt)" test "$n_page" -eq "$nopt" -a "$nopt" -gt 0
-  # config keys whose default differs for this command are in its page
-  if grep -q '^Config keys' "$d/h"; then
-    page_keys=" $(section "$d/page" "CONFIG KEYS" | norm) "
-    key_entries "$d/h" >"$d/keys.cmd"
-    while read -r e; do
-      grep -qxF -- "$e" "$d/keys.plain" && continue
-      check "$c: CONFIG KEYS: ${e%% *} with its own default" test "$page_keys" != "${page_keys/" $e "/}"
-    done <"$d/keys.cmd"
-  fi
+  # the common options, named only in the help, each an entry of OPTIONS
+  section "$d/page" OPTIONS | grep -E '^       --[a-z]' | awk '{ print $1 }' >"$d/tags"
+  mapfile -t common < <(awk '/^Common options/ { s = 1; next } s && /^$/ { exit } s' "$d/h" |
+    tr ' ' '\n' | grep -E '^--[a-z]')
+  check "$c: --help names common options (${#common[@]})" test "${#common[@]}" -ge 10
+  for o in "${common[@]}"; do
+    check "$c: common option $o in OPTIONS" grep -qxF -- "$o" "$d/tags"
+  done
+  n_page=$(wc -l <"$d/tags")
+  check "$c: OPTIONS lists as many options as --help ($n_page, $nopt + ${#common[@]})" \
+    test "$n_page" -eq $((nopt + ${#common[@]})) -a "$nopt" -ge 0
+  # the examples, line by line
+  awk '/^Examples:/ { s = 1; next } s && /^$/ { exit } s' "$d/h" | sed 's/^ *//' >"$d/ex.help"
+  section "$d/page" EXAMPLES | sed 's/^ *//; /^$/d' >"$d/ex.page"
+  check "$c: EXAMPLES as in --help ($(wc -l <"$d/ex.help"))" \
+    test -s "$d/ex.help" -a "$(cat "$d/ex.help")" = "$(cat "$d/ex.page")"
+  keys=$(section "$d/page" "CONFIG KEYS" | norm)
+  check "$c: CONFIG KEYS points to humpdyn-config(1)" test "$keys" != "${keys/"humpdyn-config(1)"/}"
   see=$(section "$d/page" "SEE ALSO" | norm)
   check "$c: SEE ALSO humpdyn(1)" test "$see" != "${see/"humpdyn(1)"/}"
-  status=$(grep '^Exit status:' "$d/h" | sed 's/^Exit status: //')
-  check "$c: EXIT STATUS as in --help" grep -qF -- "$status" <(section "$d/page" "EXIT STATUS" | norm)
+  check "$c: SEE ALSO humpdyn-config(1)" test "$see" != "${see/"humpdyn-config(1)"/}"
+  check "$c: EXIT STATUS as in --help" grep -qF -- "$status_main" <(section "$d/page" "EXIT STATUS" | norm)
 done
 
 # ---- bad use ---------------------------------------------------------------------------

@@ -9,8 +9,8 @@
 #    libhumpdyn.so.<major> (<major> read from HD_VERSION_MAJOR in include/humpdyn/humpdyn.h),
 #    libhumpdyn_io needs it, no run path into the build tree, the shared libraries export
 #    hd_* names only; the installed CLI needs no libhumpdyn*.so (linked statically).
-#    Where the build made them: the man pages (humpdyn(1) and one per command of --help,
-#    man -P cat finds them with MANPATH on the staged share/man), the bash and zsh
+#    Where the build made them: the man pages (humpdyn(1), humpdyn-config(1) and one per
+#    command of --help, man -P cat finds them with MANPATH on the staged share/man), the bash and zsh
 #    completion (bash -n parses it), the Python package (imports from the staged
 #    dist-packages, with the right version) and the Octave function (which() finds the
 #    staged humpdyn.mex, and it answers the version).
@@ -160,6 +160,7 @@ if [ -d "$build/man" ]; then
     nman=$((nman + 1))
   done
   expect_file "$share/man/man1/humpdyn.1"
+  expect_file "$share/man/man1/humpdyn-config.1" # the config keys (humpdyn help config)
   if command -v man >/dev/null 2>&1; then
     [ -n "$(MANPATH="$share/man" man -P cat humpdyn-poincare 2>/dev/null | grep -- '--speed')" ] ||
       fail "man humpdyn-poincare with MANPATH on the staged install does not show --speed"
