@@ -51,6 +51,8 @@ typedef struct bif_state {
   double first_diverged;
   long kmax, pstride, pcount; /* figure: samples per point, every pstride-th point */
   plot_data plot[1 + HD_SETTINGS_MAX_COMPARE];
+  plot_data dead[1 + HD_SETTINGS_MAX_COMPARE]; /* figure: the values where a point diverged
+                                                  (x; y unused) */
   int plot_failed;
 } bif_state;
 
@@ -102,6 +104,8 @@ static int on_point(void *ctx, const hd_point_result *p) {
   if (p->status != HD_OK) {
     if (st->diverged++ == 0)
       st->first_diverged = p->value;
+    if (r->set.plot_path && !st->plot_failed && plot_push(&st->dead[st->k], p->value, 0.0) != 0)
+      st->plot_failed = 1;
   } else {
     if (cli_summary_undecided(&p->summary))
       st->undecided++;
@@ -198,13 +202,46 @@ static int draw(bif_state *st) {
     cli_error("--plot %s: nothing to draw (every point diverged)", r->set.plot_path);
     return CLI_EXIT_FAIL;
   }
+  /* the diverged points: grey bands half a sweep step either side of each (of any
+   * configuration), named in a note, and the axis over the whole swept range (it would
+   * stop at the last point with samples) */
+  size_t ndead = 0;
+  for (int k = 0; k < c->nconfig; k++)
+    ndead += st->dead[k].n;
+  double *band = ndead ? malloc(2 * ndead * sizeof *band) : NULL;
+  char note[160];
+  if (ndead && !band) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  if (ndead) {
+    long npts = st->points / c->nconfig;
+    double half = npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1)
+                           : 0.5;
+    size_t nb = 0;
+    for (int k = 0; k < c->nconfig; k++)
+      for (size_t i = 0; i < st->dead[k].n; i++) {
+        band[2 * nb] = st->dead[k].x[i] - half;
+        band[2 * nb + 1] = st->dead[k].x[i] + half;
+        nb++;
+      }
+    o.xband = band;
+    o.nxband = nb;
+    o.xmin = fmin(r->set.sweep.from, r->set.sweep.to);
+    o.xmax = fmax(r->set.sweep.from, r->set.sweep.to);
+    snprintf(note, sizeof note, "grey: %ld of %ld points diverged (no samples)", st->diverged,
+             st->points);
+    o.note = note;
+  }
   rc = hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err);
+  free(band);
   if (rc != HD_OK) {
     cli_error("%s", err);
     return CLI_EXIT_FAIL;
   }
   st->fig.drawn = 1;
   snprintf(st->fig.subtitle, sizeof st->fig.subtitle, "%s", sub);
+  snprintf(st->fig.note, sizeof st->fig.note, "%s", o.note ? o.note : "");
   for (size_t i = 0; i < ns && s[i].name; i++)
     snprintf(st->fig.legend[st->fig.nlegend++], sizeof st->fig.legend[0], "%s", s[i].name);
   return CLI_CONTINUE;
@@ -330,6 +367,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
   for (int k = 0; k <= HD_SETTINGS_MAX_COMPARE; k++) {
     free(st.plot[k].x);
     free(st.plot[k].y);
+    free(st.dead[k].x);
+    free(st.dead[k].y);
   }
   cli_sweep_cleanup(c);
   free(c);

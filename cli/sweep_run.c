@@ -1574,7 +1574,11 @@ int cli_json_figure(hd_summary *j, const cli_fig_text *f) {
   for (size_t i = 0; i < f->nlegend; i++)
     names[i] = f->legend[i];
   int rc = hd_summary_result_text(j, "figure_subtitle", f->subtitle);
-  return rc == HD_OK ? hd_summary_result_texts(j, "figure_legend", names, f->nlegend) : rc;
+  if (rc == HD_OK)
+    rc = hd_summary_result_texts(j, "figure_legend", names, f->nlegend);
+  if (rc == HD_OK && f->note[0])
+    rc = hd_summary_result_text(j, "figure_note", f->note);
+  return rc;
 }
 
 int cli_json_table_add(hd_summary *j, const char *key, const hd_summary_table *t,

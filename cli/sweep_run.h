@@ -313,9 +313,11 @@ typedef struct cli_fig_text {
   char subtitle[512];
   char legend[1 + HD_SETTINGS_MAX_COMPARE][160];
   size_t nlegend;
+  char note[160]; /* the line inside the frame ("" for none), e.g. the diverged points */
 } cli_fig_text;
 
-/** Add results.figure_subtitle and results.figure_legend of @p f (nothing unless drawn).
+/** Add results.figure_subtitle, results.figure_legend and (when there is one)
+ *  results.figure_note of @p f (nothing unless drawn).
  *  @return HD_OK or HD_ENOMEM. */
 int cli_json_figure(hd_summary *j, const cli_fig_text *f);
 

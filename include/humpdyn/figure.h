@@ -102,6 +102,10 @@ typedef struct hd_fig_opts {
   const char *note;     /**< hd_fig_xy: one line inside the frame, at its top (shrunk to fit;
                              the y range raised when data would lie under it), e.g. the
                              period label; NULL: none */
+  const double *xband;  /**< hd_fig_xy: nxband x intervals (lo, hi pairs, in x units) shaded
+                             light grey behind the data, e.g. where a sweep's points
+                             diverged (NULL: none) */
+  size_t nxband;
   const unsigned char *cell_mark; /**< hd_fig_map_values: nx * ny flags (as z); a cell
                              whose flag is set gets a black cross over its colour (NULL:
                              none) */

@@ -892,11 +892,28 @@ static void ranges_for(const hd_fig_opts *o, const hd_fig_series *s, size_t ns, 
 }
 
 /* Axes, data, frame and (when legend_pos >= 0) the legend of one panel. */
-static int draw_xy_panel(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
-                         int legend_pos) {
+static void fill_rect(double x0, double x1, double y0, double y1) {
+  PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, y1, y1};
+  plfill(4, px, py);
+}
+
+/* draw_xy_panel with @p nband x intervals [band[2i], band[2i+1]] shaded light grey behind
+ * the data (clipped to the frame). */
+static int draw_xy_panel_banded(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
+                                int legend_pos, const double *band, size_t nband) {
   int col[HD_FIG_MAX_SERIES];
   assign_colors(s, ns, col);
   panel_axes(pg, p);
+  for (size_t i = 0; i < nband; i++) {
+    double a = fmax(fmin(band[2 * i], band[2 * i + 1]), p->x.lo);
+    double b = fmin(fmax(band[2 * i], band[2 * i + 1]), p->x.hi);
+    if (!(a < b))
+      continue;
+    plcol0(COL_LIGHT);
+    fill_rect(a, b, p->y.lo, p->y.hi);
+  }
+  if (nband) /* the ticks again over the bands */
+    panel_axes(pg, p);
   int rc = draw_series(pg, p, s, ns, col);
   /* the frame again over the data, so that dots on the border do not hide it */
   plcol0(COL_BLACK);
@@ -905,6 +922,11 @@ static int draw_xy_panel(const page *pg, panel *p, const hd_fig_series *s, size_
   if (legend_pos >= 0)
     draw_legend(pg, p, legend_pos, s, ns, col);
   return rc;
+}
+
+static int draw_xy_panel(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
+                         int legend_pos) {
+  return draw_xy_panel_banded(pg, p, s, ns, legend_pos, NULL, 0);
 }
 
 static int has_names(const hd_fig_series *s, size_t ns) {
@@ -958,7 +980,7 @@ int hd_fig_xy(const char *path, const hd_fig_opts *o, const hd_fig_series *s, si
     }
     /* the left margin follows the (possibly raised) y axis labels */
     p.vx0 = margin_left(&pg, &p);
-    rc = draw_xy_panel(&pg, &p, s, ns, legend);
+    rc = draw_xy_panel_banded(&pg, &p, s, ns, legend, o->xband, o->xband ? o->nxband : 0);
     if (o->note) {
       plvpor(p.vx0, p.vx1, p.vy0, p.vy1);
       plcol0(COL_BLACK);
@@ -1287,10 +1309,6 @@ static int cell_edges(const double *v, size_t n, double *e) {
   return 1;
 }
 
-static void fill_rect(double x0, double x1, double y0, double y1) {
-  PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, y1, y1};
-  plfill(4, px, py);
-}
 
 /* Fixed colours of the motion names (RGB), or -1. */
 static int motion_rgb(const char *name, int rgb[3]) {

@@ -171,4 +171,21 @@ check "bifurcation of 10100 rows: data_file names --out, data_rows 10100, no inl
   test "$(json "$d/big.json" "(j['results']['data_file'], j['results']['data_rows'], 'data' in j['results'])")" = "('$d/big.csv', 10100, False)"
 check "bifurcation of 10100 rows: the file has them" test "$(($(wc -l <"$d/big.csv") - 1))" -eq 10100
 
+
+echo "# diverged points are marked on the figure, over the whole swept range"
+# 2-15 mm at 50 km/h: the higher humps drive the damper out of its range (the points
+# diverge); the figure shades them and says how many, the count of the CSV's summary
+"$HUMPDYN" bifurcation --param height --from 2 --to 15 --points 40 --speed 50 --transient 200 \
+  --record 10 --quiet --out "$d/dv.csv" --summary "$d/dv.sum" --plot "$d/dv.png" \
+  --json "$d/dv.json" 2>/dev/null
+ndiv=$(awk -F, 'NR > 1 && $2 == "diverged"' "$d/dv.sum" | wc -l)
+note=$(json "$d/dv.json" "j['results'].get('figure_note', '')")
+check "the summary has diverged points ($ndiv) and the figure exists" test "$ndiv" -gt 0 -a -s "$d/dv.png"
+check "figure note: '$note' names $ndiv of 40 diverged" \
+  test "$note" = "grey: $ndiv of 40 points diverged (no samples)"
+"$HUMPDYN" bifurcation --param height --from 2 --to 6 --points 5 --speed 50 --transient 50 \
+  --record 5 --quiet --out /dev/null --plot "$d/ok.png" --json "$d/ok.json" 2>/dev/null
+check "no diverged point: no figure note" \
+  test "$(json "$d/ok.json" "'figure_note' in j['results']")" = False
+
 finish
