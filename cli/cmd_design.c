@@ -39,25 +39,17 @@ typedef struct dopt {
   double lo, hi;
 } dopt;
 
+/* One option's value, parsed and range-checked as the settings are (hd_parse_double/long,
+ * io.h): the same verdict and wording for the same text. */
 static int set_opt(const dopt *o, const char *v) {
-  char *end;
-  errno = 0;
-  if (o->d) {
-    double x = strtod(v, &end);
-    if (errno || end == v || *end || !(x >= o->lo && x <= o->hi)) {
-      cli_error("%s '%s': must be a number in [%g, %g]", o->name, v, o->lo, o->hi);
-      return -1;
-    }
-    *o->d = x;
-  } else {
-    long x = strtol(v, &end, 10);
-    if (errno || end == v || *end || x < (long)o->lo || x > (long)o->hi) {
-      cli_error("%s '%s': must be an integer in [%ld, %ld]", o->name, v, (long)o->lo, (long)o->hi);
-      return -1;
-    }
-    *o->l = x;
-  }
-  return 0;
+  char why[512], msg[1024];
+  int rc = o->d ? hd_parse_double(v, o->lo, o->hi, 0, 0, o->d, why, sizeof why)
+                : hd_parse_long(v, o->lo, o->hi, 0, 0, o->l, why, sizeof why);
+  if (rc == HD_PARSE_OK)
+    return 0;
+  hd_parse_message(msg, sizeof msg, o->name, v, rc, why);
+  cli_error("%s", msg);
+  return -1;
 }
 
 /* Bytes of one candidate in the journal: record framing (16), sequence (8), 20 words. */

@@ -20,28 +20,25 @@
 #include "options.h"
 #include "paper.h"
 
+/* An option's number, parsed and range-checked as the settings are (hd_parse_double/long,
+ * io.h): the same verdict and wording for the same text. @return 0 or -1 (printed). */
+static int opt_number(const char *opt, const char *v, double lo, double hi, double *d, long *l) {
+  char why[512], msg[1024];
+  int rc = d ? hd_parse_double(v, lo, hi, 0, 0, d, why, sizeof why)
+             : hd_parse_long(v, lo, hi, 0, 0, l, why, sizeof why);
+  if (rc == HD_PARSE_OK)
+    return 0;
+  hd_parse_message(msg, sizeof msg, opt, v, rc, why);
+  cli_error("%s", msg);
+  return -1;
+}
+
 static int parse_long(const char *opt, const char *v, long lo, long hi, long *out) {
-  char *end;
-  errno = 0;
-  long x = strtol(v, &end, 10);
-  if (errno || end == v || *end || x < lo || x > hi) {
-    cli_error("%s '%s': must be an integer in [%ld, %ld]", opt, v, lo, hi);
-    return -1;
-  }
-  *out = x;
-  return 0;
+  return opt_number(opt, v, (double)lo, (double)hi, NULL, out);
 }
 
 static int parse_double(const char *opt, const char *v, double lo, double hi, double *out) {
-  char *end;
-  errno = 0;
-  double x = strtod(v, &end);
-  if (errno || end == v || *end || !(x >= lo && x <= hi)) {
-    cli_error("%s '%s': must be a number in [%g, %g]", opt, v, lo, hi);
-    return -1;
-  }
-  *out = x;
-  return 0;
+  return opt_number(opt, v, lo, hi, out, NULL);
 }
 
 /* Split "--name=value" / "--name value"; returns the value or NULL (error printed). */

@@ -319,12 +319,23 @@ static int journal_able(const char *out) {
 /* Bytes of one worker's solver and fixed workspaces, besides what scales with the record. */
 #define CLI_WORKER_FIXED 65536.0
 
+/* Bytes of a classification of @p record periods with the default options, as the library
+ * counts them (hd_classify_workspace_bytes; the records are at most 1e7, run.record). */
+static double classify_bytes(double record) {
+  hd_classify_opts o;
+  if (!(record >= 1))
+    return 0;
+  hd_classify_opts_default(&o);
+  o.record = (long)record;
+  return (double)hd_classify_workspace_bytes(&o);
+}
+
 double cli_sweep_memory(double slots, double workers, double record, double classify_record,
                         double comfort_m) {
-  /* a result: poincare 4 x record and psp record doubles; a classification: its samples
-   * (4 R), series (R), settling window (4 R) and the 0-1 test's p, q (2 R), about 12 R */
-  double slot = (double)sizeof(hd_point_result) + 5.0 * 8.0 * record;
-  double worker = CLI_WORKER_FIXED + 12.0 * 8.0 * classify_record + 8.0 * record * comfort_m;
+  /* a result: its struct, poincare 4 x record and psp record doubles; a classification:
+   * its samples, series, settling window and 0-1 workspace (the library's sizes) */
+  double slot = (double)hd_point_result_bytes((long)record);
+  double worker = CLI_WORKER_FIXED + classify_bytes(classify_record) + 8.0 * record * comfort_m;
   return slots * slot + workers * worker;
 }
 

@@ -188,33 +188,85 @@ static int thread_ws_init(thread_ws *t, int cap) {
   return HD_OK;
 }
 
+/* The lane arrays of a workspace, in the order of struct hd_batch_workspace: bytes of each
+ * for @p nl lanes and @p nr periods, for hd_batch_alloc and hd_batch_workspace_bytes. */
+enum {
+  BW_SECTIONS,
+  BW_PSP,
+  BW_X_FINAL,
+  BW_T_REACHED,
+  BW_LYAP,
+  BW_LGROW,
+  BW_STATUS,
+  BW_FALLBACK,
+  BW_WHY,
+  BW_NSEC,
+  BW_NPSP,
+  BW_NRHS,
+  BW_NCROSS,
+  BW_KEYS,
+  BW_BLK_FIRST,
+  BW_BLK_COUNT,
+  BW_N
+};
+/* 0 when the sizes do not fit a size_t (then hd_batch_alloc refuses). */
+static int lane_array_bytes(size_t nl, size_t nr, size_t b[BW_N]) {
+  if (nl < 1 || nr < 1 || nr > SIZE_MAX / 4 / sizeof(double) / nl)
+    return 0;
+  b[BW_SECTIONS] = nl * nr * 4 * sizeof(double);
+  b[BW_PSP] = nl * nr * sizeof(double);
+  b[BW_X_FINAL] = nl * 4 * sizeof(double);
+  b[BW_T_REACHED] = nl * sizeof(double);
+  b[BW_LYAP] = nl * sizeof(double);
+  b[BW_LGROW] = nl * nr * sizeof(double);
+  b[BW_STATUS] = nl * sizeof(int);
+  b[BW_FALLBACK] = nl * sizeof(int);
+  b[BW_WHY] = nl * sizeof(const char *);
+  b[BW_NSEC] = nl * sizeof(long);
+  b[BW_NPSP] = nl * sizeof(long);
+  b[BW_NRHS] = nl * sizeof(long);
+  b[BW_NCROSS] = nl * sizeof(long);
+  b[BW_KEYS] = nl * sizeof(lane_key);
+  b[BW_BLK_FIRST] = nl * sizeof(size_t);
+  b[BW_BLK_COUNT] = nl * sizeof(size_t);
+  return 1;
+}
+
+size_t hd_batch_workspace_bytes(size_t max_lanes, long record) {
+  size_t b[BW_N], sum = sizeof(hd_batch_workspace);
+  if (record < 1 || !lane_array_bytes(max_lanes, (size_t)record, b))
+    return 0;
+  for (int i = 0; i < BW_N; ++i)
+    sum += b[i];
+  return sum;
+}
+
 hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
-  if (max_lanes < 1 || record < 1)
+  size_t b[BW_N];
+  if (max_lanes < 1 || record < 1 || !lane_array_bytes(max_lanes, (size_t)record, b))
     return NULL;
-  size_t nl = max_lanes, nr = (size_t)record;
-  if (nr > SIZE_MAX / 4 / sizeof(double) / nl)
-    return NULL;
+  size_t nl = max_lanes;
   hd_batch_workspace *w = calloc(1, sizeof *w);
   if (!w)
     return NULL;
   w->max_lanes = nl;
   w->record = record;
-  w->sections = malloc(nl * nr * 4 * sizeof(double));
-  w->psp = malloc(nl * nr * sizeof(double));
-  w->x_final = malloc(nl * 4 * sizeof(double));
-  w->t_reached = malloc(nl * sizeof(double));
-  w->lyap = malloc(nl * sizeof(double));
-  w->lgrow = malloc(nl * nr * sizeof(double));
-  w->status = malloc(nl * sizeof(int));
-  w->fallback = malloc(nl * sizeof(int));
-  w->why = malloc(nl * sizeof(const char *));
-  w->nsec = malloc(nl * sizeof(long));
-  w->npsp = malloc(nl * sizeof(long));
-  w->nrhs = malloc(nl * sizeof(long));
-  w->ncross = malloc(nl * sizeof(long));
-  w->keys = malloc(nl * sizeof *w->keys);
-  w->blk_first = malloc(nl * sizeof(size_t));
-  w->blk_count = malloc(nl * sizeof(size_t));
+  w->sections = malloc(b[BW_SECTIONS]);
+  w->psp = malloc(b[BW_PSP]);
+  w->x_final = malloc(b[BW_X_FINAL]);
+  w->t_reached = malloc(b[BW_T_REACHED]);
+  w->lyap = malloc(b[BW_LYAP]);
+  w->lgrow = malloc(b[BW_LGROW]);
+  w->status = malloc(b[BW_STATUS]);
+  w->fallback = malloc(b[BW_FALLBACK]);
+  w->why = malloc(b[BW_WHY]);
+  w->nsec = malloc(b[BW_NSEC]);
+  w->npsp = malloc(b[BW_NPSP]);
+  w->nrhs = malloc(b[BW_NRHS]);
+  w->ncross = malloc(b[BW_NCROSS]);
+  w->keys = malloc(b[BW_KEYS]);
+  w->blk_first = malloc(b[BW_BLK_FIRST]);
+  w->blk_count = malloc(b[BW_BLK_COUNT]);
   if (!w->sections || !w->psp || !w->x_final || !w->t_reached || !w->lyap || !w->lgrow || !w->status ||
       !w->fallback || !w->why || !w->nsec || !w->npsp || !w->nrhs || !w->ncross || !w->keys ||
       !w->blk_first || !w->blk_count) {

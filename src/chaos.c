@@ -104,6 +104,29 @@ static int opts_valid(const hd_classify_opts *o, char *err, size_t errlen) {
   return HD_OK;
 }
 
+/* The settling window (samples) and the lengths of the sample buffers of a workspace for
+ * @p o, for hd_classify_alloc and hd_classify_workspace_bytes. */
+static long settle_window_of(const hd_classify_opts *o) {
+  long wmin = 2L * o->max_period + 8;
+  return o->settle_window ? o->settle_window : (o->record > wmin ? o->record : wmin);
+}
+static size_t samples_len(size_t R) { return 4 * R; }
+static size_t series_len(size_t R) { return R; }
+static size_t win_len(long window) { return 4 * (size_t)window; }
+
+size_t hd_classify_workspace_bytes(const hd_classify_opts *opts) {
+  hd_classify_opts def;
+  if (!opts) {
+    hd_classify_opts_default(&def);
+    opts = &def;
+  }
+  if (opts->record < 1)
+    return 0;
+  size_t R = (size_t)opts->record;
+  return sizeof(hd_classify_workspace) + hd_zero_one_bytes(R, opts->k01_nc) +
+         (samples_len(R) + series_len(R) + win_len(settle_window_of(opts))) * sizeof(double);
+}
+
 hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_classify_opts *opts,
                                          char *err, size_t errlen) {
   hd_classify_opts def;
@@ -125,18 +148,16 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_c
   w->o = *opts;
   w->cfg = *cfg;
   hd_solver_config_refined(cfg, &w->fine);
-  long wmin = 2L * opts->max_period + 8;
-  w->window =
-      opts->settle_window ? opts->settle_window : (opts->record > wmin ? opts->record : wmin);
+  w->window = settle_window_of(opts);
   w->lw = hd_lyap_alloc(&w->cfg, 4, 1, err, errlen);
   w->lw_fine = w->lw ? hd_lyap_alloc(&w->fine, 4, 1, err, errlen) : NULL;
   w->base = w->lw_fine ? hd_solver_alloc(&w->cfg, 4, err, errlen) : NULL;
   w->base_fine = w->base ? hd_solver_alloc(&w->fine, 4, err, errlen) : NULL;
   size_t R = (size_t)opts->record;
   w->zw = hd_zero_one_alloc(R, opts->k01_nc);
-  w->samples = malloc(4 * R * sizeof *w->samples);
-  w->series = malloc(R * sizeof *w->series);
-  w->win = malloc(4 * (size_t)w->window * sizeof *w->win);
+  w->samples = malloc(samples_len(R) * sizeof *w->samples);
+  w->series = malloc(series_len(R) * sizeof *w->series);
+  w->win = malloc(win_len(w->window) * sizeof *w->win);
   if (!w->base_fine) {
     hd_classify_free(w);
     return NULL;

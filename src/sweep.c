@@ -344,12 +344,22 @@ int hd_sweep_point_model(const hd_sweep *sw, long i, hd_model *m, char *err, siz
 
 /* ---- results and workspaces ------------------------------------------------------- */
 
+/* The lengths of a result's arrays, for hd_point_result_init and hd_point_result_bytes. */
+static size_t poincare_len(size_t rec) { return rec * 4; }
+static size_t psp_len(size_t rec) { return rec; }
+
+size_t hd_point_result_bytes(long record) {
+  size_t rec = record > 0 ? (size_t)record : 0;
+  return sizeof(hd_point_result) + poincare_len(rec) * sizeof(double) +
+         psp_len(rec) * sizeof(double);
+}
+
 int hd_point_result_init(hd_point_result *r, const hd_sweep *sw) {
   memset(r, 0, sizeof *r);
   size_t rec = (size_t)sw->spec.record;
   r->record = sw->spec.record;
-  r->poincare = malloc(rec * 4 * sizeof *r->poincare);
-  r->psp = malloc(rec * sizeof *r->psp);
+  r->poincare = malloc(poincare_len(rec) * sizeof *r->poincare);
+  r->psp = malloc(psp_len(rec) * sizeof *r->psp);
   if (!r->poincare || !r->psp) {
     hd_point_result_free(r);
     return HD_ENOMEM;

@@ -42,6 +42,16 @@ void hd_zero_one_opts_default(hd_zero_one_opts *o) {
   o->const_tol = 0.0;
 }
 
+/* Lengths of the arrays p, q (each) and kc, for hd_zero_one_alloc and hd_zero_one_bytes. */
+static size_t pq_len(size_t nmax) { return nmax + 1; }
+static size_t kc_len(int nc) { return (size_t)nc; }
+
+size_t hd_zero_one_bytes(size_t nmax, int nc) {
+  if (nmax < 1 || nc < 1)
+    return 0;
+  return sizeof(hd_zero_one_workspace) + (2 * pq_len(nmax) + kc_len(nc)) * sizeof(double);
+}
+
 hd_zero_one_workspace *hd_zero_one_alloc(size_t nmax, int nc) {
   if (nmax < 1 || nc < 1)
     return NULL;
@@ -50,9 +60,9 @@ hd_zero_one_workspace *hd_zero_one_alloc(size_t nmax, int nc) {
     return NULL;
   w->nmax = nmax;
   w->nc = nc;
-  w->p = malloc((nmax + 1) * sizeof *w->p);
-  w->q = malloc((nmax + 1) * sizeof *w->q);
-  w->kc = malloc((size_t)nc * sizeof *w->kc);
+  w->p = malloc(pq_len(nmax) * sizeof *w->p);
+  w->q = malloc(pq_len(nmax) * sizeof *w->q);
+  w->kc = malloc(kc_len(nc) * sizeof *w->kc);
   if (!w->p || !w->q || !w->kc) {
     hd_zero_one_free(w);
     return NULL;

@@ -195,6 +195,17 @@ hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record);
 void hd_batch_free(hd_batch_workspace *w);
 
 /**
+ * Bytes of the lane arrays hd_batch_alloc(@p max_lanes, @p record) allocates, and its
+ * struct: per lane and recorded period 6 doubles (the sections 4, the PSP, the Lyapunov
+ * growth); per lane 6 doubles (final state 4, time reached, lambda), 2 ints (status,
+ * fallback), a pointer (why), 4 longs (counters), a sort key (a double, an int and a
+ * size_t: 24 bytes on LP64) and 2 size_t (block ranges). Not counted: the per-thread
+ * blocks, a fixed size per thread whatever the lanes and the record. 0 where
+ * hd_batch_alloc would refuse (max_lanes or record < 1, or a size past SIZE_MAX).
+ */
+size_t hd_batch_workspace_bytes(size_t max_lanes, long record);
+
+/**
  * Integrate @p nlanes lanes: lane i is model @p models[i] from state @p x0 + 4 i at t = 0
  * (x0 NULL: each lane's hd_model_initial_state()), over spec->transient + spec->record
  * periods, sections at phase spec->theta (spec->psp: also PSP; grid fields ignored).

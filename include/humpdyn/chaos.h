@@ -145,6 +145,9 @@ typedef struct hd_zero_one_workspace hd_zero_one_workspace;
 hd_zero_one_workspace *hd_zero_one_alloc(size_t nmax, int nc);
 /** Free; NULL is a no-op. */
 void hd_zero_one_free(hd_zero_one_workspace *w);
+/** Bytes hd_zero_one_alloc(@p nmax, @p nc) allocates: its struct and 2 (nmax + 1) + nc
+ *  doubles (the sums p, q and the K of each frequency); 0 where it would refuse. */
+size_t hd_zero_one_bytes(size_t nmax, int nc);
 
 /**
  * The correlation method with the modified mean-square displacement:
@@ -460,6 +463,16 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_c
                                          char *err, size_t errlen);
 /** Free; NULL is a no-op. */
 void hd_classify_free(hd_classify_workspace *w);
+/**
+ * Bytes hd_classify_alloc(cfg, @p opts) allocates besides its four solvers (the two
+ * Lyapunov workspaces and the two transient solvers, whose size does not depend on the
+ * record): its struct, the samples (4 R doubles, R = opts->record), the series (R), the
+ * settling window (4 W doubles: W = opts->settle_window, or max(R, 2 max_period + 8)
+ * when that is 0) and the 0-1 workspace (hd_zero_one_bytes(R, opts->k01_nc)). With
+ * R >= 2 max_period + 8 and no settle_window: 11 R + 2 + k01_nc doubles and the structs.
+ * @p opts NULL: the defaults. 0 for a record < 1.
+ */
+size_t hd_classify_workspace_bytes(const hd_classify_opts *opts);
 
 /**
  * Settle: integrate the base system from @p x0 at t = 0 for opts.transient periods and,

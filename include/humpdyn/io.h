@@ -267,6 +267,53 @@ char *hd_settings_format(const hd_settings *s, const hd_key *k, char *buf, size_
 /** Short text of the allowed range of @p k, e.g. "> 0 kg", "in (0, 100) percent". */
 char *hd_key_range_text(const hd_key *k, char *buf, size_t len);
 
+/* ------------------------------------------------------------------------------------ */
+/* Numbers                                                                               */
+/* ------------------------------------------------------------------------------------ */
+
+/** Verdicts of hd_parse_double() and hd_parse_long(). */
+typedef enum hd_parse_verdict {
+  HD_PARSE_OK = 0,          /**< a number in range, stored */
+  HD_PARSE_NOT_NUMBER = 1,  /**< empty, blank, or not one number as a whole ("5x", "0x") */
+  HD_PARSE_NOT_FINITE = 2,  /**< nan, inf, or beyond the largest double ("1e999") */
+  HD_PARSE_NOT_INTEGER = 3, /**< hd_parse_long: not integral ("2.5"), or beyond 2^53 */
+  HD_PARSE_RANGE = 4        /**< a number outside [lo, hi] (a bound open when asked) */
+} hd_parse_verdict;
+
+/**
+ * The one number parser of the project: settings values (INI, --set, options) and the
+ * commands' own options all go through it. @p text is one number in the syntax of C's
+ * strtod (decimal with an optional exponent, or hexadecimal "0x10"), with optional
+ * spaces or tabs before and after and nothing else; other white space (a newline, a
+ * carriage return) is refused. NaN and infinities are refused, so is an overflow; an
+ * underflow is the rounded value (0 or subnormal). The value must lie in [lo, hi]
+ * (excluding lo when @p lo_open, hi when @p hi_open; +-HUGE_VAL: no bound).
+ * @return a hd_parse_verdict. @p out is set only on HD_PARSE_OK. On any other verdict
+ *         @p why (may be NULL) gets one line: "'5x' is not a number", "'nan' is not a
+ *         finite number", "'2.5' is not an integer" or "must be in [1, 10]" (the range as
+ *         hd_range_text() writes it, no unit).
+ */
+int hd_parse_double(const char *text, double lo, double hi, int lo_open, int hi_open, double *out,
+                    char *why, size_t whylen);
+
+/**
+ * As hd_parse_double() for an integer: a decimal integer ("42", "-3") or any number of
+ * that syntax with an integral value ("1e6", "0x10"), at most 2^53 in magnitude.
+ */
+int hd_parse_long(const char *text, double lo, double hi, int lo_open, int hi_open, long *out,
+                  char *why, size_t whylen);
+
+/** The text of a range: "in [1, 10]", "in (0, 100) percent", "> 0 kg", "<= 5", "any
+ *  finite value"; integral bounds as integers, others with %g. Returns @p buf. */
+char *hd_range_text(double lo, double hi, int lo_open, int hi_open, const char *unit, char *buf,
+                    size_t len);
+
+/** The message of a failed hd_parse_* for option @p option, worded as the settings word
+ *  their options: "--points: 'abc' is not a number", "--points 1: must be in [2, 100000]"
+ *  (@p rc the verdict, @p why its text; an empty @p text shows as ''). */
+void hd_parse_message(char *err, size_t errlen, const char *option, const char *text, int rc,
+                      const char *why);
+
 /** Names of hd_method, hd_keep, hd_xr_rate, hd_engine_user values (NULL-terminated). */
 extern const char *const hd_method_names[];
 extern const char *const hd_engine_names[];

@@ -237,6 +237,10 @@ typedef struct hd_sweep hd_sweep;
 int hd_point_result_init(hd_point_result *r, const hd_sweep *sw);
 /** Free the arrays; safe on a zeroed or freed result. */
 void hd_point_result_free(hd_point_result *r);
+/** Bytes one result holds for a record of @p record periods (record < 1: none): the
+ *  struct and the arrays hd_point_result_init() allocates, sizeof(hd_point_result) +
+ *  8 (4 record + record) (the Poincare samples, 4 doubles a period, and the PSP samples). */
+size_t hd_point_result_bytes(long record);
 
 /* ------------------------------------------------------------------------------------ */
 /* The sweep                                                                             */

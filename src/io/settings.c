@@ -213,9 +213,27 @@ static void fmt_bound(char *buf, size_t len, double v) {
     snprintf(buf, len, "%g", v);
 }
 
+char *hd_range_text(double lo, double hi, int lo_open, int hi_open, const char *unit, char *buf,
+                    size_t len) {
+  char a[32], b[32];
+  if (!unit)
+    unit = "";
+  const char *sp = unit[0] ? " " : "";
+  fmt_bound(a, sizeof a, lo);
+  fmt_bound(b, sizeof b, hi);
+  if (isinf(lo) && isinf(hi))
+    snprintf(buf, len, "any finite value%s%s%s", unit[0] ? " (" : "", unit, unit[0] ? ")" : "");
+  else if (isinf(hi))
+    snprintf(buf, len, "%s %s%s%s", lo_open ? ">" : ">=", a, sp, unit);
+  else if (isinf(lo))
+    snprintf(buf, len, "%s %s%s%s", hi_open ? "<" : "<=", b, sp, unit);
+  else
+    snprintf(buf, len, "in %c%s, %s%c%s%s", lo_open ? '(' : '[', a, b, hi_open ? ')' : ']', sp,
+             unit);
+  return buf;
+}
+
 char *hd_key_range_text(const hd_key *k, char *buf, size_t len) {
-  char lo[32], hi[32];
-  const char *sp = k->unit[0] ? " " : "";
   if (k->type == HD_KEY_ENUM || k->type == HD_KEY_BOOL) {
     const char *const *c = k->type == HD_KEY_BOOL ? NULL : k->choices;
     size_t used = 0;
@@ -229,22 +247,10 @@ char *hd_key_range_text(const hd_key *k, char *buf, size_t len) {
       used += (size_t)snprintf(buf + used, len - used, "%s%s", i ? ", " : "", c[i]);
     return buf;
   }
-  fmt_bound(lo, sizeof lo, k->min);
-  fmt_bound(hi, sizeof hi, k->max);
-  if (isinf(k->min) && isinf(k->max))
-    snprintf(buf, len, "any finite value%s%s%s", k->unit[0] ? " (" : "", k->unit,
-             k->unit[0] ? ")" : "");
-  else if (isinf(k->max))
-    snprintf(buf, len, "%s %s%s%s", k->min_open ? ">" : ">=", lo, sp, k->unit);
-  else if (isinf(k->min))
-    snprintf(buf, len, "%s %s%s%s", k->max_open ? "<" : "<=", hi, sp, k->unit);
-  else
-    snprintf(buf, len, "in %c%s, %s%c%s%s", k->min_open ? '(' : '[', lo, hi,
-             k->max_open ? ')' : ']', sp, k->unit);
-  return buf;
+  return hd_range_text(k->min, k->max, k->min_open, k->max_open, k->unit, buf, len);
 }
 
-/* ---- strict parsing --------------------------------------------------------------- */
+/* ---- strict parsing (hd_parse_double, hd_parse_long; io.h states the rules) -------- */
 
 static int is_blank(const char *p) {
   while (*p == ' ' || *p == '\t')
@@ -252,50 +258,122 @@ static int is_blank(const char *p) {
   return *p == '\0';
 }
 
-/* 0 ok; 1 not a number; 2 not finite. */
-static int parse_double(const char *text, double *out) {
+/* HD_PARSE_OK, _NOT_NUMBER or _NOT_FINITE; no range check. */
+static int scan_double(const char *text, double *out) {
   char *end = NULL;
+  const char *p = text;
   double v;
-  if (!text[0] || is_blank(text))
-    return 1;
-  errno = 0;
-  v = strtod(text, &end);
-  if (end == text || !is_blank(end))
-    return 1;
+  while (*p == ' ' || *p == '\t')
+    p++;
+  /* strtod would skip other white space (a newline, a carriage return) too: refused */
+  if (!*p || *p == '\n' || *p == '\r' || *p == '\v' || *p == '\f')
+    return HD_PARSE_NOT_NUMBER;
+  v = strtod(p, &end);
+  if (end == p || !is_blank(end))
+    return HD_PARSE_NOT_NUMBER;
   if (!isfinite(v))
-    return 2;
-  if (errno == ERANGE && v != 0.0)
-    return 2; /* overflow; underflow to a tiny value is fine */
+    return HD_PARSE_NOT_FINITE; /* nan, inf, or an overflow (strtod gives +-HUGE_VAL) */
+  /* an underflow (ERANGE with a finite result) is the rounded value: accepted */
   *out = v;
-  return 0;
+  return HD_PARSE_OK;
 }
 
-/* 0 ok; 1 not a number; 2 not finite; 3 not an integer. Accepts "1e6". */
-static int parse_long(const char *text, long *out) {
-  char *end = NULL;
-  double d;
-  int rc;
-  errno = 0;
-  long v = strtol(text, &end, 10);
-  if (end != text && is_blank(end) && errno == 0) {
-    *out = v;
+static int in_bounds(double v, double lo, double hi, int lo_open, int hi_open) {
+  if (lo_open ? !(v > lo) : !(v >= lo))
     return 0;
-  }
-  rc = parse_double(text, &d);
-  if (rc)
-    return rc;
-  if (d != floor(d) || fabs(d) > 9e15)
-    return 3;
-  *out = (long)d;
-  return 0;
-}
-
-static int in_range(const hd_key *k, double v) {
-  if (k->min_open ? !(v > k->min) : !(v >= k->min))
-    return 0;
-  if (k->max_open ? !(v < k->max) : !(v <= k->max))
+  if (hi_open ? !(v < hi) : !(v <= hi))
     return 0;
   return 1;
+}
+
+static int verdict(int rc, const char *text, double lo, double hi, int lo_open, int hi_open,
+                   char *why, size_t whylen) {
+  char range[160];
+  if (!why || !whylen)
+    return rc;
+  switch (rc) {
+  case HD_PARSE_NOT_NUMBER:
+    snprintf(why, whylen, "'%s' is not a number", text);
+    break;
+  case HD_PARSE_NOT_FINITE:
+    snprintf(why, whylen, "'%s' is not a finite number", text);
+    break;
+  case HD_PARSE_NOT_INTEGER:
+    snprintf(why, whylen, "'%s' is not an integer", text);
+    break;
+  case HD_PARSE_RANGE:
+    snprintf(why, whylen, "must be %s",
+             hd_range_text(lo, hi, lo_open, hi_open, "", range, sizeof range));
+    break;
+  default:
+    why[0] = '\0';
+  }
+  return rc;
+}
+
+int hd_parse_double(const char *text, double lo, double hi, int lo_open, int hi_open, double *out,
+                    char *why, size_t whylen) {
+  double v = 0;
+  int rc;
+  if (!text)
+    text = "";
+  rc = scan_double(text, &v);
+  if (rc == HD_PARSE_OK && !in_bounds(v, lo, hi, lo_open, hi_open))
+    rc = HD_PARSE_RANGE;
+  if (rc == HD_PARSE_OK && out)
+    *out = v;
+  return verdict(rc, text, lo, hi, lo_open, hi_open, why, whylen);
+}
+
+/* Integers beyond 2^53 are not all representable as doubles: the largest accepted. */
+#define HD_PARSE_LONG_MAX 9007199254740992.0
+
+int hd_parse_long(const char *text, double lo, double hi, int lo_open, int hi_open, long *out,
+                  char *why, size_t whylen) {
+  char *end = NULL;
+  const char *p;
+  long v = 0;
+  double d = 0;
+  int rc, exact;
+  if (!text)
+    text = "";
+  p = text;
+  while (*p == ' ' || *p == '\t')
+    p++;
+  errno = 0;
+  if (*p && *p != '\n' && *p != '\r' && *p != '\v' && *p != '\f')
+    v = strtol(p, &end, 10);
+  if (end && end != p && is_blank(end) && errno == 0) {
+    d = (double)v; /* a decimal integer (exact when |v| <= 2^53) */
+    exact = fabs(d) <= HD_PARSE_LONG_MAX && !(d == HD_PARSE_LONG_MAX && v != (long)d);
+    rc = HD_PARSE_OK;
+  } else {
+    rc = scan_double(text, &d); /* "1e6", "0x10", "2.5", "nan", an overflow, ... */
+    if (rc == HD_PARSE_OK && d != floor(d))
+      rc = HD_PARSE_NOT_INTEGER;
+    exact = fabs(d) <= HD_PARSE_LONG_MAX;
+    if (rc == HD_PARSE_OK && exact)
+      v = (long)d;
+  }
+  if (rc == HD_PARSE_OK && !in_bounds(d, lo, hi, lo_open, hi_open))
+    rc = HD_PARSE_RANGE;
+  if (rc == HD_PARSE_OK && !exact)
+    rc = HD_PARSE_NOT_INTEGER; /* in a range wider than the exact integers of a double */
+  if (rc == HD_PARSE_OK && out)
+    *out = v;
+  return verdict(rc, text, lo, hi, lo_open, hi_open, why, whylen);
+}
+
+void hd_parse_message(char *err, size_t errlen, const char *option, const char *text, int rc,
+                      const char *why) {
+  if (!err || !errlen)
+    return;
+  if (!text || !text[0])
+    text = "''"; /* an empty value stays visible */
+  if (rc == HD_PARSE_RANGE)
+    snprintf(err, errlen, "%s %s: %s", option, text, why);
+  else
+    snprintf(err, errlen, "%s: %s", option, why);
 }
 
 static int lookup_choice(const char *const *choices, const char *text) {
@@ -315,15 +393,6 @@ static int parse_bool(const char *text) {
   return -1;
 }
 
-static int fail_value(const hd_key *k, const char *value, hd_source src, const char *label,
-                      const char *why, char *err, size_t errlen) {
-  char subj[256];
-  subject(subj, sizeof subj, k, value, src, label, 0);
-  if (err)
-    snprintf(err, errlen, "%s: '%s' %s", subj, value, why);
-  return HD_EINVAL;
-}
-
 static int fail_range(const hd_key *k, const char *value, hd_source src, const char *label,
                       char *err, size_t errlen) {
   char subj[256], range[160];
@@ -336,19 +405,21 @@ static int fail_range(const hd_key *k, const char *value, hd_source src, const c
 static int set_number(hd_settings *s, const hd_key *k, const char *value, hd_source src,
                       const char *label, char *err, size_t errlen) {
   char *base = (char *)s + k->offset;
+  char why[HD_INI_MAX_LINE + 64], subj[256];
   double d = 0;
   long l = 0;
-  int rc = k->type == HD_KEY_DOUBLE ? parse_double(value, &d) : parse_long(value, &l);
-  if (rc == 1)
-    return fail_value(k, value, src, label, "is not a number", err, errlen);
-  if (rc == 2)
-    return fail_value(k, value, src, label, "is not a finite number", err, errlen);
-  if (rc == 3)
-    return fail_value(k, value, src, label, "is not an integer", err, errlen);
-  if (k->type == HD_KEY_LONG)
-    d = (double)l;
-  if (!in_range(k, d))
-    return fail_range(k, value, src, label, err, errlen);
+  int rc =
+      k->type == HD_KEY_DOUBLE
+          ? hd_parse_double(value, k->min, k->max, k->min_open, k->max_open, &d, why, sizeof why)
+          : hd_parse_long(value, k->min, k->max, k->min_open, k->max_open, &l, why, sizeof why);
+  if (rc == HD_PARSE_RANGE)
+    return fail_range(k, value, src, label, err, errlen); /* with the key's unit */
+  if (rc != HD_PARSE_OK) {
+    subject(subj, sizeof subj, k, value, src, label, 0);
+    if (err)
+      snprintf(err, errlen, "%s: %s", subj, why);
+    return HD_EINVAL;
+  }
   if (k->type == HD_KEY_DOUBLE)
     memcpy(base, &d, sizeof d);
   else

@@ -145,6 +145,70 @@ expect_error_msg 2 "derived gap out of range" "--duty 0.1 gives gap_mm = 499500 
 printf '[road]\nduty_pct = 40\nwidth_mm = 400\ngap_mm = 500\n' >"$cfg/conflict.ini"
 expect_error_msg 2 "config duty conflicts" "\[road\] duty_pct 40 conflicts" info --config "$cfg/conflict.ini"
 
+echo "# one number parser: design's and paper's options and the settings, same verdict, same words"
+# err_of ARGS...: the one error line of a refused run (exit 2), without "humpdyn: error: "
+err_of() {
+  new_case
+  local rc=0
+  (cd "$CASEDIR" && "$HUMPDYN" "$@" >out 2>err) || rc=$?
+  if [ "$rc" -ne 2 ] || [ "$(wc -l <"$CASEDIR/err")" -ne 1 ]; then
+    echo "exit $rc: $(head -c 300 "$CASEDIR/err")"
+  else
+    sed 's/^humpdyn: error: //' "$CASEDIR/err"
+  fi
+}
+# COMMAND OPTION LATER: a command, one of its number options, and a bad option it parses
+# after it (an accepted value then gets LATER's message instead)
+ints=("design --window-points --top" "paper --points --design-points" "info --threads --height")
+dbls=("design --window-from --top" "paper --resolution --design-points" "info --speed --height")
+# TEXT|WORDS: the settings' words (docs/cli.md) for a text no number option takes
+bad=("abc|is not a number" "|is not a number" "5x|is not a number" " 5x|is not a number"
+     "0x|is not a number" "1,5|is not a number" "nan|is not a finite number"
+     "-inf|is not a finite number" "1e999|is not a finite number")
+for spec in "${ints[@]}" "${dbls[@]}"; do
+  read -r cmd opt later <<<"$spec"
+  for tw in "${bad[@]}"; do
+    t=${tw%%|*} w=${tw#*|}
+    got=$(err_of "$cmd" "$opt" "$t")
+    check "$cmd $opt '$t': \"$opt: '$t' $w\" (got: $got)" test "$got" = "$opt: '$t' $w"
+  done
+  # out of every range: the value shown, then the range
+  got=$(err_of "$cmd" "$opt" 1e9)
+  check "$cmd $opt 1e9: out of range in the settings' words (got: $got)" \
+    bash -c '[[ "$1" == "$2 1e9: must be "* ]]' _ "$got" "$opt"
+  # accepted by all (blanks around, an exponent): LATER's error comes instead
+  for t in " 5" "5 " "1e1"; do
+    got=$(err_of "$cmd" "$opt" "$t" "$later" abc)
+    check "$cmd $opt '$t' accepted (got: $got)" test "$got" = "$later: 'abc' is not a number"
+  done
+done
+for spec in "${ints[@]}"; do
+  read -r cmd opt later <<<"$spec"
+  got=$(err_of "$cmd" "$opt" 2.5)
+  check "$cmd $opt 2.5: not an integer (got: $got)" test "$got" = "$opt: '2.5' is not an integer"
+  got=$(err_of "$cmd" "$opt" 0x10 "$later" abc) # 16, hexadecimal as strtod reads it
+  check "$cmd $opt 0x10 accepted as 16 (got: $got)" test "$got" = "$later: 'abc' is not a number"
+done
+# just outside each bound, with the range each command states for the option
+while IFS='|' read -r args want; do
+  read -ra a <<<"$args"
+  got=$(err_of "${a[@]}")
+  check "${a[*]}: '$want' (got: $got)" test "$got" = "$want"
+done <<'EOF2'
+design --window-points 0|--window-points 0: must be in [1, 1000]
+design --window-points 1001|--window-points 1001: must be in [1, 1000]
+design --window-from 0.0009|--window-from 0.0009: must be in [0.001, 400]
+design --window-from 400.00001|--window-from 400.00001: must be in [0.001, 400]
+design --duty-to 99.9991|--duty-to 99.9991: must be in [1e-06, 99.999]
+paper --points 1|--points 1: must be in [2, 100000]
+paper --points 100001|--points 100001: must be in [2, 100000]
+paper --design-points -1|--design-points -1: must be in [0, 50]
+paper --resolution 0.00009|--resolution 0.00009: must be in [0.0001, 10]
+paper --resolution 10.000001|--resolution 10.000001: must be in [0.0001, 10]
+info --threads 0|--threads 0: must be in [1, 1024]
+info --threads 1025|--threads 1025: must be in [1, 1024]
+EOF2
+
 echo "# commands"
 new_case
 rc=0

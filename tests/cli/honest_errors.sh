@@ -165,7 +165,7 @@ refused 2 "design --window-to 395 (the default --above would be 405)" \
   "--above defaults to --window-to \+ 10 = 405 km/h.*give --above in \(395, 400\]" \
   "$d" "${DES[@]}" --window-to 395
 refused 2 "design --window-from 500 (one value out of its own range)" \
-  "--window-from '500': must be a number in \[0.001, 400\]" "$d" "${DES[@]}" --window-from 500
+  "--window-from 500: must be in \[0.001, 400\]$" "$d" "${DES[@]}" --window-from 500
 
 echo "# 4. a single-point command leaves no journal"
 new_case

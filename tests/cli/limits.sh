@@ -102,13 +102,22 @@ expect_error_msg 2 "comfort sweep over 2 GiB" \
 expect_error_msg 2 "comfort sweep that would not fit in memory" \
   "comfort would hold about .* GB in memory \(.* workers with comfort windows\), more than the .* of memory of this machine: lower --record or --threads, or give --force" \
   comfort --param speed --from 1 --to 2 --points 2 --record 1e7 --threads 64 --out -
-# (985 GB: the largest --record and --threads; skipped on a machine that has that much)
+# The largest --record (R = 1e7) and --threads (1024): 1026 workers (the threads and the two
+# follow chains), each classifying R periods, counted by hand from the buffers chaos.h
+# documents: samples 4 R, series R, settling window 4 R (max(R, 2 x 64 + 8)), the 0-1
+# test's p and q 2 (R + 1) and its 100 frequencies, 8 bytes each, plus the 64 KiB the
+# estimate allows a worker for its solvers; the 4098 results of one period (a few hundred
+# bytes each) and the workspace structs add under 3 MB, below the third digit. Skipped on a
+# machine that has that much memory.
+mem_gb=$(awk 'BEGIN { R = 1e7; w = 1024 + 2
+  printf "%.3g", w * (8 * (4 * R + R + 4 * R + 2 * (R + 1) + 100) + 65536) / 1e9 }')
 mem_kb=$(awk '/^MemTotal:/ { print $2 }' /proc/meminfo 2>/dev/null || echo 0)
-if [ "${mem_kb:-0}" -lt 900000000 ]; then
-  expect_error_msg 2 "regions that would not fit in memory" \
-    "regions would hold about 985 GB in memory" \
+if awk -v kb="${mem_kb:-0}" -v gb="$mem_gb" 'BEGIN { exit !(kb * 1024 < gb * 1e9) }'; then
+  expect_error_msg 2 "regions that would not fit in memory (${mem_gb} GB by hand)" \
+    "regions would hold about $mem_gb GB in memory" \
     regions --param speed --from 40 --to 70 --points 4 --record 1e7 --threads 1024 --out -
-  expect_error_msg 2 "map that would not fit in memory" "map would hold about 985 GB in memory" \
+  expect_error_msg 2 "map that would not fit in memory (${mem_gb} GB by hand)" \
+    "map would hold about $mem_gb GB in memory" \
     map --points 2 --points2 2 --record 1e7 --threads 1024 --out -
 fi
 # --force skips the estimates (the bad --out is then refused, exit 2, before any work)
