@@ -1,7 +1,8 @@
 /*
  * cmd_map.c - `humpdyn map`: the motion class over a grid of two parameters. Each row of
  * the grid (one value of --param2) is a sweep of --param driven by cli_sweep_execute,
- * every point classified from the initial condition (as `regions` does). Rows
+ * every point classified from the initial condition (as `classify` does, without its
+ * convergence rerun; `regions` classifies from the settled state instead). Rows
  * `value1,value2,motion,period,lyapunov`, value1 fastest (lyapunov 1/s, empty when there
  * is none). Figure: the categorical map of the classes (hd_fig_map), one colour each.
  * --json: the rows in results.data (cli_json_table), unsettled_points; more than a tenth

@@ -1,22 +1,29 @@
 /*
  * cmd_regions.c - `humpdyn regions`: a sweep merged into maximal intervals of one class
- * (motion type and period), the paper's regions A/B/C, with the boundaries located.
+ * (motion type and period), the paper's regions A/B/C, with the boundaries located by the
+ * library's region finder (include/humpdyn/regions.h, docs/physics.md §4.8), the one
+ * `paper` uses too.
  *
- *  1. The grid: --points values of --param, each classified from the initial condition
- *     (hd_classify_run with the run's transient and record, as `classify` without the
- *     convergence rerun), driven by the sweep engine (cli_sweep_execute).
- *  2. Bisection: while two neighbouring values of different class are more than
- *     --resolution apart, the midpoint is classified (cli_points_execute, all open
- *     brackets of a round in parallel) and inserted. A third class met at a midpoint opens
- *     two brackets; a class narrower than the grid spacing is found only if a midpoint
- *     lands in it.
- *  3. Intervals: runs of one class in increasing value; a boundary is the middle of its
- *     final bracket, so the intervals are contiguous and cover [min(from,to), max(from,to)].
+ *  1. The grid: --points values of --param, driven by the sweep engine
+ *     (cli_sweep_execute). Each point is classified from its settled state: the sweep runs
+ *     it from the initial condition over --transient periods (and one recorded), and the
+ *     hook classifies from that final state (cli_classify_hook_init with from_final: a
+ *     short tangent-alignment transient, then --record periods). With --phase != 0 the
+ *     final state is not at the road's phase 0, so the hook classifies from the initial
+ *     condition with the full transient instead (and the sweep's own run is skipped).
+ *  2. Bisection (hd_regions_find): while two neighbouring values of different class are
+ *     more than --resolution apart, their midpoint is classified the same way, as a
+ *     one-point sweep (cli_points_execute: all open brackets of a round in parallel) and
+ *     inserted. A third class met at a midpoint opens two brackets; a class narrower than
+ *     the grid spacing is found only if a midpoint lands in it.
+ *  3. Intervals: runs of one class in increasing value, each from its first to its last
+ *     classified value; between two intervals lies the bracket of their boundary, at most
+ *     --resolution wide.
  * Rows `from,to,motion,period` (period 0 unless periodic). Figure: the intervals as
- * coloured bars in a strip, above them the largest Lyapunov exponent of every classified
- * value, coloured by class. --json: the rows in results.data (cli_json_table),
- * unsettled_points (grid and midpoints); more than a tenth of the classified values
- * unsettled is a warning (cli_warn_unsettled).
+ * coloured bars in a strip (a bar ends at the middle of its boundary's bracket), above them
+ * the largest Lyapunov exponent of every classified value, coloured by class. --json: the
+ * rows in results.data (cli_json_table), unsettled_points (grid and midpoints); more than a
+ * tenth of the classified values unsettled is a warning (cli_warn_unsettled).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -24,219 +31,232 @@
 
 #include "cli.h"
 #include "humpdyn/figure.h"
+#include "humpdyn/regions.h"
 #include "sweep_run.h"
-
-typedef struct sample {
-  double v;           /* value, user unit */
-  const char *motion; /* static */
-  int period;
-  double lyap; /* 1/s, NaN if none */
-} sample;
-
-typedef struct interval {
-  double from, to;
-  const char *motion;
-  int period;
-} interval;
 
 typedef struct regions_state {
   cli_sweep_cmd *c;
+  cli_sweeper *sp;
   cli_classify_hook hook;
-  sample *s;
+  double *v;            /* the grid's values (user unit), in the order they came */
+  hd_region_class *cls; /* and their classes */
   size_t n, cap;
-  sample *mid; /* a round's midpoints */
-  size_t nmid;
-  interval *iv; /* the result */
-  size_t niv;
+  double *lyap; /* 1/s (NaN if none), by sample id: the grid, then the midpoints */
+  size_t nlyap, caplyap;
+  /* a round's midpoints */
+  const double *mv;
+  hd_region_class *mcls;
+  double *mlyap;
+  int *mflag;    /* 1 undecided, 2 unsettled */
+  hd_regions rg; /* the result */
   long classified, undecided, unsettled;
   hd_summary_table *tab; /* --json: the rows of --out */
   cli_fig_text fig;      /* --json: what the figure says */
-  int failed; /* a midpoint's model could not be built */
+  int failed;            /* a midpoint's model could not be built or run */
   char why[600];
 } regions_state;
 
-static int same_class(const sample *a, const sample *b) {
-  return strcmp(a->motion, b->motion) == 0 && a->period == b->period;
+/* the class of a sweep result: its summary, "diverged" for a failed run */
+static hd_region_class class_of(const hd_point_result *p) {
+  hd_region_class k;
+  k.motion = p->status == HD_OK ? p->summary.motion : "diverged";
+  k.period = p->status == HD_OK ? p->summary.period : 0;
+  return k;
+}
+
+static int push_lyap(regions_state *st, double l) {
+  if (st->nlyap == st->caplyap) {
+    size_t cap = st->caplyap ? 2 * st->caplyap : 64;
+    double *nl = realloc(st->lyap, cap * sizeof *nl);
+    if (!nl)
+      return -1;
+    st->lyap = nl;
+    st->caplyap = cap;
+  }
+  st->lyap[st->nlyap++] = l;
+  return 0;
 }
 
 static int on_grid(void *ctx, const hd_point_result *p) {
   regions_state *st = ctx;
-  sample *x;
   if (st->n == st->cap) {
     size_t cap = st->cap ? 2 * st->cap : 64;
-    sample *ns = realloc(st->s, cap * sizeof *ns);
-    if (!ns) {
+    double *nv = realloc(st->v, cap * sizeof *nv);
+    if (nv)
+      st->v = nv;
+    hd_region_class *nc = nv ? realloc(st->cls, cap * sizeof *nc) : NULL;
+    if (nc)
+      st->cls = nc;
+    if (!nc) {
       cli_error("out of memory");
       return CLI_EXIT_FAIL;
     }
-    st->s = ns;
     st->cap = cap;
   }
-  x = &st->s[st->n++];
-  x->v = p->value;
-  x->motion = p->status == HD_OK ? p->summary.motion : "diverged";
-  x->period = p->status == HD_OK ? p->summary.period : 0;
-  x->lyap = p->status == HD_OK ? p->summary.lyapunov : NAN;
+  st->v[st->n] = p->value;
+  st->cls[st->n] = class_of(p);
+  st->n++;
+  if (push_lyap(st, p->status == HD_OK ? p->summary.lyapunov : NAN)) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
+  }
   st->classified++;
   st->undecided += p->status == HD_OK && cli_summary_undecided(&p->summary);
   st->unsettled += p->status == HD_OK && cli_summary_unsettled(&p->summary);
   return 0;
 }
 
+/* ---- the midpoints: each a one-point sweep of the same configuration ------------------ */
+
+typedef struct mid_worker {
+  cli_sweep_cmd cmd; /* a copy of the command, read-only but for its sweep range */
+  hd_point_result res;
+  int got;
+} mid_worker;
+
 static void *mid_alloc(void *ctx) {
   regions_state *st = ctx;
-  return hd_classify_alloc(&st->hook.sc, &st->hook.opts, NULL, 0);
+  mid_worker *w = malloc(sizeof *w);
+  if (!w)
+    return NULL;
+  memcpy(&w->cmd, st->c, sizeof w->cmd);
+  hd_settings *s = &w->cmd.cfg[0].set;
+  s->sweep.points = 1;
+  s->sweep.mode = HD_SWEEP_USER_FRESH;
+  s->run.threads = 1;
+  return w;
 }
 
 static void mid_free(void *ctx, void *ws) {
   (void)ctx;
-  hd_classify_free(ws);
+  free(ws);
+}
+
+static int on_mid(void *ctx, const hd_point_result *p) {
+  mid_worker *w = ctx;
+  w->res.status = p->status;
+  w->res.summary = p->summary;
+  memcpy(w->res.msg, p->msg, sizeof w->res.msg);
+  w->got = 1;
+  return 0;
+}
+
+static void mid_fail(regions_state *st, double v, const char *err) {
+#ifdef _OPENMP
+#pragma omp critical(regions_fail)
+#endif
+  {
+    if (!st->failed)
+      snprintf(st->why, sizeof st->why, "%s = %.9g %s: %s", st->c->info->name, v,
+               st->c->info->user_unit, err);
+    st->failed = 1;
+  }
 }
 
 static int mid_compute(void *ctx, void *ws, long i) {
   regions_state *st = ctx;
-  sample *x = &st->mid[i];
+  mid_worker *w = ws;
+  double v = st->mv[i];
+  hd_settings *s = &w->cmd.cfg[0].set;
   hd_model m;
-  hd_classify_result res;
-  hd_point_summary sum;
   char err[512];
-  if (cli_sweep_point_model(st->c, 0, x->v, &m, err, sizeof err) != HD_OK) {
-#ifdef _OPENMP
-#pragma omp critical(regions_fail)
-#endif
-    {
-      if (!st->failed)
-        snprintf(st->why, sizeof st->why, "%s = %.9g %s: %s", st->c->info->name, x->v,
-                 st->c->info->user_unit, err);
-      st->failed = 1;
-    }
-    x->motion = "invalid";
+  st->mcls[i].motion = "invalid";
+  st->mcls[i].period = 0;
+  st->mlyap[i] = NAN;
+  st->mflag[i] = 0;
+  /* a model that cannot be built is an error (the grid's neighbours could be built) */
+  if (cli_sweep_point_model(st->c, 0, v, &m, err, sizeof err) != HD_OK) {
+    mid_fail(st, v, err);
     return HD_OK;
   }
-  /* the engine of the grid's points: the batched classification (one lane; a lane's result
-   * does not depend on the others), or the scalar one where it cannot classify */
-  int brc = HD_EINVAL;
-  if (st->hook.batched) {
-    hd_batch_config bc = st->hook.batch;
-    bc.threads = 1;
-    brc = hd_classify_batch(&bc, &st->hook.opts, 0, 1, &m, NULL, &res);
-    if (brc == HD_OK && res.status == HD_EINVAL)
-      brc = HD_EINVAL;
+  s->sweep.from = s->sweep.to = v;
+  hd_sweep *sw = cli_sweep_make(&w->cmd, 0, 0, 0, 0.0);
+  if (!sw) {
+    mid_fail(st, v, "cannot set up its sweep");
+    return HD_OK;
   }
-  if (brc != HD_OK)
-    hd_classify_run(ws, &m, NULL, &res);
-  cli_summary_from(&sum, &res);
-  x->motion = sum.motion;
-  x->period = sum.period;
-  x->lyap = sum.lyapunov;
-  if (cli_summary_undecided(&sum))
-    x->period = -1; /* counted in mid_done */
-  else if (cli_summary_unsettled(&sum))
-    x->period = -2; /* counted in mid_done */
+  cli_classify_hook_install(&st->hook, sw);
+  hd_sweep_sinks sinks = {w, on_mid, NULL};
+  w->got = 0;
+  int rc = hd_sweep_run(sw, &sinks, NULL);
+  hd_sweep_free(sw);
+  if (rc != HD_OK || !w->got) {
+    mid_fail(st, v, rc == HD_ENOMEM ? "out of memory" : hd_strerror(rc));
+    return HD_OK;
+  }
+  st->mcls[i] = class_of(&w->res);
+  if (w->res.status == HD_OK) {
+    st->mlyap[i] = w->res.summary.lyapunov;
+    st->mflag[i] = cli_summary_undecided(&w->res.summary)   ? 1
+                   : cli_summary_unsettled(&w->res.summary) ? 2
+                                                            : 0;
+  }
   return HD_OK;
 }
 
 static int mid_done(void *ctx, long i) {
   regions_state *st = ctx;
   st->classified++;
-  if (st->mid[i].period < 0) {
-    if (st->mid[i].period == -1)
-      st->undecided++;
-    else
-      st->unsettled++;
-    st->mid[i].period = 0;
+  st->undecided += st->mflag[i] == 1;
+  st->unsettled += st->mflag[i] == 2;
+  if (push_lyap(st, st->mlyap[i])) {
+    cli_error("out of memory");
+    return CLI_EXIT_FAIL;
   }
   return 0;
 }
 
-/* One bisection round: midpoints of the open brackets. @return CLI_CONTINUE when nothing
- * was left to refine (*more = 0) or the round went well. */
-static int refine_round(regions_state *st, cli_sweeper *sp, double res, int *more) {
-  size_t k = 0;
-  *more = 0;
-  free(st->mid);
-  st->mid = malloc((st->n ? st->n : 1) * sizeof *st->mid);
-  if (!st->mid) {
+/* hd_regions_find's callback: one bisection round */
+static int classify_round(void *ctx, size_t n, const double *values, hd_region_class *out) {
+  regions_state *st = ctx;
+  int rc = CLI_EXIT_FAIL;
+  st->mv = values;
+  st->mcls = out;
+  st->mlyap = malloc(n * sizeof *st->mlyap);
+  st->mflag = malloc(n * sizeof *st->mflag);
+  if (!st->mlyap || !st->mflag) {
     cli_error("out of memory");
-    return CLI_EXIT_FAIL;
+  } else {
+    st->sp->total += (long)n;
+    rc = cli_points_execute(st->sp, (long)n, (int)st->c->r.set.run.threads, st, mid_alloc, mid_free,
+                            mid_compute, mid_done);
+    if (rc == CLI_CONTINUE && st->failed) {
+      cli_error("%s", st->why);
+      rc = CLI_EXIT_FAIL;
+    }
   }
-  for (size_t i = 0; i + 1 < st->n; i++) {
-    double a = st->s[i].v, b = st->s[i + 1].v, m = 0.5 * (a + b);
-    if (same_class(&st->s[i], &st->s[i + 1]) || !(b - a > res) || !(m > a && m < b))
-      continue;
-    st->mid[k].v = m;
-    st->mid[k].period = 0;
-    st->mid[k].lyap = NAN;
-    st->mid[k].motion = "unknown";
-    k++;
-  }
-  st->nmid = k;
-  if (!k)
+  free(st->mlyap);
+  free(st->mflag);
+  st->mlyap = NULL;
+  st->mflag = NULL;
+  return rc == CLI_CONTINUE ? 0 : rc;
+}
+
+/* the finder over the grid; on an MPI worker (no grid: rank 0 has it) nothing */
+static int find(regions_state *st) {
+  if (st->n == 0)
     return CLI_CONTINUE;
-  *more = 1;
-  sp->total += (long)k;
-  int rc = cli_points_execute(sp, (long)k, (int)st->c->r.set.run.threads, st, mid_alloc, mid_free,
-                              mid_compute, mid_done);
-  if (rc != CLI_CONTINUE)
-    return rc;
-  if (st->failed) {
-    cli_error("%s", st->why);
+  int rc = hd_regions_find(st->v, st->cls, st->n, st->c->r.set.sweep.resolution, classify_round, st,
+                           &st->rg);
+  if (rc == HD_OK)
+    return CLI_CONTINUE;
+  if (rc == HD_ENOMEM || rc == HD_EINVAL) {
+    cli_error("regions: %s", rc == HD_ENOMEM ? "out of memory" : "bad grid or --resolution");
     return CLI_EXIT_FAIL;
   }
-  /* merge the midpoints (sorted, each inside its bracket) into the samples */
-  sample *merged = malloc((st->n + k) * sizeof *merged);
-  if (!merged) {
-    cli_error("out of memory");
-    return CLI_EXIT_FAIL;
-  }
-  size_t a = 0, b = 0, n = 0;
-  while (a < st->n || b < k)
-    merged[n++] = (b >= k || (a < st->n && st->s[a].v < st->mid[b].v)) ? st->s[a++] : st->mid[b++];
-  free(st->s);
-  st->s = merged;
-  st->n = n;
-  st->cap = n;
-  return CLI_CONTINUE;
-}
-
-static int cmp_sample(const void *a, const void *b) {
-  double x = ((const sample *)a)->v, y = ((const sample *)b)->v;
-  return x < y ? -1 : x > y;
-}
-
-/* The maximal runs of one class as intervals [from, to] (st->iv). */
-static int make_intervals(regions_state *st) {
-  const hd_settings *s = &st->c->r.set;
-  double lo = fmin(s->sweep.from, s->sweep.to), hi = fmax(s->sweep.from, s->sweep.to);
-  size_t i0 = 0;
-  st->niv = 0;
-  st->iv = malloc((st->n ? st->n : 1) * sizeof *st->iv);
-  if (!st->iv) {
-    cli_error("out of memory");
-    return CLI_EXIT_FAIL;
-  }
-  for (size_t i = 1; i <= st->n; i++) {
-    if (i < st->n && same_class(&st->s[i], &st->s[i0]))
-      continue;
-    interval *v = &st->iv[st->niv++];
-    v->from = i0 == 0 ? lo : 0.5 * (st->s[i0 - 1].v + st->s[i0].v);
-    v->to = i == st->n ? hi : 0.5 * (st->s[i - 1].v + st->s[i].v);
-    v->motion = st->s[i0].motion;
-    v->period = st->s[i0].period;
-    i0 = i;
-  }
-  return CLI_CONTINUE;
+  return rc; /* the exit code of a round (printed) */
 }
 
 static int write_rows(regions_state *st) {
   cli_run *r = &st->c->r;
-  for (size_t i = 0; i < st->niv; i++) {
+  for (size_t i = 0; i < st->rg.niv; i++) {
+    const hd_region_interval *iv = &st->rg.iv[i];
     cli_csv csv;
     cli_csv_begin_table(&csv, r->out.fp, st->tab);
-    cli_csv_value(&csv, st->iv[i].from);
-    cli_csv_value(&csv, st->iv[i].to);
-    cli_csv_text(&csv, st->iv[i].motion);
-    cli_csv_long(&csv, st->iv[i].period);
+    cli_csv_value(&csv, iv->from);
+    cli_csv_value(&csv, iv->to);
+    cli_csv_text(&csv, iv->cls.motion);
+    cli_csv_long(&csv, iv->cls.period);
     if (cli_csv_end(&csv) != 0)
       return cli_write_failed(r, "--out", r->set.out_path);
   }
@@ -249,7 +269,7 @@ static int add_results(hd_summary *j, void *ctx) {
   if (rc == HD_OK)
     rc = hd_summary_result_text(j, "value_unit", st->c->info->user_unit);
   if (rc == HD_OK)
-    rc = hd_summary_result_long(j, "intervals", (long)st->niv);
+    rc = hd_summary_result_long(j, "intervals", (long)st->rg.niv);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "classified_points", st->classified);
   if (rc == HD_OK)
@@ -263,12 +283,22 @@ static int add_results(hd_summary *j, void *ctx) {
   return rc;
 }
 
+/* where interval i's bar starts and ends: the middles of its boundaries' brackets (the
+ * strip is contiguous), the range's ends at the ends */
+static double bar_from(const hd_regions *g, size_t i) {
+  return i == 0 ? g->iv[0].from : 0.5 * (g->bd[i - 1].lo + g->bd[i - 1].hi);
+}
+static double bar_to(const hd_regions *g, size_t i) {
+  return i + 1 == g->niv ? g->iv[i].to : 0.5 * (g->bd[i].lo + g->bd[i].hi);
+}
+
 /* Figure: per class, the largest Lyapunov exponent of its classified values (markers) and
  * its intervals as a thick bar in a strip below the data (named in the legend); a class
  * without exponents (diverged) shows only as its bar. */
 static int draw(regions_state *st) {
   cli_sweep_cmd *c = st->c;
   cli_run *r = &c->r;
+  const hd_regions *g = &st->rg;
   char labels[HD_FIG_MAX_SERIES / 2][32], sub[512], title[160], err[1024];
   size_t ncls = 0, ns = 0;
   int color[HD_FIG_MAX_SERIES / 2];
@@ -277,55 +307,56 @@ static int draw(regions_state *st) {
   double lo = HUGE_VAL, hi = -HUGE_VAL;
   int rc = CLI_CONTINUE;
   /* room: every sample once (markers), every interval as 3 values (from, to, NaN) */
-  double *mx = malloc((st->n + 1) * sizeof *mx), *my = malloc((st->n + 1) * sizeof *my);
-  double *bx = malloc((3 * st->niv + 1) * sizeof *bx), *by = malloc((3 * st->niv + 1) * sizeof *by);
+  double *mx = malloc((g->ns + 1) * sizeof *mx), *my = malloc((g->ns + 1) * sizeof *my);
+  double *bx = malloc((3 * g->niv + 1) * sizeof *bx), *by = malloc((3 * g->niv + 1) * sizeof *by);
   size_t mused = 0, bused = 0;
   if (!mx || !my || !bx || !by) {
     rc = CLI_EXIT_FAIL;
     cli_error("--plot %s: out of memory", r->set.plot_path);
   }
-  for (size_t i = 0; rc == CLI_CONTINUE && i < st->n; i++)
-    if (isfinite(st->s[i].lyap)) {
-      lo = fmin(lo, st->s[i].lyap);
-      hi = fmax(hi, st->s[i].lyap);
+#define LYAP(i) ((size_t)g->s[i].id < st->nlyap ? st->lyap[g->s[i].id] : NAN)
+  for (size_t i = 0; rc == CLI_CONTINUE && i < g->ns; i++)
+    if (isfinite(LYAP(i))) {
+      lo = fmin(lo, LYAP(i));
+      hi = fmax(hi, LYAP(i));
     }
   if (!(lo <= hi))
     lo = hi = 0.0;
   double span = fmax(hi - lo, fmax(0.2 * fabs(hi), 1e-3));
   double ybar = lo - 0.12 * span;
   /* the classes, in order of first appearance along the axis (at most 8) */
-  for (size_t i = 0; rc == CLI_CONTINUE && i < st->niv && ncls < HD_FIG_MAX_SERIES / 2; i++) {
+  for (size_t i = 0; rc == CLI_CONTINUE && i < g->niv && ncls < HD_FIG_MAX_SERIES / 2; i++) {
     char lab[32];
     size_t k;
-    cli_class_label(st->iv[i].motion, st->iv[i].period, lab, sizeof lab);
+    cli_class_label(g->iv[i].cls.motion, g->iv[i].cls.period, lab, sizeof lab);
     for (k = 0; k < ncls && strcmp(labels[k], lab) != 0; k++)
       ;
     if (k < ncls)
       continue;
     snprintf(labels[ncls], sizeof labels[ncls], "%s", lab);
-    color[ncls++] = cli_class_color(st->iv[i].motion, st->iv[i].period);
+    color[ncls++] = cli_class_color(g->iv[i].cls.motion, g->iv[i].cls.period);
   }
   for (size_t k = 0; rc == CLI_CONTINUE && k < ncls; k++) {
     size_t m0 = mused, b0 = bused;
-    for (size_t i = 0; i < st->n; i++) {
+    for (size_t i = 0; i < g->ns; i++) {
       char lab[32];
-      if (strcmp(cli_class_label(st->s[i].motion, st->s[i].period, lab, sizeof lab), labels[k]) ==
-              0 &&
-          isfinite(st->s[i].lyap)) {
-        mx[mused] = st->s[i].v;
-        my[mused++] = st->s[i].lyap;
+      if (strcmp(cli_class_label(g->s[i].cls.motion, g->s[i].cls.period, lab, sizeof lab),
+                 labels[k]) == 0 &&
+          isfinite(LYAP(i))) {
+        mx[mused] = g->s[i].value;
+        my[mused++] = LYAP(i);
       }
     }
-    for (size_t i = 0; i < st->niv; i++) {
+    for (size_t i = 0; i < g->niv; i++) {
       char lab[32];
-      if (strcmp(cli_class_label(st->iv[i].motion, st->iv[i].period, lab, sizeof lab), labels[k]) !=
-          0)
+      if (strcmp(cli_class_label(g->iv[i].cls.motion, g->iv[i].cls.period, lab, sizeof lab),
+                 labels[k]) != 0)
         continue;
-      bx[bused] = st->iv[i].from;
+      bx[bused] = bar_from(g, i);
       by[bused++] = ybar;
-      bx[bused] = st->iv[i].to;
+      bx[bused] = bar_to(g, i);
       by[bused++] = ybar;
-      bx[bused] = st->iv[i].to;
+      bx[bused] = bar_to(g, i);
       by[bused++] = NAN;
     }
     memset(&s[ns], 0, sizeof s[ns]);
@@ -344,10 +375,11 @@ static int draw(regions_state *st) {
       s[ns].n = mused - m0;
       s[ns].style = HD_FIG_MARKERS;
       s[ns].color = color[k];
-      s[ns].size = st->n > 300 ? 1.0 : 2.0;
+      s[ns].size = g->ns > 300 ? 1.0 : 2.0;
       ns++;
     }
   }
+#undef LYAP
   if (rc == CLI_CONTINUE) {
     hd_fig_opts_default(&o);
     snprintf(title, sizeof title, "humpdyn regions: motion against %s", c->info->name);
@@ -384,6 +416,7 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
   }
   memset(&st, 0, sizeof st);
   st.c = c;
+  st.sp = &sp;
   rc = cli_sweep_setup(c, cmd, argc, argv, CLI_SW_REQUIRED | CLI_SW_MIN2);
   if (rc == CLI_CONTINUE)
     rc = cli_open_out(&c->r, cols, 4);
@@ -391,10 +424,12 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
     rc = cli_json_table(&c->r, cols, 4, &st.tab);
   if (rc == CLI_CONTINUE) {
     hd_sweep *sw;
-    cli_classify_hook_init(&st.hook, &c->cfg[0], 0, 0);
-    /* the sweep's own run is a formality: the hook classifies from the initial condition */
-    c->cfg[0].spec.transient = 0;
+    /* each point from its settled state: the sweep's transient and one recorded period,
+     * then the classification from the final state (docs/physics.md §4.8) */
+    cli_classify_hook_init(&st.hook, &c->cfg[0], 1, 0);
     c->cfg[0].spec.record = 1;
+    if (!st.hook.from_final) /* --phase != 0: from the initial condition (the hook's rule) */
+      c->cfg[0].spec.transient = 0;
     sw = cli_sweep_make(c, 0, 0, 0, 0.0);
     if (!sw) {
       rc = CLI_EXIT_FAIL;
@@ -404,9 +439,7 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
       rc = cli_sweep_execute(&sp, sw, on_grid, &st);
       hd_sweep_free(sw);
       if (rc == CLI_CONTINUE)
-        qsort(st.s, st.n, sizeof *st.s, cmp_sample);
-      for (int more = 1; rc == CLI_CONTINUE && more;)
-        rc = refine_round(&st, &sp, c->r.set.sweep.resolution, &more);
+        rc = find(&st);
       cli_sweeper_finish(&sp);
     }
   }
@@ -418,16 +451,15 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.classified);
   if (rc == CLI_CONTINUE)
-    rc = make_intervals(&st);
-  if (rc == CLI_CONTINUE)
     rc = write_rows(&st);
-  if (rc == CLI_CONTINUE && c->r.set.plot_path)
+  if (rc == CLI_CONTINUE && c->r.set.plot_path && st.rg.niv)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&c->r, NULL, add_results, &st, NULL);
-  free(st.iv);
-  free(st.s);
-  free(st.mid);
+  hd_regions_free(&st.rg);
+  free(st.v);
+  free(st.cls);
+  free(st.lyap);
   hd_summary_table_free(st.tab);
   cli_sweep_cleanup(c);
   free(c);

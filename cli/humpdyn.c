@@ -182,27 +182,30 @@ static const cli_command commands[] = {
      cmd_regions, NULL,
      "humpdyn regions --from 40 --to 70 --plot regions.png\n"
      "humpdyn regions --param height --from 3 --to 15 --points 25 --out regions.csv\n",
-     "Classify the motion (as 'classify' does, without the convergence rerun) at --points\n"
-     "evenly spaced values of --param, then locate every change of class (motion type and\n"
-     "period) by bisection between neighbouring values of different class, classifying each\n"
-     "midpoint, until the bracket is at most --resolution wide (in the parameter's unit).\n"
-     "Rows from,to,motion,period: maximal intervals of one class in increasing value,\n"
-     "contiguous (each to is the next from, a boundary the middle of its last bracket) and\n"
-     "covering the range; period 0 unless periodic. --record is 500 here by default.\n"
+     "Classify the motion at --points evenly spaced values of --param, each from its settled\n"
+     "state (run over --transient from the initial condition, then classified from the final\n"
+     "state, without the convergence rerun), then locate every change of class (motion type\n"
+     "and period) by bisection between neighbouring values of different class, classifying\n"
+     "each midpoint the same way, until the bracket is at most --resolution wide (in the\n"
+     "parameter's unit). Rows from,to,motion,period: maximal intervals of one class in\n"
+     "increasing value, each from the first to the last value classified with its class, so\n"
+     "between two rows lies the boundary's bracket (this to, the next from); the rows cover\n"
+     "the range's ends; period 0 unless periodic. --record is 500 here by default.\n"
      "A class between two grid values can only be found if bisection meets it.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
      "runs the scalar solver."},
     {"map", "two-parameter sweep: motion type over a grid",
-     "Classify the motion (as 'regions' does) on the grid of --param (--from, --to,\n"
-     "--points) and --param2 (--from2, --to2, --points2). Rows\n"
+     "Classify the motion (as 'classify' does, without the convergence rerun) on the grid\n"
+     "of --param (--from, --to, --points) and --param2 (--from2, --to2, --points2). Rows\n"
      "value1,value2,motion,period,lyapunov, value1 varying fastest.",
      "value1,value2,motion,period,lyapunov",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
      "the map of classes (motion type and period), one colour each, with a legend", cmd_map, NULL,
      "humpdyn map --from 40 --to 70 --points 31 --plot map.png\n"
      "humpdyn map --param2 duty --from2 30 --to2 70 --points2 9 --out map.csv\n",
-     "Classify the motion (as 'regions' does) on the grid of --param (--from, --to, --points)\n"
+     "Classify the motion (as 'classify' does, without the convergence rerun) on the grid\n"
+     "of --param (--from, --to, --points)\n"
      "and --param2 (--from2, --to2, --points2; height 3..15 mm in 13 values by default).\n"
      "Rows value1,value2,motion,period,lyapunov (values in their parameters' units, lyapunov\n"
      "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.\n"

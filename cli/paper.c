@@ -28,6 +28,7 @@
 #include "humpdyn/design.h"
 #include "humpdyn/figure.h"
 #include "humpdyn/io.h"
+#include "humpdyn/regions.h"
 #include "humpdyn/report.h"
 #include "design_out.h"
 #include "paper_claims.h"
@@ -278,24 +279,16 @@ static int draw_bif(paper *p, const char *path, void *vctx) {
 /* a maximal interval of one (motion, period) (cli/paper_claims.h) */
 typedef paper_region region;
 
-static int same_class(const char *m1, int p1, const char *m2, int p2) {
-  return m1 && m2 && strcmp(m1, m2) == 0 && p1 == p2;
-}
-
-/* Classify one speed like a sweep point: a 1-point sweep with the hook. */
-typedef struct one_point {
-  const char *motion;
-  int period;
-} one_point;
-
+/* Classify one speed like a sweep point: a 1-point sweep with the hook, the class from
+ * the point's settled state (its final state), as the grid's (docs/physics.md §4.8). */
 static int on_one(void *ctx, const hd_point_result *r) {
-  one_point *o = ctx;
-  o->motion = r->status == HD_OK ? r->summary.motion : "diverged";
+  hd_region_class *o = ctx;
+  o->motion = r->summary.motion ? r->summary.motion : "unknown";
   o->period = r->summary.period;
   return 0;
 }
 
-static int classify_speed(paper *p, const hd_road_params *rp, double kmh, one_point *out) {
+static int classify_speed(paper *p, const hd_road_params *rp, double kmh, hd_region_class *out) {
   hd_sweep_config cfg;
   hd_sweep_config_default(&cfg);
   cfg.param = HD_PARAM_SPEED;
@@ -317,37 +310,46 @@ static int classify_speed(paper *p, const hd_road_params *rp, double kmh, one_po
   return rc != HD_OK ? fail(p, "paper: classification at %g km/h failed", kmh) : 0;
 }
 
-/* Merge the sweep into maximal intervals of one (motion, period); each boundary between
- * two differing neighbours is located by bisection to p->o->resolution. */
+/* hd_regions_find's callback: the midpoints of a bisection round, one after the other */
+typedef struct bisect_ctx {
+  paper *p;
+  const hd_road_params *rp;
+} bisect_ctx;
+
+static int classify_round(void *ctx, size_t n, const double *kmh, hd_region_class *out) {
+  bisect_ctx *b = ctx;
+  for (size_t i = 0; i < n; ++i)
+    if (classify_speed(b->p, b->rp, kmh[i], &out[i])) return 1;
+  return 0;
+}
+
+/* The sweep's regions (the library's finder, hd_regions_find): maximal intervals of one
+ * (motion, period), each boundary bisected to p->o->resolution; an interval runs from its
+ * first to its last classified speed (the ends of the boundaries' brackets). */
 static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, int max) {
-  int n = 0;
+  hd_region_class *cls = malloc((size_t)(d->n > 0 ? d->n : 1) * sizeof *cls);
+  hd_regions rg;
+  if (!cls) return fail(p, "paper: out of memory");
   for (long i = 0; i < d->n; ++i) {
-    const char *m = d->motion[i] ? d->motion[i] : "unknown";
-    if (n > 0 && same_class(out[n - 1].motion, out[n - 1].period, m, d->period[i])) {
-      out[n - 1].to = d->v[i];
-      continue;
-    }
-    if (n == max) break;
-    double start = d->v[i];
-    if (n > 0) {
-      /* bisection between d->v[i-1] (class of region n-1) and d->v[i] */
-      double a = d->v[i - 1], b = d->v[i];
-      while (b - a > p->o->resolution) {
-        double mid = 0.5 * (a + b);
-        one_point op;
-        if (classify_speed(p, &d->rp, mid, &op)) return 1;
-        if (same_class(op.motion, op.period, out[n - 1].motion, out[n - 1].period)) a = mid;
-        else b = mid;
-      }
-      out[n - 1].to = a;
-      start = b;
-    }
-    out[n].from = start;
-    out[n].to = d->v[i];
-    out[n].motion = m;
-    out[n].period = d->period[i];
-    ++n;
+    cls[i].motion = d->motion[i] ? d->motion[i] : "unknown";
+    cls[i].period = d->period[i];
   }
+  bisect_ctx b = {p, &d->rp};
+  p->err[0] = 0;
+  int rc = hd_regions_find(d->v, cls, (size_t)d->n, p->o->resolution, classify_round, &b, &rg);
+  free(cls);
+  if (rc != HD_OK) {
+    if (rc < 0 || !p->err[0]) fail(p, "paper: regions of %s: %s", d->name, hd_strerror(rc));
+    return 1;
+  }
+  int n = 0;
+  for (size_t i = 0; i < rg.niv && n < max; ++i, ++n) {
+    out[n].from = rg.iv[i].from;
+    out[n].to = rg.iv[i].to;
+    out[n].motion = rg.iv[i].cls.motion;
+    out[n].period = rg.iv[i].cls.period;
+  }
+  hd_regions_free(&rg);
   *nout = n;
   return 0;
 }

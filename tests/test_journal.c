@@ -129,6 +129,31 @@ static void test_roundtrip(void **state) {
     assert_int_equal(hd_result_decode(b.data, b.len / 2, &r, NULL), HD_EINVAL);
     free(b.data);
   }
+  /* a real divergence reason, the library's own text (hd_vehicle_state_valid on a state
+   * whose suspension velocity is far outside the damper's range: over 100 characters, which
+   * a 96-byte intern table could not decode) comes back whole */
+  {
+    hd_vehicle_params vp;
+    hd_road_params rp;
+    hd_model m;
+    const char *why = NULL;
+    hd_vehicle_params_default(&vp);
+    hd_road_params_default(&rp);
+    assert_int_equal(hd_model_init(&m, &vp, &rp, NULL, 0), HD_OK);
+    const double x[4] = {0.0, -1e3, 0.0, 0.0};
+    assert_int_equal(hd_vehicle_state_valid(&m.veh, x, 0.0, &why), 0);
+    assert_non_null(why);
+    assert_true(strlen(why) > 96);
+    hd_bytes b = {0};
+    const char *keep = f->res[2].why;
+    f->res[2].why = why;
+    assert_int_equal(hd_result_encode(&b, &f->res[2], 0), HD_OK);
+    f->res[2].why = keep;
+    assert_int_equal(hd_result_decode(b.data, b.len, &r, NULL), HD_OK);
+    assert_non_null(r.why);
+    assert_string_equal(r.why, why);
+    free(b.data);
+  }
   /* more samples than the result can hold */
   {
     hd_bytes b = {0};

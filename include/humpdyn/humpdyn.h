@@ -23,6 +23,7 @@
 #include "humpdyn/sweep.h"
 #include "humpdyn/chaos.h"
 #include "humpdyn/design.h"
+#include "humpdyn/regions.h"
 
 #ifdef __cplusplus
 extern "C" {

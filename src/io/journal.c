@@ -161,7 +161,7 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags) {
 
 /* Interned strings for decoded motions and reasons: a handful of distinct texts. */
 #define INTERN_MAX 64
-#define INTERN_LEN 96
+#define INTERN_LEN 256 /* the divergence reasons of src/vehicle.c and src/batch.c run to 104 */
 static char intern_tab[INTERN_MAX][INTERN_LEN];
 static int intern_n;
 

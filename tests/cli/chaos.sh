@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # chaos.sh - the classifying commands: classify, lyapunov, regions, map. Checks the key
-# sets, the convergence flag, the spectrum's Liouville check, that regions are contiguous
-# and cover the range with boundaries located to --resolution, thread independence, figures
-# and bad inputs.
+# sets, the convergence flag, the spectrum's Liouville check, that regions are ordered
+# and cover the range, their gaps (the boundaries' brackets) at most --resolution wide and
+# the boundaries located to it, thread independence, figures and bad inputs.
 source "$(dirname "$0")/lib.bash"
 
 d=$TMPROOT
@@ -57,8 +57,8 @@ rc=0
 "$HUMPDYN" regions --from 57 --to 60 --points 4 --record 200 --out "$d/r.csv" --json "$d/r.json" || rc=$?
 check "regions exits 0" test "$rc" -eq 0
 check "regions: header from,to,motion,period" test "$(head -n 1 "$d/r.csv")" = "from,to,motion,period"
-check "regions: contiguous intervals covering [57, 60]" \
-  awk -F, 'NR == 2 && $1 != 57 { exit 1 } NR > 2 && $1 != prev { exit 1 } NR > 1 { if (!($2 > $1)) exit 1; prev = $2 } END { exit !(prev == 60) }' "$d/r.csv"
+check "regions: intervals in order covering [57, 60], gaps at most the resolution 0.05" \
+  awk -F, 'NR == 2 && $1 != 57 { exit 1 } NR > 2 && !($1 > prev && $1 - prev <= 0.05) { exit 1 } NR > 1 { if (!($2 >= $1)) exit 1; prev = $2 } END { exit !(prev == 60) }' "$d/r.csv"
 check "regions: motion names valid" \
   awk -F, 'NR > 1 && $3 !~ /^(periodic|quasiperiodic|chaotic|unsettled|diverged)$/ { exit 1 }' "$d/r.csv"
 check "regions: neighbouring intervals differ in class" \
@@ -68,12 +68,22 @@ check "regions: neighbouring intervals differ in class" \
   --resolution 0.05 --out "$d/rh.csv" --plot "$d/r.png"
 check "regions over height: two intervals, periodic then diverged" \
   test "$(awk -F, 'NR > 1 { printf "%s ", $3 }' "$d/rh.csv")" = "periodic diverged "
-b=$(awk -F, 'NR == 2 { print $2 }' "$d/rh.csv")
+# the boundary's bracket is [row 1's to, row 2's from]; its middle is the single value
+check "regions over height: the bracket [to, from] of the boundary is at most 0.05 wide" \
+  awk -F, 'NR == 2 { lo = $2 } NR == 3 { exit !($1 > lo && $1 - lo <= 0.05) }' "$d/rh.csv"
+b=$(awk -F, 'NR == 2 { lo = $2 } NR == 3 { printf "%.9g", (lo + $1) / 2 }' "$d/rh.csv")
 lo=$(awk -v b="$b" 'BEGIN { printf "%.6f", b - 0.03 }')
 hi=$(awk -v b="$b" 'BEGIN { printf "%.6f", b + 0.03 }')
 check "regions: boundary $b mm located to 0.05: periodic at $lo, diverged at $hi" \
   test "$("$HUMPDYN" classify --height "$lo" --speed 50.6 --record 100 | csv_value /dev/stdin motion) $("$HUMPDYN" classify --height "$hi" --speed 50.6 --record 100 | csv_value /dev/stdin motion)" = "periodic diverged"
 check "regions --plot: a PNG" png_ok "$d/r.png"
+# a bisection value is classified as a grid value would be: the bracket's ends as a grid
+blo=$(awk -F, 'NR == 2 { print $2 }' "$d/rh.csv")
+bhi=$(awk -F, 'NR == 3 { print $1 }' "$d/rh.csv")
+"$HUMPDYN" regions --param height --from "$blo" --to "$bhi" --points 2 --speed 50.6 --record 100 \
+  --resolution 1 --out "$d/rb.csv"
+check "regions: the bracket's ends $blo, $bhi as a grid: the same classes (periodic, diverged)" \
+  test "$(awk -F, 'NR > 1 { printf "%s-%s:%s ", $1, $2, $3 }' "$d/rb.csv")" = "$blo-$blo:periodic $bhi-$bhi:diverged "
 "$HUMPDYN" regions --param height --from 9 --to 12 --points 4 --speed 50.6 --record 100 --threads 1 \
   --out "$d/rh1.csv"
 check "regions: the same with --threads 1" cmp -s "$d/rh.csv" "$d/rh1.csv"
