@@ -39,16 +39,10 @@ int cmd_phase(const cli_command *cmd, int argc, char **argv) {
     rc = cli_plot_begin(&r);
   }
   if (rc == CLI_CONTINUE) {
-    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
-    hd_model_solver_config(&r.model, &sc);
+    cli_figure_init(&r, &fig, HD_PLOT_PHASE, &sc, sub, sizeof sub);
     snprintf(title, sizeof title, "humpdyn phase: phase portrait of the body at V = %.4g km/h",
              hd_ms_to_kmh(r.model.road.p.speed));
     fig.title = title;
-    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
-    fig.kind = HD_PLOT_PHASE;
-    fig.series = &r.series;
-    fig.solver = &sc;
-    fig.period = r.model.road.period;
     rc = cli_open_out(&r, cols, 5);
   }
   if (rc == CLI_CONTINUE)

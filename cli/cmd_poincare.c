@@ -61,17 +61,10 @@ int cmd_poincare(const cli_command *cmd, int argc, char **argv) {
     }
   }
   if (rc == CLI_CONTINUE) {
-    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
-    hd_model_solver_config(&r.model, &sc);
+    cli_figure_init(&r, &fig, HD_PLOT_POINCARE, &sc, sub, sizeof sub);
     snprintf(title, sizeof title, "humpdyn poincare: Poincare section at V = %.4g km/h",
              hd_ms_to_kmh(r.model.road.p.speed));
     fig.title = title;
-    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
-    fig.kind = HD_PLOT_POINCARE;
-    fig.series = &r.series;
-    fig.solver = &sc;
-    fig.period = r.model.road.period;
-    fig.max_period = (int)r.set.chaos.max_period;
     rc = cli_open_out(&r, cols, 6);
   }
   if (rc == CLI_CONTINUE)

@@ -53,18 +53,12 @@ int cmd_simulate(const cli_command *cmd, int argc, char **argv) {
     rc = CLI_EXIT_FAIL;
   }
   if (rc == CLI_CONTINUE) {
-    hd_settings_to_params(&r.set, NULL, NULL, &sc, NULL);
-    hd_model_solver_config(&r.model, &sc);
+    cli_figure_init(&r, &fig, HD_PLOT_TIME, &sc, sub, sizeof sub);
     snprintf(title, sizeof title, "humpdyn simulate: time history at V = %.4g km/h, %s",
              hd_ms_to_kmh(r.model.road.p.speed),
              r.set.plot_transient ? "from t = 0" : "the recorded periods");
     fig.title = title;
-    fig.subtitle = hd_fig_describe(sub, sizeof sub, &r.model.road.p, 1, &sc, &r.spec);
-    fig.kind = HD_PLOT_TIME;
-    fig.series = &r.series;
     fig.series2 = &st.acc;
-    fig.solver = &sc;
-    fig.period = r.model.road.period;
     rc = cli_open_out(&r, cols, 7);
   }
   if (rc == CLI_CONTINUE)

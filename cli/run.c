@@ -549,6 +549,18 @@ int cli_step_sink(void *ctx, const hd_step_info *s) {
   return 0;
 }
 
+void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
+                     size_t sublen) {
+  hd_settings_to_params(&r->set, NULL, NULL, sc, NULL);
+  hd_model_solver_config(&r->model, sc);
+  fig->subtitle = hd_fig_describe(sub, sublen, &r->model.road.p, 1, sc, &r->spec);
+  fig->kind = kind;
+  fig->series = &r->series;
+  fig->solver = sc;
+  fig->period = r->model.road.period;
+  fig->max_period = (int)r->set.chaos.max_period;
+}
+
 int cli_plot_begin(cli_run *r) {
   if (!r->set.plot_path)
     return CLI_CONTINUE;

@@ -117,6 +117,15 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
 /** Start the figure series when --plot is given. @return CLI_CONTINUE or CLI_EXIT_FAIL. */
 int cli_plot_begin(cli_run *r);
 
+/**
+ * The figure of a single-point command (simulate, phase, poincare, psp): kind @p kind, the
+ * recorded series r->series, the subtitle (parameters and engine, into @p sub), and what
+ * its axis floors and period label need: the solver settings (into @p sc, which must
+ * outlive the figure), the excitation period and --max-period. The title is the caller's.
+ */
+void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
+                     size_t sublen);
+
 /* ---- sizes, checked before a run -------------------------------------------------------- */
 
 /** Characters one number takes in a CSV row: "%.17g" gives at most 24, with the sign and the

@@ -103,36 +103,37 @@ void hd_report_free(hd_report *r) {
   free(r);
 }
 
-void hd_report_heading(hd_report *r, int level, const char *fmt, ...) {
-  block *b = push(r, B_HEAD);
+/* A text block of @p kind (heading level @p level), its text formatted from @p fmt. */
+static void push_text(hd_report *r, int kind, int level, const char *fmt, va_list ap) {
+  block *b = push(r, kind);
   if (!b) return;
-  b->level = level < 2 ? 2 : level > 4 ? 4 : level;
+  b->level = level;
+  b->text = vformat(fmt, ap);
+  if (!b->text) r->oom = 1;
+}
+
+void hd_report_heading(hd_report *r, int level, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  b->text = vformat(fmt, ap);
+  push_text(r, B_HEAD, level < 2 ? 2 : level > 4 ? 4 : level, fmt, ap);
   va_end(ap);
-  if (!b->text) r->oom = 1;
 }
 
 void hd_report_para(hd_report *r, const char *fmt, ...) {
-  block *b = push(r, B_PARA);
-  if (!b) return;
   va_list ap;
   va_start(ap, fmt);
-  b->text = vformat(fmt, ap);
+  push_text(r, B_PARA, 0, fmt, ap);
   va_end(ap);
-  if (!b->text) r->oom = 1;
 }
 
 void hd_report_banner(hd_report *r, const char *fmt, ...) {
-  block *b = push(r, B_BANNER);
-  if (!b) return;
   va_list ap;
   va_start(ap, fmt);
-  b->text = vformat(fmt, ap);
+  push_text(r, B_BANNER, 0, fmt, ap);
   va_end(ap);
-  if (!b->text) r->oom = 1;
 }
+
+
 
 void hd_report_code(hd_report *r, const char *text) {
   block *b = push(r, B_CODE);
