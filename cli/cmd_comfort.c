@@ -155,8 +155,9 @@ static int write_one(comfort_state *st) {
   exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
   if (st->one.status != HD_OK) {
     cli_error("the state diverged at t = %.9g s (%s); no output written (the model is not "
-              "valid there: try a lower --height or --speed)",
-              st->one.t_reached, st->one.why ? st->one.why : "left the valid region");
+              "valid there: %s)",
+              st->one.t_reached, st->one.why ? st->one.why : "left the valid region",
+              cli_diverged_remedy(&r->set, st->one.why));
     return CLI_EXIT_FAIL;
   }
   if (cli_kv_num(fp, "a_rms", f->a_rms) || cli_kv_num(fp, "vs_db", f->vs_db) ||

@@ -71,11 +71,12 @@ static int add_results(hd_summary *j, void *ctx) {
   return rc;
 }
 
-static int failed(const char *what, const hd_lyap_result *res) {
+static int failed(const hd_settings *s, const char *what, const hd_lyap_result *res) {
   if (res->status == HD_EDIVERGED)
     cli_error("%s: the state diverged at t = %.9g s (%s); no output written (the model is not "
-              "valid there: try a lower --height or --speed)",
-              what, res->t_end, res->why ? res->why : "left the valid region");
+              "valid there: %s)",
+              what, res->t_end, res->why ? res->why : "left the valid region",
+              cli_diverged_remedy(s, res->why));
   else
     cli_error("%s: the solver failed at t = %.9g s: %s; no output written (try --method or a "
               "looser --rtol/--atol)",
@@ -122,7 +123,7 @@ int cmd_lyapunov(const cli_command *cmd, int argc, char **argv) {
         hd_lyapunov_model(w, &r.model, x0, r.spec.transient - align, r.spec.theta, &lo, &out.var);
     if (st != HD_OK) {
       out.var.status = st;
-      rc = failed("lyapunov", &out.var);
+      rc = failed(&r.set, "lyapunov", &out.var);
     }
     if (rc == CLI_CONTINUE) {
       hd_lyap_opts bo = lo;
@@ -132,7 +133,7 @@ int cmd_lyapunov(const cli_command *cmd, int argc, char **argv) {
       out.ben_ok = st == HD_OK;
       if (st != HD_OK && st != HD_EDIVERGED) {
         out.ben.status = st;
-        rc = failed("lyapunov (Benettin)", &out.ben);
+        rc = failed(&r.set, "lyapunov (Benettin)", &out.ben);
       }
     }
     if (rc == CLI_CONTINUE && cli_interrupted()) {

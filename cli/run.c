@@ -549,6 +549,13 @@ int cli_step_sink(void *ctx, const hd_step_info *s) {
   return 0;
 }
 
+const char *cli_diverged_remedy(const hd_settings *s, const char *why) {
+  if (why && strstr(why, "damper") && !s->vehicle.symmetric_damper && s->vehicle.c2 > 0.0)
+    return "try --set vehicle.symmetric_damper=true (c1 w + c2 w|w|, dissipative for every "
+           "w), a lower --height or a lower --speed";
+  return "try a lower --height or a lower --speed";
+}
+
 void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
                      size_t sublen) {
   hd_settings_to_params(&r->set, NULL, NULL, sc, NULL);
@@ -592,9 +599,10 @@ static int run_failed(cli_run *r, const hd_run_result *res) {
   long total = r->spec.transient + r->spec.record;
   if (res->status == HD_EDIVERGED) {
     cli_error("the state diverged at t = %.9g s, in period %ld of %ld (%s); %s (the model is "
-              "not valid there: try a lower --height or --speed)",
+              "not valid there: %s)",
               res->t_reached, (long)floor(res->t_reached / T), total,
-              res->why ? res->why : "left the valid region", what);
+              res->why ? res->why : "left the valid region", what,
+              cli_diverged_remedy(&r->set, res->why));
     return CLI_EXIT_FAIL;
   }
   if (res->status == HD_ESINK || res->status == HD_STOPPED)

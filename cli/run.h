@@ -118,6 +118,15 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
 int cli_plot_begin(cli_run *r);
 
 /**
+ * What would bring the model back after a divergence whose reason is @p why (the library's
+ * text; NULL: unknown), for the messages of the single-point commands: the damper leaving
+ * its dissipative range suggests the symmetric damper law (when it is off and would keep
+ * the damper dissipative: c2 > 0), then a lower hump or speed; anything else a lower hump
+ * or speed. A static string.
+ */
+const char *cli_diverged_remedy(const hd_settings *s, const char *why);
+
+/**
  * The figure of a single-point command (simulate, phase, poincare, psp): kind @p kind, the
  * recorded series r->series, the subtitle (parameters and engine, into @p sub), and what
  * its axis floors and period label need: the solver settings (into @p sc, which must

@@ -306,4 +306,28 @@ check "bifurcation --json: no boolean or number written as a string" json_types 
 (cd "$d" && "$HUMPDYN" lyapunov --transient 30 --record 20 --quiet --out ly.csv --json ly.json)
 check "lyapunov --json: no boolean or number written as a string" json_types "$d/ly.json"
 
+
+echo "# 9. a divergence says what would bring the model back, and the advice works"
+new_case
+d=$CASEDIR
+# 15 mm at 40 km/h: the printed damper law c1 w + c2 w^2 leaves its dissipative range
+for c in simulate lyapunov comfort; do
+  rc=0
+  "$HUMPDYN" $c --height 15 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
+    2>"$d/$c.err" || rc=$?
+  check "$c at 15 mm, 40 km/h diverges (exit $rc) and suggests the symmetric damper" \
+    bash -c "[ $rc -eq 1 ] && grep -q 'try --set vehicle.symmetric_damper=true' '$d/$c.err'"
+  rc=0
+  "$HUMPDYN" $c --height 15 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
+    --set vehicle.symmetric_damper=true 2>"$d/$c.err2" || rc=$?
+  check "... and with --set vehicle.symmetric_damper=true it runs (exit $rc)" test "$rc" -eq 0
+done
+# with the symmetric damper already on (and c2 < 0, so that it too stops resisting), the
+# advice is the hump or the speed only
+rc=0
+"$HUMPDYN" simulate --height 15 --speed 40 --transient 5 --record 2 --quiet --out /dev/null \
+  --set vehicle.symmetric_damper=true --set vehicle.c2=-2000 2>"$d/big.err" || rc=$?
+check "simulate with the symmetric damper and c2 = -2000 diverges (exit $rc), advice without it" \
+  bash -c "[ $rc -eq 1 ] && grep -q 'try a lower --height or a lower --speed' '$d/big.err' && ! grep -q symmetric_damper=true '$d/big.err'"
+
 finish
