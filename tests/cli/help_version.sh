@@ -192,4 +192,29 @@ check "help info simulate: exit 2, one error line" test "$rc" -eq 2 -a "$(wc -l 
 check "--help: no reference to SPEC.md, INTERFACE.md, STYLE.md, docs/" \
   bash -c "! grep -qE 'SPEC\.md|INTERFACE|STYLE\.md|docs/|\.\./shared' '$d/help'"
 
+
+# ---- design's and paper's own options: parsed in cmd_design.c / cmd_paper.c, described in
+# the command table (humpdyn.c). The two lists are compared here: every option name quoted
+# in the command's source appears on its help page, and every option of the page's
+# "Options:" section is known to the parser (given with a bad value and an unknown option
+# after it, the run stops at one of those, never at "unknown option" for the option itself)
+src_root=$(cd "$(dirname "$0")/../.." && pwd)
+for cmd in design paper; do
+  page=$("$HUMPDYN" help "$cmd")
+  in_page=$(grep -oE -- '--[a-z][a-z0-9-]*' <<<"$page" | sort -u)
+  in_src=$(grep -oE '"--[a-z][a-z0-9-]*"' "$src_root/cli/cmd_$cmd.c" | tr -d '"' | sort -u)
+  missing=$(comm -13 <(printf '%s\n' "$in_page") <(printf '%s\n' "$in_src") | tr '\n' ' ')
+  check "$cmd: every option named in cli/cmd_$cmd.c is on its help page (${missing:-all there})" \
+    test -z "$missing"
+  own=$(awk '/^Options:/ { on = 1; next } on && /^$/ { exit } on' <<<"$page" |
+    grep -oE -- '--[a-z][a-z0-9-]*' | sort -u)
+  unknown=
+  for o in $own; do
+    err=$("$HUMPDYN" "$cmd" "$o" @bad --zzz-not-an-option 2>&1 >/dev/null || true)
+    if grep -qF -- "unknown option '$o'" <<<"$err"; then unknown+=" $o"; fi
+  done
+  check "$cmd: every option of its help's Options section is parsed ($(wc -w <<<"$own") options${unknown:+; unknown:$unknown})" \
+    test -z "$unknown" -a -n "$own"
+done
+
 finish
