@@ -215,7 +215,7 @@ static int draw(bif_state *st) {
     return CLI_EXIT_FAIL;
   }
   if (ndead) {
-    long npts = st->points / c->nconfig;
+    long npts = r->set.sweep.points; /* the grid's step (a both-way sweep visits it twice) */
     double half = npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1)
                            : 0.5;
     size_t nb = 0;

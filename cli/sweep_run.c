@@ -630,11 +630,10 @@ char *cli_sweep_solver_text(const cli_sweep_cmd *c, int k, char *buf, size_t len
       snprintf(buf, len, "batched %s, %d steps/period", name ? name : "?", lo);
     else
       snprintf(buf, len, "batched %s, %d-%d steps/period", name ? name : "?", lo, hi);
-  } else if (s->solver.method == HD_METHOD_RK4) {
-    snprintf(buf, len, "rk4, %ld steps/period", s->solver.steps_per_period);
-  } else {
-    snprintf(buf, len, "%s, rtol %.0e, atol %.0e", hd_method_names[s->solver.method],
-             s->solver.rtol, s->solver.atol);
+  } else { /* the scalar solver, named as the single-point figures name it */
+    hd_solver_config sc;
+    hd_settings_to_params(s, NULL, NULL, &sc, NULL);
+    hd_fig_solver_text(&sc, buf, len);
   }
   return buf;
 }

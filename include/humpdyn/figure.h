@@ -171,6 +171,11 @@ int hd_fig_orbit_label(char *buf, size_t len, const double *x, size_t n, size_t 
  */
 int hd_fig_in_window(double t, double T, long transient, int with_transient);
 
+/** The scalar solver of @p sc as figure subtitles name it: "dop853, rtol 1e-10, atol 1e-12"
+ *  (adaptive) or "rk4, 200 steps/period" (fixed step); "" for none (NULL or no method).
+ *  Returns @p buf. */
+char *hd_fig_solver_text(const hd_solver_config *sc, char *buf, size_t len);
+
 /**
  * A one-line description of a configuration for subtitles, e.g.
  * "H = 5 mm, S = 500 mm, S0 = 500 mm (phi = 50 %), V = 50 km/h; dop853, rtol 1e-10,

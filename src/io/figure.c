@@ -1782,6 +1782,20 @@ int hd_plot_write(const hd_figure *fig, const char *path, char *err, size_t errl
 
 /* ---- descriptions ------------------------------------------------------------------ */
 
+char *hd_fig_solver_text(const hd_solver_config *sc, char *buf, size_t len) {
+  if (!buf || len == 0)
+    return buf;
+  buf[0] = '\0';
+  if (!sc || !sc->method)
+    return buf;
+  const char *name = hd_step_type_name(sc->method);
+  if (hd_step_type_is_adaptive(sc->method))
+    snprintf(buf, len, "%s, rtol %.0e, atol %.0e", name, sc->rtol, sc->atol);
+  else
+    snprintf(buf, len, "%s, %d steps/period", name, sc->steps_per_period);
+  return buf;
+}
+
 char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed_too,
                       const hd_solver_config *sc, const hd_run_spec *spec) {
   size_t used = 0;
@@ -1803,13 +1817,9 @@ char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed
     if (speed_too)
       PUT(", V = %.4g km/h", hd_ms_to_kmh(rp->speed));
   }
-  if (sc && sc->method) {
-    const char *name = hd_step_type_name(sc->method);
-    if (hd_step_type_is_adaptive(sc->method))
-      PUT("%s%s, rtol %.0e, atol %.0e", used ? "; " : "", name, sc->rtol, sc->atol);
-    else
-      PUT("%s%s, %d steps/period", used ? "; " : "", name, sc->steps_per_period);
-  }
+  char solver[96];
+  if (hd_fig_solver_text(sc, solver, sizeof solver)[0])
+    PUT("%s%s", used ? "; " : "", solver);
   if (spec)
     PUT("%stransient %ld, record %ld", used ? ", " : "", spec->transient, spec->record);
 #undef PUT
