@@ -51,6 +51,10 @@ typedef struct bif_state {
   double first_diverged;
   long kmax, pstride, pcount; /* figure: samples per point, every pstride-th point */
   plot_data plot[1 + HD_SETTINGS_MAX_COMPARE];
+  plot_data outp[1 + HD_SETTINGS_MAX_COMPARE]; /* figure: the values whose motion left the
+                                                  model's physical range */
+  long outside;      /* points outside the physical range */
+  unsigned out_why;  /* their reasons */
   plot_data dead[1 + HD_SETTINGS_MAX_COMPARE]; /* figure: the values where a point diverged
                                                   (x; y unused) */
   int plot_failed;
@@ -87,11 +91,12 @@ static int summary_row(bif_state *st, const hd_point_result *p) {
   int ok = p->status == HD_OK;
   cli_csv_begin_table(&csv, st->sum.fp, st->stab);
   cli_csv_value(&csv, p->value);
-  cli_csv_text(&csv, ok ? p->summary.motion : "diverged");
+  cli_csv_text(&csv, cli_point_motion(p));
   cli_csv_long(&csv, ok ? p->summary.period : 0);
   cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
   cli_csv_num(&csv, ok ? p->psp_mean : NAN);
   cli_csv_num(&csv, ok ? p->comfort.a_rms : NAN);
+  cli_csv_validity(&csv, &p->validity);
   tail_fields(st, &csv, p);
   return cli_csv_end(&csv);
 }
@@ -101,6 +106,12 @@ static int on_point(void *ctx, const hd_point_result *p) {
   cli_run *r = &st->c->r;
   long idx = st->pcount++;
   st->points++;
+  if (!p->validity.valid) {
+    st->outside++;
+    st->out_why |= p->validity.why;
+    if (r->set.plot_path && !st->plot_failed && plot_push(&st->outp[st->k], p->value, 0.0) != 0)
+      st->plot_failed = 1;
+  }
   if (p->status != HD_OK) {
     if (st->diverged++ == 0)
       st->first_diverged = p->value;
@@ -146,6 +157,8 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "rows", st->rows);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "outside_points", st->outside);
   if (rc == HD_OK && st->stab)
     rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
   if (rc == HD_OK)
@@ -205,19 +218,25 @@ static int draw(bif_state *st) {
   /* the diverged points: grey bands half a sweep step either side of each (of any
    * configuration), named in a note, and the axis over the whole swept range (it would
    * stop at the last point with samples) */
-  size_t ndead = 0;
-  for (int k = 0; k < c->nconfig; k++)
+  size_t ndead = 0, nout = 0;
+  for (int k = 0; k < c->nconfig; k++) {
     ndead += st->dead[k].n;
+    nout += st->outp[k].n;
+  }
   double *band = ndead ? malloc(2 * ndead * sizeof *band) : NULL;
-  char note[160];
-  if (ndead && !band) {
+  double *hatch = nout ? malloc(2 * nout * sizeof *hatch) : NULL;
+  char note[320], onote[200];
+  note[0] = onote[0] = '\0';
+  if ((ndead && !band) || (nout && !hatch)) {
+    free(band);
+    free(hatch);
     cli_error("--plot %s: out of memory", r->set.plot_path);
     return CLI_EXIT_FAIL;
   }
+  long npts = r->set.sweep.points; /* the grid's step (a both-way sweep visits it twice) */
+  double half =
+      npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1) : 0.5;
   if (ndead) {
-    long npts = r->set.sweep.points; /* the grid's step (a both-way sweep visits it twice) */
-    double half = npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1)
-                           : 0.5;
     size_t nb = 0;
     for (int k = 0; k < c->nconfig; k++)
       for (size_t i = 0; i < st->dead[k].n; i++) {
@@ -227,14 +246,32 @@ static int draw(bif_state *st) {
       }
     o.xband = band;
     o.nxband = nb;
-    o.xmin = fmin(r->set.sweep.from, r->set.sweep.to);
-    o.xmax = fmax(r->set.sweep.from, r->set.sweep.to);
     snprintf(note, sizeof note, "grey: %ld of %ld points diverged (no samples)", st->diverged,
              st->points);
+  }
+  if (nout) { /* outside the physical range: hatched, the samples drawn over it */
+    size_t nb = 0;
+    for (int k = 0; k < c->nconfig; k++)
+      for (size_t i = 0; i < st->outp[k].n; i++) {
+        hatch[2 * nb] = st->outp[k].x[i] - half;
+        hatch[2 * nb + 1] = st->outp[k].x[i] + half;
+        nb++;
+      }
+    o.xhatch = hatch;
+    o.nxhatch = nb;
+    snprintf(onote, sizeof onote, "hatched: %ld of %ld points outside the model (%s)",
+             st->outside, st->points, hd_outside_name(st->out_why));
+  }
+  if (ndead || nout) {
+    o.xmin = fmin(r->set.sweep.from, r->set.sweep.to);
+    o.xmax = fmax(r->set.sweep.from, r->set.sweep.to);
+    if (nout)
+      snprintf(note + strlen(note), sizeof note - strlen(note), "%s%s", ndead ? "; " : "", onote);
     o.note = note;
   }
   rc = hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err);
   free(band);
+  free(hatch);
   if (rc != HD_OK) {
     cli_error("%s", err);
     return CLI_EXIT_FAIL;
@@ -267,19 +304,21 @@ static int run_all(bif_state *st, cli_sweeper *sp) {
 }
 
 static int open_summary(bif_state *st) {
-  static const char *const base[] = {"value",    "motion", "period",    "lyapunov",
-                                     "psp_mean", "vs_rms", "direction", "config"};
+  static const char *const base[] = {"value",        "motion",           "period",
+                                     "lyapunov",     "psp_mean",         "vs_rms",
+                                     "valid",        "valid_reason",     "outside_fraction",
+                                     "direction",    "config"};
   cli_run *r = &st->c->r;
-  const char *cols[8];
+  const char *cols[11];
   size_t n = 0;
   if (!r->set.summary_path)
     return CLI_CONTINUE;
-  for (size_t i = 0; i < 6; i++)
+  for (size_t i = 0; i < 9; i++)
     cols[n++] = base[i];
   if (st->both)
-    cols[n++] = base[6];
+    cols[n++] = base[9];
   if (st->compare)
-    cols[n++] = base[7];
+    cols[n++] = base[10];
   if (hd_outfile_open(&st->sum, r->set.summary_path, "--summary", r->err, sizeof r->err) != HD_OK) {
     cli_error("%s", r->err);
     return CLI_EXIT_FAIL;
@@ -349,6 +388,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
             st.undecided);
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.points);
+  if (rc == CLI_CONTINUE)
+    cli_warn_outside_points(st.outside, st.points, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE && st.sum_open) {
@@ -369,6 +410,8 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
     free(st.plot[k].y);
     free(st.dead[k].x);
     free(st.dead[k].y);
+    free(st.outp[k].x);
+    free(st.outp[k].y);
   }
   cli_sweep_cleanup(c);
   free(c);

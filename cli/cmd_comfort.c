@@ -39,7 +39,8 @@ typedef struct exposure {
 typedef struct comfort_state {
   cli_sweep_cmd *c;
   int k, both, compare;
-  long points, diverged;
+  long points, diverged, outside;
+  unsigned out_why; /* the reasons of the points outside the physical range */
   double first_diverged;
   hd_point_result one; /* the one-point result */
   int have_one;
@@ -113,7 +114,12 @@ static int on_point(void *ctx, const hd_point_result *p) {
   st->points++;
   if (!ok && st->diverged++ == 0)
     st->first_diverged = p->value;
+  if (!p->validity.valid) {
+    st->outside++;
+    st->out_why |= p->validity.why;
+  }
   if (!st->c->sweeping) {
+    st->one.validity = p->validity;
     st->one.status = p->status;
     st->one.t_reached = p->t_reached;
     st->one.why = p->why;
@@ -132,6 +138,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
   cli_csv_num(&csv, ok ? vdv_exp : NAN);
   cli_csv_num(&csv, ok ? t_exp : NAN);
   cli_csv_text(&csv, hd_comfort_category_name(cat));
+  cli_csv_validity(&csv, &p->validity);
   if ((int)cat > st->worst)
     st->worst = (int)cat;
   if (st->both)
@@ -153,11 +160,18 @@ static int write_one(comfort_state *st) {
   FILE *fp = r->out.fp;
   double t_exp, vdv_exp;
   exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
+  if (st->one.status == HD_EOUTSIDE) {
+    cli_error("the motion left the model's physical range at t = %.9g s (%s), and "
+              "--stop-outside stopped it there; no output written",
+              st->one.t_reached, hd_outside_name(st->one.validity.first));
+    return CLI_EXIT_FAIL;
+  }
   if (st->one.status != HD_OK) {
     cli_error("the state diverged at t = %.9g s (%s); no output written (the model is not "
               "valid there: %s)",
-              st->one.t_reached, st->one.why ? st->one.why : "left the valid region",
-              cli_diverged_remedy(&r->set, st->one.why));
+              st->one.t_reached, st->one.why ? st->one.why : "the state blew up",
+              cli_diverged_remedy(&r->set,
+                                  st->one.validity.why | st->one.validity.transient_why));
     return CLI_EXIT_FAIL;
   }
   if (cli_kv_num(fp, "a_rms", f->a_rms) || cli_kv_num(fp, "vs_db", f->vs_db) ||
@@ -168,8 +182,10 @@ static int write_one(comfort_state *st) {
       cli_kv_num(fp, "exposure_s", t_exp) ||
       cli_kv_num(fp, "exposure_humps", t_exp * st->one.freq) ||
       cli_kv_num(fp, "vdv_exposure", vdv_exp) ||
-      cli_kv_text(fp, "comfort_category", hd_comfort_category_name(hd_comfort_category_of(f->a_w))))
+      cli_kv_text(fp, "comfort_category", hd_comfort_category_name(hd_comfort_category_of(f->a_w))) ||
+      cli_kv_validity(fp, &st->one.validity))
     return cli_write_failed(r, "--out", r->set.out_path);
+  cli_warn_outside(&st->one.validity);
   return CLI_CONTINUE;
 }
 
@@ -205,6 +221,8 @@ static int add_results(hd_summary *j, void *ctx) {
     if (rc == HD_OK)
       rc = hd_summary_result_text(j, "comfort_category",
                                   hd_comfort_category_name(hd_comfort_category_of(f->a_w)));
+    if (rc == HD_OK)
+      rc = cli_json_validity(j, &st->one.validity);
     return rc;
   }
   rc = hd_summary_result_text(j, "param", c->info->name);
@@ -214,6 +232,8 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "points", st->points);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "outside_points", st->outside);
   if (rc == HD_OK)
     rc = hd_summary_result_text(j, "exposure_from", st->ex[0].by_humps ? "humps" : "exposure_s");
   if (rc == HD_OK)
@@ -338,11 +358,12 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
   static const char *const base_cols[] = {"value",        "a_rms",      "vs_db",
                                           "a_w",          "vdv",        "crest",
                                           "vdv_exposure", "exposure_s", "comfort_category",
+                                          "valid",        "valid_reason", "outside_fraction",
                                           "direction",    "config"};
   cli_sweep_cmd *c = calloc(1, sizeof *c);
   comfort_state st;
   cli_sweeper sp;
-  const char *cols[11];
+  const char *cols[14];
   size_t ncols = 0;
   int rc;
   if (!c) {
@@ -370,12 +391,12 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
               s->sweep.direction == HD_SWEEP_USER_BOTH;
     st.compare = c->nconfig > 1;
     if (c->sweeping) {
-      for (size_t i = 0; i < 9; i++)
+      for (size_t i = 0; i < 12; i++)
         cols[ncols++] = base_cols[i];
       if (st.both)
-        cols[ncols++] = base_cols[9];
+        cols[ncols++] = base_cols[12];
       if (st.compare)
-        cols[ncols++] = base_cols[10];
+        cols[ncols++] = base_cols[13];
       rc = cli_open_out(&c->r, cols, ncols);
     } else {
       rc = cli_open_out(&c->r, kv_cols, 2);
@@ -403,6 +424,8 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
             "humpdyn: warning: %ld of %ld points diverged (the first at %s = %.6g %s): their "
             "fields are empty\n",
             st.diverged, st.points, c->info->name, st.first_diverged, c->info->user_unit);
+  if (rc == CLI_CONTINUE && c->sweeping)
+    cli_warn_outside_points(st.outside, st.points, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)

@@ -313,7 +313,7 @@ static int design_json(hd_summary *j, void *vctx) {
   const json_ctx *x = vctx;
   const hd_design_config *dc = x->dc;
   const acc *a = x->a;
-  long feasible = 0, by_verdict[4] = {0, 0, 0, 0};
+  long feasible = 0, by_verdict[HD_DESIGN_OUTSIDE_MODEL + 1] = {0};
   const hd_design_candidate *best = NULL;
   for (long i = 0; i < a->n; i++) {
     const hd_design_candidate *c = &a->c[i];
@@ -353,7 +353,7 @@ static int design_json(hd_summary *j, void *vctx) {
     rc = hd_summary_result_long(j, "candidates", a->n);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "feasible", feasible);
-  for (int v = 0; rc == HD_OK && v < 4; v++) {
+  for (int v = 0; rc == HD_OK && v <= (int)HD_DESIGN_OUTSIDE_MODEL; v++) {
     char key[48];
     snprintf(key, sizeof key, "n_%s", hd_design_verdict_name(v));
     rc = hd_summary_result_long(j, key, by_verdict[v]);

@@ -39,6 +39,10 @@ static int write_rows(cli_run *r, const lyap_out *o) {
   }
   if (!bad && o->m > 1)
     bad = cli_kv_num(fp, "sum", o->var.sum) || cli_kv_num(fp, "trace_avg", o->var.trace_avg);
+  if (!bad)
+    bad = cli_kv_validity(fp, &o->var.validity);
+  if (!bad)
+    cli_warn_outside(&o->var.validity);
   return bad ? cli_write_failed(r, "--out", r->set.out_path) : CLI_CONTINUE;
 }
 
@@ -68,6 +72,8 @@ static int add_results(hd_summary *j, void *ctx) {
   }
   if (rc == HD_OK && o->m > 1)
     rc = hd_summary_result_double(j, "trace_avg", o->var.trace_avg);
+  if (rc == HD_OK)
+    rc = cli_json_validity(j, &o->var.validity);
   return rc;
 }
 
@@ -75,8 +81,12 @@ static int failed(const hd_settings *s, const char *what, const hd_lyap_result *
   if (res->status == HD_EDIVERGED)
     cli_error("%s: the state diverged at t = %.9g s (%s); no output written (the model is not "
               "valid there: %s)",
-              what, res->t_end, res->why ? res->why : "left the valid region",
-              cli_diverged_remedy(s, res->why));
+              what, res->t_end, res->why ? res->why : "the state blew up",
+              cli_diverged_remedy(s, res->validity.why | res->validity.transient_why));
+  else if (res->status == HD_EOUTSIDE)
+    cli_error("%s: the motion left the model's physical range at t = %.9g s (%s), and "
+              "--stop-outside stopped it there; no output written",
+              what, res->t_end, hd_outside_name(res->validity.first));
   else
     cli_error("%s: the solver failed at t = %.9g s: %s; no output written (try --method or a "
               "looser --rtol/--atol)",
@@ -131,7 +141,7 @@ int cmd_lyapunov(const cli_command *cmd, int argc, char **argv) {
       st =
           hd_benettin_model(w, &r.model, x0, r.spec.transient - align, r.spec.theta, &bo, &out.ben);
       out.ben_ok = st == HD_OK;
-      if (st != HD_OK && st != HD_EDIVERGED) {
+      if (st != HD_OK && st != HD_EDIVERGED && st != HD_EOUTSIDE) {
         out.ben.status = st;
         rc = failed(&r.set, "lyapunov (Benettin)", &out.ben);
       }

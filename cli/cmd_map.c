@@ -21,6 +21,9 @@ typedef struct map_state {
   double value2;
   long nx, ny, j, i; /* grid size, current row and column */
   int *cat;          /* nx * ny class indices (figure) */
+  unsigned char *mark; /* nx * ny: 1 where the motion left the physical range (figure) */
+  long outside;        /* such points */
+  unsigned out_why;    /* their reasons */
   char names[HD_FIG_MAX_SERIES][32];
   size_t ncat;
   long undecided, diverged, unsettled;
@@ -44,7 +47,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
   map_state *st = ctx;
   cli_run *r = &st->c->r;
   int ok = p->status == HD_OK;
-  const char *motion = ok ? p->summary.motion : "diverged";
+  const char *motion = cli_point_motion(p);
   int period = ok ? p->summary.period : 0;
   cli_csv csv;
   cli_csv_begin_table(&csv, r->out.fp, st->tab);
@@ -53,13 +56,21 @@ static int on_point(void *ctx, const hd_point_result *p) {
   cli_csv_text(&csv, motion);
   cli_csv_long(&csv, period);
   cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
+  cli_csv_validity(&csv, &p->validity);
   if (cli_csv_end(&csv) != 0)
     return cli_write_failed(r, "--out", r->set.out_path);
   st->undecided += ok && cli_summary_undecided(&p->summary);
   st->unsettled += ok && cli_summary_unsettled(&p->summary);
   st->diverged += strcmp(motion, "diverged") == 0;
-  if (st->cat && p->index >= 0 && p->index < st->nx)
+  if (!p->validity.valid) {
+    st->outside++;
+    st->out_why |= p->validity.why;
+  }
+  if (st->cat && p->index >= 0 && p->index < st->nx) {
     st->cat[st->j * st->nx + p->index] = category(st, motion, period);
+    if (st->mark)
+      st->mark[st->j * st->nx + p->index] = !p->validity.valid;
+  }
   return 0;
 }
 
@@ -76,6 +87,8 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_text(j, "value2_unit", st->c->info2->user_unit);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "diverged_points", st->diverged);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "outside_points", st->outside);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
   if (rc == HD_OK)
@@ -112,6 +125,11 @@ static int draw(map_state *st) {
   o.subtitle = cli_sweep_describe(c, 0, sub, sizeof sub);
   o.xlabel = c->info->label;
   o.ylabel = c->info2->label;
+  if (st->outside) { /* hatched: outside the physical range */
+    o.cell_mark = st->mark;
+    snprintf(title + strlen(title), sizeof title - strlen(title),
+             "; hatched: outside the model (%s)", hd_outside_name(st->out_why));
+  }
   if (hd_fig_map(s->plot_path, &o, x, (size_t)st->nx, y, (size_t)st->ny, st->cat, names,
                  st->ncat ? st->ncat : 1, err, sizeof err) != HD_OK) {
     cli_error("%s", err);
@@ -126,7 +144,8 @@ static int draw(map_state *st) {
 }
 
 int cmd_map(const cli_command *cmd, int argc, char **argv) {
-  static const char *const cols[] = {"value1", "value2", "motion", "period", "lyapunov"};
+  static const char *const cols[] = {"value1", "value2",       "motion",          "period",
+                                     "lyapunov", "valid",       "valid_reason",    "outside_fraction"};
   cli_sweep_cmd *c = calloc(1, sizeof *c);
   map_state st;
   cli_sweeper sp;
@@ -151,7 +170,8 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
   }
   if (rc == CLI_CONTINUE && c->r.set.plot_path) {
     st.cat = malloc((size_t)(st.nx * st.ny) * sizeof *st.cat);
-    if (!st.cat) {
+    st.mark = calloc((size_t)(st.nx * st.ny), 1);
+    if (!st.cat || !st.mark) {
       cli_error("--plot: out of memory");
       rc = CLI_EXIT_FAIL;
     }
@@ -159,9 +179,9 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
       st.cat[k] = -1;
   }
   if (rc == CLI_CONTINUE)
-    rc = cli_open_out(&c->r, cols, 5);
+    rc = cli_open_out(&c->r, cols, 8);
   if (rc == CLI_CONTINUE)
-    rc = cli_json_table(&c->r, cols, 5, &st.tab);
+    rc = cli_json_table(&c->r, cols, 8, &st.tab);
   if (rc == CLI_CONTINUE) {
     const hd_settings *s = &c->r.set;
     cli_classify_hook_init(&hook, &c->cfg[0], 0, 0);
@@ -190,11 +210,14 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
             st.undecided);
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.nx * st.ny);
+  if (rc == CLI_CONTINUE)
+    cli_warn_outside_points(st.outside, st.nx * st.ny, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&c->r, NULL, add_results, &st, NULL);
   free(st.cat);
+  free(st.mark);
   hd_summary_table_free(st.tab);
   cli_sweep_cleanup(c);
   free(c);

@@ -61,6 +61,7 @@ static hd_region_class class_of(const hd_point_result *p) {
   hd_region_class k;
   k.motion = p->status == HD_OK ? p->summary.motion : "diverged";
   k.period = p->status == HD_OK ? p->summary.period : 0;
+  k.outside = !p->validity.valid;
   return k;
 }
 
@@ -136,6 +137,7 @@ static int on_mid(void *ctx, const hd_point_result *p) {
   mid_worker *w = ctx;
   w->res.status = p->status;
   w->res.summary = p->summary;
+  w->res.validity = p->validity;
   memcpy(w->res.msg, p->msg, sizeof w->res.msg);
   w->got = 1;
   return 0;
@@ -257,6 +259,7 @@ static int write_rows(regions_state *st) {
     cli_csv_value(&csv, iv->to);
     cli_csv_text(&csv, iv->cls.motion);
     cli_csv_long(&csv, iv->cls.period);
+    cli_csv_bool(&csv, !iv->cls.outside);
     if (cli_csv_end(&csv) != 0)
       return cli_write_failed(r, "--out", r->set.out_path);
   }
@@ -389,6 +392,21 @@ static int draw(regions_state *st) {
     o.ylabel = "largest Lyapunov exponent #gl#d1#u (1/s)";
     o.ymin = lo - 0.2 * span;
     o.ymax = hi + 0.1 * span;
+    /* the intervals whose motion left the physical range: hatched, named in a note */
+    double hb[2 * 64];
+    size_t nh = 0;
+    for (size_t i = 0; i < g->niv && nh < 64; i++)
+      if (g->iv[i].cls.outside) {
+        hb[2 * nh] = bar_from(g, i);
+        hb[2 * nh + 1] = bar_to(g, i);
+        nh++;
+      }
+    if (nh) {
+      o.xhatch = hb;
+      o.nxhatch = nh;
+      snprintf(title + strlen(title), sizeof title - strlen(title),
+               "; hatched: outside the model");
+    }
     if (hd_fig_xy(r->set.plot_path, &o, s, ns, err, sizeof err) != HD_OK) {
       cli_error("%s", err);
       rc = CLI_EXIT_FAIL;
@@ -405,7 +423,7 @@ static int draw(regions_state *st) {
 }
 
 int cmd_regions(const cli_command *cmd, int argc, char **argv) {
-  static const char *const cols[] = {"from", "to", "motion", "period"};
+  static const char *const cols[] = {"from", "to", "motion", "period", "valid"};
   cli_sweep_cmd *c = calloc(1, sizeof *c);
   regions_state st;
   cli_sweeper sp;
@@ -419,9 +437,9 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
   st.sp = &sp;
   rc = cli_sweep_setup(c, cmd, argc, argv, CLI_SW_REQUIRED | CLI_SW_MIN2);
   if (rc == CLI_CONTINUE)
-    rc = cli_open_out(&c->r, cols, 4);
+    rc = cli_open_out(&c->r, cols, 5);
   if (rc == CLI_CONTINUE)
-    rc = cli_json_table(&c->r, cols, 4, &st.tab);
+    rc = cli_json_table(&c->r, cols, 5, &st.tab);
   if (rc == CLI_CONTINUE) {
     hd_sweep *sw;
     /* each point from its settled state: the sweep's transient and one recorded period,

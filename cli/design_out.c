@@ -12,7 +12,7 @@
 void design_csv_header(FILE *fp) {
   fputs("width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,n_quasiperiodic,"
         "n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,control,objective,"
-        "lambda_max,verdict\n",
+        "lambda_max,verdict,n_outside\n",
         fp);
 }
 
@@ -32,7 +32,7 @@ void design_csv_row(FILE *fp, const hd_design_candidate *c) {
   field(fp, c->objective);
   field(fp, c->lambda_max);
   const char *v = hd_design_verdict_name(c->verdict);
-  fprintf(fp, ",%s\n", v ? v : "");
+  fprintf(fp, ",%s,%d\n", v ? v : "", c->n_outside);
 }
 
 int design_rank_cmp(const void *x, const void *y) {
@@ -77,7 +77,7 @@ int design_maps(const char *prefix, const char *const *exts, size_t next,
       char path[1024], title[160];
       design_map_path(path, sizeof path, prefix, hmm, exts[fmt]);
       snprintf(title, sizeof title, "Hump designs at H = %g mm; hatched: not periodic at some "
-                                    "speed in %g-%g km/h",
+                                    "speed in %g-%g km/h, or outside the model",
                hmm, dc->v_lo, dc->v_hi);
       char sub[256];
       snprintf(sub, sizeof sub, "colour: objective = (a_rms at %g km/h / mean a_rms inside) / "

@@ -75,7 +75,8 @@ static const cli_command commands[] = {
      "at one point; with --param/--from/--to/--points a sweep, one row per point\n"
      "(--compare: one more curve per configuration).",
      "key,value (one point) | "
-     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category (sweep)",
+     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,valid,\n"
+     "valid_reason,outside_fraction (sweep)",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE | CLI_G_RESUME | CLI_G_EXPOSURE, 0,
      "three panels against the swept parameter: VS (RMS of a_s, m/s^2), a_w (m/s^2) with the "
      "comfort categories' boundaries, VDV for the exposure (m/s^1.75); one curve per "
@@ -92,15 +93,19 @@ static const cli_command commands[] = {
      "passed (default 100) or --exposure SECONDS: exposure_s, exposure_humps, vdv_exposure =\n"
      "vdv (exposure_s / duration_s)^(1/4) (ISO 2631-1's estimated VDV); comfort_category: the\n"
      "ISO 2631-1 Annex C words for a_w (overlapping bands split at the geometric mean of the\n"
-     "overlap). Rows key,value at one point.\n"
+     "overlap); valid, valid_reason, outside_fraction, outside_from_s, transient_outside:\n"
+     "whether the recorded motion stayed inside the model's physical range (humpdyn help\n"
+     "config: vehicle.travel_max; --stop-outside). Rows key,value at one point.\n"
      "With --param/--from/--to/--points it is a sweep: one row per point,\n"
-     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category (value in the\n"
-     "parameter's unit: km/h, mm, percent, SI), empty fields for a point that diverged; follow\n"
+     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,valid,\n"
+     "valid_reason,outside_fraction (value in the parameter's unit: km/h, mm, percent, SI),\n"
+     "empty fields for a point that diverged; follow\n"
      "mode with --direction both adds a direction column (up, down), --compare a config column\n"
      "(0 the base run, 1.. the --compare specs in order)."},
     {"classify", "motion type at one point (periodic, quasiperiodic, chaotic, ...)",
      "Classify the motion from the paper's initial condition: periodic (with its period),\n"
-     "quasiperiodic, chaotic, unsettled or diverged, from the Poincare samples, the\n"
+     "quasiperiodic, chaotic, unsettled, diverged (blew up) or, with --stop-outside,\n"
+     "outside, from the Poincare samples, the\n"
      "largest Lyapunov exponent and the 0-1 test; the run is repeated at tighter\n"
      "tolerances (converged: both agree). Rows key,value: motion, period, lyapunov\n"
      "(1/s), k01, converged, then the evidence.",
@@ -115,12 +120,18 @@ static const cli_command commands[] = {
      "Lyapunov exponent (variational, with the hump edges' jumps and saltation; and the\n"
      "two-trajectory Benettin estimate) and the 0-1 test decide: periodic (with its period N\n"
      "<= --max-period), quasiperiodic, chaotic, unsettled (the transient has not died out, or\n"
-     "the evidence disagrees: see reason) or diverged. The run is repeated at rtol/100 and\n"
+     "the evidence disagrees: see reason), diverged (the state blew up) or, with\n"
+     "--stop-outside, outside (stopped where the recorded motion left the model's physical\n"
+     "range: the damper not dissipative, the tire in tension, a travel limit). The run is\n"
+     "repeated at rtol/100 and\n"
      "atol/100 (rk4: twice the steps): converged is true when both give the same motion and\n"
      "period. Rows key,value: motion, period, lyapunov (1/s), k01, converged, then the\n"
      "evidence: lyapunov_per_period, lambda1_benettin (1/s), lambda1_unc (1/s), settled,\n"
      "transient_used, record, period_residual, refined_motion, refined_period,\n"
-     "refined_lyapunov, reason (empty values where there is none)."},
+     "refined_lyapunov, reason, then valid (true: the recorded motion stayed inside the\n"
+     "physical range), valid_reason, outside_fraction, outside_from_s (s) and\n"
+     "transient_outside (what the discarded transient met) (empty values where there is\n"
+     "none)."},
     {"lyapunov", "largest Lyapunov exponent at one point (--spectrum: all four)",
      "The largest Lyapunov exponent from the paper's initial condition over --record\n"
      "periods after --transient: variational equations with the hump edges' jumps and\n"
@@ -140,7 +151,9 @@ static const cli_command commands[] = {
      "lyapunov_per_s (1/s), lyapunov_per_period (lambda T), lyapunov_benettin_per_s,\n"
      "uncertainty_per_s (max(spread/2, 2 standard errors) of the running estimate), spread_per_s,\n"
      "sem_per_s; with --spectrum also lambda_1..lambda_4 (1/s), sum (1/s) and trace_avg (1/s,\n"
-     "the time average of the divergence: equals sum, a check)."},
+     "the time average of the divergence: equals sum, a check); then valid, valid_reason,\n"
+     "outside_fraction, outside_from_s, transient_outside (the recorded motion inside the\n"
+     "model's physical range or not)."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"
@@ -163,8 +176,9 @@ static const cli_command commands[] = {
      "above, the state SI. Follow + both adds a direction column (up, down); --compare a\n"
      "config column (0 the base run, 1.. the --compare specs in order). A diverged point has\n"
      "no rows (a warning says how many). --summary FILE: one row per point,\n"
-     "value,motion,period,lyapunov,psp_mean,vs_rms (lyapunov 1/s, psp_mean m, vs_rms m/s^2;\n"
-     "same extra columns), the motion classified from the point's final state over\n"
+     "value,motion,period,lyapunov,psp_mean,vs_rms,valid,valid_reason,outside_fraction\n"
+     "(lyapunov 1/s, psp_mean m, vs_rms m/s^2; then the same extra columns), the motion\n"
+     "classified from the point's final state over\n"
      "max(--record, 200) more periods (with --phase != 0: from the initial condition);\n"
      "empty fields where there is no value. Rows are the same for any --threads.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
@@ -173,9 +187,9 @@ static const cli_command commands[] = {
     {"regions", "sweep merged into intervals of one motion type",
      "Classify the motion (as 'classify' does, without the convergence rerun) at --points\n"
      "values of --param, then locate every change of class (motion type and period) by\n"
-     "bisection to --resolution. Rows from,to,motion,period: the intervals of one class,\n"
-     "covering the range.",
-     "from,to,motion,period",
+     "bisection to --resolution. Rows from,to,motion,period,valid: the intervals of one\n"
+     "class, covering the range.",
+     "from,to,motion,period,valid",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_CLASSIFY | CLI_G_RESOLUTION | CLI_G_RESUME, 0,
      "the intervals as bars in a strip at the bottom and, above, the largest Lyapunov exponent "
      "(1/s) of every classified value, both coloured by class",
@@ -185,9 +199,10 @@ static const cli_command commands[] = {
      "Classify the motion at --points evenly spaced values of --param, each from its settled\n"
      "state (run over --transient from the initial condition, then classified from the final\n"
      "state, without the convergence rerun), then locate every change of class (motion type\n"
-     "and period) by bisection between neighbouring values of different class, classifying\n"
+     "and period, and whether the motion stays inside the model's physical range) by\n"
+     "bisection between neighbouring values of different class, classifying\n"
      "each midpoint the same way, until the bracket is at most --resolution wide (in the\n"
-     "parameter's unit). Rows from,to,motion,period: maximal intervals of one class in\n"
+     "parameter's unit). Rows from,to,motion,period,valid: maximal intervals of one class in\n"
      "increasing value, each from the first to the last value classified with its class, so\n"
      "between two rows lies the boundary's bracket (this to, the next from); the rows cover\n"
      "the range's ends; period 0 unless periodic. --record is 500 here by default.\n"
@@ -198,8 +213,9 @@ static const cli_command commands[] = {
     {"map", "two-parameter sweep: motion type over a grid",
      "Classify the motion (as 'classify' does, without the convergence rerun) on the grid\n"
      "of --param (--from, --to, --points) and --param2 (--from2, --to2, --points2). Rows\n"
-     "value1,value2,motion,period,lyapunov, value1 varying fastest.",
-     "value1,value2,motion,period,lyapunov",
+     "value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction, value1\n"
+     "varying fastest.",
+     "value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_SWEEP2 | CLI_G_CLASSIFY | CLI_G_RESUME, 0,
      "the map of classes (motion type and period), one colour each, with a legend", cmd_map, NULL,
      "humpdyn map --from 40 --to 70 --points 31 --plot map.png\n"
@@ -207,8 +223,10 @@ static const cli_command commands[] = {
      "Classify the motion (as 'classify' does, without the convergence rerun) on the grid\n"
      "of --param (--from, --to, --points)\n"
      "and --param2 (--from2, --to2, --points2; height 3..15 mm in 13 values by default).\n"
-     "Rows value1,value2,motion,period,lyapunov (values in their parameters' units, lyapunov\n"
-     "1/s, empty when diverged), value1 varying fastest. --record is 500 here by default.\n"
+     "Rows value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction (values\n"
+     "in their parameters' units, lyapunov 1/s, empty when diverged), value1 varying\n"
+     "fastest; cells outside the physical range are hatched in the figure. --record is 500\n"
+     "here by default.\n"
      "The points run on the batched engine by default (--engine auto: SIMD lanes, dp8 with 8\n"
      "steps per period, about 1e-9 m on the Poincare samples); a --method or --engine scalar\n"
      "runs the scalar solver."},
@@ -267,17 +285,21 @@ static const cli_command commands[] = {
      "\n"
      "--out columns: width_mm,duty_pct,gap_mm,height_mm,feasible,n_periodic,n_chaotic,\n"
      "n_quasiperiodic,n_unsettled,n_diverged,max_period,aw_worst,arms_inside,arms_above,\n"
-     "control,objective,lambda_max,verdict. feasible: every window speed periodic.\n"
+     "control,objective,lambda_max,verdict,n_outside. feasible: every window speed\n"
+     "periodic and no speed outside the model's physical range (n_outside: speeds whose\n"
+     "motion left it: the damper not dissipative, the tire in tension).\n"
      "control: a_rms above the window over the mean a_rms inside. objective: control /\n"
      "worst a_w inside. verdict: good (feasible, control > 1, a_w within --aw-max),\n"
      "no_speed_control (feasible, control <= 1: the humps shake a speeding car no more\n"
-     "than a compliant one), too_harsh (worst a_w above --aw-max), not_periodic. The\n"
+     "than a compliant one), too_harsh (worst a_w above --aw-max), not_periodic,\n"
+     "outside_model (n_outside > 0). The\n"
      "ranking goes by verdict in that order, then by objective, so a design with\n"
      "control <= 1 never ranks as good however small its a_w; --shortlist holds the good.\n"
      "--plot FILE.png draws one map per height (FILE_H<h>.png): the objective in colour,\n"
      "cells not periodic hatched grey, feasible but not good ones crossed.\n"
      "--json FILE: the settings, the grid, the counts (candidates, feasible, n_good,\n"
-     "n_no_speed_control, n_too_harsh, n_not_periodic) and the best good candidate\n"
+     "n_no_speed_control, n_too_harsh, n_not_periodic, n_outside_model) and the best good\n"
+     "candidate\n"
      "(best_index -1 and no best_* keys when there is none).\n"
      "\n"
      "Checkpoint: every finished candidate goes to FILE.journal beside --out FILE; after a\n"

@@ -29,6 +29,7 @@ typedef enum opt_kind {
   K_RESUME,
   K_SPECTRUM,
   K_PLOT_TRANSIENT,
+  K_STOP_OUTSIDE,
   K_HELP
 } opt_kind;
 
@@ -66,6 +67,10 @@ static const cli_option options[] = {
     KEY("--record", "N", "run", "record", CLI_G_PARAM),
     KEY("--phase", "THETA", "run", "phase", CLI_G_PARAM),
     KEY("--threads", "N", "run", "threads", CLI_G_PARAM),
+    {"--stop-outside", NULL, K_STOP_OUTSIDE, NULL, NULL, CLI_G_PARAM,
+     "stop a run where its recorded motion leaves the model's physical range (motion "
+     "outside; the damper not dissipative, the tire in tension, the travel limit): "
+     "run.stop_outside = true"},
     KEY("--samples-per-period", "N", "run", "samples_per_period", CLI_G_SAMPLES),
     KEY("--param", "NAME", "sweep", "param", CLI_G_SWEEP),
     KEY("--from", "A", "sweep", "from", CLI_G_SWEEP),
@@ -88,7 +93,8 @@ static const cli_option options[] = {
      "all four Lyapunov exponents, not only the largest"},
     {"--out", "FILE", K_OUT, NULL, NULL, CLI_G_OUT, "CSV output ('-': stdout)"},
     {"--summary", "FILE", K_SUMMARY, NULL, NULL, CLI_G_SUMMARY,
-     "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms (CSV)"},
+     "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms,valid,valid_reason,"
+     "outside_fraction (CSV)"},
     {"--resume", NULL, K_RESUME, NULL, NULL, CLI_G_RESUME,
      "continue a killed run of the same --out (refused if the settings differ; stale "
      "temporaries are removed)"},
@@ -273,6 +279,9 @@ static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind ki
       s->spectrum = 1;
     if (kind == K_PLOT_TRANSIENT)
       s->plot_transient = 1;
+    if (kind == K_STOP_OUTSIDE)
+      rc = hd_settings_set(s, hd_settings_find_key("run", "stop_outside"), "true", HD_SRC_OPTION,
+                           o->name, err, errlen);
     if (kind == K_COMPARE) {
       if (s->ncompare >= HD_SETTINGS_MAX_COMPARE) {
         snprintf(err, errlen, "--compare given more than %d times", HD_SETTINGS_MAX_COMPARE);
@@ -340,7 +349,7 @@ int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings
                       char *err, size_t errlen) {
   static const opt_kind order[] = {K_CONFIG, K_SET,   K_KEY,     K_OUT,     K_JSON,   K_PLOT,
                                    K_QUIET,  K_FORCE, K_SUMMARY, K_COMPARE, K_RESUME, K_SPECTRUM,
-                                   K_PLOT_TRANSIENT};
+                                   K_PLOT_TRANSIENT, K_STOP_OUTSIDE};
   pending *list;
   size_t n = 0;
   int rc;

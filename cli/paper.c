@@ -97,6 +97,7 @@ typedef struct sweep_data {
   double *psp_mean, *psp_spread, *xs_spread, *arms, *aw, *lyap, *k01;
   const char **motion;
   int *period, *status;
+  int *valid;            /* 1: the point's motion stayed inside the physical range */
   hd_outfile csv;
   long record;
 } sweep_data;
@@ -117,6 +118,7 @@ static void sweep_data_free(sweep_data *d) {
   free(d->motion);
   free(d->period);
   free(d->status);
+  free(d->valid);
   memset(d, 0, sizeof *d);
 }
 
@@ -139,9 +141,10 @@ static int sweep_data_alloc(sweep_data *d, long n, long record) {
   d->motion = calloc(N, sizeof *d->motion);
   d->period = calloc(N, sizeof(int));
   d->status = calloc(N, sizeof(int));
+  d->valid = calloc(N, sizeof(int));
   return d->v && d->pv && d->px && d->qv && d->qpsp && d->psp_mean && d->psp_spread &&
                  d->xs_spread && d->arms && d->aw && d->lyap && d->k01 && d->motion &&
-                 d->period && d->status
+                 d->period && d->status && d->valid
              ? 0
              : -1;
 }
@@ -151,6 +154,7 @@ static int on_point(void *ctx, const hd_point_result *r) {
   long i = r->index;
   d->v[i] = r->value;
   d->status[i] = r->status;
+  d->valid[i] = r->validity.valid;
   d->motion[i] = r->summary.motion;
   d->period[i] = r->summary.period;
   d->lyap[i] = r->summary.lyapunov;
@@ -228,15 +232,16 @@ static int run_sweep(paper *p, sweep_data *d, const char *name, const char *labe
   snprintf(fn, sizeof fn, "%s_summary.csv", name);
   if (hd_outfile_open(&s, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
     return 1;
-  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread\n");
+  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid\n");
   for (long i = 0; i < d->n; ++i) {
     char a[32], b[32], c[32], e[32], f[32];
-    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s\n", d->v[i], d->motion[i] ? d->motion[i] : "",
+    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s,%s\n", d->v[i], d->motion[i] ? d->motion[i] : "",
             d->period[i], isfinite(d->lyap[i]) ? (snprintf(a, 32, "%.17g", d->lyap[i]), a) : "",
             isfinite(d->psp_mean[i]) ? (snprintf(b, 32, "%.17g", d->psp_mean[i]), b) : "",
             isfinite(d->arms[i]) ? (snprintf(c, 32, "%.17g", d->arms[i]), c) : "",
             isfinite(d->k01[i]) ? (snprintf(e, 32, "%.17g", d->k01[i]), e) : "",
-            isfinite(d->xs_spread[i]) ? (snprintf(f, 32, "%.17g", d->xs_spread[i]), f) : "");
+            isfinite(d->xs_spread[i]) ? (snprintf(f, 32, "%.17g", d->xs_spread[i]), f) : "",
+            d->valid[i] ? "true" : "false");
   }
   return hd_outfile_commit(&s, "paper", p->err, p->errlen) == HD_OK ? 0 : 1;
 }
@@ -285,6 +290,7 @@ static int on_one(void *ctx, const hd_point_result *r) {
   hd_region_class *o = ctx;
   o->motion = r->summary.motion ? r->summary.motion : "unknown";
   o->period = r->summary.period;
+  o->outside = !r->validity.valid;
   return 0;
 }
 
@@ -333,6 +339,7 @@ static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, i
   for (long i = 0; i < d->n; ++i) {
     cls[i].motion = d->motion[i] ? d->motion[i] : "unknown";
     cls[i].period = d->period[i];
+    cls[i].outside = !d->valid[i];
   }
   bisect_ctx b = {p, &d->rp};
   p->err[0] = 0;
@@ -364,7 +371,9 @@ static counts count_in(const sweep_data *d, double lo, double hi) {
     if (d->v[i] < lo - 1e-9 || d->v[i] > hi + 1e-9) continue;
     const char *m = d->motion[i] ? d->motion[i] : "unknown";
     c.total++;
-    if (d->status[i] != HD_OK || strcmp(m, "diverged") == 0) c.diverged++;
+    /* a motion outside the physical range confirms nothing: counted apart */
+    if (!d->valid[i]) c.outside++;
+    else if (d->status[i] != HD_OK || strcmp(m, "diverged") == 0) c.diverged++;
     else if (strcmp(m, "periodic") == 0) {
       c.periodic++;
       if (d->period[i] == 1) c.p1++;
@@ -852,8 +861,8 @@ static int stage_design(paper *p, results *R) {
 /* ---- the claims ---------------------------------------------------------------------------- */
 
 static paper_motion motion_of(const hd_classify_result *r) {
-  paper_motion m = {r->motion,       r->period, r->ev.lambda1, r->ev.lambda1_benettin,
-                    r->ev.k01,       r->converged};
+  paper_motion m = {r->motion, r->period,    r->ev.lambda1,     r->ev.lambda1_benettin,
+                    r->ev.k01, r->converged, r->validity.valid};
   return m;
 }
 

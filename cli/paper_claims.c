@@ -35,9 +35,9 @@ static void set(paper_claim *out, const char *id, const char *paper) {
 void paper_counts_text(const paper_counts *c, char *buf, size_t len) {
   snprintf(buf, len,
            "%d points: %d periodic (%d period-1, longest period %d), %d chaotic, %d "
-           "quasi-periodic, %d unsettled, %d diverged",
+           "quasi-periodic, %d unsettled, %d diverged, %d outside the model",
            c->total, c->periodic, c->p1, c->maxper, c->chaotic, c->quasi, c->unsettled,
-           c->diverged);
+           c->diverged, c->outside);
 }
 
 void paper_region_text(const paper_region *r, int n, char *buf, size_t len) {
@@ -53,8 +53,9 @@ void paper_region_text(const paper_region *r, int n, char *buf, size_t len) {
 }
 
 const char *paper_motion_text(const paper_motion *m, char *buf, size_t len) {
-  if (m->motion == HD_MOTION_PERIODIC) snprintf(buf, len, "period-%d", m->period);
-  else snprintf(buf, len, "%s", hd_motion_name(m->motion));
+  const char *out = m->valid ? "" : " (outside the model's physical range)";
+  if (m->motion == HD_MOTION_PERIODIC) snprintf(buf, len, "period-%d%s", m->period, out);
+  else snprintf(buf, len, "%s%s", hd_motion_name(m->motion), out);
   return buf;
 }
 
@@ -105,8 +106,10 @@ static void speed_text(const paper_speed_in *in, paper_claim *out) {
 }
 
 static int is_period(const paper_motion *m, int n) {
-  return m->motion == HD_MOTION_PERIODIC && m->period == n;
+  return m->valid && m->motion == HD_MOTION_PERIODIC && m->period == n;
 }
+
+static int is_chaotic(const paper_motion *m) { return m->valid && m->motion == HD_MOTION_CHAOTIC; }
 
 /* Rule (C2-C4): the classifier's verdict is the paper's for the impulse and the ignore
  * road rate: confirmed; for one of them only: it depends on the road-rate reading. */
@@ -119,8 +122,7 @@ void paper_judge_c2(const paper_speed_in *in, paper_claim *out) {
 void paper_judge_c3(const paper_speed_in *in, paper_claim *out) {
   set(out, "C3 (Fig. 5)", speed_statement[1]);
   speed_text(in, out);
-  out->verdict =
-      both(in->impulse.motion == HD_MOTION_CHAOTIC, in->ignore.motion == HD_MOTION_CHAOTIC);
+  out->verdict = both(is_chaotic(&in->impulse), is_chaotic(&in->ignore));
 }
 
 void paper_judge_c4(const paper_speed_in *in, paper_claim *out) {

@@ -28,6 +28,7 @@ typedef struct paper_region {
 /** Motion classes among the sweep points in a speed window. */
 typedef struct paper_counts {
   int total, periodic, chaotic, quasi, unsettled, diverged, other;
+  int outside; /* points whose motion left the physical range: in total, in no class */
   int p1;     /* periodic points of period 1 */
   int maxper; /* longest period among the periodic points (0: none) */
 } paper_counts;
@@ -38,6 +39,8 @@ typedef struct paper_motion {
   int period; /* N for periodic */
   double lambda1, lambda1_benettin, k01;
   int converged; /* 1: the convergence check agreed; else 0 or -1 */
+  int valid;     /* 1: the motion stayed inside the model's physical range; a motion
+                    outside it confirms nothing */
 } paper_motion;
 
 /** C1 (Fig. 3): counts in the paper's regions A 40-54.6, B 54.6-63.8, C 63.8-70 km/h. */

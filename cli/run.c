@@ -549,11 +549,37 @@ int cli_step_sink(void *ctx, const hd_step_info *s) {
   return 0;
 }
 
-const char *cli_diverged_remedy(const hd_settings *s, const char *why) {
-  if (why && strstr(why, "damper") && !s->vehicle.symmetric_damper && s->vehicle.c2 > 0.0)
+const char *cli_diverged_remedy(const hd_settings *s, unsigned why) {
+  if ((why & HD_OUTSIDE_DAMPER) && !s->vehicle.symmetric_damper && s->vehicle.c2 > 0.0)
     return "try --set vehicle.symmetric_damper=true (c1 w + c2 w|w|, dissipative for every "
            "w), a lower --height or a lower --speed";
   return "try a lower --height or a lower --speed";
+}
+
+int cli_json_validity(hd_summary *j, const hd_validity *v) {
+  int rc = hd_summary_result_bool(j, "valid", v->valid != 0);
+  if (rc == HD_OK)
+    rc = v->valid ? hd_summary_result_bool(j, "valid_reason", -1)
+                  : hd_summary_result_text(j, "valid_reason", hd_outside_name(v->why));
+  if (rc == HD_OK)
+    rc = hd_summary_result_double(j, "outside_fraction", v->valid ? 0.0 : v->fraction);
+  if (rc == HD_OK)
+    rc = hd_summary_result_double(j, "outside_from_s", v->valid ? NAN : v->t_first);
+  if (rc == HD_OK)
+    rc = v->transient_why ? hd_summary_result_text(j, "transient_outside",
+                                                   hd_outside_name(v->transient_why))
+                          : hd_summary_result_bool(j, "transient_outside", -1);
+  return rc;
+}
+
+void cli_warn_outside(const hd_validity *v) {
+  if (v->valid)
+    return;
+  fprintf(stderr,
+          "humpdyn: warning: the motion left the model's physical range (%s) for %.3g %% of "
+          "the record, from t = %.6g s: its figures describe the equations outside the model "
+          "(docs/physics.md §8)\n",
+          hd_outside_name(v->why), 100.0 * v->fraction, v->t_first);
 }
 
 void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
@@ -601,8 +627,15 @@ static int run_failed(cli_run *r, const hd_run_result *res) {
     cli_error("the state diverged at t = %.9g s, in period %ld of %ld (%s); %s (the model is "
               "not valid there: %s)",
               res->t_reached, (long)floor(res->t_reached / T), total,
-              res->why ? res->why : "left the valid region", what,
-              cli_diverged_remedy(&r->set, res->why));
+              res->why ? res->why : "the state blew up", what,
+              cli_diverged_remedy(&r->set, res->validity.why | res->validity.transient_why));
+    return CLI_EXIT_FAIL;
+  }
+  if (res->status == HD_EOUTSIDE) {
+    cli_error("the motion left the model's physical range at t = %.9g s, in period %ld of %ld "
+              "(%s), and --stop-outside stopped it there; %s",
+              res->t_reached, (long)floor(res->t_reached / T), total,
+              hd_outside_name(res->validity.first), what);
     return CLI_EXIT_FAIL;
   }
   if (res->status == HD_ESINK || res->status == HD_STOPPED)
@@ -621,8 +654,10 @@ int cli_execute(cli_run *r, hd_sinks *sinks, hd_run_result *res) {
   hd_model_initial_state(&r->model, x0);
   rc = hd_trajectory_run(&r->model, r->solver, x0, &r->spec, sinks, res);
   cli_progress_finish(&r->prog);
-  if (rc == HD_OK && r->sink_failure == HD_OK)
+  if (rc == HD_OK && r->sink_failure == HD_OK) {
+    cli_warn_outside(&res->validity);
     return CLI_CONTINUE;
+  }
   if (rc == HD_OK)
     res->status = HD_ESINK;
   rc = run_failed(r, res);
@@ -637,6 +672,8 @@ static int write_json(cli_run *r, const hd_run_result *res, cli_add_results add,
     rc = hd_summary_set_run(j, res);
   if (rc == HD_OK && res)
     rc = hd_summary_result_long(j, "rows", r->rows);
+  if (rc == HD_OK && res)
+    rc = cli_json_validity(j, &res->validity);
   if (rc == HD_OK && add)
     rc = add(j, ctx);
   if (rc != HD_OK) {

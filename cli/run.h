@@ -118,13 +118,21 @@ int cli_finish(cli_run *r, const hd_run_result *res, cli_add_results add, void *
 int cli_plot_begin(cli_run *r);
 
 /**
- * What would bring the model back after a divergence whose reason is @p why (the library's
- * text; NULL: unknown), for the messages of the single-point commands: the damper leaving
- * its dissipative range suggests the symmetric damper law (when it is off and would keep
- * the damper dissipative: c2 > 0), then a lower hump or speed; anything else a lower hump
- * or speed. A static string.
+ * What would bring the model back after a divergence, from the physical-range reasons the
+ * run met before it (@p why: hd_outside bits, the record's and the transient's), for the
+ * messages of the single-point commands: the damper having left its dissipative range
+ * suggests the symmetric damper law (when it is off and would keep the damper
+ * dissipative: c2 > 0), then a lower hump or speed; anything else a lower hump or speed.
+ * A static string.
  */
-const char *cli_diverged_remedy(const hd_settings *s, const char *why);
+const char *cli_diverged_remedy(const hd_settings *s, unsigned why);
+
+/** The same five keys in a JSON summary's results. @return HD_OK or HD_ENOMEM. */
+int cli_json_validity(hd_summary *j, const hd_validity *v);
+/** One warning line when a single run's record left the physical range (nothing when
+ *  valid). */
+void cli_warn_outside(const hd_validity *v);
+
 
 /**
  * The figure of a single-point command (simulate, phase, poincare, psp): kind @p kind, the

@@ -382,7 +382,7 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
     cli_size_init(&p, name, "lower --points or --record");
     cli_size_rows(&p, "--out", s->out_path, N * R, 6 + extra);
     if (summary)
-      cli_size_rows(&p, "--summary", s->summary_path, N, 6 + extra);
+      cli_size_rows(&p, "--summary", s->summary_path, N, 9 + extra);
     jrec = CLI_JOURNAL_FIXED + 8.0 * (4 * R + (summary ? R : 0));
     if (summary) {
       rec_class = R > 200 ? R : 200;
@@ -392,12 +392,12 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
       mem_extra = 2e6 * 16.0; /* the figure keeps at most 2e6 samples */
   } else if (strcmp(name, "comfort") == 0) {
     cli_size_init(&p, name, "lower --points or --record");
-    cli_size_rows(&p, "--out", s->out_path, N, 6 + extra);
+    cli_size_rows(&p, "--out", s->out_path, N, 12 + extra);
     jrec = CLI_JOURNAL_FIXED + 8.0 * 5 * R;
     m = comfort_m(c);
   } else if (strcmp(name, "map") == 0) {
     cli_size_init(&p, name, "lower --points, --points2 or --record");
-    cli_size_rows(&p, "--out", s->out_path, N, 5);
+    cli_size_rows(&p, "--out", s->out_path, N, 8);
     jrec = CLI_JOURNAL_FIXED + 8.0 * 5; /* the sweep's own run records one period */
     rec_sweep = 1;
     rec_class = R;
@@ -1404,6 +1404,12 @@ static int hook_summary(void *ctx, void *ws, const hd_model *m, hd_solver *s,
   (void)spec;
   hd_classify_run(ws, m, h->from_final ? r->x_final : NULL, &res);
   cli_summary_from(&r->summary, &res);
+  /* the verdict's window too; from the initial condition the sweep's own run was a
+   * formality (map: one period from t = 0), so the classification's window alone counts */
+  if (h->from_final)
+    hd_validity_merge(&r->validity, &res.validity);
+  else
+    r->validity = res.validity;
   return HD_OK;
 }
 
@@ -1554,6 +1560,15 @@ void cli_csv_text(cli_csv *c, const char *s) {
   put1(c, '"');
 }
 
+void cli_csv_bool(cli_csv *c, int v) {
+  hd_summary_table *t = c->tab;
+  if (t)
+    hd_summary_table_bool(t, v);
+  c->tab = NULL; /* the text below goes to the CSV only */
+  cli_csv_text(c, v ? "true" : "false");
+  c->tab = t;
+}
+
 int cli_csv_end(cli_csv *c) {
   put1(c, '\n');
   flush(c);
@@ -1610,6 +1625,35 @@ int cli_kv_text(FILE *fp, const char *key, const char *v) {
   cli_csv_text(&c, key);
   cli_csv_text(&c, v);
   return cli_csv_end(&c);
+}
+
+int cli_kv_validity(FILE *fp, const hd_validity *v) {
+  return cli_kv_text(fp, "valid", v->valid ? "true" : "false") ||
+                 cli_kv_text(fp, "valid_reason", hd_outside_name(v->why)) ||
+                 cli_kv_num(fp, "outside_fraction", v->valid ? 0.0 : v->fraction) ||
+                 cli_kv_num(fp, "outside_from_s", v->valid ? NAN : v->t_first) ||
+                 cli_kv_text(fp, "transient_outside", hd_outside_name(v->transient_why))
+             ? -1
+             : 0;
+}
+
+void cli_csv_validity(cli_csv *c, const hd_validity *v) {
+  cli_csv_bool(c, v->valid != 0);
+  cli_csv_text(c, hd_outside_name(v->why));
+  cli_csv_num(c, v->valid ? 0.0 : v->fraction);
+}
+
+void cli_warn_outside_points(long outside, long total, unsigned why) {
+  if (outside <= 0)
+    return;
+  fprintf(stderr,
+          "humpdyn: warning: %ld of %ld points left the model's physical range (%s): their "
+          "motion is the equations', not the car's (valid = false; hatched in figures)\n",
+          outside, total, hd_outside_name(why));
+}
+
+const char *cli_point_motion(const hd_point_result *p) {
+  return p->status == HD_OK || p->status == HD_EOUTSIDE ? p->summary.motion : "diverged";
 }
 
 int cli_write_failed(const cli_run *r, const char *what, const char *path) {

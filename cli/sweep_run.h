@@ -331,6 +331,7 @@ void cli_csv_num(cli_csv *c, double v); /* "%.17g", empty when not finite */
 void cli_csv_value(cli_csv *c, double v);
 void cli_csv_long(cli_csv *c, long v);
 void cli_csv_text(cli_csv *c, const char *s); /* quoted when it holds , " or a newline */
+void cli_csv_bool(cli_csv *c, int v); /* true / false (JSON tables: a boolean) */
 /** End the row. @return 0, or -1 when a write failed (errno says why). */
 int cli_csv_end(cli_csv *c);
 
@@ -338,6 +339,18 @@ int cli_csv_end(cli_csv *c);
 int cli_kv_num(FILE *fp, const char *key, double v);
 /** A key,value row with text. @return 0 or -1. */
 int cli_kv_text(FILE *fp, const char *key, const char *v);
+
+/** The validity rows of a key,value result (docs/cli.md): valid, valid_reason,
+ *  outside_fraction, outside_from_s, transient_outside. @return 0 or -1. */
+int cli_kv_validity(FILE *fp, const hd_validity *v);
+/** The three validity fields of a CSV row: valid, valid_reason, outside_fraction. */
+void cli_csv_validity(cli_csv *c, const hd_validity *v);
+/** One warning line when @p outside of @p total points left the physical range, with the
+ *  reasons @p why seen (nothing when none). */
+void cli_warn_outside_points(long outside, long total, unsigned why);
+/** The motion text of a sweep point: its summary's when it ran (or stopped outside),
+ *  else "diverged". */
+const char *cli_point_motion(const hd_point_result *p);
 
 /** Print the error of a failed --out write and return CLI_EXIT_FAIL. */
 int cli_write_failed(const cli_run *r, const char *what, const char *path);

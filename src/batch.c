@@ -22,8 +22,9 @@
  * secant; a safeguarded scalar iteration where that does not settle), redo the step to
  * theta* h in the old mode, flip the mode, take the rest in the new mode (a double
  * crossing: three pieces, old - new - old), and check again (a further crossing, a start on
- * the far side: at most FIX_ROUNDS rounds). Then, for each live lane: validity
- * (hd_vehicle_state_valid's region, in the post_check kernel), PSP (step values and,
+ * the far side: at most FIX_ROUNDS rounds). Then, for each live lane: boundedness
+ * (hd_vehicle_state_bounded's region) and the physical range at 1/5 .. 5/5 of the step
+ * (hd_vehicle_state_outside's, on the cubic Hermites), in the post_check kernel, PSP (step values and,
  * where v_s changes sign, the extremum of the septic Hermite interpolant of x_s), commit.
  *
  * lambda_1: the tangent vector starts at the first section as the unit vector along x_s in
@@ -104,9 +105,15 @@ typedef struct slot {
   const hd_model *m;
   int dead;   /* diverged or padding: state frozen, no output (chunk live = 0) */
   int tan_ok; /* lambda_1 computable for this lane */
-  double T, H, dvu, dvd, xb, wmin, wmax;
+  double T, H, dvu, dvd, xb, vb, wmin, wmax, tmax;
   double c3, c4, du;
   int sym, lift;
+  int stop_out;      /* stop_outside: leaving the physical range stops the lane */
+  double out_time;   /* s outside the physical range (a step flagged counts whole) */
+  double out_t;      /* first time outside (INFINITY: never) */
+  unsigned out_why, out_first;
+  double judge_from; /* s: the record window's start, (transient + theta) T */
+  unsigned tr_why;   /* reasons met in the transient (not judged) */
   double lsum;
   double scale[4];
   long nrhs, ncross;
@@ -147,6 +154,7 @@ struct hd_batch_workspace {
   double *sections, *psp, *x_final, *t_reached, *lyap, *lgrow;
   int *status, *fallback;
   const char **why;
+  hd_validity *validity;
   long *nsec, *npsp, *nrhs, *ncross;
   lane_key *keys;
   size_t *blk_first, *blk_count; /* blocks: ranges of keys */
@@ -200,6 +208,7 @@ enum {
   BW_STATUS,
   BW_FALLBACK,
   BW_WHY,
+  BW_VALIDITY,
   BW_NSEC,
   BW_NPSP,
   BW_NRHS,
@@ -222,6 +231,7 @@ static int lane_array_bytes(size_t nl, size_t nr, size_t b[BW_N]) {
   b[BW_STATUS] = nl * sizeof(int);
   b[BW_FALLBACK] = nl * sizeof(int);
   b[BW_WHY] = nl * sizeof(const char *);
+  b[BW_VALIDITY] = nl * sizeof(hd_validity);
   b[BW_NSEC] = nl * sizeof(long);
   b[BW_NPSP] = nl * sizeof(long);
   b[BW_NRHS] = nl * sizeof(long);
@@ -260,6 +270,7 @@ hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
   w->status = malloc(b[BW_STATUS]);
   w->fallback = malloc(b[BW_FALLBACK]);
   w->why = malloc(b[BW_WHY]);
+  w->validity = malloc(b[BW_VALIDITY]);
   w->nsec = malloc(b[BW_NSEC]);
   w->npsp = malloc(b[BW_NPSP]);
   w->nrhs = malloc(b[BW_NRHS]);
@@ -268,7 +279,7 @@ hd_batch_workspace *hd_batch_alloc(size_t max_lanes, long record) {
   w->blk_first = malloc(b[BW_BLK_FIRST]);
   w->blk_count = malloc(b[BW_BLK_COUNT]);
   if (!w->sections || !w->psp || !w->x_final || !w->t_reached || !w->lyap || !w->lgrow || !w->status ||
-      !w->fallback || !w->why || !w->nsec || !w->npsp || !w->nrhs || !w->ncross || !w->keys ||
+      !w->fallback || !w->why || !w->validity || !w->nsec || !w->npsp || !w->nrhs || !w->ncross || !w->keys ||
       !w->blk_first || !w->blk_count) {
     hd_batch_free(w);
     return NULL;
@@ -307,6 +318,7 @@ void hd_batch_free(hd_batch_workspace *w) {
   free(w->status);
   free(w->fallback);
   free(w->why);
+  free(w->validity);
   free(w->nsec);
   free(w->npsp);
   free(w->nrhs);
@@ -823,23 +835,65 @@ static void clear_tail(hd_batch_workspace *w, size_t i) {
   memset(w->psp + i * r + np, 0, (r - np) * sizeof(double));
 }
 
-static void diverge(block *b, int s, double t_at, const double x[4], const double *xbad) {
+/* The lane's validity over the record window up to @p t_end from its slot's counters. */
+static void lane_validity(hd_batch_workspace *w, size_t i, const slot *sl, double t_end) {
+  const double t_span = t_end > sl->judge_from ? t_end - sl->judge_from : 0.0;
+  hd_solver_stats st;
+  memset(&st, 0, sizeof st);
+  st.outside_time = sl->out_time;
+  st.outside_t = sl->out_t;
+  st.outside_why = sl->out_why;
+  st.outside_first = sl->out_first;
+  hd_validity_of(&st, t_span, &w->validity[i]);
+  w->validity[i].transient_why = sl->tr_why;
+}
+
+/* Freeze the lane at state x (time t_at) with status @p status. */
+static void freeze(block *b, int s, int status, const char *why, double t_at, const double x[4]) {
   const run_ctx *rc = b->rc;
   slot *sl = &b->t->sl[s];
   size_t i = (size_t)sl->lane;
-  const char *why = NULL;
-  if (hd_vehicle_state_valid(&sl->m->veh, xbad, sl->m->road.type->max_height(&sl->m->road),
-                             &why))
-    why = "suspension velocity w outside the damper's dissipative range inside a step "
-          "(between two valid step ends)";
-  rc->w->status[i] = HD_EDIVERGED;
+  rc->w->status[i] = status;
   rc->w->why[i] = why;
   rc->w->t_reached[i] = t_at;
   memcpy(rc->w->x_final + 4 * i, x, 4 * sizeof *x);
   rc->w->lyap[i] = NAN;
+  lane_validity(rc->w, i, sl, t_at);
   clear_tail(rc->w, i);
   sl->dead = 1;
   CH(b->t, s)->live[LN(s)] = 0.0;
+}
+
+static void diverge(block *b, int s, double t_at, const double x[4], const double *xbad) {
+  slot *sl = &b->t->sl[s];
+  const char *why = NULL;
+  if (hd_vehicle_state_bounded(&sl->m->veh, xbad, sl->m->road.type->max_height(&sl->m->road),
+                               &why))
+    why = "the state blew up inside a step (between two bounded step ends)";
+  freeze(b, s, HD_EDIVERGED, why, t_at, x);
+}
+
+/* The step ending (or the jump) at time t_seen left the physical range with reasons
+ * @p bits, lasting @p dt: count it; with stop_outside freeze the lane at @p x, the state
+ * at t_at (the step's start), and return 1. */
+static int outside(block *b, int s, double t_seen, double t_at, double dt, unsigned bits,
+                   const double x[4]) {
+  slot *sl = &b->t->sl[s];
+  if (t_seen < sl->judge_from) { /* the transient: discarded, not judged */
+    sl->tr_why |= bits;
+    return 0;
+  }
+  if (!(t_seen >= sl->out_t)) {
+    sl->out_t = t_seen;
+    sl->out_first = bits;
+  }
+  sl->out_why |= bits;
+  if (sl->stop_out) {
+    freeze(b, s, HD_EOUTSIDE, hd_outside_name(bits), t_at, x);
+    return 1;
+  }
+  sl->out_time += dt;
+  return 0;
 }
 
 /* Integrate the segment [pa, pb] (phases within period b->k). */
@@ -892,14 +946,21 @@ static void segment(block *b, double pa, double pb, int on_hump) {
       double fl = c->flag[j];
       if (fl == 0.0)
         continue;
+      const int bits = (int)fl;
       double x[4], x1[4];
       get_x(c->x, j, x);
       get_x(c->x1, j, x1);
-      if (fl == 1.0) {
-        double t_at = ((double)b->k + pa) * sl->T + (double)i * c->h[j];
+      double t_at = ((double)b->k + pa) * sl->T + (double)i * c->h[j];
+      if (bits & 1) {
         diverge(b, s, t_at, x, x1);
         --nlive;
-      } else {
+        continue;
+      }
+      if ((bits & 4) && outside(b, s, t_at + c->h[j], t_at, c->h[j] * c->ofr[j], (unsigned)c->out[j], x)) {
+        --nlive;
+        continue;
+      }
+      if (bits & 2) {
         /* ends: x_s, v_s, a_s, j_s; f at x1 in the step's final frozen mode */
         double f0[4], f1[4], e0[4], e1[4];
         for (int q = 0; q < 4; ++q) {
@@ -956,7 +1017,11 @@ static void event(block *b, int type) {
       double x[4];
       get_x(c->x, j, x);
       double ph = type == EV_UP ? 0.0 : b->phi;
-      diverge(b, s, ((double)b->k + ph) * t->sl[s].T, x, x);
+      double t_at = ((double)b->k + ph) * t->sl[s].T;
+      if ((int)c->flag[j] & 1)
+        diverge(b, s, t_at, x, x);
+      else
+        outside(b, s, t_at, t_at, 0.0, (unsigned)c->out[j], x);
     }
     return;
   }
@@ -994,6 +1059,7 @@ static void event(block *b, int type) {
     } else {
       w->t_reached[i] = ((double)K + rc->spec->theta) * sl->T;
       memcpy(w->x_final + 4 * i, x, 4 * sizeof *x);
+      lane_validity(w, i, sl, w->t_reached[i]);
       if (rc->tangent)
         w->lyap[i] = sl->tan_ok ? sl->lsum / ((double)rc->spec->record * sl->T) : NAN;
     }
@@ -1018,8 +1084,13 @@ static void fill_slot(block *b, int s, long lane) {
   sl->dvu = imp ? hd_vehicle_impulse_dv(v, sl->H) : 0.0;
   sl->dvd = imp ? hd_vehicle_impulse_dv(v, -sl->H) : 0.0;
   sl->xb = v->x_bound + fabs(m->road.type->max_height(&m->road));
+  sl->vb = v->v_bound;
   sl->wmin = v->w_min;
   sl->wmax = v->w_max;
+  sl->tmax = p->travel_max > 0.0 ? p->travel_max : 1e300;
+  sl->stop_out = p->stop_outside != 0;
+  sl->out_t = INFINITY;
+  sl->judge_from = ((double)rc->spec->transient + rc->spec->theta) * sl->T;
   sl->c3 = p->c3;
   sl->c4 = p->c4;
   sl->du = v->delta_u;
@@ -1064,8 +1135,11 @@ static void fill_slot(block *b, int s, long lane) {
   c->pon[j] = 0.0;
   c->pmin[j] = c->pmax[j] = 0.0;
   c->xb[j] = sl->xb;
+  c->vb[j] = sl->vb;
   c->wmin[j] = sl->wmin;
   c->wmax[j] = sl->wmax;
+  c->tmax[j] = sl->tmax;
+  c->out[j] = 0.0;
   c->dvu[j] = sl->dvu;
   c->dvd[j] = sl->dvd;
   c->md[j] = 0.0;
@@ -1215,6 +1289,7 @@ static void run_fallback(const run_ctx *rc, thread_ws *t, size_t i) {
     memset(&res, 0, sizeof res);
   w->status[i] = st;
   w->why[i] = res.why;
+  w->validity[i] = res.validity;
   w->t_reached[i] = res.t_reached;
   memcpy(w->x_final + 4 * i, st == HD_ENOMEM ? x : res.x_final, 4 * sizeof *x);
   w->lyap[i] = NAN;
@@ -1353,6 +1428,7 @@ int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlane
   out->lgrow = w->lgrow;
   out->status = w->status;
   out->why = w->why;
+  out->validity = w->validity;
   out->nsec = w->nsec;
   out->npsp = w->npsp;
   out->nrhs = w->nrhs;

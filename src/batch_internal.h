@@ -60,8 +60,12 @@ typedef struct hd_bk_chunk {
   double live[HD_BK_W]; /* 1: integrating; 0: diverged or padding (state frozen) */
   double pon[HD_BK_W];  /* 1: a PSP window is open */
   double pmin[HD_BK_W], pmax[HD_BK_W]; /* x_s extremes of the open window, m */
-  double xb[HD_BK_W];                  /* validity: |x_s|, |x_u| <= xb, m */
-  double wmin[HD_BK_W], wmax[HD_BK_W]; /* validity: wmin < v_s - v_u < wmax, m/s */
+  double xb[HD_BK_W];                  /* bounded: |x_s|, |x_u| <= xb, m */
+  double vb[HD_BK_W];                  /* bounded: |v_s|, |v_u| <= vb, m/s */
+  double wmin[HD_BK_W], wmax[HD_BK_W]; /* physical: wmin < v_s - v_u < wmax, m/s */
+  double tmax[HD_BK_W];                /* physical: |x_s - x_u| <= tmax, m (1e300: none) */
+  double out[HD_BK_W];                 /* post-step: hd_outside bits of the step (0: inside) */
+  double ofr[HD_BK_W];                 /* post-step: fraction of the step outside (of 5 points) */
   double dvu[HD_BK_W], dvd[HD_BK_W];   /* v_u jumps at the up- and down-edge, m/s */
   double th[HD_BK_W], fl[HD_BK_W];     /* locate: crossing fraction of h, guard bit (1, 2, 4) */
   double th2[HD_BK_W];                 /* locate: the return of a double crossing (2: none) */
@@ -93,12 +97,16 @@ typedef struct hd_bk_ops {
   hd_bk_step_fn rhs1;                /* f1 = f(x1) in the frozen mode */
   hd_bk_step_fn rhs1_tangent;        /* ... and fv1 = J(x1) v1 */
   hd_bk_step_fn mode_set;            /* md = true mode at x; cu, st, ws from it */
-  /* flag = 1 where live and x1 is invalid; 2 where live, valid, a PSP window is open and
-   * v_s changes sign strictly; pmin/pmax updated with x1's x_s where live, valid, open */
+  /* flag = 1 where live and x1 is not bounded (diverged); + 2 where live, bounded, a PSP
+   * window is open and v_s changes sign strictly; + 4 where live and the step left the
+   * physical range (out = its hd_outside bits, ofr the fraction of the step: the damper
+   * velocity, the tire deflection and the travel at 1/5 .. 5/5 of the step on their cubic
+   * Hermites); pmin/pmax updated with x1's x_s where live, bounded, open */
   hd_bk_step_fn post_check;
   hd_bk_step_fn commit; /* x = x1, k[0] = f1 (and v = v1, kv[0] = fv1) where live */
   hd_bk_step_fn commit_tangent;
-  /* where live: v_u += dvu (dvd); flag = 1 where live and the state is then invalid */
+  /* where live: v_u += dvu (dvd); flag = 1 where live and the state is then not bounded,
+   * + 4 where live and it is outside the physical range (out: its bits) */
   hd_bk_step_fn jump_up, jump_down;
   /* For a step from x (derivative k[0]) to x1 (f1) of size h in frozen mode md: the
    * earliest crossing of a guard whose sign differs at x1 from md, on the cubic Hermite

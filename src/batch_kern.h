@@ -410,12 +410,12 @@ BK_INLINE void BK(guards)(const hd_bk_chunk *restrict c, int j, double ga[3], do
 
 /* (Boolean logic on comparison results with & and |: every comparison evaluated, no
  * short circuit for GCC to turn into branches.) */
-/* The validity test of post_check on state a (hd_vehicle_state_valid's region). */
+/* Bounded (not diverged) on state a: hd_vehicle_state_bounded's region. */
 BK_INLINE int BK(valid)(const hd_bk_chunk *c, int j, double xs, double vs, double xu, double vu) {
-  const double w = vs - vu;
   /* x - x == 0 iff x is finite */
   return (xs - xs == 0.0) & (vs - vs == 0.0) & (xu - xu == 0.0) & (vu - vu == 0.0) &
-         (fabs(xs) <= c->xb[j]) & (fabs(xu) <= c->xb[j]) & (w > c->wmin[j]) & (w < c->wmax[j]);
+         (fabs(xs) <= c->xb[j]) & (fabs(xu) <= c->xb[j]) & (fabs(vs) <= c->vb[j]) &
+         (fabs(vu) <= c->vb[j]);
 }
 
 BK_INLINE void BK(jump)(hd_bk_chunk *c0, int nch, const int up) {
@@ -428,7 +428,12 @@ BK_INLINE void BK(jump)(hd_bk_chunk *c0, int nch, const int up) {
       const double vu = live ? vj : v0;
       c->x[3][j] = vu;
       const int ok = BK(valid)(c, j, c->x[0][j], c->x[1][j], c->x[2][j], vu);
-      c->flag[j] = (live & !ok) ? 1.0 : 0.0;
+      /* the jump changes v_u only: the damper is what it can take out (the road's new
+       * height, which may put the tire in tension, is the next step's) */
+      const double w = c->x[1][j] - vu;
+      const double out = (w > c->wmin[j]) & (w < c->wmax[j]) ? 0.0 : 1.0;
+      c->out[j] = live ? out : 0.0;
+      c->flag[j] = ((live & !ok) ? 1.0 : 0.0) + ((live & (out != 0.0)) ? 4.0 : 0.0);
     }
   }
 }
@@ -533,22 +538,44 @@ static void BK(post_check)(hd_bk_chunk *c0, int nch) {
     for (int j = 0; j < HD_BK_W; ++j) {
       const double xs = c->x1[0][j], vs = c->x1[1][j], xu = c->x1[2][j], vu = c->x1[3][j];
       const double va = c->x[1][j];
-      /* w inside the step as well: its cubic Hermite (ends and slopes) must not leave
-       * (wmin, wmax) between two valid ends (a brief excursion the step ends straddle; the
-       * adaptive scalar engine, with smaller steps, sees it at a step end) */
-      const double h = c->h[j], wa = va - c->x[3][j], wb = vs - vu;
+      /* the physical range at the five points 1/5 .. 5/5 of the step, as the scalar
+       * driver checks it: the damper velocity w, the tire deflection z and the travel
+       * x_s - x_u on their cubic Hermites (ends and slopes); each point outside stands for
+       * a fifth of the step (ofr) */
+      const double h = c->h[j], xr = c->xr[j], du = c->par[BK_DU][j];
+      const double wa = va - c->x[3][j], wb = vs - vu;
       const double dwa = h * (c->k[0][1][j] - c->k[0][3][j]), dwb = h * (c->f1[1][j] - c->f1[3][j]);
-      const double wmn = c->wmin[j] - c->wmin[j] == 0.0 ? c->wmin[j] : -1e300;
-      const double wlo = BK(hidden1)(wa - wmn, dwa, wb - wmn, dwb);
-      const double wmx = c->wmax[j] - c->wmax[j] == 0.0 ? c->wmax[j] : 1e300;
-      const double whi = BK(hidden1)(wmx - wa, -dwa, wmx - wb, -dwb);
-      const int ok = BK(valid)(c, j, xs, vs, xu, vu) & (wlo == 0.0) & (whi == 0.0);
+      const double za = c->x[2][j] - xr - du, zb = xu - xr - du;
+      const double dza = h * c->k[0][2][j], dzb = h * c->f1[2][j];
+      const double ya = c->x[0][j] - c->x[2][j], yb = xs - xu;
+      const double dya = h * (c->k[0][0][j] - c->k[0][2][j]), dyb = h * (c->f1[0][j] - c->f1[2][j]);
+      const double tens = c->par[BK_LIFT][j] == 0.0 ? 1.0 : 0.0;
+      double dmp = 0.0, ten = 0.0, trv = 0.0, cnt = 0.0;
+#pragma GCC unroll 5
+      for (int q = 1; q <= 5; ++q) {
+        const double u = 0.2 * (double)q;
+        const double wu = q == 5 ? wb : BK(herm)(wa, dwa, wb, dwb, u);
+        const double zu = q == 5 ? zb : BK(herm)(za, dza, zb, dzb, u);
+        const double yu = q == 5 ? yb : BK(herm)(ya, dya, yb, dyb, u);
+        const double od = (wu > c->wmin[j]) & (wu < c->wmax[j]) ? 0.0 : 1.0;
+        const double ot = tens * (zu > 0.0 ? 1.0 : 0.0);
+        const double oy = fabs(yu) <= c->tmax[j] ? 0.0 : 1.0;
+        dmp = od != 0.0 ? 1.0 : dmp;
+        ten = ot != 0.0 ? 1.0 : ten;
+        trv = oy != 0.0 ? 1.0 : trv;
+        cnt += (od + ot + oy) != 0.0 ? 1.0 : 0.0;
+      }
+      const int ok = BK(valid)(c, j, xs, vs, xu, vu);
+      const double out = dmp + 2.0 * ten + 4.0 * trv;
+      c->ofr[j] = 0.2 * cnt;
       const int live = c->live[j] != 0.0;
       const int open = live & ok & (c->pon[j] != 0.0);
       const int turn = ((va < 0.0) & (vs > 0.0)) | ((va > 0.0) & (vs < 0.0));
       const int bad = live & !ok, ext = open & turn;
+      const int osd = live & (out != 0.0);
+      c->out[j] = live ? out : 0.0;
       /* single-level selects only (nested ones become branches) */
-      c->flag[j] = (bad ? 1.0 : 0.0) + (ext ? 2.0 : 0.0);
+      c->flag[j] = (bad ? 1.0 : 0.0) + (ext ? 2.0 : 0.0) + (osd ? 4.0 : 0.0);
       const int lo = open & (xs < c->pmin[j]), hi = open & (xs > c->pmax[j]);
       c->pmin[j] = lo ? xs : c->pmin[j];
       c->pmax[j] = hi ? xs : c->pmax[j];

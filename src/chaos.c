@@ -36,10 +36,10 @@ struct hd_classify_workspace {
 };
 
 static const char *const motion_names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled",
-                                           "diverged"};
+                                           "diverged",  "outside"};
 
 const char *hd_motion_name(hd_motion m) {
-  if ((int)m < 0 || (int)m > (int)HD_MOTION_DIVERGED)
+  if ((int)m < 0 || (int)m > (int)HD_MOTION_OUTSIDE)
     return "?";
   return motion_names[m];
 }
@@ -47,7 +47,7 @@ const char *hd_motion_name(hd_motion m) {
 int hd_motion_from_name(const char *name, hd_motion *m) {
   if (!name || !m)
     return HD_EINVAL;
-  for (int i = 0; i <= (int)HD_MOTION_DIVERGED; ++i)
+  for (int i = 0; i <= (int)HD_MOTION_OUTSIDE; ++i)
     if (strcmp(name, motion_names[i]) == 0) {
       *m = (hd_motion)i;
       return HD_OK;
@@ -206,6 +206,9 @@ static void tolerances(const hd_classify_workspace *w, const hd_solver_config *c
   hd_period_tolerance(samples, n, 4, rel, floor, tol);
 }
 
+/* The counters only: the refined run and the two-trajectory cross-check integrate the
+ * same time again, so the time outside is not summed here (see the validity in
+ * classify_one). */
 static void add_stats(hd_solver_stats *a, const hd_solver_stats *b) {
   a->nrhs += b->nrhs;
   a->nsteps += b->nsteps;
@@ -260,8 +263,8 @@ static void set_diverged(hd_classify_result *res, const char *why, double t, con
   res->status = HD_OK;
   res->motion = HD_MOTION_DIVERGED;
   res->period = 0;
-  res->why = why ? why : "left the valid region";
-  res->ev.reason = "the state left the model's valid region (docs/physics.md §8)";
+  res->why = why ? why : "the state blew up";
+  res->ev.reason = "the state blew up: non-finite or beyond its bound (docs/physics.md §8)";
   res->t_final = t;
   memcpy(res->x_final, x, 4 * sizeof *x);
 }
@@ -316,6 +319,18 @@ static void decide(const hd_classify_opts *o, double T, hd_classify_result *res)
                  "disagree (longer record?)";
 }
 
+/* Stopped where the state left the physical range (stop_outside): a verdict. */
+static void set_outside(hd_classify_result *res, double t, const double *x) {
+  res->status = HD_OK;
+  res->motion = HD_MOTION_OUTSIDE;
+  res->period = 0;
+  res->why = NULL; /* the reasons: res->validity, set by classify_one */
+  res->ev.reason = "stopped where the state left the model's physical range "
+                   "(stop_outside, docs/physics.md §8)";
+  res->t_final = t;
+  memcpy(res->x_final, x, 4 * sizeof *x);
+}
+
 /* Period detection, transient diagnosis and the 0-1 test on the R Poincare samples of the
  * record window (tolerance rel, see hd_period_tolerance), then the verdict. @p lazy_k01:
  * the 0-1 test only where the verdict needs it (settled, no period); elsewhere k01 = NaN. */
@@ -356,7 +371,8 @@ static void analyse_window(const hd_classify_opts *o, double rel, double T, cons
  * the verdict. Returns HD_OK (verdict in res), or an error; a divergence is a verdict. */
 static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
                              const hd_solver_config *cfg, const hd_model *m, long k0, long ntt,
-                             double tstart, const double xstart[4], hd_classify_result *res) {
+                             double tstart, const double xstart[4], hd_classify_result *res,
+                             hd_solver_stats *rec) {
   const hd_classify_opts *o = &w->o;
   const double T = m->road.period;
   hd_chaos_evidence *ev = &res->ev;
@@ -373,8 +389,13 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   hd_lyap_result lr;
   int rc = hd_lyapunov_ode(lw, &ml.sys, &lo, k0, xstart, &lr);
   add_stats(&res->stats, &lr.stats);
+  *rec = lr.stats;
   if (rc == HD_EDIVERGED) {
     set_diverged(res, lr.why ? lr.why : ml.ctx.why, lr.t_end, lr.x_end);
+    return HD_OK;
+  }
+  if (rc == HD_EOUTSIDE) {
+    set_outside(res, lr.t_end, lr.x_end);
     return HD_OK;
   }
   /* The tangent equation is rougher than the state's (the tire law |z|^n, n = 1.2, has a
@@ -419,6 +440,7 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
         double sc = fmax(fabs(br.lambda[0]), fabs(ev->lambda1));
         ev->lambda_agree = (d <= o->benettin_rel * sc || d <= unc) ? 1 : 0;
       } else {
+        *rec = br.stats;
         ev->lambda1_source = 1;
         ev->lambda1 = br.lambda[0];
         ev->lambda1_spread = br.spread;
@@ -431,13 +453,18 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
         memcpy(res->x_final, br.x_end, sizeof res->x_final);
       }
     } else if (!var_ok) {
+      *rec = br.stats;
       if (rc == HD_EDIVERGED) {
         set_diverged(res, br.why ? br.why : mb.ctx.why, br.t_end, br.x_end);
         return HD_OK;
       }
+      if (rc == HD_EOUTSIDE) {
+        set_outside(res, br.t_end, br.x_end);
+        return HD_OK;
+      }
       return rc;
-    } else if (rc != HD_EDIVERGED) {
-      return rc; /* (a perturbed copy that leaves the valid region: no estimate) */
+    } else if (rc != HD_EDIVERGED && rc != HD_EOUTSIDE) {
+      return rc; /* (a perturbed copy that blows up: no estimate) */
     }
   }
   ev->lambda1_per_period = ev->lambda1 * T;
@@ -459,6 +486,7 @@ static void result_clear(hd_classify_result *res, double T) {
   res->refined_lambda1 = NAN;
   res->refined_motion = HD_MOTION_UNSETTLED;
   res->T = T;
+  hd_validity_clear(&res->validity);
 }
 
 static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solver *bs,
@@ -478,6 +506,7 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   memset(&b, 0, sizeof b);
   b.s = bs;
   hd_model_ode(m, &b.ctx, 0.0, &b.ode);
+  b.ctx.judge_from = INFINITY; /* the transient is discarded, not judged */
   hd_solver_reset(b.s);
   hd_solver_set_ref_period(b.s, T);
   memcpy(b.x, x0, sizeof x0);
@@ -493,10 +522,21 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   long used = 0;
   int settled = 1;
   int rc = settle(w, cfg, &b, target, &used, &settled);
+  /* the record run's counters (the last record only: a retry's base run covers the
+   * earlier ones' time again) */
+  hd_solver_stats rec;
+  memset(&rec, 0, sizeof rec);
+  rec.outside_t = INFINITY;
+  double rec_t0 = INFINITY;
   for (;;) {
     if (rc == HD_EDIVERGED) {
       set_diverged(res, b.ctx.why, b.t, b.x);
       rc = HD_OK; /* a verdict, not an error */
+      break;
+    }
+    if (rc == HD_EOUTSIDE) {
+      set_outside(res, b.t, b.x);
+      rc = HD_OK;
       break;
     }
     if (rc)
@@ -504,7 +544,8 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
     res->ev.transient_used = used + ntt;
     res->ev.record = o->record;
     /* 2. record from the settled state (the base run stays there) */
-    rc = record_and_decide(w, lw, cfg, m, used, ntt, b.t, b.x, res);
+    rec_t0 = b.t;
+    rc = record_and_decide(w, lw, cfg, m, used, ntt, b.t, b.x, res, &rec);
     if (rc || !o->transient_auto || res->motion != HD_MOTION_UNSETTLED || res->ev.settled)
       break;
     /* --transient auto, and the record window itself still contracts: the settling
@@ -517,12 +558,18 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
         break; /* cap reached: unsettled */
       next = o->transient_cap;
     }
+    memset(&rec, 0, sizeof rec);
+    rec.outside_t = INFINITY;
+    rec_t0 = INFINITY;
     rc = base_advance(&b, next);
     used = next;
   }
   hd_solver_stats st;
   hd_solver_get_stats(b.s, &st);
   add_stats(&res->stats, &st);
+  hd_validity_of(&rec, rec_t0 < res->t_final ? res->t_final - rec_t0 : 0.0, &res->validity);
+  res->validity.transient_why = b.ctx.transient_why;
+  if (res->motion == HD_MOTION_OUTSIDE) res->why = hd_outside_name(res->validity.first);
   res->status = rc;
   return rc;
 }
@@ -580,8 +627,14 @@ static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size
       r->stats.nevents = out.ncross[i];
       r->ev.transient_used = target + ntt;
       r->ev.record = R;
+      r->validity = out.validity[i];
       if (out.status[i] == HD_EDIVERGED) {
         set_diverged(r, out.why[i], out.t_reached[i], out.x_final + 4 * i);
+        continue;
+      }
+      if (out.status[i] == HD_EOUTSIDE) {
+        set_outside(r, out.t_reached[i], out.x_final + 4 * i);
+        r->why = out.why[i];
         continue;
       }
       if (out.status[i] != HD_OK) {
@@ -667,6 +720,7 @@ int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double
   memset(&b, 0, sizeof b);
   b.s = w->base;
   hd_model_ode(m, &b.ctx, 0.0, &b.ode);
+  b.ctx.judge_from = INFINITY; /* the transient is discarded, not judged */
   hd_solver_reset(b.s);
   hd_solver_set_ref_period(b.s, m->road.period);
   memcpy(b.x, x0, sizeof b.x);

@@ -57,6 +57,7 @@ static int hook_summary(void *vctx, void *ws, const hd_model *m, hd_solver *s,
   r->summary.lyapunov = res.ev.lambda1;
   r->summary.k01 = res.ev.k01;
   r->summary.converged = res.converged;
+  hd_validity_merge(&r->validity, &res.validity); /* the verdict's window too */
   return HD_OK;
 }
 
@@ -102,6 +103,12 @@ int hd_classify_summaries(const hd_batch_config *bc, const hd_classify_opts *opt
     sm->lyapunov = div ? NAN : res[i].ev.lambda1;
     sm->k01 = div ? NAN : res[i].ev.k01;
     sm->converged = res[i].converged;
+    /* the verdict's window too (from the initial condition it alone counts: the sweep's
+     * own run was then a formality) */
+    if (from_final)
+      hd_validity_merge(&r[i]->validity, &res[i].validity);
+    else
+      r[i]->validity = res[i].validity;
   }
   free(x0);
   free(res);
@@ -144,6 +151,8 @@ void hd_design_config_default(hd_design_config *c) {
 }
 
 hd_design_verdict hd_design_judge(const hd_design_candidate *c, double aw_limit) {
+  if (c->n_outside > 0)
+    return HD_DESIGN_OUTSIDE_MODEL;
   if (!c->feasible)
     return HD_DESIGN_NOT_PERIODIC;
   if (!(c->control > 1.0)) /* NaN too: no evidence that it controls speed */
@@ -154,7 +163,8 @@ hd_design_verdict hd_design_judge(const hd_design_candidate *c, double aw_limit)
 }
 
 const char *hd_design_verdict_name(int v) {
-  static const char *const names[] = {"good", "no_speed_control", "too_harsh", "not_periodic"};
+  static const char *const names[] = {"good", "no_speed_control", "too_harsh", "not_periodic",
+                                      "outside_model"};
   return v >= 0 && v < (int)(sizeof names / sizeof names[0]) ? names[v] : NULL;
 }
 
@@ -298,7 +308,9 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
       lmax = fmax(lmax, p->summary.lyapunov);
   }
   const hd_point_result *above = &col->rows[dc->v_points];
-  cand->feasible = cand->n_periodic == dc->v_points;
+  for (long i = 0; i <= dc->v_points; ++i)
+    cand->n_outside += !col->rows[i].validity.valid;
+  cand->feasible = cand->n_periodic == dc->v_points && cand->n_outside == 0;
   cand->aw_worst = nc ? aw : NAN;
   cand->arms_inside = nc ? arms / (double)nc : NAN;
   cand->arms_above = above->status == HD_OK ? above->comfort.a_rms : NAN;

@@ -387,6 +387,11 @@ static int var_valid(void *vc, double t, const double *X) {
   return c->b->valid ? c->b->valid(c->b->ctx, t, X) : 1;
 }
 
+static unsigned var_outside(void *vc, double t, const double *X) {
+  var_ctx *c = vc;
+  return c->b->outside ? c->b->outside(c->b->ctx, t, X) : 0u;
+}
+
 static int var_at_stop(void *vc, double t, double *X) {
   var_ctx *c = vc;
   const size_t n = c->n;
@@ -602,12 +607,13 @@ static int orthonormalise(size_t n, int m, const double *scale, double *V, doubl
 }
 
 static void finish_fail(hd_lyap_result *res, int rc, double t, const double *x, size_t n, long k,
-                        const hd_solver *s) {
+                        const hd_solver *s, double t0) {
   res->status = rc;
   res->t_end = t;
   memcpy(res->x_end, x, n * sizeof *x);
   res->k_end = k;
   hd_solver_get_stats(s, &res->stats);
+  hd_validity_of(&res->stats, t - t0, &res->validity);
 }
 
 int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_lyap_opts *o, long k0,
@@ -648,6 +654,8 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   aug.next_stop = var_next_stop;
   aug.at_stop = var_at_stop;
   aug.valid = var_valid;
+  aug.outside = b->outside ? var_outside : NULL;
+  aug.stop_outside = b->stop_outside;
   aug.on_step = var_on_step;
   /* rhs writes dims n + n m + 1 only; the spare vectors (m < w->m) get f = 0 there. */
   double X[HD_SOLVER_MAX_DIM];
@@ -689,12 +697,12 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
       break;
     }
     if (rc) {
-      finish_fail(res, rc, t, X, n, k0 + k, s);
+      finish_fail(res, rc, t, X, n, k0 + k, s, interval_end(o, k0));
       return rc;
     }
     double lg[HD_LYAP_MAX_DIM];
     if (!orthonormalise(n, m, sys->scale, X + n, lg)) {
-      finish_fail(res, HD_EDIVERGED, t, X, n, k0 + k + 1, s);
+      finish_fail(res, HD_EDIVERGED, t, X, n, k0 + k + 1, s, interval_end(o, k0));
       res->why = "tangent vector degenerate (zero or non-finite)";
       return HD_EDIVERGED;
     }
@@ -716,6 +724,7 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   memcpy(res->x_end, X, n * sizeof *X);
   res->k_end = k0 + total;
   hd_solver_get_stats(s, &res->stats);
+  hd_validity_of(&res->stats, t - interval_end(o, k0), &res->validity);
   return HD_OK;
 }
 
@@ -750,6 +759,12 @@ static int ben_valid(void *vc, double t, const double *X) {
   if (!c->b->valid)
     return 1;
   return c->b->valid(c->b->ctx, t, X) && c->b->valid(c->b->ctx, t, X + c->n);
+}
+
+/* The physical range of the reference trajectory (the perturbed copy is a probe). */
+static unsigned ben_outside(void *vc, double t, const double *X) {
+  ben_ctx *c = vc;
+  return c->b->outside ? c->b->outside(c->b->ctx, t, X) : 0u;
 }
 
 static int ben_at_stop(void *vc, double t, double *X) {
@@ -793,6 +808,8 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   aug.next_stop = ben_next_stop;
   aug.at_stop = ben_at_stop;
   aug.valid = ben_valid;
+  aug.outside = b->outside ? ben_outside : NULL;
+  aug.stop_outside = b->stop_outside;
 
   double X[2 * HD_LYAP_MAX_DIM];
   memcpy(X, x0, n * sizeof *X);
@@ -812,7 +829,7 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
       memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
     int rc = hd_solver_run(s, &aug, &t, X, interval_end(o, k0 + k + 1));
     if (rc) {
-      finish_fail(res, rc, t, X, n, k0 + k, s);
+      finish_fail(res, rc, t, X, n, k0 + k, s, interval_end(o, k0));
       return rc;
     }
     double d[HD_LYAP_MAX_DIM];
@@ -820,7 +837,7 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
       d[i] = X[n + i] - X[i];
     double dn = scaled_norm(n, d, sys->scale);
     if (!(dn > 0.0) || !hd_isfinite(dn)) {
-      finish_fail(res, HD_EDIVERGED, t, X, n, k0 + k + 1, s);
+      finish_fail(res, HD_EDIVERGED, t, X, n, k0 + k + 1, s, interval_end(o, k0));
       res->why = "two-trajectory separation degenerate (zero or non-finite)";
       return HD_EDIVERGED;
     }
@@ -836,6 +853,7 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
   memcpy(res->x_end, X, n * sizeof *X);
   res->k_end = k0 + total;
   hd_solver_get_stats(s, &res->stats);
+  hd_validity_of(&res->stats, t - interval_end(o, k0), &res->validity);
   return HD_OK;
 }
 
@@ -889,16 +907,19 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
 
 /* Base integration over the transient: x at t = (transient + theta) T. */
 static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                           long transient, double theta, double x[4], double *t, const char **why) {
+                           long transient, double theta, double x[4], double *t, const char **why,
+                           unsigned *transient_why) {
   hd_model_ode_ctx bc;
   hd_ode bode;
   hd_model_ode(m, &bc, 0.0, &bode);
+  bc.judge_from = INFINITY; /* the discarded transient is not judged */
   hd_solver_reset(w->base);
   hd_solver_set_ref_period(w->base, m->road.period);
   memcpy(x, x0, 4 * sizeof *x);
   *t = 0.0;
   int rc = hd_solver_run(w->base, &bode, t, x, ((double)transient + theta) * m->road.period);
   *why = rc == HD_EDIVERGED ? bc.why : NULL;
+  *transient_why = bc.transient_why;
   return rc;
 }
 
@@ -915,13 +936,16 @@ static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const 
     return HD_EINVAL;
   double x[4], t;
   const char *why = NULL;
-  int rc = model_transient(w, m, x0, transient, theta, x, &t, &why);
+  unsigned trw = 0;
+  int rc = model_transient(w, m, x0, transient, theta, x, &t, &why, &trw);
   if (rc) {
     res->status = rc;
     res->t_end = t;
     memcpy(res->x_end, x, sizeof x);
     res->why = why;
     hd_solver_get_stats(w->base, &res->stats);
+    hd_validity_of(&res->stats, 0.0, &res->validity);
+    res->validity.transient_why = trw;
     return rc;
   }
   hd_model_lyap ml;
@@ -932,6 +956,9 @@ static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const 
   rc = fn(w, &ml.sys, &oo, transient, x, res);
   if (rc == HD_EDIVERGED && !res->why)
     res->why = ml.ctx.why;
+  /* validity: the record's (hd_lyapunov_ode / hd_benettin_ode), and what the transient met */
+  res->validity.transient_why = trw;
+  if (rc == HD_EOUTSIDE) res->why = hd_outside_name(res->validity.first);
   return rc;
 }
 

@@ -10,7 +10,8 @@
 #include "humpdyn/status.h"
 
 int hd_region_class_same(const hd_region_class *a, const hd_region_class *b) {
-  return a->motion && b->motion && strcmp(a->motion, b->motion) == 0 && a->period == b->period;
+  return a->motion && b->motion && strcmp(a->motion, b->motion) == 0 && a->period == b->period &&
+         a->outside == b->outside;
 }
 
 void hd_regions_free(hd_regions *r) {

@@ -80,8 +80,48 @@ static int model_at_stop(void *vctx, double t, double *x) {
 static int model_valid(void *vctx, double t, const double *x) {
   hd_model_ode_ctx *c = vctx;
   (void)t;
-  return hd_vehicle_state_valid(&c->m->veh, x, c->m->road.type->max_height(&c->m->road),
-                                &c->why);
+  return hd_vehicle_state_bounded(&c->m->veh, x, c->m->road.type->max_height(&c->m->road),
+                                  &c->why);
+}
+
+static unsigned model_outside(void *vctx, double t, const double *x) {
+  hd_model_ode_ctx *c = vctx;
+  unsigned why = hd_vehicle_state_outside(&c->m->veh, x, c->xr);
+  if (t < c->judge_from) {
+    c->transient_why |= why;
+    return 0u;
+  }
+  return why;
+}
+
+void hd_validity_of(const hd_solver_stats *st, double t_span, hd_validity *v) {
+  memset(v, 0, sizeof *v);
+  v->valid = st->outside_why == 0;
+  v->why = st->outside_why;
+  v->first = st->outside_first;
+  v->t_first = st->outside_t;
+  v->fraction = t_span > 0.0 ? fmin(1.0, st->outside_time / t_span) : 0.0;
+  v->span = t_span > 0.0 ? t_span : 0.0;
+}
+
+void hd_validity_clear(hd_validity *v) {
+  memset(v, 0, sizeof *v);
+  v->valid = 1;
+  v->t_first = INFINITY;
+}
+
+void hd_validity_merge(hd_validity *a, const hd_validity *b) {
+  const double span = a->span + b->span;
+  const double out = a->fraction * a->span + b->fraction * b->span;
+  a->valid = a->valid && b->valid;
+  a->why |= b->why;
+  if (b->t_first < a->t_first) {
+    a->t_first = b->t_first;
+    a->first = b->first;
+  }
+  a->transient_why |= b->transient_why;
+  a->span = span;
+  a->fraction = span > 0.0 ? fmin(1.0, out / span) : 0.0;
 }
 
 static void model_ctx_init(const hd_model *m, hd_model_ode_ctx *c, double t0) {
@@ -92,6 +132,7 @@ static void model_ctx_init(const hd_model *m, hd_model_ode_ctx *c, double t0) {
   /* x_r on the piece that ends at the pending breakpoint (left limit at t0). */
   c->xr = hd_road_height_left(&m->road, c->bp_t);
   c->xr_rate = 0.0;
+  c->judge_from = t0;
 }
 
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode) {
@@ -105,6 +146,8 @@ void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *o
   ode->next_stop = model_next_stop;
   ode->at_stop = model_at_stop;
   ode->valid = model_valid;
+  ode->outside = model_outside;
+  ode->stop_outside = m->veh.p.stop_outside;
 }
 
 /* ---- trajectory runs with samplers ------------------------------------------------ */
@@ -250,6 +293,7 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
   c.sec_k = spec->transient;
   c.sec_end = spec->transient + spec->record;
   c.sec_t = ((double)c.sec_k + spec->theta) * c.T;
+  c.base.judge_from = c.sec_t;
   if (sinks->grid && spec->samples_per_period > 0) {
     long M = spec->samples_per_period;
     c.grid_j = spec->grid_all ? 0 : spec->transient * M;
@@ -267,6 +311,8 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
   ode.next_stop = traj_next_stop;
   ode.at_stop = traj_at_stop;
   ode.valid = model_valid;
+  ode.outside = model_outside;
+  ode.stop_outside = m->veh.p.stop_outside;
   ode.on_step = traj_on_step;
 
   hd_solver_reset(s);
@@ -284,5 +330,8 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
   memcpy(res->x_final, x, sizeof x);
   res->why = rc == HD_EDIVERGED ? c.base.why : NULL;
   hd_solver_get_stats(s, &res->stats);
+  hd_validity_of(&res->stats, t - c.base.judge_from, &res->validity);
+  res->validity.transient_why = c.base.transient_why;
+  if (rc == HD_EOUTSIDE) res->why = hd_outside_name(res->validity.first);
   return rc;
 }

@@ -474,6 +474,7 @@ static void result_reset(hd_point_result *r, long index, int direction) {
   r->psp_mean = NAN;
   r->freq = NAN;
   r->t_reached = 0.0;
+  hd_validity_clear(&r->validity);
   hd_comfort_clear(&r->comfort);
   summary_default(&r->summary, "unknown");
 }
@@ -571,8 +572,9 @@ static void batch_fill(const hd_batch_out *o, size_t i, hd_point_result *r) {
   memcpy(r->psp, o->psp + i * rec, (size_t)r->npsp * sizeof(double));
   r->stats.nrhs = o->nrhs[i];
   r->stats.nevents = o->ncross[i];
+  r->validity = o->validity[i];
   if (r->status != HD_OK) {
-    summary_default(&r->summary, "diverged");
+    summary_default(&r->summary, r->status == HD_EOUTSIDE ? "outside" : "diverged");
     return;
   }
   if (r->npsp > 0) {
@@ -716,10 +718,11 @@ int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int dir
   r->why = res.why;
   memcpy(r->x_final, res.x_final, sizeof r->x_final);
   r->stats = res.stats;
+  r->validity = res.validity;
   if (rc == HD_EINVAL || rc == HD_ENOMEM)
     return rc; /* cannot happen: validated */
   if (rc != HD_OK) {
-    summary_default(&r->summary, "diverged");
+    summary_default(&r->summary, rc == HD_EOUTSIDE ? "outside" : "diverged");
     return HD_OK;
   }
 

@@ -121,6 +121,18 @@ int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t
   }
   /* Ten static deflections of travel is far outside any meaningful suspension motion. */
   v->x_bound = 10.0 * (v->delta_s + v->delta_u);
+  /* Velocities: ten times x_bound per radian of the wheel-hop oscillation (tire stiffness
+   * n kt delta_u^(n-1) at the static deflection, plus k1, over mu): no bounded motion of
+   * the model comes near it; a finite-time blow-up (the quadratic damper outside its
+   * dissipative range) passes it long before the step size collapses. */
+  double kz = p->n * v->kt * pow(v->delta_u, p->n - 1.0) + p->k1;
+  v->v_bound = 10.0 * v->x_bound * sqrt(kz / p->mu);
+  if (!(p->travel_max >= 0.0) || !hd_isfinite(p->travel_max))
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "vehicle: travel_max must be >= 0 m (0: no travel limit), got %g",
+                   p->travel_max);
+  if (!hd_isfinite(v->v_bound) || !(v->v_bound > 0.0))
+    return hd_fail(err, errlen, HD_EROOTS, "vehicle: no finite velocity bound");
   return HD_OK;
 }
 
@@ -221,8 +233,8 @@ double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr) {
   return 0.0;
 }
 
-int hd_vehicle_state_valid(const hd_vehicle *v, const double x[4], double road_height,
-                           const char **why) {
+int hd_vehicle_state_bounded(const hd_vehicle *v, const double x[4], double road_height,
+                             const char **why) {
   for (int i = 0; i < 4; ++i)
     if (!hd_isfinite(x[i])) {
       if (why) *why = "non-finite state";
@@ -233,14 +245,33 @@ int hd_vehicle_state_valid(const hd_vehicle *v, const double x[4], double road_h
     if (why) *why = "displacement beyond ten static deflections (x_bound)";
     return 0;
   }
-  double w = x[1] - x[3];
-  if (!(w > v->w_min) || !(w < v->w_max)) {
-    if (why)
-      *why = "suspension velocity w outside the damper's dissipative range "
-             "(c1 w + c2 w^2 changes sign at w = -c1/c2)";
+  if (fabs(x[1]) > v->v_bound || fabs(x[3]) > v->v_bound) {
+    if (why) *why = "velocity |v_s| or |v_u| beyond v_bound (ten x_bound per radian of the wheel-hop "
+                   "oscillation): the state blew up";
     return 0;
   }
   return 1;
+}
+
+unsigned hd_vehicle_state_outside(const hd_vehicle *v, const double x[4], double xr) {
+  unsigned why = HD_INSIDE;
+  double w = x[1] - x[3];
+  if (!(w > v->w_min) || !(w < v->w_max)) why |= HD_OUTSIDE_DAMPER;
+  if (!v->p.tire_liftoff && x[2] - xr - v->delta_u > 0.0) why |= HD_OUTSIDE_TIRE;
+  if (v->p.travel_max > 0.0 && !(fabs(x[0] - x[2]) <= v->p.travel_max)) why |= HD_OUTSIDE_TRAVEL;
+  return why;
+}
+
+const char *hd_outside_name(unsigned why) {
+  static const char *const names[8] = {"",
+                                       "damper_not_dissipative",
+                                       "tire_tension",
+                                       "damper_not_dissipative+tire_tension",
+                                       "travel_limit",
+                                       "damper_not_dissipative+travel_limit",
+                                       "tire_tension+travel_limit",
+                                       "damper_not_dissipative+tire_tension+travel_limit"};
+  return names[why & HD_OUTSIDE_ALL];
 }
 
 double hd_vehicle_energy(const hd_vehicle *v, const double x[4], double xr) {

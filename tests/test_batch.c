@@ -686,7 +686,7 @@ static void test_divergence(void **state) {
   };
   hd_model m[NL];
   for (int i = 0; i < NL; ++i)
-    model_at(&m[i], 60.0 + i, (i == 4) ? 20.0 : 5.0, 500);
+    model_at(&m[i], 60.0 + i, (i == 4) ? 30.0 : 5.0, 500); /* 30 mm: the printed damper law pumps energy in, a blow-up */
   hd_run_spec sp = spec_of(50, 20, 0.0);
   hd_batch_config bc;
   hd_batch_config_default(&bc);
@@ -701,7 +701,7 @@ static void test_divergence(void **state) {
   assert_true(o.t_reached[4] >= 0.0 && o.t_reached[4] < tend);
   for (int q = 0; q < 4; ++q)
     assert_true(isfinite(o.x_final[16 + q]));
-  assert_true(hd_vehicle_state_valid(&m[4].veh, o.x_final + 16, 0.2, NULL));
+  assert_true(hd_vehicle_state_bounded(&m[4].veh, o.x_final + 16, 0.2, NULL));
   for (long k = 0; k < o.nsec[4]; ++k)
     for (int q = 0; q < 4; ++q)
       assert_true(isfinite(o.sections[(4 * sp.record + k) * 4 + q]));

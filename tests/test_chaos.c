@@ -262,15 +262,42 @@ static void test_diverged_unsettled_auto(void **state) {
   assert_non_null(w);
   hd_model m;
   hd_classify_result r;
-  /* 30 mm at 50 km/h: the suspension velocity leaves the damper's dissipative range */
+  /* 30 mm at 50 km/h: the suspension velocity leaves the damper's dissipative range,
+   * where the printed law c1 w + c2 w^2 pumps energy in (w' ~ w^2: a blow-up in finite
+   * time); the state passes its velocity bound in the transient: diverged, having left
+   * the physical range first (the damper's reason, kept as the transient's) */
   model(&m, 50.0, 30.0, HD_XR_IMPULSE);
   assert_int_equal(hd_classify_run(w, &m, NULL, &r), HD_OK);
   assert_int_equal(r.motion, HD_MOTION_DIVERGED);
   assert_non_null(r.why);
-  assert_non_null(strstr(r.why, "dissipative"));
+  assert_non_null(strstr(r.why, "v_bound"));
   assert_true(r.t_final > 0.0 && r.t_final < 500.0 * r.T);
+  assert_true(r.validity.transient_why & HD_OUTSIDE_DAMPER);
   for (int i = 0; i < 4; ++i)
     assert_true(isfinite(r.x_final[i]));
+  /* 15 mm at 70 km/h: a bounded motion whose tire is in tension (z > 0, lift-off off)
+   * for about a fifth of each period: by default a verdict, flagged outside the
+   * physical range; asked to stop there, motion "outside" in the record window */
+  model(&m, 70.0, 15.0, HD_XR_IMPULSE);
+  assert_int_equal(hd_classify_run(w, &m, NULL, &r), HD_OK);
+  print_message("15 mm, 70 km/h: %s, valid %d (%s, %.3f of the record, from %.3f s)\n",
+                hd_motion_name(r.motion), r.validity.valid, hd_outside_name(r.validity.why),
+                r.validity.fraction, r.validity.t_first);
+  assert_true(r.motion != HD_MOTION_DIVERGED && r.motion != HD_MOTION_OUTSIDE);
+  assert_int_equal(r.validity.valid, 0);
+  assert_int_equal(r.validity.why, HD_OUTSIDE_TIRE);
+  assert_true(r.validity.fraction > 0.05 && r.validity.fraction < 0.5);
+  const double t_rec = (double)(o.transient - o.tangent_transient) * r.T;
+  assert_true(r.validity.t_first >= t_rec && r.validity.t_first < t_rec + 2.0 * r.T);
+  m.veh.p.stop_outside = 1;
+  hd_classify_result ro;
+  assert_int_equal(hd_classify_run(w, &m, NULL, &ro), HD_OK);
+  assert_int_equal(ro.motion, HD_MOTION_OUTSIDE);
+  assert_string_equal(hd_motion_name(ro.motion), "outside");
+  assert_non_null(ro.why);
+  assert_string_equal(ro.why, "tire_tension");
+  assert_true(ro.t_final <= r.validity.t_first + 1e-9 && ro.t_final >= t_rec);
+  assert_true(hd_vehicle_state_bounded(&m.veh, ro.x_final, 0.015, NULL));
   /* 140 km/h: 500 periods are only 12.9 s, the transient (lambda1 = -1.2 1/s) is not
    * below the 1e-9 m tolerance yet */
   model(&m, 140.0, 5.0, HD_XR_IMPULSE);
@@ -385,7 +412,27 @@ static void test_batched_classification(void **state) {
     assert_memory_equal(rb[i].x_final, r1[i].x_final, sizeof rb[i].x_final);
     assert_int_equal(rb[i].motion, r1[i].motion);
   }
-  assert_int_equal(rb[3].motion, HD_MOTION_DIVERGED);
+  /* the physical range on both engines: 15 mm at 70 km/h puts the tire in tension for
+   * about a fifth of each period (the scalar engine checks five points per step, the
+   * batched one each step's end and the tire's cubic inside it); the paper's points
+   * above stay inside */
+  {
+    hd_model mt;
+    model(&mt, 70.0, 15.0, HD_XR_IMPULSE);
+    hd_classify_result rt, rst;
+    assert_int_equal(hd_classify_batch(&bc, &o, 0, 1, &mt, NULL, &rt), HD_OK);
+    assert_int_equal(hd_classify_run(w, &mt, NULL, &rst), HD_OK);
+    print_message("15 mm, 70 km/h: valid %d/%d, fraction batched %.4f, scalar %.4f\n",
+                  rt.validity.valid, rst.validity.valid, rt.validity.fraction,
+                  rst.validity.fraction);
+    assert_int_equal(rt.validity.valid, 0);
+    assert_int_equal(rst.validity.valid, 0);
+    assert_int_equal(rt.validity.why, HD_OUTSIDE_TIRE);
+    assert_int_equal(rst.validity.why, HD_OUTSIDE_TIRE);
+    assert_true(fabs(rt.validity.fraction - rst.validity.fraction) < 0.2 * rst.validity.fraction);
+    for (int i = 0; i < 5; ++i)
+      assert_int_equal(rb[i].validity.valid, 1);
+  }
   assert_int_equal(rb[5].status, HD_EINVAL); /* lift-off: the scalar classification's */
   /* no transient: still contracting toward the orbit */
   o.transient = 0;

@@ -129,8 +129,8 @@ static void test_roundtrip(void **state) {
     assert_int_equal(hd_result_decode(b.data, b.len / 2, &r, NULL), HD_EINVAL);
     free(b.data);
   }
-  /* a real divergence reason, the library's own text (hd_vehicle_state_valid on a state
-   * whose suspension velocity is far outside the damper's range: over 100 characters, which
+  /* a real divergence reason, the library's own text (hd_vehicle_state_bounded on a state
+   * whose velocity is far beyond its bound: over 96 characters, which
    * a 96-byte intern table could not decode) comes back whole */
   {
     hd_vehicle_params vp;
@@ -141,7 +141,7 @@ static void test_roundtrip(void **state) {
     hd_road_params_default(&rp);
     assert_int_equal(hd_model_init(&m, &vp, &rp, NULL, 0), HD_OK);
     const double x[4] = {0.0, -1e3, 0.0, 0.0};
-    assert_int_equal(hd_vehicle_state_valid(&m.veh, x, 0.0, &why), 0);
+    assert_int_equal(hd_vehicle_state_bounded(&m.veh, x, 0.0, &why), 0);
     assert_non_null(why);
     assert_true(strlen(why) > 96);
     hd_bytes b = {0};

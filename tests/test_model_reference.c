@@ -340,7 +340,7 @@ static void test_forces(void **state) {
     near(r, "guard -z", g[HD_GUARD_TIRE_SPRING], -r->v[C_Z], s.z);
     if (r->v[C_SYM] == 1.0)
       near(r, "guard w", g[HD_GUARD_BODY_DAMPER], r->v[C_W], s.w);
-    assert_true(hd_vehicle_state_valid(&v, x, fmax(fabs(xr), fabs(r->v[C_H])), NULL));
+    assert_true(hd_vehicle_state_bounded(&v, x, fmax(fabs(xr), fabs(r->v[C_H])), NULL));
     hd_forces F;
     hd_vehicle_forces(&v, x, xr, xrd, mode, &F);
     near(r, "F_ks", F.fks, r->v[C_FKS], s.ks);

@@ -61,7 +61,7 @@ static paper_counts cnt(int total, int periodic, int p1, int maxper, int chaotic
 static paper_counts periodic_only(int n) { return cnt(n, n, n, 1, 0, 0, 0, 0); }
 
 static paper_motion mot(hd_motion m, int period) {
-  paper_motion x = {m, period, -0.5, -0.25, 0.125, 1};
+  paper_motion x = {m, period, -0.5, -0.25, 0.125, 1, 1};
   return x;
 }
 
@@ -81,7 +81,7 @@ static void test_texts(void **state) {
   paper_counts c = cnt(9, 5, 3, 4, 2, 1, 1, 0);
   paper_counts_text(&c, buf, sizeof buf);
   assert_string_equal(buf, "9 points: 5 periodic (3 period-1, longest period 4), 2 chaotic, 1 "
-                           "quasi-periodic, 1 unsettled, 0 diverged");
+                           "quasi-periodic, 1 unsettled, 0 diverged, 0 outside the model");
   paper_region rg[2] = {{40, 54.125, "periodic", 1}, {54.125, 70, "chaotic", 0}};
   paper_region_text(rg, 2, buf, sizeof buf);
   assert_string_equal(buf, "40.00-54.12 km/h period-1; 54.12-70.00 km/h chaotic");
@@ -177,6 +177,15 @@ static void test_c2(void **state) {
   paper_judge_c2(&in, &c);
   assert_int_equal(c.verdict, PAPER_NOT_CONFIRMED);
 
+  /* period-1 on both readings, but outside the model's physical range on both: nothing
+   * confirmed, and the text says why */
+  paper_motion o1 = mot(HD_MOTION_PERIODIC, 1);
+  o1.valid = 0;
+  in = speed(50.6, o1, o1);
+  paper_judge_c2(&in, &c);
+  assert_int_equal(c.verdict, PAPER_NOT_CONFIRMED);
+  assert_contains(c.computed, "period-1 (outside the model's physical range)");
+
   /* the period field alone does not make a motion period-1 */
   in = speed(50.6, mot(HD_MOTION_UNSETTLED, 1), mot(HD_MOTION_UNSETTLED, 1));
   paper_judge_c2(&in, &c);
@@ -257,7 +266,7 @@ static void test_c6a(void **state) {
   assert_int_equal(c.verdict, PAPER_CONFIRMED);
   assert_string_equal(c.computed, "50-70 km/h: 21 points: 21 periodic (15 period-1, longest "
                                   "period 2), 0 chaotic, 0 quasi-periodic, 0 unsettled, 0 "
-                                  "diverged. Regions: 50.00-62.50 km/h period-1; 62.50-80.00 "
+                                  "diverged, 0 outside the model. Regions: 50.00-62.50 km/h period-1; 62.50-80.00 "
                                   "km/h period-2.");
 
   in.window = cnt(21, 20, 15, 2, 0, 0, 1, 0); /* one unsettled point */
@@ -267,6 +276,14 @@ static void test_c6a(void **state) {
   in.window = cnt(0, 0, 0, 0, 0, 0, 0, 0); /* nothing in the window */
   paper_judge_c6a(&in, &c);
   assert_int_equal(c.verdict, PAPER_NOT_CONFIRMED);
+
+  /* one periodic point whose motion left the physical range is in no class: the rest
+   * periodic does not confirm the claim */
+  in.window = cnt(21, 20, 15, 2, 0, 0, 0, 0);
+  in.window.outside = 1;
+  paper_judge_c6a(&in, &c);
+  assert_int_equal(c.verdict, PAPER_NOT_CONFIRMED);
+  assert_contains(c.computed, "1 outside the model");
 }
 
 static void test_c6b(void **state) {
@@ -278,7 +295,7 @@ static void test_c6b(void **state) {
   assert_int_equal(c.verdict, PAPER_CONFIRMED);
   assert_string_equal(c.computed, "70-80 km/h: 11 points: 10 periodic (10 period-1, longest "
                                   "period 1), 1 chaotic, 0 quasi-periodic, 0 unsettled, 0 "
-                                  "diverged.");
+                                  "diverged, 0 outside the model.");
   in.above = periodic_only(11);
   paper_judge_c6b(&in, &c);
   assert_int_equal(c.verdict, PAPER_NOT_CONFIRMED);

@@ -60,9 +60,9 @@ static void synth_init(synth *s, double b1, double b2) {
   memset(s, 0, sizeof *s);
   s->b1 = b1;
   s->b2 = b2;
-  s->c[0] = (hd_region_class){"periodic", 1};
-  s->c[1] = (hd_region_class){"chaotic", 0};
-  s->c[2] = (hd_region_class){"periodic", 2};
+  s->c[0] = (hd_region_class){"periodic", 1, 0};
+  s->c[1] = (hd_region_class){"chaotic", 0, 0};
+  s->c[2] = (hd_region_class){"periodic", 2, 0};
 }
 
 /* grid of n values from a to b (b exactly at the end) and its classes */
@@ -104,6 +104,29 @@ static void check_consistent(const synth *s, const hd_regions *r, double res) {
       assert_true(r->bd[i].hi - r->bd[i].lo <= res);
     }
   }
+}
+
+/* The same motion and period inside and outside the physical range are two classes: the
+ * interval where the motion leaves the range is its own, and its ends are bisected like
+ * any other boundary (here at 0.237 and 0.613 on [0, 1], by the closed form of synth). */
+static void test_outside_is_a_class(void **state) {
+  (void)state;
+  synth s;
+  double v[11], res = 0.001;
+  hd_region_class c[11];
+  hd_regions r;
+  synth_init(&s, 0.237, 0.613);
+  s.c[1] = (hd_region_class){"periodic", 1, 1};
+  s.c[2] = (hd_region_class){"periodic", 1, 0};
+  grid(&s, 0.0, 1.0, 11, v, c);
+  assert_int_equal(hd_regions_find(v, c, 11, res, synth_fn, &s, &r), HD_OK);
+  assert_int_equal(r.niv, 3);
+  assert_int_equal(r.iv[1].cls.outside, 1);
+  assert_int_equal(r.iv[0].cls.outside, 0);
+  assert_true(r.bd[0].lo < 0.237 && r.bd[0].hi >= 0.237);
+  assert_true(r.bd[1].lo < 0.613 && r.bd[1].hi >= 0.613);
+  check_consistent(&s, &r, res);
+  hd_regions_free(&r);
 }
 
 static void test_two_boundaries(void **state) {
@@ -214,7 +237,7 @@ static int alt_fn(void *ctx, size_t n, const double *v, hd_region_class *out) {
   long *values = ctx;
   for (size_t i = 0; i < n; i++) {
     long k = (long)floor(v[i] * 10.0 + 0.5);
-    out[i] = k % 2 ? (hd_region_class){"chaotic", 0} : (hd_region_class){"periodic", 1};
+    out[i] = k % 2 ? (hd_region_class){"chaotic", 0, 0} : (hd_region_class){"periodic", 1, 0};
     (*values)++;
   }
   return 0;
@@ -320,7 +343,7 @@ int main(void) {
       cmocka_unit_test(test_two_boundaries),    cmocka_unit_test(test_third_class),
       cmocka_unit_test(test_one_class),         cmocka_unit_test(test_every_step),
       cmocka_unit_test(test_coarse_resolution), cmocka_unit_test(test_adjacent_doubles),
-      cmocka_unit_test(test_stop_and_errors),
+      cmocka_unit_test(test_stop_and_errors),   cmocka_unit_test(test_outside_is_a_class),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -265,15 +265,20 @@ static void test_divergence_reported(void **state) {
   for (int i = 0; i < 4; ++i) assert_true(isfinite(res.x_final[i]));
 }
 
-/* Validity inside a step: at 50.6 km/h the damper velocity w leaves its dissipative range
- * (w > -c1/c2) for a moment in the first periods above H = 10.23 mm. dop853 at rtol 1e-10
- * takes steps that straddle the excursion; with only the step ends checked it ran on (and
- * placed the boundary near 10.27 mm). The check of the cubic Hermite inside each step
- * makes it agree with rk4 at 4000 steps per period (steps ~12 us), which needs no interior
- * check to see the excursion: both diverge at 10.234375 mm, neither at 10.22 mm. */
-static int run_500(double h_mm, const char *method, int steps, double *t_end) {
+/* The physical range inside a step: at 50.6 km/h the damper velocity w leaves its
+ * dissipative range (w > -c1/c2) for a moment in the first periods above H = 10.23 mm.
+ * dop853 at rtol 1e-10 takes steps that straddle the excursion; with only the step ends
+ * checked it missed it (and placed the boundary near 10.27 mm). The check of the cubic
+ * Hermite inside each step makes it agree with rk4 at 4000 steps per period (steps
+ * ~12 us), which needs no interior check to see the excursion: both see the damper leave
+ * its range at 10.234375 mm, neither at 10.22 mm. The window is judged from t = 0 here
+ * (no transient), where the excursion lies; both heights also put the tire in tension in
+ * the first bounce (the paper's initial state drops the body 80 mm), which is not what
+ * this test is about. */
+static int run_500s(double h_mm, const char *method, int steps, int stop, hd_run_result *out) {
   hd_model m;
   model_at(&m, 50.6, h_mm);
+  m.veh.p.stop_outside = stop;
   hd_solver_config cfg;
   hd_solver_config_default(&cfg);
   cfg.method = hd_step_type_by_name(method);
@@ -283,28 +288,59 @@ static int run_500(double h_mm, const char *method, int steps, double *t_end) {
   assert_non_null(s);
   hd_run_spec spec;
   hd_run_spec_default(&spec);
-  spec.transient = 200;
-  spec.record = 10;
+  spec.transient = 0;
+  spec.record = 210;
   double x0[4];
   hd_model_initial_state(&m, x0);
-  hd_run_result res;
-  int rc = hd_trajectory_run(&m, s, x0, &spec, NULL, &res);
+  int rc = hd_trajectory_run(&m, s, x0, &spec, NULL, out);
   hd_solver_free(s);
-  *t_end = res.t_reached;
   return rc;
 }
 
 static void test_validity_inside_steps(void **state) {
   (void)state;
-  double ta, tb;
-  int a = run_500(10.234375, "dop853", 200, &ta), b = run_500(10.234375, "rk4", 4000, &tb);
-  print_message("H = 10.234375 mm: dop853 %s at t = %.6f s, rk4/4000 %s at t = %.6f s\n",
-                hd_strerror(a), ta, hd_strerror(b), tb);
-  assert_int_equal(a, HD_EDIVERGED);
-  assert_int_equal(b, HD_EDIVERGED);
-  assert_true(fabs(ta - tb) < 0.01); /* the same excursion */
-  assert_int_equal(run_500(10.22, "dop853", 200, &ta), HD_OK);
-  assert_int_equal(run_500(10.22, "rk4", 4000, &tb), HD_OK);
+  hd_run_result a, b;
+  assert_int_equal(run_500s(10.234375, "dop853", 200, 0, &a), HD_OK);
+  assert_int_equal(run_500s(10.234375, "rk4", 4000, 0, &b), HD_OK);
+  print_message("H = 10.234375 mm: dop853 %s, rk4/4000 %s\n", hd_outside_name(a.validity.why),
+                hd_outside_name(b.validity.why));
+  assert_true(a.validity.why & HD_OUTSIDE_DAMPER);
+  assert_true(b.validity.why & HD_OUTSIDE_DAMPER);
+  assert_int_equal(run_500s(10.22, "dop853", 200, 0, &a), HD_OK);
+  assert_int_equal(run_500s(10.22, "rk4", 4000, 0, &b), HD_OK);
+  assert_false(a.validity.why & HD_OUTSIDE_DAMPER);
+  assert_false(b.validity.why & HD_OUTSIDE_DAMPER);
+  /* The run goes on past the excursions (the laws are defined there; the motion stays
+   * bounded: HD_OK, not HD_EDIVERGED) and reports them: valid = 0, the first time, a
+   * fraction of the time in (0, 1). Asked to stop there, it stops at that time (within a
+   * step: the last state checked inside), with HD_EOUTSIDE and the reasons as text. */
+  hd_run_result r, rs;
+  assert_int_equal(run_500s(10.234375, "dop853", 200, 0, &r), HD_OK);
+  assert_int_equal(run_500s(10.234375, "dop853", 200, 1, &rs), HD_EOUTSIDE);
+  print_message("going on: valid %d, first %s at %.6f s, fraction %.3g; stopped at %.6f s\n",
+                r.validity.valid, hd_outside_name(r.validity.first), r.validity.t_first,
+                r.validity.fraction, rs.t_reached);
+  assert_int_equal(r.validity.valid, 0);
+  assert_true(r.validity.t_first >= rs.t_reached && r.validity.t_first - rs.t_reached < 0.01);
+  assert_true(r.validity.fraction > 0.0 && r.validity.fraction < 1.0);
+  assert_string_equal(rs.why, hd_outside_name(rs.validity.first));
+  /* With the default 500-period transient the excursions are the transient's: the
+   * recorded motion is inside (valid) and the transient's reasons are kept apart. */
+  hd_model m;
+  model_at(&m, 50.6, 10.234375);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_model_solver_config(&m, &cfg);
+  hd_solver *s = hd_solver_alloc(&cfg, 4, NULL, 0);
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  double x0[4];
+  hd_model_initial_state(&m, x0);
+  assert_int_equal(hd_trajectory_run(&m, s, x0, &spec, NULL, &r), HD_OK);
+  hd_solver_free(s);
+  assert_int_equal(r.validity.valid, 1);
+  assert_true(r.validity.fraction == 0.0 && isinf(r.validity.t_first));
+  assert_int_equal(r.validity.transient_why, HD_OUTSIDE_DAMPER | HD_OUTSIDE_TIRE);
 }
 
 /* The record window's samples are left limits at the edges: with theta = 0 each sample

@@ -937,7 +937,7 @@ static void test_batched_engine(void **state) {
   s.cfg.param = HD_PARAM_HEIGHT;
   s.cfg.unit_div = hd_param_info_get(HD_PARAM_HEIGHT)->user_div;
   s.cfg.from = 5;
-  s.cfg.to = 12;
+  s.cfg.to = 30;
   s.cfg.points = 2;
   s.rp.speed = 50.6 / 3.6;
   hd_sweep *swd = make(&s);

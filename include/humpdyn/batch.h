@@ -160,8 +160,14 @@ typedef struct hd_batch_out {
                            over recorded period k (scaled norm; lambda_1 = sum_k lgrow / (record
                            T)); a running estimate or a sub-window comes from it. NaN where
                            lambda_1 is not available */
-  int *status;       /**< [nlanes]: HD_OK, HD_EDIVERGED, or the scalar twin's error */
-  const char **why;  /**< [nlanes]: static reason when diverged, else NULL */
+  int *status;       /**< [nlanes]: HD_OK, HD_EDIVERGED, HD_EOUTSIDE (stop_outside), or
+                           the scalar twin's error */
+  const char **why;  /**< [nlanes]: static reason when diverged or stopped outside, else NULL */
+  hd_validity *validity; /**< [nlanes]: the physical range over the record window, from
+                           (transient + theta) T to t_reached: the damper velocity, the tire
+                           deflection and the travel at 1/5 .. 5/5 of every step on their
+                           cubic Hermites (each point outside stands for a fifth of the
+                           step) */
   long *nsec;        /**< [nlanes]: Poincare samples recorded (record unless diverged) */
   long *npsp;        /**< [nlanes]: PSP values recorded (record unless diverged) */
   long *nrhs;        /**< [nlanes]: right-hand-side evaluations spent on the lane */
@@ -198,7 +204,7 @@ void hd_batch_free(hd_batch_workspace *w);
  * Bytes of the lane arrays hd_batch_alloc(@p max_lanes, @p record) allocates, and its
  * struct: per lane and recorded period 6 doubles (the sections 4, the PSP, the Lyapunov
  * growth); per lane 6 doubles (final state 4, time reached, lambda), 2 ints (status,
- * fallback), a pointer (why), 4 longs (counters), a sort key (a double, an int and a
+ * fallback), a pointer (why), an hd_validity, 4 longs (counters), a sort key (a double, an int and a
  * size_t: 24 bytes on LP64) and 2 size_t (block ranges). Not counted: the per-thread
  * blocks, a fixed size per thread whatever the lanes and the record. 0 where
  * hd_batch_alloc would refuse (max_lanes or record < 1, or a size past SIZE_MAX).
@@ -210,11 +216,13 @@ size_t hd_batch_workspace_bytes(size_t max_lanes, long record);
  * (x0 NULL: each lane's hd_model_initial_state()), over spec->transient + spec->record
  * periods, sections at phase spec->theta (spec->psp: also PSP; grid fields ignored).
  * Models must be initialised (hd_model_init). Results in @p out (pointers into @p w).
- * A lane that leaves the valid region (hd_vehicle_state_valid with the road's height) is
- * frozen at its last valid state at the start of the failing step (or, when an edge's
+ * A lane that blows up (hd_vehicle_state_bounded with the road's height fails) is
+ * frozen at its last bounded state at the start of the failing step (or, when an edge's
  * jump takes it out, at the state after the jump, as hd_solver_run reports it) and
  * reported (status HD_EDIVERGED, t_reached, why, its samples up to then); it never yields
- * NaN and never disturbs other lanes.
+ * NaN and never disturbs other lanes. A lane that leaves the physical range goes on and
+ * says so in validity; with the vehicle's stop_outside it is frozen the same way with
+ * status HD_EOUTSIDE.
  * @return HD_OK (per-lane statuses in out->status); HD_EINVAL for NULL pointers,
  *         nlanes = 0 or > max_lanes, spec->record > the workspace's record, a bad spec
  *         (transient < 0, record < 1, theta outside [0, 1)) or a bad configuration

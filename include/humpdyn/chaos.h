@@ -247,8 +247,13 @@ typedef struct hd_lyap_result {
   double t_end;     /**< s: time reached */
   double x_end[HD_LYAP_MAX_DIM]; /**< base state at t_end (left limit) */
   long k_end;                    /**< interval index reached: t_end = (k_end + phase) tau */
-  const char *why;               /**< reason on HD_EDIVERGED (from the model), else NULL */
+  const char *why;               /**< reason on HD_EDIVERGED (from the model) or
+                                      HD_EOUTSIDE, else NULL */
   hd_solver_stats stats;         /**< solver counters of this run */
+  hd_validity validity;          /**< over the record (the n_transient alignment periods
+                                      and n_record); the model functions,
+                                      hd_lyapunov_model and hd_benettin_model, add what the
+                                      discarded transient met (transient_why) */
 } hd_lyap_result;
 
 typedef struct hd_lyap_workspace hd_lyap_workspace;
@@ -360,10 +365,12 @@ typedef enum hd_motion {
   HD_MOTION_QUASIPERIODIC = 1, /**< "quasiperiodic": no period, lambda1 ~ 0, K small */
   HD_MOTION_CHAOTIC = 2,       /**< "chaotic": no period, lambda1 > 0, K large */
   HD_MOTION_UNSETTLED = 3,     /**< "unsettled": still in the transient, or undecided */
-  HD_MOTION_DIVERGED = 4       /**< "diverged": left the valid region (docs/physics.md §8) */
+  HD_MOTION_DIVERGED = 4,      /**< "diverged": the state blew up (docs/physics.md §8) */
+  HD_MOTION_OUTSIDE = 5        /**< "outside": stopped where the state left the physical
+                                    range (only with stop_outside, docs/physics.md §8) */
 } hd_motion;
 
-/** "periodic", "quasiperiodic", "chaotic", "unsettled", "diverged" ("?" otherwise). */
+/** "periodic", "quasiperiodic", "chaotic", "unsettled", "diverged", "outside" ("?" otherwise). */
 const char *hd_motion_name(hd_motion m);
 /** Parse one of those names. @return HD_OK or HD_EINVAL. */
 int hd_motion_from_name(const char *name, hd_motion *m);
@@ -447,9 +454,12 @@ typedef struct hd_classify_result {
   double refined_lambda1; /**< 1/s */
   double t_final;         /**< s: end of the record (or divergence time) */
   double x_final[4];      /**< state there (left limit), for follow-mode sweeps */
-  const char *why;        /**< divergence reason, else NULL */
+  const char *why;        /**< divergence reason (or the outside reasons when stopped
+                               there), else NULL */
   double T;               /**< excitation period used, s */
   hd_solver_stats stats;  /**< solver counters summed over the runs */
+  hd_validity validity;   /**< over the record window the verdict rests on, with what the
+                               discarded transient met (transient_why) */
 } hd_classify_result;
 
 typedef struct hd_classify_workspace hd_classify_workspace;
@@ -493,7 +503,8 @@ int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double
  * (lambda1, with the tangent aligned over the last tangent_transient periods of the
  * transient) and its Poincare samples; the Benettin lambda1 over the same window; period
  * detection, contraction, the 0-1 test on x_s. Rule (never one number alone):
- *  - diverged: the run left the valid region;
+ *  - diverged: the state blew up (non-finite or beyond its bound); outside: stopped where
+ *    the recorded motion left the physical range (only with the vehicle's stop_outside);
  *  - periodic(N): the window repeats with period N (lambda1 reported; a positive one
  *    is named in `reason`);
  *  - unsettled: the window still contracts geometrically, or only its last half repeats

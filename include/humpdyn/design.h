@@ -100,7 +100,10 @@ typedef enum hd_design_verdict {
   HD_DESIGN_NO_CONTROL = 1, /**< feasible, but control <= 1 or not known: the humps do not
                                  shake a speeding car more than a compliant one */
   HD_DESIGN_TOO_HARSH = 2,  /**< feasible, control > 1, but aw_worst above aw_limit */
-  HD_DESIGN_NOT_PERIODIC = 3 /**< not feasible: some window speed is not periodic */
+  HD_DESIGN_NOT_PERIODIC = 3, /**< not feasible: some window speed is not periodic */
+  HD_DESIGN_OUTSIDE_MODEL = 4 /**< not feasible: a speed's motion (in the window or above
+                                   it) left the model's physical range (docs/physics.md §8),
+                                   so the figures describe the equations, not the car */
 } hd_design_verdict;
 
 /** Total number of candidates (s_points * duty_points * h_points). */
@@ -111,8 +114,11 @@ typedef struct hd_design_candidate {
   long index;                 /**< candidate number, S fastest, then duty, then H */
   double width_mm, duty_pct, gap_mm, height_mm;
   int n_periodic, n_quasi, n_chaotic, n_unsettled, n_diverged, n_invalid;
+  int n_outside;              /**< speeds (the window's and v_above) whose motion left the
+                                   physical range (hd_point_result.validity) */
   int max_period;             /**< largest period seen inside the window */
-  int feasible;               /**< all window speeds periodic */
+  int feasible;               /**< all window speeds periodic, and no speed outside the
+                                   physical range */
   double aw_worst;            /**< m/s^2 */
   double arms_inside;         /**< mean a_rms inside the window, m/s^2 */
   double arms_above;          /**< a_rms at v_above, m/s^2 */
@@ -127,7 +133,8 @@ typedef struct hd_design_candidate {
  *  feasible, control and aw_worst; a limit with an unknown aw_worst counts as too harsh. */
 hd_design_verdict hd_design_judge(const hd_design_candidate *c, double aw_limit);
 
-/** "good", "no_speed_control", "too_harsh", "not_periodic" (NULL for another value). */
+/** "good", "no_speed_control", "too_harsh", "not_periodic", "outside_model" (NULL for
+ *  another value). */
 const char *hd_design_verdict_name(int v);
 
 /** Called once per candidate, in index order (from hd_design_config.first on). Return 0

@@ -106,9 +106,14 @@ typedef struct hd_fig_opts {
                              light grey behind the data, e.g. where a sweep's points
                              diverged (NULL: none) */
   size_t nxband;
-  const unsigned char *cell_mark; /**< hd_fig_map_values: nx * ny flags (as z); a cell
-                             whose flag is set gets a black cross over its colour (NULL:
-                             none) */
+  const double *xhatch; /**< hd_fig_xy: nxhatch x intervals hatched grey behind the data,
+                             e.g. where a sweep's motion left the model's physical range
+                             (NULL: none) */
+  size_t nxhatch;
+  const unsigned char *cell_mark; /**< nx * ny flags (as z); hd_fig_map_values: a cell
+                             whose flag is set gets a black cross over its colour;
+                             hd_fig_map: black hatching over its colour, e.g. outside the
+                             model's physical range (NULL: none) */
 } hd_fig_opts;
 
 /** Defaults: no title, automatic labels and ranges, 1200 x 900, legend placed automatically. */

@@ -481,10 +481,12 @@ hd_summary_table *hd_summary_table_alloc(const char *const *cols, size_t ncols, 
 /** Free; NULL is a no-op. */
 void hd_summary_table_free(hd_summary_table *t);
 /** The next field of the current row: a number (non-finite: null), an integer, a text
- *  (NULL: null). A field past the last column is ignored. */
+ *  (NULL or empty: null). A field past the last column is ignored. */
 void hd_summary_table_num(hd_summary_table *t, double v);
 void hd_summary_table_long(hd_summary_table *t, long v);
 void hd_summary_table_text(hd_summary_table *t, const char *v);
+/** A JSON boolean field (its CSV twin writes true / false). */
+void hd_summary_table_bool(hd_summary_table *t, int v);
 /** End the current row. @return HD_OK or HD_ENOMEM (the table is then unusable). */
 int hd_summary_table_end_row(hd_summary_table *t);
 /** Rows ended so far (kept or only counted). */

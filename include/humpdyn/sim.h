@@ -66,13 +66,42 @@ typedef struct hd_sinks {
   int (*step)(void *ctx, const hd_step_info *s);
 } hd_sinks;
 
+/**
+ * Whether the motion a result describes stayed inside the model's physical range
+ * (docs/physics.md §8): judged over the recorded window (the transient is discarded with
+ * its samples; what it met is kept apart in transient_why), from the solver's counters:
+ * the reasons (hd_outside bits) seen, the first time and its reasons, and the fraction
+ * of the window's time spent outside.
+ */
+typedef struct hd_validity {
+  int valid;             /**< 1: never outside in the window */
+  unsigned why;          /**< union of the hd_outside reasons seen (0 when valid) */
+  unsigned first;        /**< the reasons at t_first */
+  unsigned transient_why; /**< reasons met during the discarded transient (not judged) */
+  double t_first;        /**< s, first time outside (INFINITY when valid) */
+  double fraction;       /**< time outside over the window's time, in [0, 1] */
+  double span;           /**< s, the judged window's length */
+} hd_validity;
+
+/** Fill @p v from @p st for a window of @p t_span seconds (transient_why = 0). */
+void hd_validity_of(const hd_solver_stats *st, double t_span, hd_validity *v);
+
+/** A valid, empty window (valid = 1, t_first = INFINITY, span 0). */
+void hd_validity_clear(hd_validity *v);
+
+/** Join @p b's window to @p a's (two windows one result rests on): valid if both are,
+ *  the reasons joined, the earlier first time, the fraction over both spans. */
+void hd_validity_merge(hd_validity *a, const hd_validity *b);
+
 /** Outcome of a run. */
 typedef struct hd_run_result {
-  int status;            /**< HD_OK, HD_EDIVERGED, ... */
+  int status;            /**< HD_OK, HD_EDIVERGED, HD_EOUTSIDE (stop_outside), ... */
   double t_reached;      /**< s */
   double x_final[4];     /**< state at t_reached (left limit) */
-  const char *why;       /**< static reason when diverged, else NULL */
+  const char *why;       /**< static reason when diverged or stopped outside, else NULL */
   hd_solver_stats stats;
+  hd_validity validity;  /**< over the record window, from (transient + theta) T to
+                              t_reached */
 } hd_run_result;
 
 /**
@@ -95,6 +124,9 @@ typedef struct hd_model_ode_ctx {
   double xr;         /**< x_r on the current piece, m */
   double xr_rate;    /**< its rate, m/s */
   const char *why;   /**< reason of the last validity failure */
+  double judge_from; /**< s: the physical range is judged from here on (hd_model_ode sets
+                          t0; INFINITY for a transient that is not judged) */
+  unsigned transient_why; /**< hd_outside reasons met before judge_from */
 } hd_model_ode_ctx;
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode);
 

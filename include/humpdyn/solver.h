@@ -47,8 +47,17 @@ typedef struct hd_ode {
    * place and advances to the next stop. Returns HD_OK, HD_STOPPED or an error.
    */
   int (*at_stop)(void *ctx, double t, double *x);
-  /** 1 if the state is in the valid region, else 0 (the run stops: HD_EDIVERGED). NULL: always. */
+  /** 1 if the state is bounded, else 0 (diverged: the run stops, HD_EDIVERGED). NULL: always. */
   int (*valid)(void *ctx, double t, const double *x);
+  /**
+   * Why the state is outside the model's physical range (non-zero bits; 0: inside), or
+   * NULL. Evaluated like valid (a step's end and four interior points, and after every
+   * stop); the solver's stats keep the time spent outside, the first time and the reasons.
+   * The run goes on unless @c stop_outside, when it stops at the step's start with
+   * HD_EOUTSIDE.
+   */
+  unsigned (*outside)(void *ctx, double t, const double *x);
+  int stop_outside; /**< 1: leaving the physical range stops the run (HD_EOUTSIDE) */
   /** Observer after every step; may evaluate the dense output. NULL: none. */
   int (*on_step)(void *ctx, const hd_step_info *s);
 } hd_ode;
@@ -98,6 +107,11 @@ typedef struct hd_solver_stats {
   long nreject;   /**< rejected steps */
   long nevents;   /**< located guard crossings */
   long nstops;    /**< stops processed */
+  double outside_time;   /**< s spent outside the physical range (hd_ode.outside): each
+                              step's five checked points weigh a fifth of the step */
+  double outside_t;      /**< s, the first time found outside (INFINITY: never) */
+  unsigned outside_why;  /**< union of the reasons seen */
+  unsigned outside_first; /**< the reasons at outside_t */
 } hd_solver_stats;
 
 /**
@@ -113,6 +127,9 @@ void hd_solver_reset(hd_solver *s);
 void hd_solver_set_ref_period(hd_solver *s, double ref_period);
 const hd_solver_config *hd_solver_get_config(const hd_solver *s);
 void hd_solver_get_stats(const hd_solver *s, hd_solver_stats *st);
+/** Add @p b's counters to @p a (the outside time summed, the first time the earlier,
+ *  the reasons joined): two runs that follow one another. */
+void hd_solver_stats_add(hd_solver_stats *a, const hd_solver_stats *b);
 
 /**
  * Integrate @p ode from *t to @p t_end, in place on @p x (dim values). Stops with

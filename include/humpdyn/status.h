@@ -18,13 +18,15 @@ typedef enum hd_status {
   HD_STOPPED = 1,       /**< a sink callback asked to stop early (not an error) */
   HD_EINVAL = -1,       /**< invalid argument or parameter (message in caller buffer) */
   HD_ENOMEM = -2,       /**< allocation failed */
-  HD_EDIVERGED = -3,    /**< the state left the model's valid region (docs/physics.md §8) */
+  HD_EDIVERGED = -3,    /**< the state blew up: non-finite or beyond its bound (docs/physics.md §8) */
   HD_ESTEPSIZE = -4,    /**< adaptive step size fell below the round-off floor */
   HD_EMAXSTEPS = -5,    /**< too many steps inside one smooth segment */
   HD_EROOTS = -6,       /**< static equilibrium has no or several positive roots */
   HD_ESINK = -7,        /**< a sink callback reported an error */
   HD_EIO = -8,          /**< input/output failure (io layer only) */
-  HD_EINTERRUPTED = -9  /**< interrupted by a signal (io/cli layer only) */
+  HD_EINTERRUPTED = -9, /**< interrupted by a signal (io/cli layer only) */
+  HD_EOUTSIDE = -10     /**< the state left the model's physical range and the run was
+                             asked to stop there (docs/physics.md §8) */
 } hd_status;
 
 /** Human-readable, static string for a status code (never NULL). */

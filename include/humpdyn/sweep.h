@@ -184,7 +184,8 @@ void hd_sweep_config_default(hd_sweep_config *c);
 
 /** Summary of a point's motion, filled by a summary hook (defaults: unknown). */
 typedef struct hd_point_summary {
-  const char *motion; /**< static string: "unknown" (no hook), "diverged", "invalid", or
+  const char *motion; /**< static string: "unknown" (no hook), "diverged", "outside",
+                           "invalid", or
                            what the hook sets ("periodic", "quasiperiodic", "chaotic",
                            "unsettled") */
   int period;         /**< period N of a period-N motion, 0 if none or unknown */
@@ -205,7 +206,8 @@ typedef struct hd_point_result {
   int direction;    /**< HD_DIR_UP or HD_DIR_DOWN */
   double value;     /**< swept value in the sweep's units (from + i (to-from)/(points-1)) */
   double value_si;  /**< the same in SI, as the model used it */
-  int status;       /**< HD_OK, HD_EDIVERGED (or another solver error), HD_EINVAL /
+  int status;       /**< HD_OK, HD_EDIVERGED, HD_EOUTSIDE (the vehicle's stop_outside; or
+                           another solver error), HD_EINVAL /
                            HD_EROOTS (the point's parameters are invalid: msg says why) */
   double t_reached; /**< s: end time, or when it diverged */
   const char *why;  /**< static reason when diverged, else NULL */
@@ -229,6 +231,8 @@ typedef struct hd_point_result {
                            with the grid, and the figures come from that run */
   hd_point_summary summary;
   hd_solver_stats stats; /**< solver counters of the run */
+  hd_validity validity;  /**< the physical range over the record window (valid = 1 for a
+                              point that did not run) */
 } hd_point_result;
 
 typedef struct hd_sweep hd_sweep;

@@ -41,6 +41,13 @@ typedef struct hd_vehicle_params {
   double g;  /**< gravitational acceleration, m/s^2 (9.81) */
   int symmetric_damper; /**< 0: F_cs = c1 w + c2 w^2 (paper); 1: c1 w + c2 w|w| */
   int tire_liftoff;     /**< 0: tire pulls in tension when z > 0 (paper); 1: no tire force then */
+  double travel_max;    /**< suspension travel limit |x_s - x_u|, m, from the static
+                             equilibrium; beyond it the state is outside the model
+                             (0: no limit, the default) */
+  int stop_outside;     /**< run policy carried with the vehicle, so every run of it obeys:
+                             1 stops a run where the state leaves the physical range
+                             (HD_EOUTSIDE, motion "outside"); 0 (default) goes on and
+                             reports it (hd_validity) */
 } hd_vehicle_params;
 
 /** Vehicle with derived quantities; fill with hd_vehicle_init(). */
@@ -51,8 +58,28 @@ typedef struct hd_vehicle {
   double kt;      /**< 100^(n-1) ku, N/m^n */
   double w_min;   /**< damper stays dissipative for w > w_min, m/s (-c1/c2; -inf if c2<=0 or symmetric) */
   double w_max;   /**< ... and w < w_max, m/s (c1/|c2| if c2<0, else +inf) */
-  double x_bound; /**< |x_s|,|x_u| beyond this (plus the road height) is outside the model, m */
+  double x_bound; /**< |x_s|,|x_u| beyond this (plus the road height): diverged, m */
+  double v_bound; /**< |v_s|,|v_u| beyond this: diverged, m/s (10 x_bound omega_u, omega_u
+                       the wheel-hop frequency at the static equilibrium) */
 } hd_vehicle;
+
+/**
+ * Why a state is outside the model's physical range (docs/physics.md §8): bits, 0 when
+ * inside. The equations are still defined there; a run goes on unless asked to stop.
+ */
+typedef enum hd_outside {
+  HD_INSIDE = 0,
+  HD_OUTSIDE_DAMPER = 1, /**< the suspension damper is not dissipative (F_cs w <= 0, w != 0) */
+  HD_OUTSIDE_TIRE = 2,   /**< the tire pulls in tension (z > 0 with lift-off off) */
+  HD_OUTSIDE_TRAVEL = 4, /**< |x_s - x_u| beyond the user's travel_max */
+  HD_OUTSIDE_ALL = 7
+} hd_outside;
+
+/**
+ * The reasons in @p why as text for outputs: "damper_not_dissipative", "tire_tension",
+ * "travel_limit", joined by '+' in that order; "" for HD_INSIDE. Static storage.
+ */
+const char *hd_outside_name(unsigned why);
 
 /** Instantaneous forces (N) at a state. */
 typedef struct hd_forces {
@@ -135,13 +162,21 @@ double hd_vehicle_body_accel(const hd_vehicle *v, const double x[4], double xr, 
 double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr);
 
 /**
- * Whether the state is inside the model's meaningful region: finite, |x_s|, |x_u| <=
- * x_bound + @p road_height, and the damper dissipative (w_min < w < w_max).
- * @param why  if not NULL and the state is invalid, receives a static reason string.
- * @return 1 if valid, 0 if not.
+ * Whether the state is bounded (not diverged): finite, |x_s|, |x_u| <= x_bound +
+ * @p road_height and |v_s|, |v_u| <= v_bound.
+ * @param why  if not NULL and the state is not bounded, receives a static reason string.
+ * @return 1 if bounded, 0 if diverged.
  */
-int hd_vehicle_state_valid(const hd_vehicle *v, const double x[4], double road_height,
-                           const char **why);
+int hd_vehicle_state_bounded(const hd_vehicle *v, const double x[4], double road_height,
+                             const char **why);
+
+/**
+ * Whether the state is inside the model's physical range at road height @p xr: the
+ * damper dissipative (w_min < w < w_max), the tire not in tension (z = x_u - xr - delta_u
+ * <= 0, or lift-off on), and |x_s - x_u| <= travel_max when set.
+ * @return HD_INSIDE or the hd_outside bits that fail.
+ */
+unsigned hd_vehicle_state_outside(const hd_vehicle *v, const double x[4], double xr);
 
 /**
  * Mechanical energy (J) relative to the flat-road equilibrium with road height @p xr:

@@ -897,22 +897,34 @@ static void fill_rect(double x0, double x1, double y0, double y1) {
   plfill(4, px, py);
 }
 
-/* draw_xy_panel with @p nband x intervals [band[2i], band[2i+1]] shaded light grey behind
- * the data (clipped to the frame). */
-static int draw_xy_panel_banded(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
-                                int legend_pos, const double *band, size_t nband) {
-  int col[HD_FIG_MAX_SERIES];
-  assign_colors(s, ns, col);
-  panel_axes(pg, p);
+/* The x intervals [band[2i], band[2i+1]] (clipped to the frame): filled light grey, or
+ * with @p hatch hatched grey. */
+static void draw_bands(const panel *p, const double *band, size_t nband, int hatch) {
   for (size_t i = 0; i < nband; i++) {
     double a = fmax(fmin(band[2 * i], band[2 * i + 1]), p->x.lo);
     double b = fmin(fmax(band[2 * i], band[2 * i + 1]), p->x.hi);
     if (!(a < b))
       continue;
-    plcol0(COL_LIGHT);
+    plcol0(hatch ? COL_GREY : COL_LIGHT);
+    if (hatch)
+      plpsty(3);
     fill_rect(a, b, p->y.lo, p->y.hi);
+    if (hatch)
+      plpsty(0);
   }
-  if (nband) /* the ticks again over the bands */
+}
+
+/* draw_xy_panel with @p nband x intervals [band[2i], band[2i+1]] shaded light grey and
+ * @p nhatch intervals hatched grey behind the data (clipped to the frame). */
+static int draw_xy_panel_banded(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
+                                int legend_pos, const double *band, size_t nband,
+                                const double *hatch, size_t nhatch) {
+  int col[HD_FIG_MAX_SERIES];
+  assign_colors(s, ns, col);
+  panel_axes(pg, p);
+  draw_bands(p, band, nband, 0);
+  draw_bands(p, hatch, nhatch, 1);
+  if (nband || nhatch) /* the ticks again over the bands */
     panel_axes(pg, p);
   int rc = draw_series(pg, p, s, ns, col);
   /* the frame again over the data, so that dots on the border do not hide it */
@@ -926,7 +938,7 @@ static int draw_xy_panel_banded(const page *pg, panel *p, const hd_fig_series *s
 
 static int draw_xy_panel(const page *pg, panel *p, const hd_fig_series *s, size_t ns,
                          int legend_pos) {
-  return draw_xy_panel_banded(pg, p, s, ns, legend_pos, NULL, 0);
+  return draw_xy_panel_banded(pg, p, s, ns, legend_pos, NULL, 0, NULL, 0);
 }
 
 static int has_names(const hd_fig_series *s, size_t ns) {
@@ -980,7 +992,8 @@ int hd_fig_xy(const char *path, const hd_fig_opts *o, const hd_fig_series *s, si
     }
     /* the left margin follows the (possibly raised) y axis labels */
     p.vx0 = margin_left(&pg, &p);
-    rc = draw_xy_panel_banded(&pg, &p, s, ns, legend, o->xband, o->xband ? o->nxband : 0);
+    rc = draw_xy_panel_banded(&pg, &p, s, ns, legend, o->xband, o->xband ? o->nxband : 0,
+                              o->xhatch, o->xhatch ? o->nxhatch : 0);
     if (o->note) {
       plvpor(p.vx0, p.vx1, p.vy0, p.vy1);
       plcol0(COL_BLACK);
@@ -1453,6 +1466,16 @@ int hd_fig_map(const char *path, const hd_fig_opts *o, const double *x, size_t n
         }
         i = i1;
       }
+    }
+    if (o->cell_mark) { /* flagged cells hatched black over their colour */
+      plcol0(COL_BLACK);
+      plwidth(1.0 * (double)pg.h / 900.0);
+      plpsty(3);
+      for (size_t j = 0; j < ny; j++)
+        for (size_t i = 0; i < nx; i++)
+          if (o->cell_mark[j * nx + i])
+            fill_rect(g.ex[i], g.ex[i + 1], g.ey[j], g.ey[j + 1]);
+      plpsty(0);
     }
     plcol0(COL_BLACK);
     plwidth(1.5 * (double)pg.h / 900.0);

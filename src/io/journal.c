@@ -25,7 +25,7 @@ static const char rec_magic[] = "HDR1";
 #define REC_HEAD 16                    /* magic, length, checksum */
 #define REC_MAX ((uint32_t)1 << 30)    /* longest payload accepted */
 #define HEADER_MAX ((uint32_t)1 << 20) /* longest header text accepted */
-#define ENC_VERSION 1u
+#define ENC_VERSION 2u /* 2: the validity (physical range) fields */
 
 uint64_t hd_fnv1a64(const void *p, size_t n, uint64_t h) {
   const unsigned char *b = p;
@@ -156,6 +156,13 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags) {
   e_i64(&e, r->stats.nreject);
   e_i64(&e, r->stats.nevents);
   e_i64(&e, r->stats.nstops);
+  e_i64(&e, r->validity.valid);
+  e_i64(&e, r->validity.why);
+  e_i64(&e, r->validity.first);
+  e_i64(&e, r->validity.transient_why);
+  e_f64(&e, r->validity.t_first);
+  e_f64(&e, r->validity.fraction);
+  e_f64(&e, r->validity.span);
   return e.rc;
 }
 
@@ -298,6 +305,13 @@ int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsig
   r->stats.nreject = d_i64(&d);
   r->stats.nevents = d_i64(&d);
   r->stats.nstops = d_i64(&d);
+  r->validity.valid = (int)d_i64(&d);
+  r->validity.why = (unsigned)d_i64(&d);
+  r->validity.first = (unsigned)d_i64(&d);
+  r->validity.transient_why = (unsigned)d_i64(&d);
+  r->validity.t_first = d_f64(&d);
+  r->validity.fraction = d_f64(&d);
+  r->validity.span = d_f64(&d);
   if (d.bad || d.at != d.n || !s->motion)
     return HD_EINVAL;
   return HD_OK;
@@ -305,14 +319,15 @@ int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsig
 
 /* ---- a design candidate ----------------------------------------------------------------- */
 
-/* First word of an encoded candidate: "HDCAND1" (so that a sweep result is never read as
- * one). */
-#define CAND_TAG 0x31444e4143444855ULL
+/* First word of an encoded candidate: "HDCAND2" (so that a sweep result is never read as
+ * one; 2: with n_outside). */
+#define CAND_TAG 0x32444e4143444855ULL
 
 int hd_candidate_encode(hd_bytes *b, const hd_design_candidate *c) {
   enc e = {b, HD_OK};
   const int ints[] = {c->n_periodic, c->n_quasi,   c->n_chaotic,  c->n_unsettled,
-                      c->n_diverged, c->n_invalid, c->max_period, c->feasible};
+                      c->n_diverged, c->n_invalid, c->max_period, c->feasible,
+                      c->n_outside};
   const double dbl[] = {c->width_mm,    c->duty_pct,   c->gap_mm,  c->height_mm, c->aw_worst,
                         c->arms_inside, c->arms_above, c->control, c->objective, c->lambda_max};
   e_u64(&e, CAND_TAG);
@@ -327,7 +342,8 @@ int hd_candidate_encode(hd_bytes *b, const hd_design_candidate *c) {
 int hd_candidate_decode(const unsigned char *p, size_t n, hd_design_candidate *c) {
   dec d = {p, n, 0, 0};
   int *const ints[] = {&c->n_periodic, &c->n_quasi,   &c->n_chaotic,  &c->n_unsettled,
-                       &c->n_diverged, &c->n_invalid, &c->max_period, &c->feasible};
+                       &c->n_diverged, &c->n_invalid, &c->max_period, &c->feasible,
+                       &c->n_outside};
   double *const dbl[] = {&c->width_mm,  &c->duty_pct,    &c->gap_mm,     &c->height_mm,
                          &c->aw_worst,  &c->arms_inside, &c->arms_above, &c->control,
                          &c->objective, &c->lambda_max};

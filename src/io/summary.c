@@ -356,8 +356,10 @@ void hd_summary_table_long(hd_summary_table *t, long v) {
 }
 
 void hd_summary_table_text(hd_summary_table *t, const char *v) {
-  table_field(t, v ? json_string(v) : json_null());
+  table_field(t, v && v[0] ? json_string(v) : json_null());
 }
+
+void hd_summary_table_bool(hd_summary_table *t, int v) { table_field(t, json_boolean(v)); }
 
 int hd_summary_table_end_row(hd_summary_table *t) {
   if (t->oom)

@@ -102,6 +102,7 @@ hd_solver *hd_solver_alloc(const hd_solver_config *cfg, size_t dim, char *err, s
   s->ev = p;
   /* without event location a fixed-step method evaluates the true mode at every stage */
   s->true_mode = !s->type->adaptive && !cfg->locate_events;
+  s->stats.outside_t = INFINITY;
   return s;
 }
 
@@ -114,12 +115,27 @@ void hd_solver_free(hd_solver *s) {
 void hd_solver_reset(hd_solver *s) {
   s->h = 0.0;
   memset(&s->stats, 0, sizeof s->stats);
+  s->stats.outside_t = INFINITY;
   s->dense_ready = 0;
 }
 
 void hd_solver_set_ref_period(hd_solver *s, double ref_period) { s->cfg.ref_period = ref_period; }
 const hd_solver_config *hd_solver_get_config(const hd_solver *s) { return &s->cfg; }
 void hd_solver_get_stats(const hd_solver *s, hd_solver_stats *st) { *st = s->stats; }
+
+void hd_solver_stats_add(hd_solver_stats *a, const hd_solver_stats *b) {
+  a->nrhs += b->nrhs;
+  a->nsteps += b->nsteps;
+  a->nreject += b->nreject;
+  a->nevents += b->nevents;
+  a->nstops += b->nstops;
+  a->outside_time += b->outside_time;
+  if (b->outside_t < a->outside_t) {
+    a->outside_t = b->outside_t;
+    a->outside_first = b->outside_first;
+  }
+  a->outside_why |= b->outside_why;
+}
 
 unsigned hd_solver_mode_at(const hd_solver *s, double t, const double *x) {
   const hd_ode *ode = s->ode;
@@ -249,25 +265,53 @@ static double locate_crossing(hd_solver *s, size_t i, double ta, double ga, doub
  * ending on the surface) or -1 (already past the surface at tc: the mode was flipped in
  * place and f0 recomputed; retake the step). *stuck counts -1 returns in a row. */
 /* Validity of a step's interior as well as its end: the cubic Hermite through the ends at
- * th = 1/5 .. 4/5 must stay valid (a brief excursion that the step ends straddle, e.g. of
- * the damper velocity out of its dissipative range, stops the run at the step's start, as
- * an invalid end does; the batched engine checks the same, batch.h). */
-static int step_valid(const hd_solver *s, double tc, double t1, const double *x0,
-                      const double *f0, const double *x1, const double *f1) {
+ * th = 1/5 .. 4/5 and the end itself must stay bounded (else HD_EDIVERGED: the run stops at
+ * the step's start), and each of those five points is checked against the physical range
+ * (ode->outside): each one found outside adds a fifth of the step to the time outside, and
+ * with stop_outside the run stops at the step's start (HD_EOUTSIDE). A brief excursion
+ * that the step ends straddle, e.g. of the damper velocity, is seen that way; the batched
+ * engine checks the same (batch.h). */
+static void note_outside(hd_solver *s, double t, unsigned why, double dt) {
+  if (!why) return;
+  if (!(t >= s->stats.outside_t)) {
+    s->stats.outside_t = t;
+    s->stats.outside_first = why;
+  }
+  s->stats.outside_why |= why;
+  s->stats.outside_time += dt;
+}
+
+static int step_valid(hd_solver *s, double tc, double t1, const double *x0, const double *f0,
+                      const double *x1, const double *f1) {
   const hd_ode *ode = s->ode;
-  if (!ode->valid)
-    return 1;
-  if (!ode->valid(ode->ctx, t1, x1))
-    return 0;
+  if (!ode->valid && !ode->outside)
+    return HD_OK;
+  if (ode->valid && !ode->valid(ode->ctx, t1, x1))
+    return HD_EDIVERGED;
   double xm[HD_SOLVER_MAX_DIM];
   const double h = t1 - tc;
+  unsigned why[5] = {0, 0, 0, 0, 0};
   for (int i = 1; i <= 4; ++i) {
     const double th = 0.2 * (double)i;
     hd_hermite3(s->dim, h, x0, f0, x1, f1, th, xm);
-    if (!ode->valid(ode->ctx, tc + th * h, xm))
-      return 0;
+    if (ode->valid && !ode->valid(ode->ctx, tc + th * h, xm))
+      return HD_EDIVERGED;
+    if (ode->outside) why[i - 1] = ode->outside(ode->ctx, tc + th * h, xm);
   }
-  return 1;
+  if (!ode->outside) return HD_OK;
+  why[4] = ode->outside(ode->ctx, t1, x1);
+  unsigned any = why[0] | why[1] | why[2] | why[3] | why[4];
+  if (!any) return HD_OK;
+  if (ode->stop_outside) {
+    for (int i = 0; i < 5; ++i)
+      if (why[i]) {
+        note_outside(s, tc + 0.2 * (double)(i + 1) * h, why[i], 0.0);
+        break;
+      }
+    return HD_EOUTSIDE;
+  }
+  for (int i = 0; i < 5; ++i) note_outside(s, tc + 0.2 * (double)(i + 1) * h, why[i], 0.2 * h);
+  return HD_OK;
 }
 
 static int handle_events(hd_solver *s, double tc, double *t1p, const double *x0, double *f0,
@@ -365,10 +409,11 @@ static int segment_adaptive(hd_solver *s, double *t, double *x, double target) {
     if (ev < 0) continue; /* mode flipped at the step's start: retake it */
     if (ev > 0) shortened = 1;
 
-    if (!step_valid(s, tc, t1, x0, f0, x1, f1)) {
+    int vrc = step_valid(s, tc, t1, x0, f0, x1, f1);
+    if (vrc) {
       memcpy(x, x0, n * sizeof *x);
       *t = tc;
-      return HD_EDIVERGED;
+      return vrc;
     }
     s->stats.nsteps++;
     if (ode->on_step) {
@@ -429,10 +474,11 @@ static int segment_fixed(hd_solver *s, double *t, double *x, double target) {
       double t1 = tb;
       unsigned mode_next = s->mode;
       if (handle_events(s, ta, &t1, x0, f0, x1, f1, &mode_next, &stuck) < 0) continue;
-      if (!step_valid(s, ta, t1, x0, f0, x1, f1)) {
+      int vrc = step_valid(s, ta, t1, x0, f0, x1, f1);
+      if (vrc) {
         memcpy(x, x0, n * sizeof *x);
         *t = ta;
-        return HD_EDIVERGED;
+        return vrc;
       }
       s->stats.nsteps++;
       if (ode->on_step) {
@@ -476,6 +522,11 @@ int hd_solver_run(hd_solver *s, const hd_ode *ode, double *t, double *x, double 
       s->stats.nstops++;
       if (rc) return rc;
       if (ode->valid && !ode->valid(ode->ctx, *t, x)) return HD_EDIVERGED;
+      if (ode->outside) {
+        unsigned why = ode->outside(ode->ctx, *t, x);
+        note_outside(s, *t, why, 0.0);
+        if (why && ode->stop_outside) return HD_EOUTSIDE;
+      }
       continue;
     }
     double target = ts < t_end ? ts : t_end;
