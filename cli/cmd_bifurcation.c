@@ -389,7 +389,7 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.points);
   if (rc == CLI_CONTINUE)
-    cli_warn_outside_points(st.outside, st.points, st.out_why);
+    cli_warn_outside_points(&c->r.set, st.outside, st.points, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE && st.sum_open) {

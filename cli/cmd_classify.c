@@ -196,7 +196,7 @@ int cmd_classify(const cli_command *cmd, int argc, char **argv) {
     jc.n = collect(&res, v);
     rc = write_rows(&r, v, jc.n);
     if (rc == CLI_CONTINUE && res.motion != HD_MOTION_OUTSIDE)
-      cli_warn_outside(&res.validity);
+      cli_warn_outside(&r.set, &res.validity);
   }
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&r, NULL, add_results, &jc, NULL);

@@ -161,9 +161,11 @@ static int write_one(comfort_state *st) {
   double t_exp, vdv_exp;
   exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
   if (st->one.status == HD_EOUTSIDE) {
+    char rem[256];
     cli_error("the motion left the model's physical range at t = %.9g s (%s), and "
-              "--stop-outside stopped it there; no output written",
-              st->one.t_reached, hd_outside_name(st->one.validity.first));
+              "--stop-outside stopped it there; no output written (%s)",
+              st->one.t_reached, hd_outside_name(st->one.validity.first),
+              cli_outside_remedy(&r->set, st->one.validity.first, rem, sizeof rem));
     return CLI_EXIT_FAIL;
   }
   if (st->one.status != HD_OK) {
@@ -185,7 +187,7 @@ static int write_one(comfort_state *st) {
       cli_kv_text(fp, "comfort_category", hd_comfort_category_name(hd_comfort_category_of(f->a_w))) ||
       cli_kv_validity(fp, &st->one.validity))
     return cli_write_failed(r, "--out", r->set.out_path);
-  cli_warn_outside(&st->one.validity);
+  cli_warn_outside(&r->set, &st->one.validity);
   return CLI_CONTINUE;
 }
 
@@ -425,7 +427,7 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
             "fields are empty\n",
             st.diverged, st.points, c->info->name, st.first_diverged, c->info->user_unit);
   if (rc == CLI_CONTINUE && c->sweeping)
-    cli_warn_outside_points(st.outside, st.points, st.out_why);
+    cli_warn_outside_points(&c->r.set, st.outside, st.points, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)

@@ -42,7 +42,7 @@ static int write_rows(cli_run *r, const lyap_out *o) {
   if (!bad)
     bad = cli_kv_validity(fp, &o->var.validity);
   if (!bad)
-    cli_warn_outside(&o->var.validity);
+    cli_warn_outside(&r->set, &o->var.validity);
   return bad ? cli_write_failed(r, "--out", r->set.out_path) : CLI_CONTINUE;
 }
 
@@ -83,10 +83,13 @@ static int failed(const hd_settings *s, const char *what, const hd_lyap_result *
               "valid there: %s)",
               what, res->t_end, res->why ? res->why : "the state blew up",
               cli_diverged_remedy(s, res->validity.why | res->validity.transient_why));
-  else if (res->status == HD_EOUTSIDE)
+  else if (res->status == HD_EOUTSIDE) {
+    char rem[256];
     cli_error("%s: the motion left the model's physical range at t = %.9g s (%s), and "
-              "--stop-outside stopped it there; no output written",
-              what, res->t_end, hd_outside_name(res->validity.first));
+              "--stop-outside stopped it there; no output written (%s)",
+              what, res->t_end, hd_outside_name(res->validity.first),
+              cli_outside_remedy(s, res->validity.first, rem, sizeof rem));
+  }
   else
     cli_error("%s: the solver failed at t = %.9g s: %s; no output written (try --method or a "
               "looser --rtol/--atol)",

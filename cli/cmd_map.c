@@ -211,7 +211,7 @@ int cmd_map(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.nx * st.ny);
   if (rc == CLI_CONTINUE)
-    cli_warn_outside_points(st.outside, st.nx * st.ny, st.out_why);
+    cli_warn_outside_points(&c->r.set, st.outside, st.nx * st.ny, st.out_why);
   if (rc == CLI_CONTINUE && c->r.set.plot_path)
     rc = draw(&st);
   if (rc == CLI_CONTINUE)

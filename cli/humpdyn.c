@@ -75,8 +75,8 @@ static const cli_command commands[] = {
      "at one point; with --param/--from/--to/--points a sweep, one row per point\n"
      "(--compare: one more curve per configuration).",
      "key,value (one point) | "
-     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,valid,\n"
-     "valid_reason,outside_fraction (sweep)",
+     "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category, "
+     "valid,valid_reason,outside_fraction (sweep)",
      RUN_GROUPS | CLI_G_SWEEP | CLI_G_FOLLOW | CLI_G_COMPARE | CLI_G_RESUME | CLI_G_EXPOSURE, 0,
      "three panels against the swept parameter: VS (RMS of a_s, m/s^2), a_w (m/s^2) with the "
      "comfort categories' boundaries, VDV for the exposure (m/s^1.75); one curve per "

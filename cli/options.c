@@ -93,8 +93,8 @@ static const cli_option options[] = {
      "all four Lyapunov exponents, not only the largest"},
     {"--out", "FILE", K_OUT, NULL, NULL, CLI_G_OUT, "CSV output ('-': stdout)"},
     {"--summary", "FILE", K_SUMMARY, NULL, NULL, CLI_G_SUMMARY,
-     "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms,valid,valid_reason,"
-     "outside_fraction (CSV)"},
+     "one row per point: value,motion,period,lyapunov,psp_mean,vs_rms, "
+     "valid,valid_reason,outside_fraction (CSV)"},
     {"--resume", NULL, K_RESUME, NULL, NULL, CLI_G_RESUME,
      "continue a killed run of the same --out (refused if the settings differ; stale "
      "temporaries are removed)"},

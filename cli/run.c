@@ -572,14 +572,28 @@ int cli_json_validity(hd_summary *j, const hd_validity *v) {
   return rc;
 }
 
-void cli_warn_outside(const hd_validity *v) {
+const char *cli_outside_remedy(const hd_settings *s, unsigned why, char *buf, size_t len) {
+  const char *lift = (why & HD_OUTSIDE_TIRE) && !s->vehicle.tire_liftoff
+                         ? "--set vehicle.tire_liftoff=true (the tire leaves the road instead "
+                           "of pulling it), "
+                         : "";
+  const char *sym = (why & HD_OUTSIDE_DAMPER) && !s->vehicle.symmetric_damper && s->vehicle.c2 > 0.0
+                        ? "--set vehicle.symmetric_damper=true, "
+                        : "";
+  snprintf(buf, len, "to stay inside: try %s%sa lower --height or a lower --speed", lift, sym);
+  return buf;
+}
+
+void cli_warn_outside(const hd_settings *s, const hd_validity *v) {
+  char rem[256];
   if (v->valid)
     return;
   fprintf(stderr,
           "humpdyn: warning: the motion left the model's physical range (%s) for %.3g %% of "
           "the record, from t = %.6g s: its figures describe the equations outside the model "
-          "(docs/physics.md §8)\n",
-          hd_outside_name(v->why), 100.0 * v->fraction, v->t_first);
+          "(docs/physics.md §8; %s)\n",
+          hd_outside_name(v->why), 100.0 * v->fraction, v->t_first,
+          cli_outside_remedy(s, v->why, rem, sizeof rem));
 }
 
 void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
@@ -632,10 +646,12 @@ static int run_failed(cli_run *r, const hd_run_result *res) {
     return CLI_EXIT_FAIL;
   }
   if (res->status == HD_EOUTSIDE) {
+    char rem[256];
     cli_error("the motion left the model's physical range at t = %.9g s, in period %ld of %ld "
-              "(%s), and --stop-outside stopped it there; %s",
+              "(%s), and --stop-outside stopped it there; %s (%s)",
               res->t_reached, (long)floor(res->t_reached / T), total,
-              hd_outside_name(res->validity.first), what);
+              hd_outside_name(res->validity.first), what,
+              cli_outside_remedy(&r->set, res->validity.first, rem, sizeof rem));
     return CLI_EXIT_FAIL;
   }
   if (res->status == HD_ESINK || res->status == HD_STOPPED)
@@ -655,7 +671,7 @@ int cli_execute(cli_run *r, hd_sinks *sinks, hd_run_result *res) {
   rc = hd_trajectory_run(&r->model, r->solver, x0, &r->spec, sinks, res);
   cli_progress_finish(&r->prog);
   if (rc == HD_OK && r->sink_failure == HD_OK) {
-    cli_warn_outside(&res->validity);
+    cli_warn_outside(&r->set, &res->validity);
     return CLI_CONTINUE;
   }
   if (rc == HD_OK)

@@ -131,7 +131,11 @@ const char *cli_diverged_remedy(const hd_settings *s, unsigned why);
 int cli_json_validity(hd_summary *j, const hd_validity *v);
 /** One warning line when a single run's record left the physical range (nothing when
  *  valid). */
-void cli_warn_outside(const hd_validity *v);
+void cli_warn_outside(const hd_settings *s, const hd_validity *v);
+/** What would keep a motion whose physical-range reasons are @p why inside (under the
+ *  settings @p s): tire lift-off for tension, the symmetric damper for the damper, and a
+ *  lower hump or speed; into @p buf, which it returns. */
+const char *cli_outside_remedy(const hd_settings *s, unsigned why, char *buf, size_t len);
 
 
 /**

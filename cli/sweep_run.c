@@ -1643,13 +1643,14 @@ void cli_csv_validity(cli_csv *c, const hd_validity *v) {
   cli_csv_num(c, v->valid ? 0.0 : v->fraction);
 }
 
-void cli_warn_outside_points(long outside, long total, unsigned why) {
+void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why) {
+  char rem[256];
   if (outside <= 0)
     return;
   fprintf(stderr,
           "humpdyn: warning: %ld of %ld points left the model's physical range (%s): their "
-          "motion is the equations', not the car's (valid = false; hatched in figures)\n",
-          outside, total, hd_outside_name(why));
+          "motion is the equations', not the car's (valid = false; hatched in figures; %s)\n",
+          outside, total, hd_outside_name(why), cli_outside_remedy(s, why, rem, sizeof rem));
 }
 
 const char *cli_point_motion(const hd_point_result *p) {

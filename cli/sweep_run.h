@@ -347,7 +347,7 @@ int cli_kv_validity(FILE *fp, const hd_validity *v);
 void cli_csv_validity(cli_csv *c, const hd_validity *v);
 /** One warning line when @p outside of @p total points left the physical range, with the
  *  reasons @p why seen (nothing when none). */
-void cli_warn_outside_points(long outside, long total, unsigned why);
+void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why);
 /** The motion text of a sweep point: its summary's when it ran (or stopped outside),
  *  else "diverged". */
 const char *cli_point_motion(const hd_point_result *p);

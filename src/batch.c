@@ -23,9 +23,9 @@
  * theta* h in the old mode, flip the mode, take the rest in the new mode (a double
  * crossing: three pieces, old - new - old), and check again (a further crossing, a start on
  * the far side: at most FIX_ROUNDS rounds). Then, for each live lane: boundedness
- * (hd_vehicle_state_bounded's region) and the physical range at 1/5 .. 5/5 of the step
- * (hd_vehicle_state_outside's, on the cubic Hermites), in the post_check kernel, PSP (step values and,
- * where v_s changes sign, the extremum of the septic Hermite interpolant of x_s), commit.
+ * (hd_vehicle_state_bounded's region) and the physical range at 1/10 .. 10/10 of the step
+ * (hd_vehicle_state_outside's, on the cubic Hermites), in the post_check kernel, PSP (step
+ * values and, where v_s changes sign, the extremum of the septic Hermite interpolant of x_s), commit.
  *
  * lambda_1: the tangent vector starts at the first section as the unit vector along x_s in
  * the norm |v|^2 = sum (v_i / s_i)^2 with the scales of hd_model_lyap_system (chaos.h), and is

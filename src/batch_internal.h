@@ -65,7 +65,7 @@ typedef struct hd_bk_chunk {
   double wmin[HD_BK_W], wmax[HD_BK_W]; /* physical: wmin < v_s - v_u < wmax, m/s */
   double tmax[HD_BK_W];                /* physical: |x_s - x_u| <= tmax, m (1e300: none) */
   double out[HD_BK_W];                 /* post-step: hd_outside bits of the step (0: inside) */
-  double ofr[HD_BK_W];                 /* post-step: fraction of the step outside (of 5 points) */
+  double ofr[HD_BK_W];                 /* post-step: fraction of the step outside (of 10 points) */
   double dvu[HD_BK_W], dvd[HD_BK_W];   /* v_u jumps at the up- and down-edge, m/s */
   double th[HD_BK_W], fl[HD_BK_W];     /* locate: crossing fraction of h, guard bit (1, 2, 4) */
   double th2[HD_BK_W];                 /* locate: the return of a double crossing (2: none) */
@@ -100,7 +100,7 @@ typedef struct hd_bk_ops {
   /* flag = 1 where live and x1 is not bounded (diverged); + 2 where live, bounded, a PSP
    * window is open and v_s changes sign strictly; + 4 where live and the step left the
    * physical range (out = its hd_outside bits, ofr the fraction of the step: the damper
-   * velocity, the tire deflection and the travel at 1/5 .. 5/5 of the step on their cubic
+   * velocity, the tire deflection and the travel at 1/10 .. 10/10 of the step on their cubic
    * Hermites); pmin/pmax updated with x1's x_s where live, bounded, open */
   hd_bk_step_fn post_check;
   hd_bk_step_fn commit; /* x = x1, k[0] = f1 (and v = v1, kv[0] = fv1) where live */

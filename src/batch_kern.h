@@ -538,10 +538,11 @@ static void BK(post_check)(hd_bk_chunk *c0, int nch) {
     for (int j = 0; j < HD_BK_W; ++j) {
       const double xs = c->x1[0][j], vs = c->x1[1][j], xu = c->x1[2][j], vu = c->x1[3][j];
       const double va = c->x[1][j];
-      /* the physical range at the five points 1/5 .. 5/5 of the step, as the scalar
-       * driver checks it: the damper velocity w, the tire deflection z and the travel
-       * x_s - x_u on their cubic Hermites (ends and slopes); each point outside stands for
-       * a fifth of the step (ofr) */
+      /* the physical range at the ten points 1/10 .. 10/10 of the step (the scalar
+       * driver's adaptive steps are shorter and it checks five): the damper velocity w,
+       * the tire deflection z and the travel x_s - x_u on their cubic Hermites (ends and
+       * slopes); each point outside stands for a tenth of the step (ofr). An excursion
+       * shorter than a tenth of a step (T / 80 at 8 steps per period) can be missed */
       const double h = c->h[j], xr = c->xr[j], du = c->par[BK_DU][j];
       const double wa = va - c->x[3][j], wb = vs - vu;
       const double dwa = h * (c->k[0][1][j] - c->k[0][3][j]), dwb = h * (c->f1[1][j] - c->f1[3][j]);
@@ -551,12 +552,12 @@ static void BK(post_check)(hd_bk_chunk *c0, int nch) {
       const double dya = h * (c->k[0][0][j] - c->k[0][2][j]), dyb = h * (c->f1[0][j] - c->f1[2][j]);
       const double tens = c->par[BK_LIFT][j] == 0.0 ? 1.0 : 0.0;
       double dmp = 0.0, ten = 0.0, trv = 0.0, cnt = 0.0;
-#pragma GCC unroll 5
-      for (int q = 1; q <= 5; ++q) {
-        const double u = 0.2 * (double)q;
-        const double wu = q == 5 ? wb : BK(herm)(wa, dwa, wb, dwb, u);
-        const double zu = q == 5 ? zb : BK(herm)(za, dza, zb, dzb, u);
-        const double yu = q == 5 ? yb : BK(herm)(ya, dya, yb, dyb, u);
+#pragma GCC unroll 10
+      for (int q = 1; q <= 10; ++q) {
+        const double u = 0.1 * (double)q;
+        const double wu = q == 10 ? wb : BK(herm)(wa, dwa, wb, dwb, u);
+        const double zu = q == 10 ? zb : BK(herm)(za, dza, zb, dzb, u);
+        const double yu = q == 10 ? yb : BK(herm)(ya, dya, yb, dyb, u);
         const double od = (wu > c->wmin[j]) & (wu < c->wmax[j]) ? 0.0 : 1.0;
         const double ot = tens * (zu > 0.0 ? 1.0 : 0.0);
         const double oy = fabs(yu) <= c->tmax[j] ? 0.0 : 1.0;
@@ -567,7 +568,7 @@ static void BK(post_check)(hd_bk_chunk *c0, int nch) {
       }
       const int ok = BK(valid)(c, j, xs, vs, xu, vu);
       const double out = dmp + 2.0 * ten + 4.0 * trv;
-      c->ofr[j] = 0.2 * cnt;
+      c->ofr[j] = 0.1 * cnt;
       const int live = c->live[j] != 0.0;
       const int open = live & ok & (c->pon[j] != 0.0);
       const int turn = ((va < 0.0) & (vs > 0.0)) | ((va > 0.0) & (vs < 0.0));

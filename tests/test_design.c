@@ -100,8 +100,13 @@ static void test_feasible_reverified(void **state) {
     assert_true(fabs(c->gap_mm - (c->width_mm / 0.5 - c->width_mm)) < 1e-9);
     assert_true(isfinite(c->aw_worst) && c->aw_worst > 0);
     assert_true(fabs(c->control - c->arms_above / c->arms_inside) < 1e-12 * c->control);
-    /* the verdict of its own fields, no a_w limit: good only if feasible with control > 1 */
-    assert_int_equal(c->verdict, !c->feasible        ? HD_DESIGN_NOT_PERIODIC
+    /* feasible means no speed outside the physical range (design.h) */
+    assert_true(c->n_outside >= 0 && c->n_outside <= 4);
+    assert_true(!c->feasible || c->n_outside == 0);
+    /* the verdict of its own fields, no a_w limit: outside_model first, then good only if
+     * feasible with control > 1 */
+    assert_int_equal(c->verdict, c->n_outside > 0   ? HD_DESIGN_OUTSIDE_MODEL
+                                 : !c->feasible     ? HD_DESIGN_NOT_PERIODIC
                                  : c->control > 1.0 ? HD_DESIGN_GOOD
                                                     : HD_DESIGN_NO_CONTROL);
     print_message("S = %g mm: feasible %d, periodic %d/3, worst a_w %.4g, control %.4g\n",
@@ -172,31 +177,39 @@ static void test_bad_ranges(void **state) {
 
 /* The verdict of design.h, case by case: hand-made candidates on each side of each edge
  * (feasible or not; control above 1, exactly 1, below, unknown; a_w below, at and above
- * the limit, unknown with a limit), against the rule as documented. */
+ * the limit, unknown with a limit; a speed outside the physical range or none), against
+ * the rule as documented. */
 static void test_verdict(void **state) {
   (void)state;
   const struct {
-    int feasible;
+    int feasible, n_outside;
     double control, aw, limit;
     hd_design_verdict want;
   } cases[] = {
-      {1, 1.26, 0.52, INFINITY, HD_DESIGN_GOOD},
-      {1, 1.0 + 1e-12, 0.52, INFINITY, HD_DESIGN_GOOD},
-      {1, 1.0, 0.52, INFINITY, HD_DESIGN_NO_CONTROL}, /* as much as a compliant car: no */
-      {1, 0.67, 0.10, INFINITY, HD_DESIGN_NO_CONTROL}, /* the soft hump that calms nobody */
-      {1, NAN, 0.52, INFINITY, HD_DESIGN_NO_CONTROL},
-      {1, 1.26, 0.52, 0.52, HD_DESIGN_GOOD},          /* at the limit: acceptable */
-      {1, 1.26, 0.52, 0.5199, HD_DESIGN_TOO_HARSH},
-      {1, 1.26, NAN, 0.6, HD_DESIGN_TOO_HARSH},       /* unknown a_w under a limit */
-      {1, 1.26, NAN, INFINITY, HD_DESIGN_GOOD},       /* no limit asked for */
-      {1, 0.67, 9.0, 0.5, HD_DESIGN_NO_CONTROL},      /* both wrong: control first */
-      {0, 1.26, 0.52, INFINITY, HD_DESIGN_NOT_PERIODIC},
-      {0, 0.67, 0.52, 0.1, HD_DESIGN_NOT_PERIODIC},
+      {1, 0, 1.26, 0.52, INFINITY, HD_DESIGN_GOOD},
+      {1, 0, 1.0 + 1e-12, 0.52, INFINITY, HD_DESIGN_GOOD},
+      {1, 0, 1.0, 0.52, INFINITY, HD_DESIGN_NO_CONTROL},  /* as much as a compliant car: no */
+      {1, 0, 0.67, 0.10, INFINITY, HD_DESIGN_NO_CONTROL}, /* the soft hump that calms nobody */
+      {1, 0, NAN, 0.52, INFINITY, HD_DESIGN_NO_CONTROL},
+      {1, 0, 1.26, 0.52, 0.52, HD_DESIGN_GOOD}, /* at the limit: acceptable */
+      {1, 0, 1.26, 0.52, 0.5199, HD_DESIGN_TOO_HARSH},
+      {1, 0, 1.26, NAN, 0.6, HD_DESIGN_TOO_HARSH},  /* unknown a_w under a limit */
+      {1, 0, 1.26, NAN, INFINITY, HD_DESIGN_GOOD},  /* no limit asked for */
+      {1, 0, 0.67, 9.0, 0.5, HD_DESIGN_NO_CONTROL}, /* both wrong: control first */
+      {0, 0, 1.26, 0.52, INFINITY, HD_DESIGN_NOT_PERIODIC},
+      {0, 0, 0.67, 0.52, 0.1, HD_DESIGN_NOT_PERIODIC},
+      /* a speed left the physical range: judged before everything else, even when the
+       * rest would pass (the feasible flag set by hand, control > 1, a_w under no limit) */
+      {1, 1, 1.26, 0.52, INFINITY, HD_DESIGN_OUTSIDE_MODEL},
+      {1, 2, 1.26, 0.52, 0.6, HD_DESIGN_OUTSIDE_MODEL},
+      {1, 1, 0.67, 9.0, 0.5, HD_DESIGN_OUTSIDE_MODEL},       /* and before no control, too harsh */
+      {0, 1, 1.26, 0.52, INFINITY, HD_DESIGN_OUTSIDE_MODEL}, /* and before not periodic */
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     hd_design_candidate c;
     memset(&c, 0, sizeof c);
     c.feasible = cases[i].feasible;
+    c.n_outside = cases[i].n_outside;
     c.control = cases[i].control;
     c.aw_worst = cases[i].aw;
     c.objective = c.control / c.aw_worst;
@@ -206,7 +219,9 @@ static void test_verdict(void **state) {
   assert_string_equal(hd_design_verdict_name(HD_DESIGN_NO_CONTROL), "no_speed_control");
   assert_string_equal(hd_design_verdict_name(HD_DESIGN_TOO_HARSH), "too_harsh");
   assert_string_equal(hd_design_verdict_name(HD_DESIGN_NOT_PERIODIC), "not_periodic");
-  assert_null(hd_design_verdict_name(4));
+  assert_string_equal(hd_design_verdict_name(HD_DESIGN_OUTSIDE_MODEL), "outside_model");
+  assert_int_equal(HD_DESIGN_OUTSIDE_MODEL, 4);
+  assert_null(hd_design_verdict_name(5));
   assert_null(hd_design_verdict_name(-1));
 }
 
@@ -224,6 +239,7 @@ static void assert_same_candidate(const hd_design_candidate *a, const hd_design_
   assert_int_equal(a->n_unsettled, b->n_unsettled);
   assert_int_equal(a->n_diverged, b->n_diverged);
   assert_int_equal(a->n_invalid, b->n_invalid);
+  assert_int_equal(a->n_outside, b->n_outside);
   assert_int_equal(a->max_period, b->max_period);
   assert_int_equal(a->feasible, b->feasible);
 }

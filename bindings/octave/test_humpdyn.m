@@ -53,7 +53,7 @@ function nfail = test_humpdyn()
     {'lyapunov', 'speed', 60, 'transient', 5, 'record', 20}
     {'lyapunov', 'speed', 60, 'transient', 5, 'record', 20, 'spectrum', true}
     {'bifurcation', 'from', 40, 'to', 50, 'points', 5, 'transient', 5, 'record', 4}
-    {'bifurcation', 'param', 'height', 'from', 3, 'to', 15, 'points', 2, 'transient', 5, ...
+    {'bifurcation', 'param', 'height', 'from', 3, 'to', 30, 'points', 2, 'transient', 5, ...
      'record', 3}
     {'map', 'from', 40, 'to', 50, 'points', 3, 'points2', 2, 'transient', 5, 'record', 20}
     {'regions', 'from', 40, 'to', 50, 'points', 3, 'transient', 5, 'record', 20}
@@ -88,7 +88,9 @@ function nfail = test_humpdyn()
 
   % ------------------------------------------------------- a warning goes out as one
   % (Octave prints it here: the next line of the log is that warning, on purpose)
-  div = {'bifurcation', 'param', 'height', 'from', 3, 'to', 15, 'points', 2, ...
+  % at 50 km/h the 30 mm point diverges: the printed damper law c1 w + c2 w^2 leaves its
+  % dissipative range, w blows up in finite time and the state passes its velocity bound
+  div = {'bifurcation', 'param', 'height', 'from', 3, 'to', 30, 'points', 2, ...
          'transient', 5, 'record', 3};
   [~, ~, err] = run_cli(cli, tmp, [div(1), cli_words(div(2:end))]);
   want_msg = regexprep(strtrim(err), '^humpdyn: warning: ', '');
@@ -155,11 +157,12 @@ function nfail = test_humpdyn()
 
   % a run that fails (the CLI's exit status 1): humpdyn:failed with the message the CLI
   % gives when it writes to a file ("no output written"; to stdout it would say that the
-  % output there is incomplete, which the binding never returns)
-  words = {'simulate', '--height', '15', '--speed', '40', '--transient', '5', '--record', '2'};
+  % output there is incomplete, which the binding never returns); 30 mm at 40 km/h blows
+  % up (the damper law leaves its dissipative range, the state passes its velocity bound)
+  words = {'simulate', '--height', '30', '--speed', '40', '--transient', '5', '--record', '2'};
   [st, ~, err] = run_cli(cli, tmp, words, fullfile(tmp, 'failed.csv'));
   lines = strsplit(strtrim(err), "\n");
-  [ok, why] = raises({'simulate', 'height', 15, 'speed', 40, 'transient', 5, 'record', 2}, ...
+  [ok, why] = raises({'simulate', 'height', 30, 'speed', 40, 'transient', 5, 'record', 2}, ...
                      'humpdyn:failed', regexprep(lines{end}, '^humpdyn: error: ', ''));
   if st ~= 1
     ok = false;

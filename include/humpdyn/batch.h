@@ -165,9 +165,9 @@ typedef struct hd_batch_out {
   const char **why;  /**< [nlanes]: static reason when diverged or stopped outside, else NULL */
   hd_validity *validity; /**< [nlanes]: the physical range over the record window, from
                            (transient + theta) T to t_reached: the damper velocity, the tire
-                           deflection and the travel at 1/5 .. 5/5 of every step on their
-                           cubic Hermites (each point outside stands for a fifth of the
-                           step) */
+                           deflection and the travel at 1/10 .. 10/10 of every step on
+                           their cubic Hermites (each point outside stands for a tenth of
+                           the step; an excursion shorter than that can be missed) */
   long *nsec;        /**< [nlanes]: Poincare samples recorded (record unless diverged) */
   long *npsp;        /**< [nlanes]: PSP values recorded (record unless diverged) */
   long *nrhs;        /**< [nlanes]: right-hand-side evaluations spent on the lane */

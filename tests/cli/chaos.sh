@@ -34,7 +34,9 @@ fi
 check "classify --transient auto: a motion" motion_ok "$(csv_value "$d/ca.csv" motion)"
 check "classify --transient auto: transient_used >= 500" \
   test "$(csv_value "$d/ca.csv" transient_used)" -ge 500
-"$HUMPDYN" classify --speed 50.6 --height 12 --record 100 --out "$d/cd.csv"
+# 30 mm at 50 km/h: the printed damper law c1 w + c2 w^2 pumps energy in outside its
+# dissipative range, w blows up in finite time and the state passes its velocity bound
+"$HUMPDYN" classify --speed 50 --height 30 --record 100 --out "$d/cd.csv"
 check "classify at a diverging point: motion diverged, empty lyapunov" \
   test "$(csv_value "$d/cd.csv" motion)" = diverged -a -z "$(csv_value "$d/cd.csv" lyapunov)"
 
@@ -56,56 +58,83 @@ echo "# regions"
 rc=0
 "$HUMPDYN" regions --from 57 --to 60 --points 4 --record 200 --out "$d/r.csv" --json "$d/r.json" || rc=$?
 check "regions exits 0" test "$rc" -eq 0
-check "regions: header from,to,motion,period" test "$(head -n 1 "$d/r.csv")" = "from,to,motion,period"
+check "regions: header from,to,motion,period,valid" test "$(head -n 1 "$d/r.csv")" = "from,to,motion,period,valid"
 check "regions: intervals in order covering [57, 60], gaps at most the resolution 0.05" \
   awk -F, 'NR == 2 && $1 != 57 { exit 1 } NR > 2 && !($1 > prev && $1 - prev <= 0.05) { exit 1 } NR > 1 { if (!($2 >= $1)) exit 1; prev = $2 } END { exit !(prev == 60) }' "$d/r.csv"
 check "regions: motion names valid" \
   awk -F, 'NR > 1 && $3 !~ /^(periodic|quasiperiodic|chaotic|unsettled|diverged)$/ { exit 1 }' "$d/r.csv"
+check "regions: valid is true or false" \
+  awk -F, 'NR > 1 && $5 !~ /^(true|false)$/ { exit 1 }' "$d/r.csv"
+# a class is the motion, its period and whether it left the physical range
 check "regions: neighbouring intervals differ in class" \
-  awk -F, 'NR > 2 && $3 == m && $4 == p { exit 1 } { m = $3; p = $4 }' "$d/r.csv"
-# A boundary: the model diverges above about 10.3 mm at 50.6 km/h.
-"$HUMPDYN" regions --param height --from 9 --to 12 --points 4 --speed 50.6 --record 100 \
-  --resolution 0.05 --out "$d/rh.csv" --plot "$d/r.png"
-check "regions over height: two intervals, periodic then diverged" \
-  test "$(awk -F, 'NR > 1 { printf "%s ", $3 }' "$d/rh.csv")" = "periodic diverged "
-# the boundary's bracket is [row 1's to, row 2's from]; its middle is the single value
-check "regions over height: the bracket [to, from] of the boundary is at most 0.05 wide" \
-  awk -F, 'NR == 2 { lo = $2 } NR == 3 { exit !($1 > lo && $1 - lo <= 0.05) }' "$d/rh.csv"
-b=$(awk -F, 'NR == 2 { lo = $2 } NR == 3 { printf "%.9g", (lo + $1) / 2 }' "$d/rh.csv")
+  awk -F, 'NR > 2 && $3 == m && $4 == p && $5 == v { exit 1 } { m = $3; p = $4; v = $5 }' "$d/r.csv"
+# Boundaries: at 40 km/h the motion is periodic up to about 23 mm; above, the printed
+# damper law c1 w + c2 w^2 leaves its dissipative range, pumps energy in and w blows up in
+# finite time (the state passes its velocity bound): diverged. From about 20 mm the
+# periodic orbit already lifts the wheel for a moment each period (the tire would pull,
+# z > 0: tire_tension), so the periodic range splits into an inside and an outside
+# interval (docs/physics.md §8.1): three intervals, periodic (valid), periodic (outside),
+# diverged. The scalar engine (dop853, the engine of classify) judges the range at every
+# step; the batched one judges it at its 8 steps a period and sees these brief lift-offs
+# only from about 22.4 mm.
+RH=(regions --param height --from 16 --to 26 --points 4 --speed 40 --record 100 --engine scalar)
+"$HUMPDYN" "${RH[@]}" --resolution 0.05 --out "$d/rh.csv" --plot "$d/r.png" 2>/dev/null
+check "regions over height: three intervals, periodic inside, periodic outside, diverged" \
+  test "$(awk -F, 'NR > 1 { printf "%s/%s ", $3, $5 }' "$d/rh.csv")" = "periodic/true periodic/false diverged/true "
+# each boundary's bracket is [one row's to, the next row's from]; its middle is the single value
+check "regions over height: the brackets [to, from] of both boundaries are at most 0.05 wide" \
+  awk -F, 'NR > 2 && !($1 > lo && $1 - lo <= 0.05) { exit 1 } NR > 1 { lo = $2 } END { exit !(NR == 4) }' "$d/rh.csv"
+mv_at() { # HEIGHT -> motion/valid of classify at 40 km/h
+  "$HUMPDYN" classify --height "$1" --speed 40 --record 100 2>/dev/null |
+    awk -F, '$1 == "motion" { m = $2 } $1 == "valid" { v = $2 } END { print m "/" v }'
+}
+# the boundary of the physical range (rows 1 and 2): classify says inside below, outside above
+bv=$(awk -F, 'NR == 2 { lo = $2 } NR == 3 { printf "%.9g", (lo + $1) / 2 }' "$d/rh.csv")
+lo=$(awk -v b="$bv" 'BEGIN { printf "%.6f", b - 0.03 }')
+hi=$(awk -v b="$bv" 'BEGIN { printf "%.6f", b + 0.03 }')
+check "regions: boundary $bv mm of the physical range located to 0.05: periodic/true at $lo, periodic/false at $hi" \
+  test "$(mv_at "$lo") $(mv_at "$hi")" = "periodic/true periodic/false"
+# the divergence boundary (rows 2 and 3)
+b=$(awk -F, 'NR == 3 { lo = $2 } NR == 4 { printf "%.9g", (lo + $1) / 2 }' "$d/rh.csv")
 lo=$(awk -v b="$b" 'BEGIN { printf "%.6f", b - 0.03 }')
 hi=$(awk -v b="$b" 'BEGIN { printf "%.6f", b + 0.03 }')
 check "regions: boundary $b mm located to 0.05: periodic at $lo, diverged at $hi" \
-  test "$("$HUMPDYN" classify --height "$lo" --speed 50.6 --record 100 | csv_value /dev/stdin motion) $("$HUMPDYN" classify --height "$hi" --speed 50.6 --record 100 | csv_value /dev/stdin motion)" = "periodic diverged"
+  test "$(mv_at "$lo" | cut -d/ -f1) $(mv_at "$hi" | cut -d/ -f1)" = "periodic diverged"
 check "regions --plot: a PNG" png_ok "$d/r.png"
 # a bisection value is classified as a grid value would be: the bracket's ends as a grid
-blo=$(awk -F, 'NR == 2 { print $2 }' "$d/rh.csv")
-bhi=$(awk -F, 'NR == 3 { print $1 }' "$d/rh.csv")
-"$HUMPDYN" regions --param height --from "$blo" --to "$bhi" --points 2 --speed 50.6 --record 100 \
-  --resolution 1 --out "$d/rb.csv"
-check "regions: the bracket's ends $blo, $bhi as a grid: the same classes (periodic, diverged)" \
-  test "$(awk -F, 'NR > 1 { printf "%s-%s:%s ", $1, $2, $3 }' "$d/rb.csv")" = "$blo-$blo:periodic $bhi-$bhi:diverged "
-"$HUMPDYN" regions --param height --from 9 --to 12 --points 4 --speed 50.6 --record 100 --threads 1 \
-  --out "$d/rh1.csv"
+blo=$(awk -F, 'NR == 3 { print $2 }' "$d/rh.csv")
+bhi=$(awk -F, 'NR == 4 { print $1 }' "$d/rh.csv")
+"$HUMPDYN" regions --param height --from "$blo" --to "$bhi" --points 2 --speed 40 --record 100 \
+  --engine scalar --resolution 1 --out "$d/rb.csv" 2>/dev/null
+check "regions: the bracket's ends $blo, $bhi as a grid: the same classes (periodic outside, diverged)" \
+  test "$(awk -F, 'NR > 1 { printf "%s-%s:%s/%s ", $1, $2, $3, $5 }' "$d/rb.csv")" = "$blo-$blo:periodic/false $bhi-$bhi:diverged/true "
+"$HUMPDYN" "${RH[@]}" --resolution 0.05 --threads 1 --out "$d/rh1.csv" 2>/dev/null
 check "regions: the same with --threads 1" cmp -s "$d/rh.csv" "$d/rh1.csv"
 
 echo "# map"
+# up to 24 mm: the highest row diverges at the lower speeds (the damper law leaves its
+# dissipative range and the state blows up), so the map holds diverged points
 rc=0
-"$HUMPDYN" map --points 3 --from 45 --to 65 --points2 3 --from2 4 --to2 12 --record 100 \
+"$HUMPDYN" map --points 3 --from 45 --to 65 --points2 3 --from2 4 --to2 24 --record 100 \
   --transient 300 --out "$d/m.csv" --plot "$d/m.png" --json "$d/m.json" || rc=$?
 check "map exits 0" test "$rc" -eq 0
-check "map: header value1,value2,motion,period,lyapunov" \
-  test "$(head -n 1 "$d/m.csv")" = "value1,value2,motion,period,lyapunov"
+check "map: header value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction" \
+  test "$(head -n 1 "$d/m.csv")" = "value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction"
+check "map: valid true with an empty reason and fraction 0, or false with reasons and a fraction in (0, 1]" \
+  awk -F, 'NR > 1 && !(($6 == "true" && $7 == "" && $8 == 0) || ($6 == "false" && $7 ~ /^(damper_not_dissipative|tire_tension|travel_limit)(\+(tire_tension|travel_limit))*$/ && $8 > 0 && $8 <= 1)) { exit 1 }' "$d/m.csv"
 check "map: 3 x 3 rows, value1 fastest" \
-  test "$(awk -F, 'NR > 1 { printf "%s/%s ", $1, $2 }' "$d/m.csv")" = "45/4 55/4 65/4 45/8 55/8 65/8 45/12 55/12 65/12 "
+  test "$(awk -F, 'NR > 1 { printf "%s/%s ", $1, $2 }' "$d/m.csv")" = "45/4 55/4 65/4 45/14 55/14 65/14 45/24 55/24 65/24 "
 check "map: motion names valid, no nan" \
   sh -c "awk -F, 'NR > 1 && \$3 !~ /^(periodic|quasiperiodic|chaotic|unsettled|diverged)\$/ { exit 1 }' '$d/m.csv' && ! grep -qi nan '$d/m.csv'"
+check "map: some points diverged and some did not" \
+  awk -F, 'NR > 1 { if ($3 == "diverged") n++; else o++ } END { exit !(n > 0 && o > 0) }' "$d/m.csv"
 check "map: a diverged point has an empty lyapunov" \
   awk -F, 'NR > 1 && $3 == "diverged" && $5 != "" { exit 1 }' "$d/m.csv"
-check "map: the point (55 km/h, 8 mm) agrees with classify" \
-  test "$(awk -F, '$1 == 55 && $2 == 8 { print $3 "/" $4 }' "$d/m.csv")" = \
-  "$("$HUMPDYN" classify --speed 55 --height 8 --record 100 --transient 300 | awk -F, '$1 == "motion" { m = $2 } $1 == "period" { p = $2 } END { print m "/" p }')"
+check "map: the point (45 km/h, 14 mm) agrees with classify (motion, period, valid)" \
+  test "$(awk -F, '$1 == 45 && $2 == 14 { print $3 "/" $4 "/" $6 }' "$d/m.csv")" = \
+  "$("$HUMPDYN" classify --speed 45 --height 14 --record 100 --transient 300 | awk -F, '$1 == "motion" { m = $2 } $1 == "period" { p = $2 } $1 == "valid" { v = $2 } END { print m "/" p "/" v }')"
 check "map --plot: a PNG" png_ok "$d/m.png"
-"$HUMPDYN" map --points 3 --from 45 --to 65 --points2 3 --from2 4 --to2 12 --record 100 \
+"$HUMPDYN" map --points 3 --from 45 --to 65 --points2 3 --from2 4 --to2 24 --record 100 \
   --transient 300 --threads 1 --out "$d/m1.csv"
 check "map: the same with --threads 1" cmp -s "$d/m.csv" "$d/m1.csv"
 

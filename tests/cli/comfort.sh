@@ -44,9 +44,12 @@ echo "# one point, the default exposure: 100 humps"
 check "one point: the old rows first, unchanged order" \
   test "$(head -n 11 "$d/p.csv" | cut -d, -f1 | tr '\n' ' ')" = \
   "key a_rms vs_db a_w vdv crest peak_w a_mean fs_hz samples duration_s "
-check "one point: exposure_s exposure_humps vdv_exposure comfort_category appended" \
-  test "$(tail -n 4 "$d/p.csv" | cut -d, -f1 | tr '\n' ' ')" = \
-  "exposure_s exposure_humps vdv_exposure comfort_category "
+check "one point: exposure_s exposure_humps vdv_exposure comfort_category, then the validity keys, last" \
+  test "$(tail -n 9 "$d/p.csv" | cut -d, -f1 | tr '\n' ' ')" = \
+  "exposure_s exposure_humps vdv_exposure comfort_category valid valid_reason outside_fraction outside_from_s transient_outside "
+# 50 km/h over the paper's 5 mm humps after 100 periods: the record is inside the range
+check "one point: valid true, no reason, outside_fraction 0, no outside_from_s" \
+  test "$(csv_value "$d/p.csv" valid)/$(csv_value "$d/p.csv" valid_reason)/$(csv_value "$d/p.csv" outside_fraction)/$(csv_value "$d/p.csv" outside_from_s)" = "true//0/"
 check "exposure_s = 100 (S + S0) / V = 100 * 1 m / (50 / 3.6 m/s) = 7.2 s" \
   rel_close "$(csv_value "$d/p.csv" exposure_s)" 7.2 1e-12
 check "exposure_humps = 100" rel_close "$(csv_value "$d/p.csv" exposure_humps)" 100 1e-12
@@ -63,6 +66,10 @@ r = json.load(open(sys.argv[1]))["results"]
 kv = dict(l.rstrip("\n").split(",", 1) for l in open(sys.argv[2]) if not l.startswith("key,"))
 assert r["exposure_from"] == "humps" and r["exposure_humps"] == 100.0, r
 assert r["comfort_category"] == kv["comfort_category"], r
+assert r["valid"] is True and kv["valid"] == "true", r
+assert r["valid_reason"] is None and r["outside_from_s"] is None, r
+assert r["outside_fraction"] == 0.0 == float(kv["outside_fraction"]), r
+assert r["transient_outside"] == (kv["transient_outside"] or None), r
 for k in ("vdv_exposure", "exposure_s", "vdv", "a_w", "duration_s"):
     assert r[k] == float(kv[k]), (k, r[k], kv[k])
 ' "$d/p.json" "$d/p.csv"
@@ -109,16 +116,18 @@ echo "# sweep: the new columns, row by row"
 "$HUMPDYN" comfort --param speed --from 30 --to 70 --points 9 --transient 100 --record 20 \
   --out "$d/sw.csv" --json "$d/sw.json" --plot "$d/sw.png" --quiet
 check "sweep header" test "$(head -n 1 "$d/sw.csv")" = \
-  "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category"
+  "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,valid,valid_reason,outside_fraction"
 check "sweep: 9 rows" test "$(($(wc -l <"$d/sw.csv") - 1))" -eq 9
 bad=0
-while IFS=, read -r v a_rms vs_db a_w vdv crest vexp texp cat; do
+while IFS=, read -r v a_rms vs_db a_w vdv crest vexp texp cat valid vreason vfrac; do
   want_t=$(awk -v v="$v" 'BEGIN { printf "%.17g", 100 * 1.0 / (v / 3.6) }')
   rel_close "$texp" "$want_t" 1e-12 || { bad=1; echo "# row $v: exposure_s $texp, want $want_t"; }
   rel_close "$vexp" "$(fourth_root_scale "$vdv" 1 5)" 1e-12 || { bad=1; echo "# row $v: vdv_exposure $vexp"; }
   [ "$cat" = "$(category_of "$a_w")" ] || { bad=1; echo "# row $v: category '$cat' for a_w $a_w"; }
+  # the paper's 5 mm humps after 100 periods: every record inside the physical range
+  [ "$valid/$vreason/$vfrac" = "true//0" ] || { bad=1; echo "# row $v: valid '$valid/$vreason/$vfrac'"; }
 done < <(tail -n +2 "$d/sw.csv")
-check "sweep rows: exposure_s = 100 (S+S0)/V, vdv_exposure = vdv (100/20)^(1/4), category of a_w" \
+check "sweep rows: exposure_s = 100 (S+S0)/V, vdv_exposure = vdv (100/20)^(1/4), category of a_w, valid" \
   test "$bad" -eq 0
 check "sweep: at least two categories over 30..70 km/h (the figure has bands to show)" \
   test "$(tail -n +2 "$d/sw.csv" | cut -d, -f9 | sort -u | wc -l)" -ge 2
@@ -131,6 +140,8 @@ print(max(cats, key=order.index))' "$d/sw.csv")
 check "sweep JSON: comfort_category_worst = the highest row category ($worst)" \
   grep -qF "\"comfort_category_worst\": \"$worst\"" "$d/sw.json"
 check "sweep JSON: exposure_humps 100" grep -qF '"exposure_humps": 100' "$d/sw.json"
+check "sweep JSON: outside_points 0 = the rows with valid false" \
+  test "$(grep -c '"outside_points": 0,' "$d/sw.json") $(awk -F, 'NR > 1 && $10 != "true"' "$d/sw.csv" | wc -l)" = "1 0"
 check "sweep --plot: a PNG" png_ok "$d/sw.png"
 echo "# bad input: exit 2, one error line, no output file"
 for v in -1 nan inf abc 1e10 ''; do

@@ -130,9 +130,13 @@ check "... stdout is one JSON document and nothing else" \
 check "... the CSV went to the file" test "$(head -n 1 "$d/p.csv")" = "k,t,x_s,v_s,x_u,v_u"
 # only a figure asked for, stdout a terminal (a pseudo-terminal from util-linux's script):
 # no CSV scrolls past; a pipe still gets it, and --out - asks for it on the terminal
+# (transient 6, record 2: past the initial bounce, whose tire tension (z > 0) would put
+# the physical-range warning on the terminal; inside the range for all three commands,
+# the bifurcation's 40, 55 and 70 km/h included)
 if command -v script >/dev/null 2>&1; then
-  for c in "simulate --transient 2 --record 2 --samples-per-period 50" "poincare ${QUICK[*]}" \
-    "bifurcation --points 3 ${QUICK[*]}"; do
+  INSIDE=(--transient 6 --record 2 --quiet)
+  for c in "simulate ${INSIDE[*]} --samples-per-period 50" "poincare ${INSIDE[*]}" \
+    "bifurcation --points 3 ${INSIDE[*]}"; do
     name=${c%% *}
     rm -f "$d/$name.png"
     script -qec "cd '$d' && '$HUMPDYN' $c --quiet --plot $name.png" /dev/null >"$TMPROOT/tty.out" 2>&1
@@ -171,7 +175,9 @@ echo "# 4. a single-point command leaves no journal"
 new_case
 d=$CASEDIR
 rc=0
-(cd "$d" && "$HUMPDYN" comfort --speed 79 --height 50 --out f.csv 2>err) || rc=$?
+# 30 mm at 40 km/h blows up (the damper law leaves its dissipative range, w grows without
+# bound and the state passes its velocity bound): the run fails
+(cd "$d" && "$HUMPDYN" comfort --speed 40 --height 30 --out f.csv 2>err) || rc=$?
 check "comfort diverged at one point: exit 1 (got $rc)" test "$rc" -eq 1
 check "... says it diverged" grep -q "^humpdyn: error: the state diverged" "$d/err"
 check "... and leaves nothing but its stderr (no f.csv, no journal, no temporary)" \
@@ -277,20 +283,23 @@ if bad:
 EOF
 }
 (cd "$d" && "$HUMPDYN" classify --transient 100 --record 50 --quiet --out c.csv --json c.json)
-check "classify --json: converged, lambda_agree, settled, k01_degenerate are JSON booleans" \
+check "classify --json: converged, lambda_agree, settled, k01_degenerate, valid are JSON booleans" \
   "$PY" -c "import json,sys; r=json.load(open(sys.argv[1]))['results']
-assert all(r[k] is True or r[k] is False for k in ('converged', 'lambda_agree', 'settled', 'k01_degenerate')), r" \
+assert all(r[k] is True or r[k] is False for k in ('converged', 'lambda_agree', 'settled', 'k01_degenerate', 'valid')), r" \
   "$d/c.json"
 check "classify --json: the CSV says the same, as text" "$PY" -c "
 import csv, json, sys
 r = json.load(open(sys.argv[1]))['results']
 rows = dict(csv.reader(open(sys.argv[2])))
-for k in ('converged', 'lambda_agree', 'settled'):
+for k in ('converged', 'lambda_agree', 'settled', 'valid'):
     assert rows[k] == ('true' if r[k] else 'false'), (k, rows[k], r[k])
+for k in ('valid_reason', 'outside_from_s', 'transient_outside'):
+    assert (rows[k] == '') == (r[k] is None), (k, rows[k], r[k])
+assert float(rows['outside_fraction']) == r['outside_fraction']
 assert float(rows['lyapunov']) == r['lyapunov'] and int(rows['period']) == r['period']" \
   "$d/c.json" "$d/c.csv"
 check "classify --json: no boolean or number written as a string" json_types "$d/c.json"
-(cd "$d" && "$HUMPDYN" classify --speed 79 --height 50 --transient 100 --record 50 --quiet \
+(cd "$d" && "$HUMPDYN" classify --speed 40 --height 30 --transient 100 --record 50 --quiet \
   --out dv.csv --json dv.json)
 check "classify a diverged point: lambda_agree and settled are null (no value), converged a boolean" \
   "$PY" -c "import json,sys; r=json.load(open(sys.argv[1]))['results']
@@ -299,6 +308,11 @@ assert r['converged'] is True or r['converged'] is False or r['converged'] is No
 check "classify, diverged: no boolean or number written as a string" json_types "$d/dv.json"
 (cd "$d" && "$HUMPDYN" poincare "${QUICK[@]}" --out p.csv --json p.json)
 check "poincare --json: no boolean or number written as a string" json_types "$d/p.json"
+# transient 2: the record holds the initial bounce, where the tire would pull (z > 0)
+check "poincare --transient 2 --json: valid false, tire_tension, a fraction in (0, 1], a time" \
+  "$PY" -c "import json,sys; r=json.load(open(sys.argv[1]))['results']
+assert r['valid'] is False and r['valid_reason'] == 'tire_tension', r
+assert 0 < r['outside_fraction'] <= 1 and r['outside_from_s'] >= 0, r" "$d/p.json"
 (cd "$d" && "$HUMPDYN" comfort "${QUICK[@]}" --out co.csv --json co.json)
 check "comfort --json: no boolean or number written as a string" json_types "$d/co.json"
 (cd "$d" && "$HUMPDYN" bifurcation --points 2 "${QUICK[@]}" --out bi.csv --json bi.json)
@@ -310,22 +324,24 @@ check "lyapunov --json: no boolean or number written as a string" json_types "$d
 echo "# 9. a divergence says what would bring the model back, and the advice works"
 new_case
 d=$CASEDIR
-# 15 mm at 40 km/h: the printed damper law c1 w + c2 w^2 leaves its dissipative range
+# 30 mm at 40 km/h: the printed damper law c1 w + c2 w^2 leaves its dissipative range,
+# pumps energy in there and w blows up in finite time (the state passes its velocity
+# bound); c1 w + c2 w|w| resists every w, and with it the same run is bounded
 for c in simulate lyapunov comfort; do
   rc=0
-  "$HUMPDYN" $c --height 15 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
+  "$HUMPDYN" $c --height 30 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
     2>"$d/$c.err" || rc=$?
-  check "$c at 15 mm, 40 km/h diverges (exit $rc) and suggests the symmetric damper" \
+  check "$c at 30 mm, 40 km/h diverges (exit $rc) and suggests the symmetric damper" \
     bash -c "[ $rc -eq 1 ] && grep -q 'try --set vehicle.symmetric_damper=true' '$d/$c.err'"
   rc=0
-  "$HUMPDYN" $c --height 15 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
+  "$HUMPDYN" $c --height 30 --speed 40 --transient 5 --record 2 --quiet --out "$d/$c.csv" \
     --set vehicle.symmetric_damper=true 2>"$d/$c.err2" || rc=$?
   check "... and with --set vehicle.symmetric_damper=true it runs (exit $rc)" test "$rc" -eq 0
 done
 # with the symmetric damper already on (and c2 < 0, so that it too stops resisting), the
 # advice is the hump or the speed only
 rc=0
-"$HUMPDYN" simulate --height 15 --speed 40 --transient 5 --record 2 --quiet --out /dev/null \
+"$HUMPDYN" simulate --height 30 --speed 40 --transient 5 --record 2 --quiet --out /dev/null \
   --set vehicle.symmetric_damper=true --set vehicle.c2=-2000 2>"$d/big.err" || rc=$?
 check "simulate with the symmetric damper and c2 = -2000 diverges (exit $rc), advice without it" \
   bash -c "[ $rc -eq 1 ] && grep -q 'try a lower --height or a lower --speed' '$d/big.err' && ! grep -q symmetric_damper=true '$d/big.err'"

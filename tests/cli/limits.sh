@@ -80,10 +80,12 @@ expect_error_msg 2 "bifurcation over 2 GiB" \
 expect_error_msg 2 "bifurcation at the largest sizes: no overflow" \
   "about 1.32e\+07 GB to --out \(100000000000000 rows of 6 columns\)" \
   bifurcation --points 1e7 --record 1e7
+# a map row: value1,value2,motion,period,lyapunov,valid,valid_reason,outside_fraction, 8
+# columns of 22 bytes each: 1e12 rows x 8 x 22 B = 1.76e14 B, 2e7 rows 3.52 GB
 expect_error_msg 2 "map at the largest sizes: no overflow" \
-  "map would write about 1.1e\+05 GB to --out \(1000000000000 rows of 5 columns\)" \
+  "map would write about 1.76e\+05 GB to --out \(1000000000000 rows of 8 columns\)" \
   map --points 1e7 --points2 1e5
-expect_error_msg 2 "map over 2 GiB" "map would write about 2.2 GB to --out \(20000000 rows" \
+expect_error_msg 2 "map over 2 GiB" "map would write about 3.52 GB to --out \(20000000 rows of 8 columns\)" \
   map --points 2e4 --points2 1000
 # 500 points x 1e4 periods is 0.66 GB; follow both and one --compare make it 4 x, 8 columns
 expect_error_msg 2 "bifurcation: directions and --compare multiply the rows" \
@@ -95,8 +97,11 @@ rc=0
   >"$CASEDIR/out" 2>"$CASEDIR/err" || rc=$?
 check "... while the same sweep one way, one configuration, passes (then fails on --out, exit 2)" \
   bash -c "[ $rc -eq 2 ] && grep -q -- '--out .*cannot create' '$CASEDIR/err'"
+# a comfort sweep row: value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,
+# comfort_category,valid,valid_reason,outside_fraction and direction, 13 columns; both
+# directions over 1e7 points are 2e7 rows: 2e7 x 13 x 22 B = 5.72 GB
 expect_error_msg 2 "comfort sweep over 2 GiB" \
-  "comfort would write about 3.08 GB to --out \(20000000 rows of 7 columns\)" \
+  "comfort would write about 5.72 GB to --out \(20000000 rows of 13 columns\)" \
   comfort --param speed --from 40 --to 70 --points 1e7 --record 1 --mode follow --direction both
 # memory: results and comfort windows of 1e7 periods on 64 workers
 expect_error_msg 2 "comfort sweep that would not fit in memory" \

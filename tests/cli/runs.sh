@@ -13,26 +13,37 @@ T=0.072 # the excitation period at the defaults, s
 
 echo "# simulate"
 rc=0
-"$HUMPDYN" simulate --transient 2 --record 2 --out "$d/sim.csv" --json "$d/sim.json" \
+# transient 4: the record starts past the initial bounce from the static deflection, in
+# which the tire would pull (z > 0) and a warning would go to stderr (checked below)
+"$HUMPDYN" simulate --transient 4 --record 2 --out "$d/sim.csv" --json "$d/sim.json" \
   >"$d/stdout" 2>"$d/err" || rc=$?
 check "simulate exits 0" test "$rc" -eq 0
 check "simulate: nothing on stderr (no TTY: no progress bar)" test ! -s "$d/err"
 check "simulate: header" test "$(head -n 1 "$d/sim.csv")" = "t,x_s,v_s,x_u,v_u,x_r,a_s"
-check "simulate --transient 2 --record 2: (2+2)*50+1 = 201 rows, got $(rows "$d/sim.csv")" \
-  test "$(rows "$d/sim.csv")" -eq 201
+check "simulate --transient 4 --record 2: (4+2)*50+1 = 301 rows, got $(rows "$d/sim.csv")" \
+  test "$(rows "$d/sim.csv")" -eq 301
 check "simulate: no nan/inf" no_nan "$d/sim.csv"
 check "simulate: 7 fields on every row" awk -F, 'NF != 7 { exit 1 }' "$d/sim.csv"
 check "simulate: first row at t = 0, the initial state [-delta_s, 0, -delta_u, 0]" \
   awk -F, 'NR == 2 { exit !($1 == 0 && $2 + 0.0800438 < 1e-6 && $2 + 0.0800438 > -1e-6 && $3 == 0 && $5 == 0) }' "$d/sim.csv"
-check "simulate: last row at t = 4 T" \
-  awk -F, -v T=$T 'END { d = $1 - 4 * T; exit !(d < 1e-12 && d > -1e-12) }' "$d/sim.csv"
+check "simulate: last row at t = 6 T" \
+  awk -F, -v T=$T 'END { d = $1 - 6 * T; exit !(d < 1e-12 && d > -1e-12) }' "$d/sim.csv"
 check "simulate: times increase by T/50" \
   awk -F, -v h=0.00144 'NR > 2 { d = $1 - p - h; if (d > 1e-12 || d < -1e-12) exit 1 } NR > 1 { p = $1 }' "$d/sim.csv"
 check "simulate: x_r is 0 or H" awk -F, 'NR > 1 && $6 != 0 && $6 != 0.0050000000000000001 { exit 1 }' "$d/sim.csv"
 check "simulate: --json valid" json_ok "$d/sim.json"
 check "simulate: --json status ok" grep -qF '"status": "ok"' "$d/sim.json"
 check "simulate: --json solver stats" grep -qF '"rhs_evaluations"' "$d/sim.json"
-check "simulate: --json rows 201" grep -qF '"rows": 201' "$d/sim.json"
+check "simulate: --json rows 301" grep -qF '"rows": 301' "$d/sim.json"
+check "simulate: --json the record inside the physical range (valid true, no reason, fraction 0)" \
+  /usr/bin/python3 -c 'import json, sys; r = json.load(open(sys.argv[1]))["results"]
+assert r["valid"] is True and r["valid_reason"] is None and r["outside_fraction"] == 0.0, r
+assert r["outside_from_s"] is None, r' "$d/sim.json"
+# transient 2: the record holds the initial bounce: one warning line naming tire_tension
+rc=0
+"$HUMPDYN" simulate --transient 2 --record 2 --out "$d/sim2.csv" 2>"$d/err2" || rc=$?
+check "simulate --transient 2 --record 2: exit 0, one stderr line, the tire_tension warning" \
+  bash -c "[ $rc -eq 0 ] && [ \$(wc -l <'$d/err2') -eq 1 ] && grep -q \"^humpdyn: warning: the motion left the model's physical range (tire_tension) for \" '$d/err2'"
 "$HUMPDYN" simulate --transient 1 --record 1 --samples-per-period 10 >"$d/sim10.csv"
 check "simulate to stdout, --samples-per-period 10: 21 rows" test "$(rows "$d/sim10.csv")" -eq 21
 for m in rk4 dopri5 dop853; do

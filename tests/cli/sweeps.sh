@@ -71,7 +71,7 @@ rc=0
 "$HUMPDYN" bifurcation --points 31 --from 40 --to 70 --out "$d/bd.csv" --summary "$d/bs.csv" \
   --plot "$d/b.png" || rc=$?
 check "defaults: exit 0, 3100 rows" test "$rc" -eq 0 -a "$(rows "$d/bd.csv")" -eq 3100
-check "--summary header" test "$(head -n 1 "$d/bs.csv")" = "value,motion,period,lyapunov,psp_mean,vs_rms"
+check "--summary header" test "$(head -n 1 "$d/bs.csv")" = "value,motion,period,lyapunov,psp_mean,vs_rms,valid,valid_reason,outside_fraction"
 check "--summary: one row per point" test "$(rows "$d/bs.csv")" -eq 31
 check "--summary: motion names valid" motions_ok "$d/bs.csv" 2
 check "--summary: no nan/inf text" no_nan "$d/bs.csv"
@@ -79,6 +79,10 @@ check "--summary: period an integer, psp_mean and vs_rms > 0" \
   awk -F, 'NR > 1 && ($3 !~ /^[0-9]+$/ || !($5 > 0) || !($6 > 0)) { exit 1 }' "$d/bs.csv"
 check "--summary: periodic points have a negative exponent" \
   awk -F, 'NR > 1 && $2 == "periodic" && !($4 < 0) { exit 1 }' "$d/bs.csv"
+# the paper's 5 mm humps after 500 periods: the wheel stays on the road and the damper in
+# its dissipative range at every speed (docs/physics.md §8)
+check "--summary: every point inside the physical range (valid true, no reason, fraction 0)" \
+  awk -F, 'NR > 1 && !($7 == "true" && $8 == "" && $9 == 0 && NF == 9) { exit 1 }' "$d/bs.csv"
 check "--plot: a PNG" png_ok "$d/b.png"
 
 echo "# follow mode, --compare"
@@ -89,7 +93,9 @@ check "follow both: 2 x 4 x 3 rows" test "$(rows "$d/f.csv")" -eq 24
 check "follow both: up 50..56 then down 56..50" \
   sh -c "awk -F, 'NR > 1 && \$2 == 0 { printf \"%s%s \", \$1, \$7 }' '$d/f.csv' | grep -qx '50up 52up 54up 56up 56down 54down 52down 50down '"
 check "follow both: --summary has the direction column" \
-  test "$(head -n 1 "$d/fs.csv")" = "value,motion,period,lyapunov,psp_mean,vs_rms,direction"
+  test "$(head -n 1 "$d/fs.csv")" = "value,motion,period,lyapunov,psp_mean,vs_rms,valid,valid_reason,outside_fraction,direction"
+check "follow both: --summary valid true/false, then the direction last" \
+  awk -F, 'NR > 1 && !($7 ~ /^(true|false)$/ && $10 ~ /^(up|down)$/ && NF == 10) { exit 1 }' "$d/fs.csv"
 "$HUMPDYN" bifurcation --points 3 --from 50 --to 60 --transient 30 --record 2 --compare width=650 \
   --compare "duty=42.4,height=6" --out "$d/c.csv" --plot "$d/c.png" --json "$d/c.json"
 check "--compare: config column, 3 configurations x 3 x 2 rows" \
@@ -110,10 +116,14 @@ check "comfort: vs_db = 20 log10(a_rms / 1e-6)" \
   awk -F, '$1 == "a_rms" { a = $2 } $1 == "vs_db" { v = $2 } END { d = v - 20 * log(a / 1e-6) / log(10); exit !(d < 1e-9 && d > -1e-9) }' "$d/k.csv"
 "$HUMPDYN" comfort --points 3 --from 58.6 --to 60.6 --transient 50 --record 20 --out "$d/ks.csv" \
   --plot "$d/k.png" --compare gap=650
-check "comfort sweep: header" test "$(head -n 1 "$d/ks.csv")" = "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,config"
+check "comfort sweep: header" test "$(head -n 1 "$d/ks.csv")" = "value,a_rms,vs_db,a_w,vdv,crest,vdv_exposure,exposure_s,comfort_category,valid,valid_reason,outside_fraction,config"
+check "comfort sweep: valid true with no reason and fraction 0, or false with a reason" \
+  awk -F, 'NR > 1 && !(($10 == "true" && $11 == "" && $12 == 0) || ($10 == "false" && $11 != "" && $12 > 0)) { exit 1 }' "$d/ks.csv"
 check "comfort sweep: 2 configurations x 3 rows" test "$(rows "$d/ks.csv")" -eq 6
 check "comfort sweep at 58.6 = comfort --speed 58.6 (same bits)" \
   test "$(awk -F, 'NR == 2 { print $2 }' "$d/ks.csv")" = "$(csv_value "$d/k.csv" a_rms)"
+check "comfort sweep at 58.6: valid as comfort --speed 58.6 says" \
+  test "$(awk -F, 'NR == 2 { print $10 }' "$d/ks.csv")" = "$(csv_value "$d/k.csv" valid)"
 check "comfort --plot: a PNG" png_ok "$d/k.png"
 
 echo "# bad input: exit 2, one error line, no output file"

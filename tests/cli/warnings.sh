@@ -132,7 +132,7 @@ check "--compare --plot: a PNG" test "$(head -c 8 "$d/c.png" | od -An -tx1 | tr 
 echo "# --json data = the CSV rows"
 # compare_rows JSON KEY CSV: results.KEY (objects) equals the CSV rows: the same columns in
 # order (KEY_columns = the header), the same count, every value equal (numbers as doubles,
-# an empty field as null, text as text).
+# an empty field as null, a JSON boolean as true/false, text as text).
 compare_rows() {
   $PY - "$@" <<'EOF'
 import csv, json, sys
@@ -149,6 +149,8 @@ for n, (obj, row) in enumerate(zip(data, body)):
         v = obj[c]
         if text == '':
             assert v is None, (n, c, v)
+        elif isinstance(v, bool):
+            assert text == ('true' if v else 'false'), (n, c, v, text)
         elif isinstance(v, str):
             assert v == text, (n, c, v, text)
         else:
@@ -162,6 +164,12 @@ check "bifurcation: data = --out rows (follow both, --compare)" compare_rows "$d
 check "bifurcation: summary = --summary rows" compare_rows "$d/f.json" summary "$d/fs.csv"
 check "map: data = --out rows" compare_rows "$d/mb.json" data "$d/mb.csv"
 check "regions: data = --out rows" compare_rows "$d/r.json" data "$d/r.csv"
+check "map, regions, bifurcation --summary --json: valid is a JSON boolean in every row" \
+  $PY -c "import json, sys
+for f, key in zip(sys.argv[1::2], sys.argv[2::2]):
+    rows = json.load(open(f))['results'][key]
+    assert rows and all(r['valid'] is True or r['valid'] is False for r in rows), (f, key)" \
+  "$d/mb.json" data "$d/r.json" data "$d/f.json" summary
 check "bifurcation: unsettled_points = the unsettled rows of --summary" \
   test "$(json "$d/f.json" "j['results']['unsettled_points']")" -eq "$(awk -F, 'NR > 1 && $2 == "unsettled"' "$d/fs.csv" | wc -l)"
 # past 10000 rows: the file instead (101 points x 100 records = 10100 rows)
@@ -173,16 +181,28 @@ check "bifurcation of 10100 rows: the file has them" test "$(($(wc -l <"$d/big.c
 
 
 echo "# diverged points are marked on the figure, over the whole swept range"
-# 2-15 mm at 50 km/h: the higher humps drive the damper out of its range (the points
-# diverge); the figure shades them and says how many, the count of the CSV's summary
-"$HUMPDYN" bifurcation --param height --from 2 --to 15 --points 40 --speed 50 --transient 200 \
+# 2-30 mm at 50 km/h: on the higher humps the printed damper law c1 w + c2 w^2 leaves its
+# dissipative range, pumps energy in and w blows up in finite time (the state passes its
+# velocity bound: the points diverge); the figure shades them and says how many, the
+# count of the CSV's summary
+"$HUMPDYN" bifurcation --param height --from 2 --to 30 --points 40 --speed 50 --transient 200 \
   --record 10 --quiet --out "$d/dv.csv" --summary "$d/dv.sum" --plot "$d/dv.png" \
   --json "$d/dv.json" 2>/dev/null
 ndiv=$(awk -F, 'NR > 1 && $2 == "diverged"' "$d/dv.sum" | wc -l)
+# the points outside the physical range (valid false) and the union of their reasons, in
+# the documented order, from the summary
+nout=$(awk -F, 'NR > 1 && $7 == "false"' "$d/dv.sum" | wc -l)
+why=$(awk -F, 'NR > 1 && $7 == "false" { n = split($8, r, "+"); for (i = 1; i <= n; i++) s[r[i]] = 1 }
+  END { o = ""; split("damper_not_dissipative tire_tension travel_limit", k, " ")
+        for (i = 1; i <= 3; i++) if (k[i] in s) o = o (o == "" ? "" : "+") k[i]; print o }' "$d/dv.sum")
+want="grey: $ndiv of 40 points diverged (no samples)"
+[ "$nout" -eq 0 ] || want="$want; hatched: $nout of 40 points outside the model ($why)"
 note=$(json "$d/dv.json" "j['results'].get('figure_note', '')")
 check "the summary has diverged points ($ndiv) and the figure exists" test "$ndiv" -gt 0 -a -s "$d/dv.png"
-check "figure note: '$note' names $ndiv of 40 diverged" \
-  test "$note" = "grey: $ndiv of 40 points diverged (no samples)"
+check "figure note: '$note' names $ndiv of 40 diverged (and the $nout outside the model)" \
+  test "$note" = "$want"
+check "the JSON's outside_points = the summary's valid-false rows ($nout)" \
+  test "$(json "$d/dv.json" "j['results']['outside_points']")" -eq "$nout"
 "$HUMPDYN" bifurcation --param height --from 2 --to 6 --points 5 --speed 50 --transient 50 \
   --record 5 --quiet --out /dev/null --plot "$d/ok.png" --json "$d/ok.json" 2>/dev/null
 check "no diverged point: no figure note" \

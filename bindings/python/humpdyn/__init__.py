@@ -240,10 +240,11 @@ comfort = _command(
     "Also, for a sweep: param, from_, to, points, mode ('fresh'|'follow'), direction\n"
     "    ('up'|'down'|'both'), compare (a spec or a list of specs).",
     "one point: keys a_rms, vs_db, a_w, vdv, crest, peak_w, a_mean, fs_hz, samples,\n"
-    "    duration_s, exposure_s, exposure_humps, vdv_exposure, comfort_category; a sweep:\n"
+    "    duration_s, exposure_s, exposure_humps, vdv_exposure, comfort_category, valid (bool),\n"
+    "    valid_reason, outside_fraction, outside_from_s, transient_outside; a sweep:\n"
     "    columns value, a_rms, vs_db, a_w, vdv, crest, vdv_exposure, exposure_s,\n"
-    "    comfort_category [, direction] [, config]. exposure= (s) or humps= sets the VDV's\n"
-    "    exposure.")
+    "    comfort_category, valid (str), valid_reason, outside_fraction [, direction]\n"
+    "    [, config]. exposure= (s) or humps= sets the VDV's exposure.")
 classify = _command(
     "classify", "Motion type at one point with its evidence (humpdyn classify).",
     "Also: max_period; transient='auto'; record defaults to 500 here.",
@@ -258,15 +259,17 @@ bifurcation = _command(
     "Also: param (default 'speed'), from_, to, points, mode, direction, max_period,\n"
     "    compare, summary=True. Values in the parameter's unit (km/h, mm, percent, SI).",
     "columns value, k, x_s, v_s, x_u, v_u [, direction] [, config]; with\n"
-    "    summary=True: value, motion (str), period, lyapunov, psp_mean, vs_rms [, ...].")
+    "    summary=True: value, motion (str), period, lyapunov, psp_mean, vs_rms, valid (str),\n"
+    "    valid_reason, outside_fraction [, ...].")
 map = _command(
     "map", "Two-parameter sweep: motion type over a grid (humpdyn map).",
     "Also: param, from_, to, points, param2, from2, to2, points2, max_period.",
-    "columns value1, value2, motion (str), period, lyapunov.")
+    "columns value1, value2, motion (str), period, lyapunov, valid (str), valid_reason,\n"
+    "    outside_fraction.")
 regions = _command(
     "regions", "A sweep merged into intervals of one motion type (humpdyn regions).",
     "Also: param, from_, to, points, resolution, max_period; record defaults to 500.",
-    "columns from, to, motion (str), period.")
+    "columns from, to, motion (str), period, valid (str).")
 info = _command(
     "info", "Parameters and derived quantities (humpdyn info).", "",
     "keys 'SECTION.KEY' for every setting (str as the CLI prints them, or bool), then\n"

@@ -96,8 +96,13 @@ def test_psp():
 
 def test_comfort_one_point():
     kw = dict(speed=58.6, transient=5, record=5)
-    rows = check_scalars("comfort", kw, humpdyn.comfort(**kw))
+    r = humpdyn.comfort(**kw)
+    rows = check_scalars("comfort", kw, r)
     assert "a_w" in [k for k, _ in rows]
+    # the physical range last, as the CLI's rows end; valid a bool as in the JSON
+    assert [k for k, _ in rows][-5:] == ["valid", "valid_reason", "outside_fraction",
+                                         "outside_from_s", "transient_outside"]
+    assert isinstance(r["valid"], bool)
 
 
 def test_comfort_sweep_follow_both():
@@ -106,6 +111,7 @@ def test_comfort_sweep_follow_both():
     r = humpdyn.comfort(**kw)
     header, rows = check_table("comfort", kw, r)
     assert r["direction"].dtype.kind == "U" and set(r["direction"]) == {"up", "down"}
+    assert header[-4:] == ["valid", "valid_reason", "outside_fraction", "direction"]
 
 
 def test_classify():
@@ -113,6 +119,7 @@ def test_classify():
     r = humpdyn.classify(**kw)
     check_scalars("classify", kw, r)
     assert isinstance(r["motion"], str) and isinstance(r["converged"], bool)
+    assert isinstance(r["valid"], bool)
 
 
 def test_lyapunov_and_spectrum():
@@ -142,6 +149,8 @@ def test_bifurcation_summary(tmp_path):
         rows = list(csv.reader(f))
     assert len(rows) == 4
     assert list(r.columns) == rows[0]
+    assert rows[0] == ["value", "motion", "period", "lyapunov", "psp_mean", "vs_rms", "valid",
+                       "valid_reason", "outside_fraction"]
     for j, name in enumerate(rows[0]):
         texts = [row[j] for row in rows[1:]]
         if r[name].dtype.kind == "U":
@@ -161,8 +170,15 @@ def test_map():
     kw = dict(points=3, points2=2, transient=20, record=50)
     r = humpdyn.map(**kw)
     header, rows = check_table("map", kw, r)
-    assert header == ["value1", "value2", "motion", "period", "lyapunov"]
+    assert header == ["value1", "value2", "motion", "period", "lyapunov", "valid",
+                      "valid_reason", "outside_fraction"]
     assert r["motion"].dtype.kind == "U"
+    # valid is text as in the CSV; the reason empty and the fraction 0 exactly when valid
+    assert r["valid"].dtype.kind == "U" and r["valid_reason"].dtype.kind == "U"
+    for v, why, f in zip(r["valid"], r["valid_reason"], r["outside_fraction"]):
+        assert v in ("true", "false")
+        assert (v == "true") == (why == "") == (f == 0.0), (v, why, f)
+        assert 0.0 <= f <= 1.0
 
 
 def test_info_with_set():
@@ -197,15 +213,18 @@ def test_regions():
               record=50)
     r = humpdyn.regions(**kw)
     header, rows = check_table("regions", kw, r)
-    assert header == ["from", "to", "motion", "period"]
+    assert header == ["from", "to", "motion", "period", "valid"]
+    assert r["valid"].dtype.kind == "U" and set(r["valid"].tolist()) <= {"true", "false"}
 
 
 def test_diverged_points_warn_like_the_cli(recwarn):
-    """A height sweep at 40 km/h whose 15 mm point diverges: the CLI writes no rows for it
+    """A height sweep at 40 km/h whose 30 mm point diverges (the printed damper law
+    c1 w + c2 w^2 leaves its dissipative range and w blows up in finite time, past the
+    velocity bound) while the 14 mm one stays bounded: the CLI writes no rows for it
     (bifurcation) or empty fields (comfort) and one warning line on stderr; the binding
     gives the same table and issues the same line as a HumpdynWarning."""
     from conftest import run_cli
-    kw = dict(param="height", from_=14.0, to=15.0, points=2, speed=40.0, transient=20,
+    kw = dict(param="height", from_=14.0, to=30.0, points=2, speed=40.0, transient=20,
               record=2)
     for command in ("bifurcation", "comfort"):
         r = getattr(humpdyn, command)(**kw)

@@ -167,10 +167,11 @@ def test_error_leaves_module_usable():
 
 
 def test_failed_run_gives_run_error_with_the_cli_message(tmp_path):
-    """A 15 mm hump at 40 km/h diverges: the CLI exits 1 with one error line. The binding
-    returns nothing, so its message is the CLI's with --out FILE ("no output written"),
-    not with --out - (where rows already went out)."""
-    kw = dict(height=15.0, speed=40.0, transient=20, record=2)
+    """A 30 mm hump at 40 km/h diverges (the printed damper law leaves its dissipative
+    range and the state blows up past its velocity bound): the CLI exits 1 with one error
+    line. The binding returns nothing, so its message is the CLI's with --out FILE ("no
+    output written"), not with --out - (where rows already went out)."""
+    kw = dict(height=30.0, speed=40.0, transient=20, record=2)
     rc, out, err = run_cli("poincare", kw, out=tmp_path / "x.csv")
     assert rc == 1 and not (tmp_path / "x.csv").exists()
     want = err.strip().splitlines()[-1]

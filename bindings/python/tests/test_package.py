@@ -30,7 +30,9 @@ def test_exceptions_hierarchy():
 
 
 def test_result_form():
-    r = humpdyn.poincare(transient=2, record=3)
+    # transient 4: the record starts past the initial bounce, in which the tire would pull
+    # (z > 0) and the CLI warns that the motion left the model's physical range
+    r = humpdyn.poincare(transient=4, record=3)
     assert r.command == "poincare" and r.nrows == 3 and r.warnings == []
     assert all(isinstance(v, np.ndarray) and v.dtype == np.float64 for v in r.values())
     assert r["k"].tolist() == [0.0, 1.0, 2.0]
