@@ -50,6 +50,8 @@ typedef struct regions_state {
   int *mflag;    /* 1 undecided, 2 unsettled */
   hd_regions rg; /* the result */
   long classified, undecided, unsettled;
+  long outside;     /* classified values whose motion left the physical range */
+  unsigned out_why; /* their reasons */
   hd_summary_table *tab; /* --json: the rows of --out */
   cli_fig_text fig;      /* --json: what the figure says */
   int failed;            /* a midpoint's model could not be built or run */
@@ -104,6 +106,10 @@ static int on_grid(void *ctx, const hd_point_result *p) {
   st->classified++;
   st->undecided += p->status == HD_OK && cli_summary_undecided(&p->summary);
   st->unsettled += p->status == HD_OK && cli_summary_unsettled(&p->summary);
+  if (!p->validity.valid) {
+    st->outside++;
+    st->out_why |= p->validity.why;
+  }
   return 0;
 }
 
@@ -187,6 +193,13 @@ static int mid_compute(void *ctx, void *ws, long i) {
     return HD_OK;
   }
   st->mcls[i] = class_of(&w->res);
+  {
+    const unsigned why = w->res.validity.why;
+#ifdef _OPENMP
+#pragma omp atomic
+#endif
+    st->out_why |= why;
+  }
   if (w->res.status == HD_OK) {
     st->mlyap[i] = w->res.summary.lyapunov;
     st->mflag[i] = cli_summary_undecided(&w->res.summary)   ? 1
@@ -201,6 +214,7 @@ static int mid_done(void *ctx, long i) {
   st->classified++;
   st->undecided += st->mflag[i] == 1;
   st->unsettled += st->mflag[i] == 2;
+  st->outside += st->mcls[i].outside;
   if (push_lyap(st, st->mlyap[i])) {
     cli_error("out of memory");
     return CLI_EXIT_FAIL;
@@ -275,6 +289,8 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "intervals", (long)st->rg.niv);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "classified_points", st->classified);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "outside_points", st->outside);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "unsettled_points", st->unsettled);
   if (rc == HD_OK)
@@ -468,6 +484,8 @@ int cmd_regions(const cli_command *cmd, int argc, char **argv) {
             st.undecided);
   if (rc == CLI_CONTINUE)
     cli_warn_unsettled(c, st.unsettled, st.classified);
+  if (rc == CLI_CONTINUE)
+    cli_warn_outside_points(&c->r.set, st.outside, st.classified, st.out_why);
   if (rc == CLI_CONTINUE)
     rc = write_rows(&st);
   if (rc == CLI_CONTINUE && c->r.set.plot_path && st.rg.niv)
