@@ -41,6 +41,8 @@ typedef struct comfort_state {
   int k, both, compare;
   long points, diverged, outside;
   unsigned out_why; /* the reasons of the points outside the physical range */
+  double *outv;     /* --plot: their values */
+  size_t nout, capout;
   double first_diverged;
   hd_point_result one; /* the one-point result */
   int have_one;
@@ -117,6 +119,20 @@ static int on_point(void *ctx, const hd_point_result *p) {
   if (!p->validity.valid) {
     st->outside++;
     st->out_why |= p->validity.why;
+    if (r->set.plot_path && st->c->sweeping) {
+      if (st->nout == st->capout) {
+        size_t cap = st->capout ? 2 * st->capout : 64;
+        double *nv = realloc(st->outv, cap * sizeof *nv);
+        if (!nv)
+          st->oom = 1;
+        else {
+          st->outv = nv;
+          st->capout = cap;
+        }
+      }
+      if (st->nout < st->capout)
+        st->outv[st->nout++] = p->value;
+    }
   }
   if (!st->c->sweeping) {
     st->one.validity = p->validity;
@@ -290,6 +306,23 @@ static int draw(comfort_state *st) {
     return CLI_EXIT_FAIL;
   }
   hd_fig_opts_default(&o);
+  /* the points whose motion left the physical range: hatched bands half a step wide */
+  double *hatch = st->nout ? malloc(2 * st->nout * sizeof *hatch) : NULL;
+  if (st->nout && !hatch) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  if (st->nout) {
+    long npts = r->set.sweep.points;
+    double half =
+        npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1) : 0.5;
+    for (size_t i = 0; i < st->nout; i++) {
+      hatch[2 * i] = st->outv[i] - half;
+      hatch[2 * i + 1] = st->outv[i] + half;
+    }
+    o.xhatch = hatch;
+    o.nxhatch = st->nout;
+  }
 
   o.xlabel = c->info->label;
   /* three panels: a taller page, the type as on the 900 px figures */
@@ -348,7 +381,12 @@ static int draw(comfort_state *st) {
   pn[1].hlabels = labels;
   pn[1].nh = HD_COMFORT_NCATEGORIES - 1;
   aw_range(st, &pn[1].ylo, &pn[1].yhi);
-  if (hd_fig_stack(r->set.plot_path, &o, pn, 3, err, sizeof err) != HD_OK) {
+  if (st->nout)
+    snprintf(title + strlen(title), sizeof title - strlen(title),
+             "; hatched: outside the model (%s)", hd_outside_name(st->out_why));
+  int rc = hd_fig_stack(r->set.plot_path, &o, pn, 3, err, sizeof err);
+  free(hatch);
+  if (rc != HD_OK) {
     cli_error("%s", err);
     return CLI_EXIT_FAIL;
   }
@@ -438,6 +476,7 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
       for (int i = 0; i < 3; i++)
         free(st.cv[k][d].y[i]);
     }
+  free(st.outv);
   cli_sweep_cleanup(c);
   free(c);
   return rc;

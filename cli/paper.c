@@ -98,6 +98,8 @@ typedef struct sweep_data {
   const char **motion;
   int *period, *status;
   int *valid;            /* 1: the point's motion stayed inside the physical range */
+  unsigned *why;         /* else its reasons (hd_outside bits) */
+  double *ofrac;         /* and the fraction of its record outside */
   hd_outfile csv;
   long record;
 } sweep_data;
@@ -119,6 +121,8 @@ static void sweep_data_free(sweep_data *d) {
   free(d->period);
   free(d->status);
   free(d->valid);
+  free(d->why);
+  free(d->ofrac);
   memset(d, 0, sizeof *d);
 }
 
@@ -142,9 +146,11 @@ static int sweep_data_alloc(sweep_data *d, long n, long record) {
   d->period = calloc(N, sizeof(int));
   d->status = calloc(N, sizeof(int));
   d->valid = calloc(N, sizeof(int));
+  d->why = calloc(N, sizeof(unsigned));
+  d->ofrac = calloc(N, sizeof(double));
   return d->v && d->pv && d->px && d->qv && d->qpsp && d->psp_mean && d->psp_spread &&
                  d->xs_spread && d->arms && d->aw && d->lyap && d->k01 && d->motion &&
-                 d->period && d->status && d->valid
+                 d->period && d->status && d->valid && d->why && d->ofrac
              ? 0
              : -1;
 }
@@ -155,6 +161,8 @@ static int on_point(void *ctx, const hd_point_result *r) {
   d->v[i] = r->value;
   d->status[i] = r->status;
   d->valid[i] = r->validity.valid;
+  d->why[i] = r->validity.why;
+  d->ofrac[i] = r->validity.valid ? 0.0 : r->validity.fraction;
   d->motion[i] = r->summary.motion;
   d->period[i] = r->summary.period;
   d->lyap[i] = r->summary.lyapunov;
@@ -232,16 +240,18 @@ static int run_sweep(paper *p, sweep_data *d, const char *name, const char *labe
   snprintf(fn, sizeof fn, "%s_summary.csv", name);
   if (hd_outfile_open(&s, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
     return 1;
-  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid\n");
+  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid,valid_reason,"
+                "outside_fraction\n");
   for (long i = 0; i < d->n; ++i) {
     char a[32], b[32], c[32], e[32], f[32];
-    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s,%s\n", d->v[i], d->motion[i] ? d->motion[i] : "",
+    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s,%s,%s,%.17g\n", d->v[i],
+            d->motion[i] ? d->motion[i] : "",
             d->period[i], isfinite(d->lyap[i]) ? (snprintf(a, 32, "%.17g", d->lyap[i]), a) : "",
             isfinite(d->psp_mean[i]) ? (snprintf(b, 32, "%.17g", d->psp_mean[i]), b) : "",
             isfinite(d->arms[i]) ? (snprintf(c, 32, "%.17g", d->arms[i]), c) : "",
             isfinite(d->k01[i]) ? (snprintf(e, 32, "%.17g", d->k01[i]), e) : "",
             isfinite(d->xs_spread[i]) ? (snprintf(f, 32, "%.17g", d->xs_spread[i]), f) : "",
-            d->valid[i] ? "true" : "false");
+            d->valid[i] ? "true" : "false", hd_outside_name(d->why[i]), d->ofrac[i]);
   }
   return hd_outfile_commit(&s, "paper", p->err, p->errlen) == HD_OK ? 0 : 1;
 }
@@ -269,14 +279,49 @@ static void fig_opts(const paper *p, hd_fig_opts *fo, const char *title, const h
   fo->subtitle = hd_fig_describe(sub, sublen, rp, 0, &p->o->sc, &p->spec);
 }
 
+/* The points of @p d whose motion left the physical range, as x bands half a grid step
+ * either side, into @p fo (and a note naming them): caller frees *band. 0, or 1 when out
+ * of memory. */
+static int outside_bands(const sweep_data *d, hd_fig_opts *fo, double **band, char *note,
+                         size_t len) {
+  size_t n = 0;
+  *band = NULL;
+  unsigned why = 0;
+  for (long i = 0; i < d->n; ++i)
+    if (!d->valid[i]) {
+      n++;
+      why |= d->why[i];
+    }
+  if (!n) return 0;
+  double half = d->n > 1 ? 0.5 * fabs(d->v[d->n - 1] - d->v[0]) / (double)(d->n - 1) : 0.5;
+  *band = malloc(2 * n * sizeof **band);
+  if (!*band) return 1;
+  size_t k = 0;
+  for (long i = 0; i < d->n; ++i)
+    if (!d->valid[i]) {
+      (*band)[2 * k] = d->v[i] - half;
+      (*band)[2 * k + 1] = d->v[i] + half;
+      k++;
+    }
+  fo->xhatch = *band;
+  fo->nxhatch = n;
+  snprintf(note, len, "hatched: %zu of %ld points outside the model (%s)", n, d->n,
+           hd_outside_name(why));
+  fo->note = note;
+  return 0;
+}
+
 static int draw_bif(paper *p, const char *path, void *vctx) {
   bif_fig *b = vctx;
   hd_fig_opts fo;
-  char sub[512];
+  char sub[512], note[160];
+  double *band;
   fig_opts(p, &fo, b->title, &b->d->rp, sub, sizeof sub);
   fo.xlabel = "speed V (km/h)";
-  return hd_fig_bifurcation(path, &fo, b->d->pv, b->d->px, b->d->npx, 0, p->err, p->errlen) !=
-         HD_OK;
+  if (outside_bands(b->d, &fo, &band, note, sizeof note)) return fail(p, "paper: out of memory");
+  int rc = hd_fig_bifurcation(path, &fo, b->d->pv, b->d->px, b->d->npx, 0, p->err, p->errlen);
+  free(band);
+  return rc != HD_OK;
 }
 
 /* ---- regions --------------------------------------------------------------------------- */

@@ -106,7 +106,8 @@ typedef struct hd_fig_opts {
                              light grey behind the data, e.g. where a sweep's points
                              diverged (NULL: none) */
   size_t nxband;
-  const double *xhatch; /**< hd_fig_xy: nxhatch x intervals hatched grey behind the data,
+  const double *xhatch; /**< hd_fig_xy, hd_fig_stack (every panel, as xband there too):
+                             nxhatch x intervals hatched grey behind the data,
                              e.g. where a sweep's motion left the model's physical range
                              (NULL: none) */
   size_t nxhatch;

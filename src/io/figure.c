@@ -1919,7 +1919,8 @@ int hd_fig_stack(const char *path, const hd_fig_opts *o, const hd_fig_panel *pn,
     }
     for (size_t i = 0; i < np && rc == HD_OK; i++) {
       p[i].vx0 = lm;
-      rc = draw_xy_panel(&pg, &p[i], pn[i].s, pn[i].ns, legend[i]);
+      rc = draw_xy_panel_banded(&pg, &p[i], pn[i].s, pn[i].ns, legend[i], o->xband,
+                                o->xband ? o->nxband : 0, o->xhatch, o->xhatch ? o->nxhatch : 0);
       /* reference lines: grey, dashed; the names of the intervals they bound at the right,
        * each in the middle of its visible part where a line of text fits */
       if (pn[i].nh > 0) {
