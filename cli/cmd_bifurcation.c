@@ -91,7 +91,7 @@ static int summary_row(bif_state *st, const hd_point_result *p) {
   int ok = p->status == HD_OK;
   cli_csv_begin_table(&csv, st->sum.fp, st->stab);
   cli_csv_value(&csv, p->value);
-  cli_csv_text(&csv, cli_point_motion(p));
+  cli_csv_text(&csv, hd_motion_name(cli_point_motion(p)));
   cli_csv_long(&csv, ok ? p->summary.period : 0);
   cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
   cli_csv_num(&csv, ok ? p->psp_mean : NAN);

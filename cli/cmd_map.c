@@ -31,7 +31,7 @@ typedef struct map_state {
   cli_fig_text fig;      /* --json: what the figure says */
 } map_state;
 
-static int category(map_state *st, const char *motion, int period) {
+static int category(map_state *st, hd_motion motion, int period) {
   char lab[32];
   cli_class_label(motion, period, lab, sizeof lab);
   for (size_t k = 0; k < st->ncat; k++)
@@ -47,13 +47,13 @@ static int on_point(void *ctx, const hd_point_result *p) {
   map_state *st = ctx;
   cli_run *r = &st->c->r;
   int ok = p->status == HD_OK;
-  const char *motion = cli_point_motion(p);
+  const hd_motion motion = cli_point_motion(p);
   int period = ok ? p->summary.period : 0;
   cli_csv csv;
   cli_csv_begin_table(&csv, r->out.fp, st->tab);
   cli_csv_value(&csv, p->value);
   cli_csv_value(&csv, st->value2);
-  cli_csv_text(&csv, motion);
+  cli_csv_text(&csv, hd_motion_name(motion));
   cli_csv_long(&csv, period);
   cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
   cli_csv_validity(&csv, &p->validity);
@@ -61,7 +61,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
     return cli_write_failed(r, "--out", r->set.out_path);
   st->undecided += ok && cli_summary_undecided(&p->summary);
   st->unsettled += ok && cli_summary_unsettled(&p->summary);
-  st->diverged += strcmp(motion, "diverged") == 0;
+  st->diverged += motion == HD_MOTION_DIVERGED;
   if (!p->validity.valid) {
     st->outside++;
     st->out_why |= p->validity.why;

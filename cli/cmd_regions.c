@@ -61,7 +61,7 @@ typedef struct regions_state {
 /* the class of a sweep result: its summary, "diverged" for a failed run */
 static hd_region_class class_of(const hd_point_result *p) {
   hd_region_class k;
-  k.motion = p->status == HD_OK ? p->summary.motion : "diverged";
+  k.motion = p->status == HD_OK ? p->summary.motion : HD_MOTION_DIVERGED;
   k.period = p->status == HD_OK ? p->summary.period : 0;
   k.outside = !p->validity.valid;
   return k;
@@ -168,7 +168,7 @@ static int mid_compute(void *ctx, void *ws, long i) {
   hd_settings *s = &w->cmd.cfg[0].set;
   hd_model m;
   char err[512];
-  st->mcls[i].motion = "invalid";
+  st->mcls[i].motion = HD_MOTION_INVALID;
   st->mcls[i].period = 0;
   st->mlyap[i] = NAN;
   st->mflag[i] = 0;
@@ -271,7 +271,7 @@ static int write_rows(regions_state *st) {
     cli_csv_begin_table(&csv, r->out.fp, st->tab);
     cli_csv_value(&csv, iv->from);
     cli_csv_value(&csv, iv->to);
-    cli_csv_text(&csv, iv->cls.motion);
+    cli_csv_text(&csv, hd_motion_name(iv->cls.motion));
     cli_csv_long(&csv, iv->cls.period);
     cli_csv_bool(&csv, !iv->cls.outside);
     if (cli_csv_end(&csv) != 0)

@@ -95,7 +95,7 @@ typedef struct sweep_data {
   double *qv, *qpsp;     /* PSP pairs (value, PSP_k) */
   size_t npsp;
   double *psp_mean, *psp_spread, *xs_spread, *arms, *aw, *lyap, *k01;
-  const char **motion;
+  hd_motion *motion;
   int *period, *status;
   int *valid;            /* 1: the point's motion stayed inside the physical range */
   unsigned *why;         /* else its reasons (hd_outside bits) */
@@ -245,7 +245,7 @@ static int run_sweep(paper *p, sweep_data *d, const char *name, const char *labe
   for (long i = 0; i < d->n; ++i) {
     char a[32], b[32], c[32], e[32], f[32];
     fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s,%s,%s,%.17g\n", d->v[i],
-            d->motion[i] ? d->motion[i] : "",
+            hd_motion_name(d->motion[i]),
             d->period[i], isfinite(d->lyap[i]) ? (snprintf(a, 32, "%.17g", d->lyap[i]), a) : "",
             isfinite(d->psp_mean[i]) ? (snprintf(b, 32, "%.17g", d->psp_mean[i]), b) : "",
             isfinite(d->arms[i]) ? (snprintf(c, 32, "%.17g", d->arms[i]), c) : "",
@@ -333,7 +333,7 @@ typedef paper_region region;
  * the point's settled state (its final state), as the grid's (docs/physics.md §4.8). */
 static int on_one(void *ctx, const hd_point_result *r) {
   hd_region_class *o = ctx;
-  o->motion = r->summary.motion ? r->summary.motion : "unknown";
+  o->motion = r->summary.motion;
   o->period = r->summary.period;
   o->outside = !r->validity.valid;
   return 0;
@@ -382,7 +382,7 @@ static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, i
   hd_regions rg;
   if (!cls) return fail(p, "paper: out of memory");
   for (long i = 0; i < d->n; ++i) {
-    cls[i].motion = d->motion[i] ? d->motion[i] : "unknown";
+    cls[i].motion = d->motion[i];
     cls[i].period = d->period[i];
     cls[i].outside = !d->valid[i];
   }
@@ -398,7 +398,7 @@ static int find_regions(paper *p, const sweep_data *d, region *out, int *nout, i
   for (size_t i = 0; i < rg.niv && n < max; ++i, ++n) {
     out[n].from = rg.iv[i].from;
     out[n].to = rg.iv[i].to;
-    out[n].motion = rg.iv[i].cls.motion;
+    out[n].motion = hd_motion_name(rg.iv[i].cls.motion);
     out[n].period = rg.iv[i].cls.period;
   }
   hd_regions_free(&rg);
@@ -414,18 +414,18 @@ static counts count_in(const sweep_data *d, double lo, double hi) {
   memset(&c, 0, sizeof c);
   for (long i = 0; i < d->n; ++i) {
     if (d->v[i] < lo - 1e-9 || d->v[i] > hi + 1e-9) continue;
-    const char *m = d->motion[i] ? d->motion[i] : "unknown";
+    const hd_motion m = d->motion[i];
     c.total++;
     /* a motion outside the physical range confirms nothing: counted apart */
     if (!d->valid[i]) c.outside++;
-    else if (d->status[i] != HD_OK || strcmp(m, "diverged") == 0) c.diverged++;
-    else if (strcmp(m, "periodic") == 0) {
+    else if (d->status[i] != HD_OK || m == HD_MOTION_DIVERGED) c.diverged++;
+    else if (m == HD_MOTION_PERIODIC) {
       c.periodic++;
       if (d->period[i] == 1) c.p1++;
       if (d->period[i] > c.maxper) c.maxper = d->period[i];
-    } else if (strcmp(m, "chaotic") == 0) c.chaotic++;
-    else if (strcmp(m, "quasiperiodic") == 0) c.quasi++;
-    else if (strcmp(m, "unsettled") == 0) c.unsettled++;
+    } else if (m == HD_MOTION_CHAOTIC) c.chaotic++;
+    else if (m == HD_MOTION_QUASIPERIODIC) c.quasi++;
+    else if (m == HD_MOTION_UNSETTLED) c.unsettled++;
     else c.other++;
   }
   return c;

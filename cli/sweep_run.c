@@ -759,12 +759,6 @@ static void make_labels(cli_sweep_cmd *c) {
 
 /* ---- driving points ------------------------------------------------------------------- */
 
-/* A classification that could not be done (solver error): reported as unsettled. */
-static const char motion_undecided[] = "unsettled";
-
-/* Journal flag of a result: its motion is motion_undecided (compared by pointer). */
-#define CLI_JF_UNDECIDED 1u
-
 int cli_journal_text_add(hd_bytes *t, const char *key1, const char *key2, const char *value) {
   size_t n = strlen(key1) + strlen(key2) + strlen(value) + 3;
   if (t->len + n + 1 > t->cap) {
@@ -979,8 +973,7 @@ static int on_point(void *v, const hd_point_result *p) {
     return 1;
   if (deliver(e, p))
     return -1;
-  if (j && hd_journal_append(j, p, p->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) !=
-               HD_OK) {
+  if (j && hd_journal_append(j, p, 0) != HD_OK) {
     cli_error("journal %s: write failed: %s", hd_journal_path(j), strerror(errno));
     e->sp->exit_code = CLI_EXIT_FAIL;
     return -1;
@@ -1089,8 +1082,6 @@ static int replay(exec_ctx *e, const hd_sweep *sw, long total) {
       rc = jrc == HD_EIO ? CLI_EXIT_FAIL : CLI_EXIT_USAGE;
       break;
     }
-    if (fl & CLI_JF_UNDECIDED)
-      r.summary.motion = motion_undecided;
     if (deliver(e, &r)) {
       rc = e->sp->exit_code;
       break;
@@ -1132,7 +1123,7 @@ static int worker_point(void *v, const hd_point_result *r) {
   hd_bytes *b = v;
   size_t at = cli_mpi_frame_begin(b);
   if (at == (size_t)-1 ||
-      hd_result_encode(b, r, r->summary.motion == motion_undecided ? CLI_JF_UNDECIDED : 0) != HD_OK)
+      hd_result_encode(b, r, 0) != HD_OK)
     return -1;
   cli_mpi_frame_end(b, at);
   return 0;
@@ -1174,8 +1165,6 @@ static int mpi_emit(void *v, const unsigned char *p, size_t n) {
     m->e->sp->exit_code = CLI_EXIT_FAIL;
     return -1;
   }
-  if (fl & CLI_JF_UNDECIDED)
-    m->r.summary.motion = motion_undecided;
   rc = on_point(m->e, &m->r);
   if (rc == 0) {
     m->e->sp->done = m->e->start + m->e->emitted;
@@ -1354,10 +1343,12 @@ static void hook_free(void *ctx, void *ws) {
   hd_classify_free(ws);
 }
 
-int cli_summary_undecided(const hd_point_summary *s) { return s->motion == motion_undecided; }
+int cli_summary_undecided(const hd_point_summary *s) {
+  return (s->flags & HD_SUMMARY_UNDECIDED) != 0;
+}
 
 int cli_summary_unsettled(const hd_point_summary *s) {
-  return s->motion && s->motion != motion_undecided && strcmp(s->motion, "unsettled") == 0;
+  return s->motion == HD_MOTION_UNSETTLED && !(s->flags & HD_SUMMARY_UNDECIDED);
 }
 
 void cli_warn_unsettled(const cli_sweep_cmd *c, long unsettled, long total) {
@@ -1382,14 +1373,16 @@ void cli_warn_unsettled(const cli_sweep_cmd *c, long unsettled, long total) {
 
 void cli_summary_from(hd_point_summary *s, const hd_classify_result *res) {
   if (res->status != HD_OK) {
-    s->motion = motion_undecided;
+    s->motion = HD_MOTION_UNSETTLED;
+    s->flags = HD_SUMMARY_UNDECIDED;
     s->period = 0;
     s->lyapunov = NAN;
     s->k01 = NAN;
     s->converged = -1;
     return;
   }
-  s->motion = hd_motion_name(res->motion);
+  s->motion = res->motion;
+  s->flags = 0;
   s->period = res->motion == HD_MOTION_PERIODIC ? res->period : 0;
   s->lyapunov = res->motion == HD_MOTION_DIVERGED ? NAN : res->ev.lambda1;
   s->k01 = res->motion == HD_MOTION_DIVERGED ? NAN : res->ev.k01;
@@ -1426,13 +1419,13 @@ void cli_classify_hook_install(cli_classify_hook *h, hd_sweep *sw) {
 
 /* ---- classes -------------------------------------------------------------------------- */
 
-const char *cli_class_label(const char *motion, int period, char *buf, size_t len) {
-  if (strcmp(motion, "periodic") == 0 && period > 4)
+const char *cli_class_label(hd_motion motion, int period, char *buf, size_t len) {
+  if (motion == HD_MOTION_PERIODIC && period > 4)
     snprintf(buf, len, "period > 4");
-  else if (strcmp(motion, "periodic") == 0 && period > 0)
+  else if (motion == HD_MOTION_PERIODIC && period > 0)
     snprintf(buf, len, "period %d", period);
   else
-    snprintf(buf, len, "%s", motion);
+    snprintf(buf, len, "%s", hd_motion_name(motion));
   return buf;
 }
 
@@ -1444,15 +1437,15 @@ double cli_axis_value(double from, double to, long n, long i) {
   return from + (double)i * (to - from) / (double)(n - 1);
 }
 
-int cli_class_color(const char *motion, int period) {
+int cli_class_color(hd_motion motion, int period) {
   static const int periodic[4] = {0, 5, 4, 3}; /* blue, sky blue, purple, orange */
-  if (strcmp(motion, "periodic") == 0)
+  if (motion == HD_MOTION_PERIODIC)
     return period >= 1 && period <= 4 ? periodic[period - 1] : 6;
-  if (strcmp(motion, "chaotic") == 0)
+  if (motion == HD_MOTION_CHAOTIC)
     return 1;
-  if (strcmp(motion, "quasiperiodic") == 0)
+  if (motion == HD_MOTION_QUASIPERIODIC)
     return 2;
-  if (strcmp(motion, "unsettled") == 0)
+  if (motion == HD_MOTION_UNSETTLED)
     return 7;
   return 6;
 }
@@ -1653,8 +1646,8 @@ void cli_warn_outside_points(const hd_settings *s, long outside, long total, uns
           outside, total, hd_outside_name(why), cli_outside_remedy(s, why, rem, sizeof rem));
 }
 
-const char *cli_point_motion(const hd_point_result *p) {
-  return p->status == HD_OK || p->status == HD_EOUTSIDE ? p->summary.motion : "diverged";
+hd_motion cli_point_motion(const hd_point_result *p) {
+  return p->status == HD_OK || p->status == HD_EOUTSIDE ? p->summary.motion : HD_MOTION_DIVERGED;
 }
 
 int cli_write_failed(const cli_run *r, const char *what, const char *path) {

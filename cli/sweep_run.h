@@ -272,11 +272,11 @@ void cli_warn_unsettled(const cli_sweep_cmd *c, long unsettled, long total);
 /* ---- classes: a motion type and its period ------------------------------------------- */
 
 /** Text of a class for figures: "period 2", "period > 4", "chaotic", ... (into @p buf). */
-const char *cli_class_label(const char *motion, int period, char *buf, size_t len);
+const char *cli_class_label(hd_motion motion, int period, char *buf, size_t len);
 
 /** Palette index (figure.h) of a class: periods 1..4 blue, sky blue, purple, orange;
  *  chaotic vermillion, quasiperiodic green, unsettled yellow, the rest black. */
-int cli_class_color(const char *motion, int period);
+int cli_class_color(hd_motion motion, int period);
 
 /* ---- CSV fields that may be empty ---------------------------------------------------- */
 
@@ -348,9 +348,9 @@ void cli_csv_validity(cli_csv *c, const hd_validity *v);
 /** One warning line when @p outside of @p total points left the physical range, with the
  *  reasons @p why seen (nothing when none). */
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why);
-/** The motion text of a sweep point: its summary's when it ran (or stopped outside),
- *  else "diverged". */
-const char *cli_point_motion(const hd_point_result *p);
+/** The motion of a sweep point: its summary's when it ran (or stopped outside), else
+ *  diverged. */
+hd_motion cli_point_motion(const hd_point_result *p);
 
 /** Print the error of a failed --out write and return CLI_EXIT_FAIL. */
 int cli_write_failed(const cli_run *r, const char *what, const char *path);

@@ -35,11 +35,11 @@ struct hd_classify_workspace {
   double *win;     /* window x 4 */
 };
 
-static const char *const motion_names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled",
-                                           "diverged",  "outside"};
+static const char *const motion_names[HD_MOTION_COUNT] = {
+    "periodic", "quasiperiodic", "chaotic", "unsettled", "diverged", "outside", "unknown", "invalid"};
 
 const char *hd_motion_name(hd_motion m) {
-  if ((int)m < 0 || (int)m > (int)HD_MOTION_OUTSIDE)
+  if ((int)m < 0 || (int)m >= HD_MOTION_COUNT)
     return "?";
   return motion_names[m];
 }
@@ -47,7 +47,7 @@ const char *hd_motion_name(hd_motion m) {
 int hd_motion_from_name(const char *name, hd_motion *m) {
   if (!name || !m)
     return HD_EINVAL;
-  for (int i = 0; i <= (int)HD_MOTION_OUTSIDE; ++i)
+  for (int i = 0; i < HD_MOTION_COUNT; ++i)
     if (strcmp(name, motion_names[i]) == 0) {
       *m = (hd_motion)i;
       return HD_OK;

@@ -45,14 +45,16 @@ static int hook_summary(void *vctx, void *ws, const hd_model *m, hd_solver *s,
   int rc = c->check ? hd_classify_check(ws, m, r->x_final, &res)
                     : hd_classify_run(ws, m, r->x_final, &res);
   if (rc != HD_OK && res.motion != HD_MOTION_DIVERGED) {
-    r->summary.motion = "unsettled"; /* the classifier's solver failed: no verdict */
+    r->summary.motion = HD_MOTION_UNSETTLED; /* the classifier's solver failed: no verdict */
+    r->summary.flags = HD_SUMMARY_UNDECIDED;
     r->summary.period = 0;
     r->summary.lyapunov = NAN;
     r->summary.k01 = NAN;
     r->summary.converged = 0;
     return HD_OK;
   }
-  r->summary.motion = hd_motion_name(res.motion);
+  r->summary.motion = res.motion;
+  r->summary.flags = 0;
   r->summary.period = res.period;
   r->summary.lyapunov = res.ev.lambda1;
   r->summary.k01 = res.ev.k01;
@@ -98,7 +100,8 @@ int hd_classify_summaries(const hd_batch_config *bc, const hd_classify_opts *opt
       continue; /* no verdict here: the per-point classification */
     hd_point_summary *sm = &r[i]->summary;
     int div = res[i].motion == HD_MOTION_DIVERGED;
-    sm->motion = hd_motion_name(res[i].motion);
+    sm->motion = res[i].motion;
+    sm->flags = 0;
     sm->period = res[i].motion == HD_MOTION_PERIODIC ? res[i].period : 0;
     sm->lyapunov = div ? NAN : res[i].ev.lambda1;
     sm->k01 = div ? NAN : res[i].ev.k01;
@@ -284,18 +287,18 @@ static int eval_candidate(const hd_design_config *dc, int threads, const hd_vehi
   long nc = 0;
   for (long i = 0; i < dc->v_points; ++i) {
     const hd_point_result *p = &col->rows[i];
-    const char *mo = p->summary.motion;
+    const hd_motion mo = p->summary.motion;
     if (p->status == HD_EINVAL || p->status == HD_EROOTS)
       cand->n_invalid++;
-    else if (p->status != HD_OK || strcmp(mo, "diverged") == 0)
+    else if (p->status != HD_OK || mo == HD_MOTION_DIVERGED)
       cand->n_diverged++;
-    else if (strcmp(mo, "periodic") == 0) {
+    else if (mo == HD_MOTION_PERIODIC) {
       cand->n_periodic++;
       if (p->summary.period > cand->max_period)
         cand->max_period = p->summary.period;
-    } else if (strcmp(mo, "chaotic") == 0)
+    } else if (mo == HD_MOTION_CHAOTIC)
       cand->n_chaotic++;
-    else if (strcmp(mo, "quasiperiodic") == 0)
+    else if (mo == HD_MOTION_QUASIPERIODIC)
       cand->n_quasi++;
     else
       cand->n_unsettled++;

@@ -10,8 +10,7 @@
 #include "humpdyn/status.h"
 
 int hd_region_class_same(const hd_region_class *a, const hd_region_class *b) {
-  return a->motion && b->motion && strcmp(a->motion, b->motion) == 0 && a->period == b->period &&
-         a->outside == b->outside;
+  return a->motion == b->motion && a->period == b->period && a->outside == b->outside;
 }
 
 void hd_regions_free(hd_regions *r) {
@@ -84,7 +83,7 @@ int hd_regions_find(const double *values, const hd_region_class *cls, size_t n, 
   if (!values || !cls || n == 0 || !(resolution > 0.0) || !isfinite(resolution))
     return HD_EINVAL;
   for (size_t i = 0; i < n; i++)
-    if (!isfinite(values[i]) || !cls[i].motion)
+    if (!isfinite(values[i]) || (int)cls[i].motion < 0 || (int)cls[i].motion >= HD_MOTION_COUNT)
       return HD_EINVAL;
   out->s = malloc(n * sizeof *out->s);
   if (!out->s)
@@ -115,8 +114,9 @@ int hd_regions_find(const double *values, const hd_region_class *cls, size_t n, 
     }
     open_brackets(out->s, out->ns, resolution, mid);
     for (size_t j = 0; j < k; j++) {
-      mcls[j].motion = NULL;
+      mcls[j].motion = HD_MOTION_UNKNOWN; /* what a callback leaves unset */
       mcls[j].period = 0;
+      mcls[j].outside = 0;
     }
     out->rounds++;
     int crc = classify(ctx, k, mid, mcls);
@@ -126,8 +126,8 @@ int hd_regions_find(const double *values, const hd_region_class *cls, size_t n, 
       break;
     }
     for (size_t j = 0; j < k; j++)
-      if (!mcls[j].motion)
-        mcls[j].motion = "unknown";
+      if ((int)mcls[j].motion < 0 || (int)mcls[j].motion >= HD_MOTION_COUNT)
+        mcls[j].motion = HD_MOTION_UNKNOWN;
     /* merge: each midpoint lies strictly inside its bracket, in increasing order */
     size_t a = 0, b = 0, m = 0;
     while (a < out->ns || b < k) {

@@ -453,8 +453,9 @@ static int on_grid(void *vctx, double t, const double x[4], double xr, double a_
   return 0;
 }
 
-static void summary_default(hd_point_summary *s, const char *motion) {
+static void summary_default(hd_point_summary *s, hd_motion motion) {
   s->motion = motion;
+  s->flags = 0;
   s->period = 0;
   s->lyapunov = NAN;
   s->k01 = NAN;
@@ -476,7 +477,7 @@ static void result_reset(hd_point_result *r, long index, int direction) {
   r->t_reached = 0.0;
   hd_validity_clear(&r->validity);
   hd_comfort_clear(&r->comfort);
-  summary_default(&r->summary, "unknown");
+  summary_default(&r->summary, HD_MOTION_UNKNOWN);
 }
 
 /* ---- the batched engine ------------------------------------------------------------ */
@@ -574,7 +575,7 @@ static void batch_fill(const hd_batch_out *o, size_t i, hd_point_result *r) {
   r->stats.nevents = o->ncross[i];
   r->validity = o->validity[i];
   if (r->status != HD_OK) {
-    summary_default(&r->summary, r->status == HD_EOUTSIDE ? "outside" : "diverged");
+    summary_default(&r->summary, r->status == HD_EOUTSIDE ? HD_MOTION_OUTSIDE : HD_MOTION_DIVERGED);
     return;
   }
   if (r->npsp > 0) {
@@ -611,7 +612,7 @@ static int batch_many(const hd_sweep *sw, hd_batch_workspace *bw, hd_sweep_work 
     int mrc = hd_sweep_point_model(sw, index, &models[nl], r->msg, sizeof r->msg);
     if (mrc != HD_OK) {
       r->status = mrc;
-      summary_default(&r->summary, "invalid");
+      summary_default(&r->summary, HD_MOTION_INVALID);
       continue;
     }
     r->freq = models[nl].road.freq;
@@ -647,7 +648,7 @@ static int batch_many(const hd_sweep *sw, hd_batch_workspace *bw, hd_sweep_work 
       hd_sweep_work *w = work[thread_num()];
       hd_point_result *r = ok[q];
       int e = sw->cfg.comfort ? batch_comfort(sw, w, &okm[q], r) : HD_OK;
-      if (e == HD_OK && sw->hook.summary && strcmp(r->summary.motion, "unknown") == 0)
+      if (e == HD_OK && sw->hook.summary && r->summary.motion == HD_MOTION_UNKNOWN)
         e = sw->hook.summary(sw->hook.ctx, w->hook_state, &okm[q], w->solver, &sw->spec, r);
       keep_first_error(&prc, e);
     }
@@ -676,7 +677,7 @@ int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int dir
   int rc = hd_sweep_point_model(sw, index, &m, r->msg, sizeof r->msg);
   if (rc != HD_OK) {
     r->status = rc;
-    summary_default(&r->summary, "invalid");
+    summary_default(&r->summary, HD_MOTION_INVALID);
     return HD_OK;
   }
   r->freq = m.road.freq;
@@ -722,7 +723,7 @@ int hd_sweep_point_run(const hd_sweep *sw, hd_sweep_work *w, long index, int dir
   if (rc == HD_EINVAL || rc == HD_ENOMEM)
     return rc; /* cannot happen: validated */
   if (rc != HD_OK) {
-    summary_default(&r->summary, rc == HD_EOUTSIDE ? "outside" : "diverged");
+    summary_default(&r->summary, rc == HD_EOUTSIDE ? HD_MOTION_OUTSIDE : HD_MOTION_DIVERGED);
     return HD_OK;
   }
 

@@ -459,14 +459,18 @@ static void test_batched_classification(void **state) {
 
 static void test_names_and_errors(void **state) {
   (void)state;
-  const char *names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled", "diverged"};
-  for (int i = 0; i < 5; ++i) {
+  /* the spellings of docs/cli.md §9, in the enum's order, and back */
+  const char *names[] = {"periodic", "quasiperiodic", "chaotic", "unsettled",
+                         "diverged", "outside",       "unknown", "invalid"};
+  assert_int_equal(HD_MOTION_COUNT, 8);
+  for (int i = 0; i < HD_MOTION_COUNT; ++i) {
     assert_string_equal(hd_motion_name((hd_motion)i), names[i]);
     hd_motion mm;
     assert_int_equal(hd_motion_from_name(names[i], &mm), HD_OK);
     assert_int_equal((int)mm, i);
   }
-  assert_string_equal(hd_motion_name((hd_motion)7), "?");
+  assert_string_equal(hd_motion_name((hd_motion)HD_MOTION_COUNT), "?");
+  assert_string_equal(hd_motion_name((hd_motion)-1), "?");
   hd_motion mm;
   assert_int_equal(hd_motion_from_name("chaos", &mm), HD_EINVAL);
   assert_int_equal(hd_motion_from_name(NULL, &mm), HD_EINVAL);

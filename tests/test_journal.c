@@ -6,6 +6,7 @@
  * HD_EIO; hd_journal_remove deletes the file; raw records and design candidates round-trip.
  */
 #include <math.h>
+#include <pthread.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -76,7 +77,8 @@ static int setup(void **state) {
   hd_sweep_sinks sinks = {f, collect, NULL};
   assert_int_equal(hd_sweep_run(f->sw, &sinks, NULL), HD_OK);
   assert_int_equal(f->n, NPTS);
-  f->res[3].summary.motion = "periodic"; /* a string other than the defaults */
+  f->res[3].summary.motion = HD_MOTION_PERIODIC; /* a motion other than the defaults */
+  f->res[3].summary.flags = HD_SUMMARY_UNDECIDED; /* and a flag */
   f->res[3].why = "a reason";
   strcpy(f->dir, "/tmp/hd-journal-XXXXXX");
   assert_non_null(mkdtemp(f->dir));
@@ -106,7 +108,8 @@ static void assert_same(const hd_point_result *a, const hd_point_result *b) {
   assert_int_equal(a->nsec, b->nsec);
   assert_memory_equal(a->poincare, b->poincare, (size_t)a->nsec * 4 * sizeof(double));
   assert_memory_equal(a->x_final, b->x_final, sizeof a->x_final);
-  assert_string_equal(a->summary.motion, b->summary.motion);
+  assert_int_equal(a->summary.motion, b->summary.motion);
+  assert_int_equal(a->summary.flags, b->summary.flags);
   free(x.data);
   free(y.data);
 }
@@ -357,6 +360,61 @@ static void test_candidates(void **state) {
   free(b.data);
 }
 
+/* Threads decoding at once (an MPI master and the resume of another run in one process,
+ * or the bindings' threads): each result's reason comes back whole, for 4 threads x 200
+ * decodes of 8 distinct reasons (the intern table is shared: without its lock two
+ * threads can fill one slot, or read one half written). */
+typedef struct dec_job {
+  const fixture *f;
+  hd_bytes b[8];
+  int bad;
+} dec_job;
+
+static const char *const reasons[8] = {"r0: the first reason",  "r1: another one",
+                                       "r2: a third",           "r3: and a fourth",
+                                       "r4: five reasons",      "r5: six of them",
+                                       "r6: seven, almost all", "r7: the last of eight"};
+
+static void *decode_many(void *v) {
+  dec_job *j = v;
+  hd_point_result r;
+  if (hd_point_result_init(&r, j->f->sw) != HD_OK) {
+    j->bad = 1;
+    return NULL;
+  }
+  for (int it = 0; it < 200; it++) {
+    int k = it % 8;
+    if (hd_result_decode(j->b[k].data, j->b[k].len, &r, NULL) != HD_OK || !r.why ||
+        strcmp(r.why, reasons[k]) != 0)
+      j->bad = 1;
+  }
+  hd_point_result_free(&r);
+  return NULL;
+}
+
+static void test_concurrent_decode(void **state) {
+  fixture *f = *state;
+  dec_job job[4];
+  pthread_t th[4];
+  for (int t = 0; t < 4; t++) {
+    memset(&job[t], 0, sizeof job[t]);
+    job[t].f = f;
+    for (int k = 0; k < 8; k++) {
+      hd_point_result r = f->res[k % NPTS];
+      r.why = reasons[k];
+      assert_int_equal(hd_result_encode(&job[t].b[k], &r, 0), HD_OK);
+    }
+  }
+  for (int t = 0; t < 4; t++)
+    assert_int_equal(pthread_create(&th[t], NULL, decode_many, &job[t]), 0);
+  for (int t = 0; t < 4; t++) {
+    assert_int_equal(pthread_join(th[t], NULL), 0);
+    assert_int_equal(job[t].bad, 0);
+    for (int k = 0; k < 8; k++)
+      free(job[t].b[k].data);
+  }
+}
+
 static void test_fnv(void **state) {
   (void)state;
   /* the published FNV-1a 64 test vectors */
@@ -373,6 +431,7 @@ int main(void) {
       cmocka_unit_test_setup_teardown(test_torn_tail, setup, teardown),
       cmocka_unit_test_setup_teardown(test_refusals, setup, teardown),
       cmocka_unit_test_setup_teardown(test_candidates, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_concurrent_decode, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

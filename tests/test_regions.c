@@ -60,9 +60,9 @@ static void synth_init(synth *s, double b1, double b2) {
   memset(s, 0, sizeof *s);
   s->b1 = b1;
   s->b2 = b2;
-  s->c[0] = (hd_region_class){"periodic", 1, 0};
-  s->c[1] = (hd_region_class){"chaotic", 0, 0};
-  s->c[2] = (hd_region_class){"periodic", 2, 0};
+  s->c[0] = (hd_region_class){HD_MOTION_PERIODIC, 1, 0};
+  s->c[1] = (hd_region_class){HD_MOTION_CHAOTIC, 0, 0};
+  s->c[2] = (hd_region_class){HD_MOTION_PERIODIC, 2, 0};
 }
 
 /* grid of n values from a to b (b exactly at the end) and its classes */
@@ -116,8 +116,8 @@ static void test_outside_is_a_class(void **state) {
   hd_region_class c[11];
   hd_regions r;
   synth_init(&s, 0.237, 0.613);
-  s.c[1] = (hd_region_class){"periodic", 1, 1};
-  s.c[2] = (hd_region_class){"periodic", 1, 0};
+  s.c[1] = (hd_region_class){HD_MOTION_PERIODIC, 1, 1};
+  s.c[2] = (hd_region_class){HD_MOTION_PERIODIC, 1, 0};
   grid(&s, 0.0, 1.0, 11, v, c);
   assert_int_equal(hd_regions_find(v, c, 11, res, synth_fn, &s, &r), HD_OK);
   assert_int_equal(r.niv, 3);
@@ -237,7 +237,7 @@ static int alt_fn(void *ctx, size_t n, const double *v, hd_region_class *out) {
   long *values = ctx;
   for (size_t i = 0; i < n; i++) {
     long k = (long)floor(v[i] * 10.0 + 0.5);
-    out[i] = k % 2 ? (hd_region_class){"chaotic", 0, 0} : (hd_region_class){"periodic", 1, 0};
+    out[i] = k % 2 ? (hd_region_class){HD_MOTION_CHAOTIC, 0, 0} : (hd_region_class){HD_MOTION_PERIODIC, 1, 0};
     (*values)++;
   }
   return 0;
@@ -333,7 +333,7 @@ static void test_stop_and_errors(void **state) {
   v[4] = NAN;
   assert_int_equal(hd_regions_find(v, c, 11, 0.01, synth_fn, &s, &r), HD_EINVAL);
   v[4] = 0.4;
-  c[5].motion = NULL;
+  c[5].motion = (hd_motion)HD_MOTION_COUNT; /* not a motion */
   assert_int_equal(hd_regions_find(v, c, 11, 0.01, synth_fn, &s, &r), HD_EINVAL);
   assert_null(r.s);
 }

@@ -335,7 +335,7 @@ static void test_threads_bit_identical(void **state) {
     assert_true(r->comfort.fs >= HD_COMFORT_FS_MIN);
     assert_true(fabs(r->comfort.vs_db - 20 * log10(r->comfort.a_rms / 1e-6)) < 1e-12);
     assert_true(fabs(r->comfort.duration - 8.0 / r->freq) < 1e-9);
-    assert_string_equal(r->summary.motion, "unknown");
+    assert_int_equal(r->summary.motion, HD_MOTION_UNKNOWN);
     assert_int_equal(r->summary.period, 0);
     assert_true(isnan(r->summary.lyapunov));
     /* PSP_k >= the spread of x_s over the period's section samples... at least the
@@ -610,7 +610,7 @@ static void test_invalid_and_diverged_points(void **state) {
   assert_int_equal(st.ok, 2);
   assert_int_equal(c.r[0].status, HD_EINVAL);
   assert_true(strlen(c.r[0].msg) > 0);
-  assert_string_equal(c.r[0].summary.motion, "invalid");
+  assert_int_equal(c.r[0].summary.motion, HD_MOTION_INVALID);
   assert_int_equal(c.r[0].nsec, 0);
   assert_true(isnan(c.r[0].comfort.a_rms) && isnan(c.r[0].psp_mean));
   assert_int_equal(c.r[2].status, HD_OK);
@@ -636,7 +636,7 @@ static void test_invalid_and_diverged_points(void **state) {
   assert_int_equal(c.r[1].status, HD_EDIVERGED);
   assert_int_equal(st.diverged, 1);
   assert_non_null(c.r[1].why);
-  assert_string_equal(c.r[1].summary.motion, "diverged");
+  assert_int_equal(c.r[1].summary.motion, HD_MOTION_DIVERGED);
   assert_true(c.r[1].t_reached > 0.0 && isfinite(c.r[1].x_final[0]));
   assert_true(isnan(c.r[1].comfort.a_rms));
   printf("# 60 mm at 70 km/h: diverged at t = %.4g s (%s), %ld sections kept\n", c.r[1].t_reached,
@@ -678,7 +678,7 @@ static int fake_classify(void *ctx, void *ws, const hd_model *m, hd_solver *s,
   ++*(long *)ws;
   if (r->index == h->fail_at)
     return HD_ENOMEM;
-  r->summary.motion = "periodic";
+  r->summary.motion = HD_MOTION_PERIODIC;
   r->summary.period = 1;
   r->summary.lyapunov = -(double)r->index;
   return HD_OK;
@@ -700,7 +700,7 @@ static void test_summary_hook_and_stops(void **state) {
   memset(&c, 0, sizeof c);
   assert_int_equal(run_collect(sw, &c, NULL), HD_OK);
   for (long i = 0; i < 5; ++i) {
-    assert_string_equal(c.r[i].summary.motion, "periodic");
+    assert_int_equal(c.r[i].summary.motion, HD_MOTION_PERIODIC);
     assert_true(c.r[i].summary.lyapunov == -(double)i);
   }
   assert_int_equal(hc.allocs, 2); /* one worker state per workspace (2 threads) */
@@ -946,7 +946,7 @@ static void test_batched_engine(void **state) {
   assert_int_equal(run_collect(swd, &cd, NULL), HD_OK);
   assert_int_equal(cd.r[0].status, HD_OK);
   assert_int_equal(cd.r[1].status, HD_EDIVERGED);
-  assert_string_equal(cd.r[1].summary.motion, "diverged");
+  assert_int_equal(cd.r[1].summary.motion, HD_MOTION_DIVERGED);
   assert_non_null(cd.r[1].why);
   collected_free(&cd);
   hd_sweep_free(swd);

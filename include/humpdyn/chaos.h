@@ -24,6 +24,7 @@
 #include <stddef.h>
 
 #include "humpdyn/batch.h"
+#include "humpdyn/motion.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
 
@@ -359,21 +360,7 @@ int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4
  * Classification of a parameter point
  * ==================================================================================== */
 
-/** Motion type; hd_motion_name() gives the spellings of docs/cli.md §9. */
-typedef enum hd_motion {
-  HD_MOTION_PERIODIC = 0,      /**< "periodic": Poincare samples repeat with period N */
-  HD_MOTION_QUASIPERIODIC = 1, /**< "quasiperiodic": no period, lambda1 ~ 0, K small */
-  HD_MOTION_CHAOTIC = 2,       /**< "chaotic": no period, lambda1 > 0, K large */
-  HD_MOTION_UNSETTLED = 3,     /**< "unsettled": still in the transient, or undecided */
-  HD_MOTION_DIVERGED = 4,      /**< "diverged": the state blew up (docs/physics.md §8) */
-  HD_MOTION_OUTSIDE = 5        /**< "outside": stopped where the state left the physical
-                                    range (only with stop_outside, docs/physics.md §8) */
-} hd_motion;
-
-/** "periodic", "quasiperiodic", "chaotic", "unsettled", "diverged", "outside" ("?" otherwise). */
-const char *hd_motion_name(hd_motion m);
-/** Parse one of those names. @return HD_OK or HD_EINVAL. */
-int hd_motion_from_name(const char *name, hd_motion *m);
+/* hd_motion, hd_motion_name, hd_motion_from_name: humpdyn/motion.h */
 
 /** Options of the classification. */
 typedef struct hd_classify_opts {

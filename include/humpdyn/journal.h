@@ -53,17 +53,18 @@ typedef struct hd_bytes {
 
 /**
  * Append the serialized @p r to @p b: every field of the result, doubles as their bit
- * patterns (so a decoded result is bit-identical), the motion and reason strings as text,
- * and @p flags (the caller's bits, e.g. "the motion is the CLI's undecided marker").
+ * patterns (so a decoded result is bit-identical), the motion and its flags as numbers, the
+ * reason strings as text, and @p flags (the caller's bits; the CLI passes 0).
  * @return HD_OK or HD_ENOMEM.
  */
 int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags);
 
 /**
  * Decode @p n bytes into @p r, whose arrays were made by hd_point_result_init() (the
- * samples must fit its capacity). The motion and reason strings point to interned copies
- * that live as long as the process (so callers may keep them, as they keep the static
- * strings of a computed result). Not thread-safe (the intern table). @p flags may be NULL.
+ * samples must fit its capacity). The reason string points to an interned copy that lives
+ * as long as the process (so callers may keep it, as they keep the static strings of a
+ * computed result); the intern table is shared and locked, so threads may decode at once.
+ * @p flags may be NULL.
  * @return HD_OK, or HD_EINVAL when the bytes are malformed or do not fit @p r.
  */
 int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsigned *flags);

@@ -29,16 +29,17 @@
 
 #include <stddef.h>
 
+#include "humpdyn/motion.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/** A motion class: the motion's name (a static string as hd_motion_name gives it, or
- *  "diverged", "invalid", "unknown", compared by text), its period (0 unless periodic) and
+/** A motion class: the motion (humpdyn/motion.h), its period (0 unless periodic) and
  *  whether the motion left the model's physical range (docs/physics.md §8): a boundary
  *  where it leaves the range is located like any other. */
 typedef struct hd_region_class {
-  const char *motion;
+  hd_motion motion;
   int period;
   int outside; /**< 1: outside the physical range (validity.valid = 0) */
 } hd_region_class;

@@ -45,7 +45,8 @@
  *
  * A per-point summary hook (hd_sweep_set_hook()) lets an analysis (the chaos module's
  * motion classification) fill the summary fields; until one is set they stay
- * motion = "unknown" (or "diverged", "invalid"), period = 0, lyapunov = NaN.
+ * motion = HD_MOTION_UNKNOWN (or HD_MOTION_DIVERGED, HD_MOTION_OUTSIDE, HD_MOTION_INVALID),
+ * period = 0, lyapunov = NaN.
  */
 #ifndef HUMPDYN_SWEEP_H
 #define HUMPDYN_SWEEP_H
@@ -54,6 +55,7 @@
 
 #include "humpdyn/batch.h"
 #include "humpdyn/comfort.h"
+#include "humpdyn/motion.h"
 #include "humpdyn/road.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
@@ -182,12 +184,17 @@ void hd_sweep_config_default(hd_sweep_config *c);
 /* Per-point results                                                                     */
 /* ------------------------------------------------------------------------------------ */
 
+/** hd_point_summary.flags: the classifier's solver failed, no verdict (the motion reads
+ *  "unsettled"). */
+#define HD_SUMMARY_UNDECIDED 1u
+
 /** Summary of a point's motion, filled by a summary hook (defaults: unknown). */
 typedef struct hd_point_summary {
-  const char *motion; /**< static string: "unknown" (no hook), "diverged", "outside",
-                           "invalid", or
-                           what the hook sets ("periodic", "quasiperiodic", "chaotic",
-                           "unsettled") */
+  hd_motion motion;   /**< HD_MOTION_UNKNOWN (no hook), HD_MOTION_DIVERGED,
+                           HD_MOTION_OUTSIDE, HD_MOTION_INVALID, or what the hook sets
+                           (a classification's verdict); text only at output
+                           (hd_motion_name) */
+  unsigned flags;     /**< HD_SUMMARY_UNDECIDED, or 0 */
   int period;         /**< period N of a period-N motion, 0 if none or unknown */
   double lyapunov;    /**< largest Lyapunov exponent, 1/s (NaN: unknown) */
   double k01;         /**< 0-1 test statistic K (NaN: unknown) */
@@ -311,7 +318,7 @@ typedef struct hd_sweep_hook {
    * Optional, the batched engine: the summaries of many points at once. Called from the
    * driver's thread with the @p n points of a block that have status HD_OK (their models
    * and results), and the threads it may use. A point whose summary.motion it leaves
-   * "unknown" gets @c summary afterwards (in the workers, as in the scalar engine). May be
+   * HD_MOTION_UNKNOWN gets @c summary afterwards (in the workers, as in the scalar engine). May be
    * NULL (then @c summary serves every point). Return HD_OK or a negative code (stops).
    */
   int (*summary_many)(void *ctx, size_t n, const hd_model *models, hd_point_result *const *r,

@@ -10,6 +10,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +26,7 @@ static const char rec_magic[] = "HDR1";
 #define REC_HEAD 16                    /* magic, length, checksum */
 #define REC_MAX ((uint32_t)1 << 30)    /* longest payload accepted */
 #define HEADER_MAX ((uint32_t)1 << 20) /* longest header text accepted */
-#define ENC_VERSION 2u /* 2: the validity (physical range) fields */
+#define ENC_VERSION 3u /* 2: the validity (physical range) fields; 3: the motion a number */
 
 uint64_t hd_fnv1a64(const void *p, size_t n, uint64_t h) {
   const unsigned char *b = p;
@@ -146,7 +147,8 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags) {
   e_f64(&e, c->fs);
   e_i64(&e, c->n);
   e_i64(&e, c->preroll);
-  e_str(&e, s->motion);
+  e_i64(&e, (long)s->motion);
+  e_i64(&e, (long)s->flags);
   e_i64(&e, s->period);
   e_f64(&e, s->lyapunov);
   e_f64(&e, s->k01);
@@ -166,23 +168,29 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags) {
   return e.rc;
 }
 
-/* Interned strings for decoded motions and reasons: a handful of distinct texts. */
+/* Interned strings for decoded reasons: a handful of distinct texts, shared by every
+ * decoder of the process (under a lock: threads may decode at once). */
 #define INTERN_MAX 64
 #define INTERN_LEN 256 /* the divergence reasons of src/vehicle.c and src/batch.c run to 104 */
 static char intern_tab[INTERN_MAX][INTERN_LEN];
 static int intern_n;
+static pthread_mutex_t intern_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static const char *intern(const char *s, size_t n) {
+  const char *t = NULL;
   if (n >= INTERN_LEN)
     return NULL;
-  for (int i = 0; i < intern_n; i++)
+  pthread_mutex_lock(&intern_lock);
+  for (int i = 0; i < intern_n && !t; i++)
     if (strlen(intern_tab[i]) == n && memcmp(intern_tab[i], s, n) == 0)
-      return intern_tab[i];
-  if (intern_n == INTERN_MAX)
-    return NULL;
-  memcpy(intern_tab[intern_n], s, n);
-  intern_tab[intern_n][n] = '\0';
-  return intern_tab[intern_n++];
+      t = intern_tab[i];
+  if (!t && intern_n < INTERN_MAX) {
+    memcpy(intern_tab[intern_n], s, n);
+    intern_tab[intern_n][n] = '\0';
+    t = intern_tab[intern_n++];
+  }
+  pthread_mutex_unlock(&intern_lock);
+  return t;
 }
 
 typedef struct dec {
@@ -295,7 +303,11 @@ int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsig
   c->fs = d_f64(&d);
   c->n = d_i64(&d);
   c->preroll = d_i64(&d);
-  s->motion = d_str(&d, NULL, 0);
+  long mo = d_i64(&d);
+  s->motion = (hd_motion)(mo >= 0 && mo < HD_MOTION_COUNT ? mo : 0);
+  if (mo < 0 || mo >= HD_MOTION_COUNT)
+    d.bad = 1;
+  s->flags = (unsigned)d_i64(&d);
   s->period = d_int(&d);
   s->lyapunov = d_f64(&d);
   s->k01 = d_f64(&d);
@@ -312,7 +324,7 @@ int hd_result_decode(const unsigned char *p, size_t n, hd_point_result *r, unsig
   r->validity.t_first = d_f64(&d);
   r->validity.fraction = d_f64(&d);
   r->validity.span = d_f64(&d);
-  if (d.bad || d.at != d.n || !s->motion)
+  if (d.bad || d.at != d.n)
     return HD_EINVAL;
   return HD_OK;
 }
