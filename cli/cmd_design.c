@@ -408,6 +408,178 @@ static int check_order(const hd_design_config *dc, int above_given) {
   return CLI_CONTINUE;
 }
 
+/* design's own options (opts, --shortlist, --plot) out of argv; the rest (argv[0] first)
+ * into rest[*nrest] for the common parser. @return 0, or 1 (printed: exit 2). */
+static int parse_own(int argc, char **argv, const dopt *opts, size_t nopts, const char **shortlist,
+                     const char **plot, char **rest, int *nrest) {
+  rest[(*nrest)++] = argv[0];
+  for (int i = 1; i < argc; ++i) {
+    const char *a = argv[i], *eq = strchr(a, '=');
+    size_t len = eq ? (size_t)(eq - a) : strlen(a);
+    const dopt *hit = NULL;
+    for (size_t k = 0; k < nopts; ++k)
+      if (strlen(opts[k].name) == len && strncmp(opts[k].name, a, len) == 0)
+        hit = &opts[k];
+    int is_sl = len == 11 && strncmp(a, "--shortlist", 11) == 0;
+    int is_plot = len == 6 && strncmp(a, "--plot", 6) == 0;
+    if (!hit && !is_sl && !is_plot) {
+      rest[(*nrest)++] = argv[i];
+      continue;
+    }
+    const char *v = eq ? eq + 1 : (i + 1 < argc ? argv[++i] : NULL);
+    if (!v) {
+      cli_error("%.*s needs a value (try 'humpdyn design --help')", (int)len, a);
+      return 1;
+    }
+    if (is_sl)
+      *shortlist = v;
+    else if (is_plot)
+      *plot = v;
+    else if (set_opt(hit, v))
+      return 1;
+  }
+  return 0;
+}
+
+/* --out, --shortlist (into @p sl) and --json, opened. @return 0, or 1 (printed). */
+static int open_outputs(cli_run *r, const char *shortlist, hd_outfile *sl, int *sl_open) {
+  char err[1024];
+  const hd_settings *s = &r->set;
+  if (hd_outfile_open(&r->out, s->out_path, "--out", err, sizeof err) != HD_OK) {
+    cli_error("%s", err);
+    return 1;
+  }
+  r->out_open = 1;
+  if (shortlist) {
+    if (hd_outfile_open(sl, shortlist, "--shortlist", err, sizeof err) != HD_OK) {
+      cli_error("%s", err);
+      return 1;
+    }
+    *sl_open = 1;
+    r->also = sl; /* its temporary goes with --out's on an interrupt */
+  }
+  if (s->json_path) {
+    if (hd_outfile_open(&r->json, s->json_path, "--json", err, sizeof err) != HD_OK) {
+      cli_error("%s", err);
+      return 1;
+    }
+    r->json_open = 1;
+  }
+  return 0;
+}
+
+/* The good candidates, best first (at most @p top; 0: all), into the open @p sl, committed.
+ * @return CLI_EXIT_OK or CLI_EXIT_FAIL (printed; @p sl aborted). */
+static int write_shortlist(hd_outfile *sl, const acc *ac, long top) {
+  char err[1024];
+  hd_design_candidate *sorted = malloc((size_t)ac->n * sizeof *sorted);
+  if (sorted) {
+    memcpy(sorted, ac->c, (size_t)ac->n * sizeof *sorted);
+    qsort(sorted, (size_t)ac->n, sizeof *sorted, design_rank_cmp);
+    design_csv_header(sl->fp);
+    for (long i = 0; i < ac->n && sorted[i].verdict == HD_DESIGN_GOOD && (top == 0 || i < top); ++i)
+      design_csv_row(sl->fp, &sorted[i]);
+    free(sorted);
+  }
+  if (!sorted || hd_outfile_commit(sl, "--shortlist", err, sizeof err) != HD_OK) {
+    if (!sorted)
+      hd_outfile_abort(sl);
+    cli_error("%s", sorted ? err : "out of memory");
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}
+
+/* The feasibility maps of --plot FILE.EXT: one per height. @return CLI_EXIT_OK or
+ * CLI_EXIT_FAIL (printed). */
+static int write_maps(const char *plot, const hd_design_config *dc, const acc *ac) {
+  char prefix[1024], err[1024];
+  const char *dot = strrchr(plot, '.');
+  snprintf(prefix, sizeof prefix, "%.*s", (int)(dot - plot), plot);
+  const char *ext[1] = {dot + 1};
+  if (design_maps(prefix, ext, 1, dc, ac->c, err, sizeof err)) {
+    cli_error("%s", err);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}
+
+/* The run's parameters from the settings and the own options, every range checked before
+ * anything is opened. @return CLI_CONTINUE or CLI_EXIT_USAGE (printed). */
+static int design_setup(const hd_settings *s, hd_design_config *dc, double above, const char *plot,
+                        hd_vehicle_params *vp, hd_road_params *rp, hd_solver_config *sc,
+                        hd_run_spec *spec, hd_classify_opts *co, long *count) {
+  char err[1024];
+  dc->v_above = isfinite(above) ? above : dc->v_hi + 10.0;
+  if (check_order(dc, isfinite(above)) != CLI_CONTINUE)
+    return CLI_EXIT_USAGE;
+  if (plot && hd_fig_format_of(plot) < 0) {
+    cli_error("--plot %s: the extension must be .png, .svg or .pdf", plot);
+    return CLI_EXIT_USAGE;
+  }
+  hd_settings_to_params(s, vp, rp, sc, spec);
+  dc->threads = (int)s->run.threads;
+  if (s->solver.engine == HD_ENGINE_BATCH) {
+    dc->engine = HD_SWEEP_ENGINE_BATCH;
+    hd_settings_batch_config(s, &dc->batch);
+  }
+  hd_classify_opts_default(co);
+  co->transient = 100; /* after the comfort run's own transient (design.h) */
+  *count = hd_design_count(dc);
+  if (*count > DESIGN_MAX_CANDIDATES) {
+    cli_error("design: %ld candidates: at most %ld", *count, DESIGN_MAX_CANDIDATES);
+    return CLI_EXIT_USAGE;
+  }
+  /* the ranges: a run from the last candidate on evaluates none */
+  dc->first = *count;
+  err[0] = '\0';
+  if (hd_design_run(dc, vp, rp, sc, spec, co, NULL, NULL, err, sizeof err) != HD_OK) {
+    cli_error("%s", err[0] ? err : "design: bad settings");
+    return CLI_EXIT_USAGE;
+  }
+  dc->first = 0;
+  return CLI_CONTINUE;
+}
+
+/* --resume of a finished run: nothing to do when its outputs (the maps included) exist and
+ * its settings match (cli_resume_complete). @return CLI_CONTINUE (not finished: go on) or
+ * the exit code. */
+static int resume_finished(cli_run *r, const hd_design_config *dc, const hd_classify_opts *co,
+                           const char *shortlist, const char *plot) {
+  char **extra = NULL;
+  long nextra = 0;
+  char *hdr = design_header(r, dc, co);
+  int rc = stale_paths(dc, shortlist, r->set.json_path, plot, &extra, &nextra);
+  if (rc == CLI_CONTINUE)
+    rc = cli_resume_complete(r, hdr, (const char *const *)extra, (size_t)nextra);
+  free(hdr);
+  for (long i = 0; i < nextra; i++)
+    free(extra[i]);
+  free(extra);
+  return rc;
+}
+
+/* After the candidates ran (or stopped): an interrupt, a failed write, a stopped rank or
+ * the library's error, as the exit code and its message (@p kept: what the journal keeps);
+ * CLI_EXIT_OK when all went well. */
+static int run_outcome(cli_run *r, const acc *ac, int drc, const char *err, const char *kept,
+                       long count) {
+  if (ac->fail)
+    return ac->fail;
+  if (cli_interrupted())
+    return cli_mpi_master() ? cli_mpi_stopped_report(kept)
+                            : cli_interrupt_report(r, ac->n, count, "candidates");
+  if (drc == HD_EIO && cli_mpi_master()) { /* a rank stopped (mpi_run.h) */
+    cli_error("%s; %s", err, kept);
+    return CLI_EXIT_FAIL;
+  }
+  if (drc != HD_OK) {
+    cli_error("%s", err[0] ? err : hd_strerror(drc));
+    return drc == HD_EINVAL ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
+  }
+  return CLI_EXIT_OK;
+}
+
 int cmd_design(const cli_command *cmd, int argc, char **argv) {
   hd_design_config dc;
   hd_design_config_default(&dc);
@@ -445,74 +617,24 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   if (!rest)
     return CLI_EXIT_FAIL;
   int nrest = 0, rc = CLI_EXIT_USAGE;
-  rest[nrest++] = argv[0];
-  for (int i = 1; i < argc; ++i) {
-    const char *a = argv[i], *eq = strchr(a, '=');
-    size_t len = eq ? (size_t)(eq - a) : strlen(a);
-    const dopt *hit = NULL;
-    for (size_t k = 0; k < nopts; ++k)
-      if (strlen(opts[k].name) == len && strncmp(opts[k].name, a, len) == 0)
-        hit = &opts[k];
-    int is_sl = len == 11 && strncmp(a, "--shortlist", 11) == 0;
-    int is_plot = len == 6 && strncmp(a, "--plot", 6) == 0;
-    if (!hit && !is_sl && !is_plot) {
-      rest[nrest++] = argv[i];
-      continue;
-    }
-    const char *v = eq ? eq + 1 : (i + 1 < argc ? argv[++i] : NULL);
-    if (!v) {
-      cli_error("%.*s needs a value (try 'humpdyn design --help')", (int)len, a);
-      goto out;
-    }
-    if (is_sl)
-      shortlist = v;
-    else if (is_plot)
-      plot = v;
-    else if (set_opt(hit, v))
-      goto out;
-  }
+  if (parse_own(argc, argv, opts, nopts, &shortlist, &plot, rest, &nrest))
+    goto out;
   rc = cli_setup_run(&r, cmd, nrest, rest);
   if (rc == CLI_EXIT_OK) /* --help (its own options are in the command table) */
     goto out;
   if (rc != CLI_CONTINUE)
     goto out;
-  rc = CLI_EXIT_USAGE;
   const hd_settings *s = &r.set;
   char err[1024];
-  dc.v_above = isfinite(above) ? above : dc.v_hi + 10.0;
-  if (check_order(&dc, isfinite(above)) != CLI_CONTINUE)
-    goto out;
-  if (plot && hd_fig_format_of(plot) < 0) {
-    cli_error("--plot %s: the extension must be .png, .svg or .pdf", plot);
-    goto out;
-  }
   hd_vehicle_params vp;
   hd_road_params rp;
   hd_solver_config sc;
   hd_run_spec spec;
-  hd_settings_to_params(s, &vp, &rp, &sc, &spec);
-  dc.threads = (int)s->run.threads;
-  if (s->solver.engine == HD_ENGINE_BATCH) {
-    dc.engine = HD_SWEEP_ENGINE_BATCH;
-    hd_settings_batch_config(s, &dc.batch);
-  }
   hd_classify_opts co;
-  hd_classify_opts_default(&co);
-  co.transient = 100; /* after the comfort run's own transient (design.h) */
-  const long count = hd_design_count(&dc);
-  if (count > DESIGN_MAX_CANDIDATES) {
-    cli_error("design: %ld candidates: at most %ld", count, DESIGN_MAX_CANDIDATES);
+  long count = 0;
+  rc = design_setup(s, &dc, above, plot, &vp, &rp, &sc, &spec, &co, &count);
+  if (rc != CLI_CONTINUE)
     goto out;
-  }
-  /* the ranges, checked before anything is opened: a run from the last candidate on
-   * evaluates none */
-  dc.first = count;
-  err[0] = '\0';
-  if (hd_design_run(&dc, &vp, &rp, &sc, &spec, &co, NULL, NULL, err, sizeof err) != HD_OK) {
-    cli_error("%s", err[0] ? err : "design: bad settings");
-    goto out;
-  }
-  dc.first = 0;
   dwork dw = {dc, &vp, &rp, &sc, &spec, &co, NULL, 0};
   if (cli_mpi_worker()) { /* compute what rank 0 hands out; it writes */
     cli_mpi_worker_settings(&r.set);
@@ -524,20 +646,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   }
   if ((rc = cli_journal_check(&r)) != CLI_CONTINUE)
     goto out;
-  if (s->resume) { /* a finished run: nothing to do (its outputs, the maps included, exist) */
-    char *hdr = design_header(&r, &dc, &co);
-    rc = stale_paths(&dc, shortlist, s->json_path, plot, &extra, &nextra);
-    if (rc == CLI_CONTINUE)
-      rc = cli_resume_complete(&r, hdr, (const char *const *)extra, (size_t)nextra);
-    free(hdr);
-    for (long i = 0; i < nextra; i++)
-      free(extra[i]);
-    free(extra);
-    extra = NULL;
-    nextra = 0;
-    if (rc != CLI_CONTINUE)
-      goto out;
-  }
+  if (s->resume && (rc = resume_finished(&r, &dc, &co, shortlist, plot)) != CLI_CONTINUE)
+    goto out;
   if ((rc = check_sizes(&r, &dc, &co, shortlist, top, count)) != CLI_CONTINUE)
     goto out;
   {
@@ -555,26 +665,8 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
     goto out;
   }
   rc = CLI_EXIT_FAIL;
-  if (hd_outfile_open(&r.out, s->out_path, "--out", err, sizeof err) != HD_OK) {
-    cli_error("%s", err);
+  if (open_outputs(&r, shortlist, &sl, &sl_open))
     goto out;
-  }
-  r.out_open = 1;
-  if (shortlist) {
-    if (hd_outfile_open(&sl, shortlist, "--shortlist", err, sizeof err) != HD_OK) {
-      cli_error("%s", err);
-      goto out;
-    }
-    sl_open = 1;
-    r.also = &sl; /* its temporary goes with --out's on an interrupt */
-  }
-  if (s->json_path) {
-    if (hd_outfile_open(&r.json, s->json_path, "--json", err, sizeof err) != HD_OK) {
-      cli_error("%s", err);
-      goto out;
-    }
-    r.json_open = 1;
-  }
   /* the checkpoint journal beside --out (a new one, or with --resume the old one) */
   cli_install_signals();
   char *header = design_header(&r, &dc, &co);
@@ -606,55 +698,14 @@ int cmd_design(const cli_command *cmd, int argc, char **argv) {
   cli_progress_finish(&r.prog);
   if (rc != CLI_CONTINUE)
     goto out;
-  if (ac.fail) {
-    rc = ac.fail;
+  if ((rc = run_outcome(&r, &ac, drc, err, kept, count)) != CLI_EXIT_OK)
     goto out;
-  }
-  if (cli_interrupted()) {
-    rc = cli_mpi_master() ? cli_mpi_stopped_report(kept)
-                          : cli_interrupt_report(&r, ac.n, count, "candidates");
-    goto out;
-  }
-  if (drc == HD_EIO && cli_mpi_master()) { /* a rank stopped (mpi_run.h) */
-    cli_error("%s; %s", err, kept);
-    rc = CLI_EXIT_FAIL;
-    goto out;
-  }
-  if (drc != HD_OK) {
-    cli_error("%s", err[0] ? err : hd_strerror(drc));
-    rc = drc == HD_EINVAL ? CLI_EXIT_USAGE : CLI_EXIT_FAIL;
-    goto out;
-  }
-  rc = CLI_EXIT_OK;
   if (shortlist) {
-    hd_design_candidate *sorted = malloc((size_t)ac.n * sizeof *sorted);
-    if (sorted) {
-      memcpy(sorted, ac.c, (size_t)ac.n * sizeof *sorted);
-      qsort(sorted, (size_t)ac.n, sizeof *sorted, design_rank_cmp);
-      design_csv_header(sl.fp);
-      for (long i = 0; i < ac.n && sorted[i].verdict == HD_DESIGN_GOOD && (top == 0 || i < top);
-           ++i)
-        design_csv_row(sl.fp, &sorted[i]);
-      free(sorted);
-    }
-    sl_open = 0;
-    if (!sorted || hd_outfile_commit(&sl, "--shortlist", err, sizeof err) != HD_OK) {
-      if (!sorted)
-        hd_outfile_abort(&sl);
-      cli_error("%s", sorted ? err : "out of memory");
-      rc = CLI_EXIT_FAIL;
-    }
+    sl_open = 0; /* committed or aborted here */
+    rc = write_shortlist(&sl, &ac, top);
   }
-  if (rc == CLI_EXIT_OK && plot) {
-    char prefix[1024];
-    const char *dot = strrchr(plot, '.');
-    snprintf(prefix, sizeof prefix, "%.*s", (int)(dot - plot), plot);
-    const char *ext[1] = {dot + 1};
-    if (design_maps(prefix, ext, 1, &dc, ac.c, err, sizeof err)) {
-      cli_error("%s", err);
-      rc = CLI_EXIT_FAIL;
-    }
-  }
+  if (rc == CLI_EXIT_OK && plot)
+    rc = write_maps(plot, &dc, &ac);
   /* --out last: it appears only if all went well; then the journal has served */
   if (rc == CLI_EXIT_OK) {
     json_ctx jx = {&dc, &ac};

@@ -628,6 +628,40 @@ static int emit_chunk(const mchunk *c, int (*emit)(void *ctx, const unsigned cha
   return p == end ? HD_OK : HD_EINVAL;
 }
 
+/* A worker's result message @p m (@p n bytes) for its chunk: kept in the ring until it is
+ * emitted (its bytes added to *buffered), with the statistics; or, for a worker's error
+ * or a result of another chunk, freed. The worker is free again. @return HD_OK or the
+ * error. */
+static int take_result(mrun *R, mworker *k, unsigned char *m, int n, size_t *buffered) {
+  mchunk *c = &R->ring[k->seq % R->cap];
+  int wrc = (int)(int64_t)get64(m);
+  if (wrc == HD_OK && ((long)get64(m + 8) != c->first || (long)get64(m + 16) != c->count))
+    wrc = HD_EINVAL;
+  k->seq = -1;
+  if (wrc != HD_OK) {
+    free(m);
+    return wrc;
+  }
+  double rt = now_s() - k->since, cs = 1e-9 * (double)get64(m + 24);
+  c->res = m;
+  c->n = (size_t)n;
+  *buffered += c->n;
+  R->done_pts += c->count;
+  R->compute_s += cs;
+  R->bytes += (double)(n - RES_HEADER);
+  if (rt > R->slowest_s)
+    R->slowest_s = rt;
+  g_st.chunks++;
+  g_st.points += c->count;
+  g_st.bytes += (double)(n - RES_HEADER);
+  g_st.compute_s += cs;
+  if (g_st.chunk_min == 0 || c->count < g_st.chunk_min)
+    g_st.chunk_min = c->count;
+  if (c->count > g_st.chunk_max)
+    g_st.chunk_max = c->count;
+  return HD_OK;
+}
+
 int cli_mpi_run(const cli_mpi_job *job, long from,
                 int (*emit)(void *ctx, const unsigned char *p, size_t n), void *ctx, char *err,
                 size_t errlen) {
@@ -723,34 +757,9 @@ int cli_mpi_run(const cli_mpi_job *job, long from,
       break;
     }
     if (st.MPI_TAG == TAG_RES) {
-      mchunk *c = &R.ring[k->seq % R.cap];
-      int wrc = (int)(int64_t)get64(m);
-      if (wrc == HD_OK && ((long)get64(m + 8) != c->first || (long)get64(m + 16) != c->count))
-        wrc = HD_EINVAL;
-      if (wrc != HD_OK) {
-        if (rc == HD_OK)
-          rc = wrc;
-        free(m);
-      } else {
-        double rt = now_s() - k->since, cs = 1e-9 * (double)get64(m + 24);
-        c->res = m;
-        c->n = (size_t)n;
-        buffered += c->n;
-        R.done_pts += c->count;
-        R.compute_s += cs;
-        R.bytes += (double)(n - RES_HEADER);
-        if (rt > R.slowest_s)
-          R.slowest_s = rt;
-        g_st.chunks++;
-        g_st.points += c->count;
-        g_st.bytes += (double)(n - RES_HEADER);
-        g_st.compute_s += cs;
-        if (g_st.chunk_min == 0 || c->count < g_st.chunk_min)
-          g_st.chunk_min = c->count;
-        if (c->count > g_st.chunk_max)
-          g_st.chunk_max = c->count;
-      }
-      k->seq = -1;
+      int wrc = take_result(&R, k, m, n, &buffered);
+      if (wrc != HD_OK && rc == HD_OK)
+        rc = wrc;
     } else {
       free(m);
     }

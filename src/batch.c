@@ -613,6 +613,140 @@ static void locate_lane(const hd_bk_chunk *c, int j, const slot *sl, unsigned mo
   }
 }
 
+/* fixup's pack: the crossing lanes t->cross[base .. base + np) into the fix-up chunks
+ * (npad slots: the padding a frozen copy of the first), each lane's bookkeeping in t->fl.
+ * @return 1 if any of them has the symmetric damper (a third guard). */
+static int fix_pack(thread_ws *t, int base, int np, int npad) {
+  int any_sym = 0;
+  for (int p = 0; p < np; ++p)
+    any_sym |= t->sl[t->cross[base + p]].sym;
+  for (int p = 0; p < npad; ++p) {
+    int s = t->cross[base + (p < np ? p : 0)];
+    const hd_bk_chunk *src = CH(t, s);
+    int js = LN(s);
+    hd_bk_chunk *dst = &t->fx[p / HD_BK_W];
+    int jd = LN(p);
+    for (int q = 0; q < BK_NPAR; ++q)
+      dst->par[q][jd] = src->par[q][js];
+    dst->h[jd] = src->h[js];
+    dst->xr[jd] = src->xr[js];
+    dst->cu[jd] = src->cu[js];
+    dst->st[jd] = src->st[js];
+    dst->ws[jd] = src->ws[js];
+    dst->md[jd] = src->md[js];
+    dst->live[jd] = p < np ? 1.0 : 0.0;
+    dst->flag[jd] = src->flag[js];
+    for (int q = 0; q < 4; ++q) {
+      dst->x[q][jd] = src->x[q][js];
+      dst->x1[q][jd] = src->x1[q][js];
+      dst->k[0][q][jd] = src->k[0][q][js];
+      dst->f1[q][jd] = src->f1[q][js];
+      dst->v[q][jd] = src->v[q][js];
+      dst->v1[q][jd] = src->v1[q][js];
+      dst->kv[0][q][jd] = src->kv[0][q][js];
+      dst->fv1[q][jd] = src->fv1[q][js];
+    }
+    fixlane *f = &t->fl[p];
+    f->slot = s;
+    f->active = p < np;
+    f->mode = (unsigned)src->md[js];
+    f->stuck = 0;
+    f->hrem = src->h[js];
+  }
+  return any_sym;
+}
+
+/* fixup's decision for each active lane of a round, from the located crossings: keep the
+ * step, retake it in the flipped mode (action 2), split it in two (1) or three (3, out
+ * and back inside the step); the counts of each. */
+static void fix_actions(thread_ws *t, int np, int hid, int *nstep, int *nretake, int *nsplit,
+                        int *ntri) {
+  for (int p = 0; p < np; ++p) {
+    fixlane *f = &t->fl[p];
+    f->action = 0;
+    if (!f->active)
+      continue;
+    hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+    int j = LN(p);
+    slot *sl = &t->sl[f->slot];
+    double best = c->th[j], best2 = c->th2[j];
+    unsigned which = c->fl[j] == 4.0 ? 2u : (c->fl[j] == 2.0 ? 1u : 0u);
+    if (c->flag[j] != 0.0) {
+      locate_lane(c, j, sl, f->mode, hid, &best, &best2, &which);
+    } else if (best2 < 0.0) { /* a double crossing: its return in (probe, 1] */
+      double ga, da, gb, db;
+      guard_lane(c, j, sl, which, &ga, &da, &gb, &db);
+      best2 = root_safe(ga, da, gb, db, -best2, 1.0);
+    }
+    f->flip = 1u << which;
+    if (best >= 2.0) { /* nothing to locate after all (probe noise): keep the step */
+      f->active = 0;
+      c->live[j] = 0.0;
+    } else if (best <= 0.0) {
+      /* already on the new side at the step's start: flip, retake the step */
+      if (++f->stuck > MAX_STUCK) {
+        f->active = 0;
+        c->live[j] = 0.0;
+        continue;
+      }
+      f->mode ^= f->flip;
+      set_mode(c, j, sl, f->mode);
+      c->h[j] = f->hrem;
+      f->action = 2;
+      sl->ncross++;
+      ++*nstep, ++*nretake;
+    } else if (best >= 1.0) {
+      /* the far side is the step's end: keep it, flip the mode for what follows */
+      f->mode ^= f->flip;
+      f->active = 0;
+      c->live[j] = 0.0;
+      sl->ncross++;
+    } else if (best2 < 2.0) {
+      /* out and back inside the step: [0, t1] old, [t1, t2] new, [t2, 1] old mode */
+      f->stuck = 0;
+      f->h_mid = f->hrem * best2 - f->hrem * best;
+      f->h_last = f->hrem - f->hrem * best2;
+      c->h[j] = f->hrem * best;
+      f->action = 3;
+      sl->ncross += 2;
+      ++*nstep, ++*ntri;
+    } else {
+      f->stuck = 0;
+      c->h[j] = f->hrem * best;
+      f->action = 1;
+      sl->ncross++;
+      ++*nstep, ++*nsplit;
+    }
+  }
+}
+
+/* fixup's end: f(x1) in each lane's final mode (the next step's k_0), then the lanes back
+ * into their block chunks. */
+static void fix_unpack(thread_ws *t, int np, int nfc, int npad, hd_bk_step_fn fend) {
+  for (int p = 0; p < np; ++p) {
+    hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+    set_mode(c, LN(p), &t->sl[t->fl[p].slot], t->fl[p].mode);
+  }
+  fend(t->fx, nfc);
+  t->nrhs_slots += (long)npad;
+  for (int p = 0; p < np; ++p) {
+    fixlane *f = &t->fl[p];
+    hd_bk_chunk *c = &t->fx[p / HD_BK_W];
+    int j = LN(p);
+    int s = f->slot;
+    hd_bk_chunk *dst = CH(t, s);
+    int jd = LN(s);
+    t->sl[s].nrhs += 1;
+    for (int q = 0; q < 4; ++q) {
+      dst->x1[q][jd] = c->x1[q][j];
+      dst->f1[q][jd] = c->f1[q][j];
+      dst->v1[q][jd] = c->v1[q][j];
+      dst->fv1[q][jd] = c->fv1[q][j];
+    }
+    set_mode(dst, jd, &t->sl[s], f->mode);
+  }
+}
+
 /* Resolve the crossing lanes listed in t->cross[0..ncross) of the step just taken: packed
  * into the fix-up chunks, located, and re-stepped as 2 (one crossing) or 3 (a double
  * crossing inside the step) sub-steps, until no crossing is left in the step. */
@@ -629,43 +763,7 @@ static void fixup(block *b, int ncross) {
     int np = ncross - base < b->nsl ? ncross - base : b->nsl;
     int nfc = (np + HD_BK_W - 1) / HD_BK_W;
     int npad = nfc * HD_BK_W;
-    /* pack */
-    int any_sym = 0;
-    for (int p = 0; p < np; ++p)
-      any_sym |= t->sl[t->cross[base + p]].sym;
-    for (int p = 0; p < npad; ++p) {
-      int s = t->cross[base + (p < np ? p : 0)];
-      const hd_bk_chunk *src = CH(t, s);
-      int js = LN(s);
-      hd_bk_chunk *dst = &t->fx[p / HD_BK_W];
-      int jd = LN(p);
-      for (int q = 0; q < BK_NPAR; ++q)
-        dst->par[q][jd] = src->par[q][js];
-      dst->h[jd] = src->h[js];
-      dst->xr[jd] = src->xr[js];
-      dst->cu[jd] = src->cu[js];
-      dst->st[jd] = src->st[js];
-      dst->ws[jd] = src->ws[js];
-      dst->md[jd] = src->md[js];
-      dst->live[jd] = p < np ? 1.0 : 0.0;
-      dst->flag[jd] = src->flag[js];
-      for (int q = 0; q < 4; ++q) {
-        dst->x[q][jd] = src->x[q][js];
-        dst->x1[q][jd] = src->x1[q][js];
-        dst->k[0][q][jd] = src->k[0][q][js];
-        dst->f1[q][jd] = src->f1[q][js];
-        dst->v[q][jd] = src->v[q][js];
-        dst->v1[q][jd] = src->v1[q][js];
-        dst->kv[0][q][jd] = src->kv[0][q][js];
-        dst->fv1[q][jd] = src->fv1[q][js];
-      }
-      fixlane *f = &t->fl[p];
-      f->slot = s;
-      f->active = p < np;
-      f->mode = (unsigned)src->md[js];
-      f->stuck = 0;
-      f->hrem = src->h[js];
-    }
+    int any_sym = fix_pack(t, base, np, npad);
     for (int round = 0; round < FIX_ROUNDS; ++round) {
       /* flag (of the last step kernel call): still a crossing in the (sub-)step */
       int nact = 0;
@@ -686,63 +784,7 @@ static void fixup(block *b, int ncross) {
         break;
       ops->locate[any_sym][hid](t->fx, nfc);
       int nstep = 0, nretake = 0, nsplit = 0, ntri = 0;
-      for (int p = 0; p < np; ++p) {
-        fixlane *f = &t->fl[p];
-        f->action = 0;
-        if (!f->active)
-          continue;
-        hd_bk_chunk *c = &t->fx[p / HD_BK_W];
-        int j = LN(p);
-        slot *sl = &t->sl[f->slot];
-        double best = c->th[j], best2 = c->th2[j];
-        unsigned which = c->fl[j] == 4.0 ? 2u : (c->fl[j] == 2.0 ? 1u : 0u);
-        if (c->flag[j] != 0.0) {
-          locate_lane(c, j, sl, f->mode, hid, &best, &best2, &which);
-        } else if (best2 < 0.0) { /* a double crossing: its return in (probe, 1] */
-          double ga, da, gb, db;
-          guard_lane(c, j, sl, which, &ga, &da, &gb, &db);
-          best2 = root_safe(ga, da, gb, db, -best2, 1.0);
-        }
-        f->flip = 1u << which;
-        if (best >= 2.0) { /* nothing to locate after all (probe noise): keep the step */
-          f->active = 0;
-          c->live[j] = 0.0;
-        } else if (best <= 0.0) {
-          /* already on the new side at the step's start: flip, retake the step */
-          if (++f->stuck > MAX_STUCK) {
-            f->active = 0;
-            c->live[j] = 0.0;
-            continue;
-          }
-          f->mode ^= f->flip;
-          set_mode(c, j, sl, f->mode);
-          c->h[j] = f->hrem;
-          f->action = 2;
-          sl->ncross++;
-          ++nstep, ++nretake;
-        } else if (best >= 1.0) {
-          /* the far side is the step's end: keep it, flip the mode for what follows */
-          f->mode ^= f->flip;
-          f->active = 0;
-          c->live[j] = 0.0;
-          sl->ncross++;
-        } else if (best2 < 2.0) {
-          /* out and back inside the step: [0, t1] old, [t1, t2] new, [t2, 1] old mode */
-          f->stuck = 0;
-          f->h_mid = f->hrem * best2 - f->hrem * best;
-          f->h_last = f->hrem - f->hrem * best2;
-          c->h[j] = f->hrem * best;
-          f->action = 3;
-          sl->ncross += 2;
-          ++nstep, ++ntri;
-        } else {
-          f->stuck = 0;
-          c->h[j] = f->hrem * best;
-          f->action = 1;
-          sl->ncross++;
-          ++nstep, ++nsplit;
-        }
-      }
+      fix_actions(t, np, hid, &nstep, &nretake, &nsplit, &ntri);
       if (!nstep)
         continue;
       /* first piece (retaken lanes: the whole step in the flipped mode) */
@@ -802,29 +844,7 @@ static void fixup(block *b, int ncross) {
       step(t->fx, nfc);
       t->nrhs_slots += (long)npad * (S + 1);
     }
-    /* f(x1) in each lane's final mode (the next step's k_0), then unpack */
-    for (int p = 0; p < np; ++p) {
-      hd_bk_chunk *c = &t->fx[p / HD_BK_W];
-      set_mode(c, LN(p), &t->sl[t->fl[p].slot], t->fl[p].mode);
-    }
-    fend(t->fx, nfc);
-    t->nrhs_slots += (long)npad;
-    for (int p = 0; p < np; ++p) {
-      fixlane *f = &t->fl[p];
-      hd_bk_chunk *c = &t->fx[p / HD_BK_W];
-      int j = LN(p);
-      int s = f->slot;
-      hd_bk_chunk *dst = CH(t, s);
-      int jd = LN(s);
-      t->sl[s].nrhs += 1;
-      for (int q = 0; q < 4; ++q) {
-        dst->x1[q][jd] = c->x1[q][j];
-        dst->f1[q][jd] = c->f1[q][j];
-        dst->v1[q][jd] = c->v1[q][j];
-        dst->fv1[q][jd] = c->fv1[q][j];
-      }
-      set_mode(dst, jd, &t->sl[s], f->mode);
-    }
+    fix_unpack(t, np, nfc, npad, fend);
   }
 }
 
