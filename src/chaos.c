@@ -77,16 +77,6 @@ void hd_classify_opts_default(hd_classify_opts *o) {
   o->k01_nc = 100;
 }
 
-void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine) {
-  *fine = *cfg;
-  if (cfg->method && hd_step_type_is_adaptive(cfg->method)) {
-    fine->rtol = cfg->rtol / 100.0;
-    fine->atol = cfg->atol / 100.0;
-  } else {
-    fine->steps_per_period = 2 * cfg->steps_per_period;
-  }
-}
-
 static int opts_valid(const hd_classify_opts *o, char *err, size_t errlen) {
   if (o->transient < 0 || o->record < 20 || o->tangent_transient < 0 || o->max_period < 1 ||
       !(o->theta >= 0.0 && o->theta < 1.0) || o->transient_chunk < 1 ||

@@ -553,8 +553,7 @@ int hd_classify_model(const hd_model *m, const hd_solver_config *cfg, const hd_c
 int hd_classify_batch(const hd_batch_config *bc, const hd_classify_opts *opts, int check, size_t n,
                       const hd_model *models, const double *x0, hd_classify_result *res);
 
-/** The refined configuration used by the convergence check (see hd_classify_check). */
-void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine);
+/* hd_solver_config_refined, the refined configuration of the convergence check: solver.h */
 
 #ifdef __cplusplus
 }

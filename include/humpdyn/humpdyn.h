@@ -20,8 +20,10 @@
 #include "humpdyn/solver.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/comfort.h"
+#include "humpdyn/motion.h"
 #include "humpdyn/sweep.h"
 #include "humpdyn/chaos.h"
+#include "humpdyn/sweep_classify.h"
 #include "humpdyn/design.h"
 #include "humpdyn/regions.h"
 

@@ -138,10 +138,6 @@ void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *o
  */
 void hd_model_apply_breakpoint(hd_model_ode_ctx *ctx, double *x);
 
-/** Jacobian of the frozen-mode right-hand side, row-major 4x4 (d f_i / d x_j). */
-void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
-                         unsigned mode, double J[16]);
-
 #ifdef __cplusplus
 }
 #endif

@@ -100,6 +100,10 @@ typedef struct hd_solver_config {
 /** Defaults: dop853, rtol 1e-10, atol 1e-12, 200 steps per period, ref_period 1 s. */
 void hd_solver_config_default(hd_solver_config *c);
 
+/** The refined configuration of a convergence check (hd_classify_check): rtol/100 and
+ *  atol/100 for an adaptive method, twice the steps per period for a fixed-step one. */
+void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine);
+
 /** Counters since the last hd_solver_reset(). */
 typedef struct hd_solver_stats {
   long nrhs;      /**< right-hand-side evaluations */

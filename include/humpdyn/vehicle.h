@@ -151,6 +151,10 @@ void hd_vehicle_forces(const hd_vehicle *v, const double x[4], double xr, double
 void hd_vehicle_rhs(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
                     unsigned mode, double f[4]);
 
+/** Jacobian of the frozen-mode right-hand side, row-major 4x4 (d f_i / d x_j). */
+void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
+                         unsigned mode, double J[16]);
+
 /** Body acceleration xdd_s at a state (true mode), m/s^2. */
 double hd_vehicle_body_accel(const hd_vehicle *v, const double x[4], double xr, double xr_rate);
 

@@ -112,6 +112,16 @@ void hd_solver_free(hd_solver *s) {
   free(s);
 }
 
+void hd_solver_config_refined(const hd_solver_config *cfg, hd_solver_config *fine) {
+  *fine = *cfg;
+  if (cfg->method && hd_step_type_is_adaptive(cfg->method)) {
+    fine->rtol = cfg->rtol / 100.0;
+    fine->atol = cfg->atol / 100.0;
+  } else {
+    fine->steps_per_period = 2 * cfg->steps_per_period;
+  }
+}
+
 void hd_solver_reset(hd_solver *s) {
   s->h = 0.0;
   memset(&s->stats, 0, sizeof s->stats);
