@@ -79,26 +79,26 @@ static int plot_push(plot_data *p, double x, double y) {
   return 0;
 }
 
-static void tail_fields(bif_state *st, cli_csv *csv, const hd_point_result *p) {
+static void tail_fields(bif_state *st, hd_csv_writer *csv, const hd_point_result *p) {
   if (st->both)
-    cli_csv_text(csv, p->direction == HD_DIR_DOWN ? "down" : "up");
+    hd_csv_text(csv, p->direction == HD_DIR_DOWN ? "down" : "up");
   if (st->compare)
-    cli_csv_long(csv, st->k);
+    hd_csv_long(csv, st->k);
 }
 
 static int summary_row(bif_state *st, const hd_point_result *p) {
-  cli_csv csv;
+  hd_csv_writer csv;
   int ok = p->status == HD_OK;
-  cli_csv_begin_table(&csv, st->sum.fp, st->stab);
-  cli_csv_value(&csv, p->value);
-  cli_csv_text(&csv, hd_motion_name(cli_point_motion(p)));
-  cli_csv_long(&csv, ok ? p->summary.period : 0);
-  cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
-  cli_csv_num(&csv, ok ? p->psp_mean : NAN);
-  cli_csv_num(&csv, ok ? p->comfort.a_rms : NAN);
+  hd_csv_begin(&csv, st->sum.fp, st->stab);
+  hd_csv_value(&csv, p->value);
+  hd_csv_text(&csv, hd_motion_name(cli_point_motion(p)));
+  hd_csv_long(&csv, ok ? p->summary.period : 0);
+  hd_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
+  hd_csv_num(&csv, ok ? p->psp_mean : NAN);
+  hd_csv_num(&csv, ok ? p->comfort.a_rms : NAN);
   cli_csv_validity(&csv, &p->validity);
   tail_fields(st, &csv, p);
-  return cli_csv_end(&csv);
+  return hd_csv_end(&csv);
 }
 
 static int on_point(void *ctx, const hd_point_result *p) {
@@ -124,14 +124,14 @@ static int on_point(void *ctx, const hd_point_result *p) {
       st->unsettled++;
     for (long k = 0; k < p->nsec; k++) {
       const double *x = p->poincare + 4 * k;
-      cli_csv csv;
-      cli_csv_begin_table(&csv, r->out.fp, st->tab);
-      cli_csv_value(&csv, p->value);
-      cli_csv_long(&csv, k);
+      hd_csv_writer csv;
+      hd_csv_begin(&csv, r->out.fp, st->tab);
+      hd_csv_value(&csv, p->value);
+      hd_csv_long(&csv, k);
       for (int j = 0; j < 4; j++)
-        cli_csv_num(&csv, x[j]);
+        hd_csv_num(&csv, x[j]);
       tail_fields(st, &csv, p);
-      if (cli_csv_end(&csv) != 0)
+      if (hd_csv_end(&csv) != 0)
         return cli_write_failed(r, "--out", r->set.out_path);
       st->rows++;
       if (r->set.plot_path && !st->plot_failed && idx % st->pstride == 0 && k < st->kmax &&

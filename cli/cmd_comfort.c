@@ -111,7 +111,7 @@ static int on_point(void *ctx, const hd_point_result *p) {
   int ok = p->status == HD_OK;
   double t_exp, vdv_exp;
   hd_comfort_category cat = ok ? hd_comfort_category_of(f->a_w) : HD_COMFORT_CAT_NONE;
-  cli_csv csv;
+  hd_csv_writer csv;
   exposure_point(&st->ex[st->k], f, p->freq, &t_exp, &vdv_exp);
   st->points++;
   if (!ok && st->diverged++ == 0)
@@ -144,24 +144,24 @@ static int on_point(void *ctx, const hd_point_result *p) {
     st->have_one = 1;
     return 0;
   }
-  cli_csv_begin(&csv, r->out.fp);
-  cli_csv_value(&csv, p->value);
-  cli_csv_num(&csv, ok ? f->a_rms : NAN);
-  cli_csv_num(&csv, ok ? f->vs_db : NAN);
-  cli_csv_num(&csv, ok ? f->a_w : NAN);
-  cli_csv_num(&csv, ok ? f->vdv : NAN);
-  cli_csv_num(&csv, ok ? f->crest : NAN);
-  cli_csv_num(&csv, ok ? vdv_exp : NAN);
-  cli_csv_num(&csv, ok ? t_exp : NAN);
-  cli_csv_text(&csv, hd_comfort_category_name(cat));
+  hd_csv_begin(&csv, r->out.fp, NULL);
+  hd_csv_value(&csv, p->value);
+  hd_csv_num(&csv, ok ? f->a_rms : NAN);
+  hd_csv_num(&csv, ok ? f->vs_db : NAN);
+  hd_csv_num(&csv, ok ? f->a_w : NAN);
+  hd_csv_num(&csv, ok ? f->vdv : NAN);
+  hd_csv_num(&csv, ok ? f->crest : NAN);
+  hd_csv_num(&csv, ok ? vdv_exp : NAN);
+  hd_csv_num(&csv, ok ? t_exp : NAN);
+  hd_csv_text(&csv, hd_comfort_category_name(cat));
   cli_csv_validity(&csv, &p->validity);
   if ((int)cat > st->worst)
     st->worst = (int)cat;
   if (st->both)
-    cli_csv_text(&csv, p->direction == HD_DIR_DOWN ? "down" : "up");
+    hd_csv_text(&csv, p->direction == HD_DIR_DOWN ? "down" : "up");
   if (st->compare)
-    cli_csv_long(&csv, st->k);
-  if (cli_csv_end(&csv) != 0)
+    hd_csv_long(&csv, st->k);
+  if (hd_csv_end(&csv) != 0)
     return cli_write_failed(r, "--out", r->set.out_path);
   if (r->set.plot_path) {
     double y[3] = {ok ? f->a_rms : NAN, ok ? f->a_w : NAN, ok ? vdv_exp : NAN};

@@ -49,15 +49,15 @@ static int on_point(void *ctx, const hd_point_result *p) {
   int ok = p->status == HD_OK;
   const hd_motion motion = cli_point_motion(p);
   int period = ok ? p->summary.period : 0;
-  cli_csv csv;
-  cli_csv_begin_table(&csv, r->out.fp, st->tab);
-  cli_csv_value(&csv, p->value);
-  cli_csv_value(&csv, st->value2);
-  cli_csv_text(&csv, hd_motion_name(motion));
-  cli_csv_long(&csv, period);
-  cli_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
+  hd_csv_writer csv;
+  hd_csv_begin(&csv, r->out.fp, st->tab);
+  hd_csv_value(&csv, p->value);
+  hd_csv_value(&csv, st->value2);
+  hd_csv_text(&csv, hd_motion_name(motion));
+  hd_csv_long(&csv, period);
+  hd_csv_num(&csv, ok ? p->summary.lyapunov : NAN);
   cli_csv_validity(&csv, &p->validity);
-  if (cli_csv_end(&csv) != 0)
+  if (hd_csv_end(&csv) != 0)
     return cli_write_failed(r, "--out", r->set.out_path);
   st->undecided += ok && cli_summary_undecided(&p->summary);
   st->unsettled += ok && cli_summary_unsettled(&p->summary);

@@ -267,14 +267,14 @@ static int write_rows(regions_state *st) {
   cli_run *r = &st->c->r;
   for (size_t i = 0; i < st->rg.niv; i++) {
     const hd_region_interval *iv = &st->rg.iv[i];
-    cli_csv csv;
-    cli_csv_begin_table(&csv, r->out.fp, st->tab);
-    cli_csv_value(&csv, iv->from);
-    cli_csv_value(&csv, iv->to);
-    cli_csv_text(&csv, hd_motion_name(iv->cls.motion));
-    cli_csv_long(&csv, iv->cls.period);
-    cli_csv_bool(&csv, !iv->cls.outside);
-    if (cli_csv_end(&csv) != 0)
+    hd_csv_writer csv;
+    hd_csv_begin(&csv, r->out.fp, st->tab);
+    hd_csv_value(&csv, iv->from);
+    hd_csv_value(&csv, iv->to);
+    hd_csv_text(&csv, hd_motion_name(iv->cls.motion));
+    hd_csv_long(&csv, iv->cls.period);
+    hd_csv_bool(&csv, !iv->cls.outside);
+    if (hd_csv_end(&csv) != 0)
       return cli_write_failed(r, "--out", r->set.out_path);
   }
   return CLI_CONTINUE;

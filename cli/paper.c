@@ -240,18 +240,25 @@ static int run_sweep(paper *p, sweep_data *d, const char *name, const char *labe
   snprintf(fn, sizeof fn, "%s_summary.csv", name);
   if (hd_outfile_open(&s, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
     return 1;
-  fprintf(s.fp, "value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid,valid_reason,"
-                "outside_fraction\n");
+  static const char *const scols[] = {"value",    "motion",    "period", "lyapunov",
+                                       "psp_mean", "vs_rms",    "k01",    "xs_spread",
+                                       "valid",    "valid_reason", "outside_fraction"};
+  hd_csv_header(s.fp, scols, sizeof scols / sizeof scols[0]);
   for (long i = 0; i < d->n; ++i) {
-    char a[32], b[32], c[32], e[32], f[32];
-    fprintf(s.fp, "%.17g,%s,%d,%s,%s,%s,%s,%s,%s,%s,%.17g\n", d->v[i],
-            hd_motion_name(d->motion[i]),
-            d->period[i], isfinite(d->lyap[i]) ? (snprintf(a, 32, "%.17g", d->lyap[i]), a) : "",
-            isfinite(d->psp_mean[i]) ? (snprintf(b, 32, "%.17g", d->psp_mean[i]), b) : "",
-            isfinite(d->arms[i]) ? (snprintf(c, 32, "%.17g", d->arms[i]), c) : "",
-            isfinite(d->k01[i]) ? (snprintf(e, 32, "%.17g", d->k01[i]), e) : "",
-            isfinite(d->xs_spread[i]) ? (snprintf(f, 32, "%.17g", d->xs_spread[i]), f) : "",
-            d->valid[i] ? "true" : "false", hd_outside_name(d->why[i]), d->ofrac[i]);
+    hd_csv_writer w;
+    hd_csv_begin(&w, s.fp, NULL);
+    hd_csv_num(&w, d->v[i]);
+    hd_csv_text(&w, hd_motion_name(d->motion[i]));
+    hd_csv_long(&w, d->period[i]);
+    hd_csv_num(&w, d->lyap[i]);
+    hd_csv_num(&w, d->psp_mean[i]);
+    hd_csv_num(&w, d->arms[i]);
+    hd_csv_num(&w, d->k01[i]);
+    hd_csv_num(&w, d->xs_spread[i]);
+    hd_csv_bool(&w, d->valid[i]);
+    hd_csv_text(&w, hd_outside_name(d->why[i]));
+    hd_csv_num(&w, d->ofrac[i]);
+    hd_csv_end(&w);
   }
   return hd_outfile_commit(&s, "paper", p->err, p->errlen) == HD_OK ? 0 : 1;
 }

@@ -52,21 +52,12 @@ static const hd_key *param_key(int id) {
   return hd_settings_find_key("vehicle", hd_param_info_get(id)->name);
 }
 
-/* The shortest "%.{15,16,17}g" of v that reads back exactly. */
-static void fmt_value(char *buf, size_t len, double v) {
-  for (int prec = 15; prec <= 17; prec++) {
-    snprintf(buf, len, "%.*g", prec, v);
-    if (strtod(buf, NULL) == v)
-      return;
-  }
-}
-
 /* --from/--to (or --from2/--to2) in the range of the parameter's own key. */
 static int check_value(const hd_settings *base, int id, double v, const char *opt,
                        const char *opt_param) {
   hd_settings scratch = *base;
   char text[40], err[512];
-  fmt_value(text, sizeof text, v);
+  hd_format_shortest(text, sizeof text, v);
   if (hd_settings_set(&scratch, param_key(id), text, HD_SRC_OPTION, opt, err, sizeof err) !=
       HD_OK) {
     cli_error("%s (the range of %s %s)", err, opt_param, hd_param_info_get(id)->name);
@@ -287,7 +278,7 @@ static int check_points(const cli_sweep_cmd *c, unsigned flags) {
         err[0] = '\0';
         if (hd_sweep_point_model(sw, i, &m, err, sizeof err) != HD_OK) {
           char v[40];
-          fmt_value(v, sizeof v, hd_sweep_value(sw, i));
+          hd_format_shortest(v, sizeof v, hd_sweep_value(sw, i));
           cli_error("%s%s%s%s = %s %s%s: %s", k ? "--compare " : "", k ? c->cfg[k].compare : "",
                     k ? ": " : "", c->info->name,
                     v, c->info->user_unit, (flags & CLI_SW_MAP) ? " (and the --param2 value)" : "",
@@ -1452,127 +1443,6 @@ int cli_class_color(hd_motion motion, int period) {
 
 /* ---- CSV fields ----------------------------------------------------------------------- */
 
-void cli_csv_begin(cli_csv *c, FILE *fp) { cli_csv_begin_table(c, fp, NULL); }
-
-void cli_csv_begin_table(cli_csv *c, FILE *fp, hd_summary_table *tab) {
-  c->fp = fp;
-  c->tab = tab;
-  c->n = 0;
-  c->bad = 0;
-  c->len = 0;
-}
-
-/* The row so far to the file. */
-static void flush(cli_csv *c) {
-  if (c->len && fwrite(c->buf, 1, c->len, c->fp) != c->len)
-    c->bad = 1;
-  c->len = 0;
-}
-
-static void put(cli_csv *c, const char *p, size_t n) {
-  if (c->len + n > sizeof c->buf) {
-    flush(c);
-    if (n > sizeof c->buf) {
-      if (fwrite(p, 1, n, c->fp) != n)
-        c->bad = 1;
-      return;
-    }
-  }
-  memcpy(c->buf + c->len, p, n);
-  c->len += n;
-}
-
-static void put1(cli_csv *c, char ch) {
-  if (c->len == sizeof c->buf)
-    flush(c);
-  c->buf[c->len++] = ch;
-}
-
-static void sep(cli_csv *c) {
-  if (c->n++)
-    put1(c, ',');
-}
-
-void cli_csv_num(cli_csv *c, double v) {
-  char buf[HD_G17_BUF];
-  if (c->tab)
-    hd_summary_table_num(c->tab, v);
-  sep(c);
-  if (isfinite(v))
-    put(c, buf, hd_format_g17(buf, v));
-}
-
-void cli_csv_value(cli_csv *c, double v) {
-  /* the same value on every row of a point (a bifurcation point has --record rows): its
-   * shortest text (snprintf and strtod) once per point */
-  static _Thread_local double last = NAN;
-  static _Thread_local char buf[40];
-  static _Thread_local size_t blen;
-  if (c->tab)
-    hd_summary_table_num(c->tab, v);
-  sep(c);
-  if (!isfinite(v))
-    return;
-  if (memcmp(&v, &last, sizeof v) != 0) {
-    fmt_value(buf, sizeof buf, v);
-    blen = strlen(buf);
-    last = v;
-  }
-  put(c, buf, blen);
-}
-
-void cli_csv_long(cli_csv *c, long v) {
-  char buf[24], *p = buf + sizeof buf;
-  unsigned long u = v < 0 ? 0UL - (unsigned long)v : (unsigned long)v;
-  if (c->tab)
-    hd_summary_table_long(c->tab, v);
-  sep(c);
-  do {
-    *--p = (char)('0' + u % 10);
-    u /= 10;
-  } while (u);
-  if (v < 0)
-    *--p = '-';
-  put(c, p, (size_t)(buf + sizeof buf - p));
-}
-
-void cli_csv_text(cli_csv *c, const char *s) {
-  if (c->tab)
-    hd_summary_table_text(c->tab, s);
-  sep(c);
-  if (!strpbrk(s, ",\"\n\r")) {
-    put(c, s, strlen(s));
-    return;
-  }
-  put1(c, '"');
-  for (const char *p = s; *p; p++) {
-    if (*p == '"')
-      put1(c, '"');
-    put1(c, *p);
-  }
-  put1(c, '"');
-}
-
-void cli_csv_bool(cli_csv *c, int v) {
-  hd_summary_table *t = c->tab;
-  if (t)
-    hd_summary_table_bool(t, v);
-  c->tab = NULL; /* the text below goes to the CSV only */
-  cli_csv_text(c, v ? "true" : "false");
-  c->tab = t;
-}
-
-int cli_csv_end(cli_csv *c) {
-  put1(c, '\n');
-  flush(c);
-  c->n = 0;
-  if (c->tab && hd_summary_table_end_row(c->tab) != HD_OK) {
-    errno = ENOMEM;
-    return -1;
-  }
-  return c->bad ? -1 : 0;
-}
-
 int cli_json_table(const cli_run *r, const char *const *cols, size_t n, hd_summary_table **t) {
   *t = NULL;
   if (!r->set.json_path)
@@ -1605,19 +1475,19 @@ int cli_json_table_add(hd_summary *j, const char *key, const hd_summary_table *t
 }
 
 int cli_kv_num(FILE *fp, const char *key, double v) {
-  cli_csv c;
-  cli_csv_begin(&c, fp);
-  cli_csv_text(&c, key);
-  cli_csv_num(&c, v);
-  return cli_csv_end(&c);
+  hd_csv_writer c;
+  hd_csv_begin(&c, fp, NULL);
+  hd_csv_text(&c, key);
+  hd_csv_num(&c, v);
+  return hd_csv_end(&c);
 }
 
 int cli_kv_text(FILE *fp, const char *key, const char *v) {
-  cli_csv c;
-  cli_csv_begin(&c, fp);
-  cli_csv_text(&c, key);
-  cli_csv_text(&c, v);
-  return cli_csv_end(&c);
+  hd_csv_writer c;
+  hd_csv_begin(&c, fp, NULL);
+  hd_csv_text(&c, key);
+  hd_csv_text(&c, v);
+  return hd_csv_end(&c);
 }
 
 int cli_kv_validity(FILE *fp, const hd_validity *v) {
@@ -1630,10 +1500,10 @@ int cli_kv_validity(FILE *fp, const hd_validity *v) {
              : 0;
 }
 
-void cli_csv_validity(cli_csv *c, const hd_validity *v) {
-  cli_csv_bool(c, v->valid != 0);
-  cli_csv_text(c, hd_outside_name(v->why));
-  cli_csv_num(c, v->valid ? 0.0 : v->fraction);
+void cli_csv_validity(hd_csv_writer *c, const hd_validity *v) {
+  hd_csv_bool(c, v->valid != 0);
+  hd_csv_text(c, hd_outside_name(v->why));
+  hd_csv_num(c, v->valid ? 0.0 : v->fraction);
 }
 
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why) {

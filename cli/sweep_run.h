@@ -278,23 +278,7 @@ const char *cli_class_label(hd_motion motion, int period, char *buf, size_t len)
  *  chaotic vermillion, quasiperiodic green, unsettled yellow, the rest black. */
 int cli_class_color(hd_motion motion, int period);
 
-/* ---- CSV fields that may be empty ---------------------------------------------------- */
-
-/** A CSV row built field by field; a non-finite number is an empty field. The row is
- *  assembled in buf and goes to fp in one fwrite (at cli_csv_end, or when it outgrows buf). */
-typedef struct cli_csv {
-  FILE *fp;
-  hd_summary_table *tab; /* NULL, or the --json table that gets every field too */
-  int n;      /* fields written in this row */
-  int bad;    /* a write failed */
-  size_t len; /* bytes in buf */
-  char buf[512];
-} cli_csv;
-
-void cli_csv_begin(cli_csv *c, FILE *fp);
-/** As cli_csv_begin, and every field also goes to @p tab (NULL: none), the row ends there at
- *  cli_csv_end: the --json data of a sweep holds what its CSV holds. */
-void cli_csv_begin_table(cli_csv *c, FILE *fp, hd_summary_table *tab);
+/* ---- CSV: the io library's one writer, hd_csv_writer (io.h) ---------------------------- */
 
 /** A sweep's --json carries its CSV rows inline up to this many rows; past it, the name of
  *  the CSV file instead (hd_summary_result_table, docs/cli.md §3). */
@@ -325,15 +309,6 @@ int cli_json_figure(hd_summary *j, const cli_fig_text *f);
  *  (@p path, "-" for stdout). @return HD_OK or HD_ENOMEM. */
 int cli_json_table_add(hd_summary *j, const char *key, const hd_summary_table *t,
                        const char *path);
-void cli_csv_num(cli_csv *c, double v); /* "%.17g", empty when not finite */
-/* A parameter value: the shortest of %.15g %.16g %.17g that reads back exactly ("58.6",
- * not "58.600000000000001"), empty when not finite. */
-void cli_csv_value(cli_csv *c, double v);
-void cli_csv_long(cli_csv *c, long v);
-void cli_csv_text(cli_csv *c, const char *s); /* quoted when it holds , " or a newline */
-void cli_csv_bool(cli_csv *c, int v); /* true / false (JSON tables: a boolean) */
-/** End the row. @return 0, or -1 when a write failed (errno says why). */
-int cli_csv_end(cli_csv *c);
 
 /** A key,value row with a number (empty when not finite). @return 0 or -1. */
 int cli_kv_num(FILE *fp, const char *key, double v);
@@ -344,7 +319,7 @@ int cli_kv_text(FILE *fp, const char *key, const char *v);
  *  outside_fraction, outside_from_s, transient_outside. @return 0 or -1. */
 int cli_kv_validity(FILE *fp, const hd_validity *v);
 /** The three validity fields of a CSV row: valid, valid_reason, outside_fraction. */
-void cli_csv_validity(cli_csv *c, const hd_validity *v);
+void cli_csv_validity(hd_csv_writer *c, const hd_validity *v);
 /** One warning line when @p outside of @p total points left the physical range, with the
  *  reasons @p why seen (nothing when none). */
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why);

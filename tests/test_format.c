@@ -13,6 +13,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -180,12 +181,59 @@ static void test_edges(void **state) {
   print_message("hd_format_g17 = snprintf(\"%%.17g\") for %ld values\n", g_checked);
 }
 
+/* The CSV writer's row against the text built here by hand from the same rules (docs/cli.md
+ * §3: "%.17g" numbers, empty non-finite fields, quoting by RFC 4180, the shortest exact
+ * parameter value), through a memory stream; a row longer than the writer's 512-byte
+ * buffer comes out whole. */
+static void test_csv_writer(void **state) {
+  (void)state;
+  char *mem = NULL;
+  size_t len = 0;
+  FILE *fp = open_memstream(&mem, &len);
+  assert_non_null(fp);
+  hd_csv_writer w;
+  hd_csv_begin(&w, fp, NULL);
+  hd_csv_value(&w, 58.6);
+  hd_csv_num(&w, 0.1);
+  hd_csv_num(&w, NAN);
+  hd_csv_num(&w, -INFINITY);
+  hd_csv_long(&w, -9223372036854775807L - 1);
+  hd_csv_text(&w, "a,b \"c\"");
+  hd_csv_bool(&w, 1);
+  hd_csv_text(&w, "");
+  assert_int_equal(hd_csv_end(&w), 0);
+  char big[700];
+  memset(big, 'x', sizeof big - 1);
+  big[sizeof big - 1] = '\0';
+  hd_csv_begin(&w, fp, NULL);
+  hd_csv_text(&w, big);
+  hd_csv_num(&w, 1e300);
+  assert_int_equal(hd_csv_end(&w), 0);
+  fclose(fp);
+  char want[1024];
+  char g[40];
+  snprintf(g, sizeof g, "%.17g", 0.1);
+  int n = snprintf(want, sizeof want, "58.6,%s,,,-9223372036854775808,\"a,b \"\"c\"\"\",true,\n%s,%.17g\n",
+                   g, big, 1e300);
+  assert_true(n > 0 && (size_t)n < sizeof want);
+  assert_int_equal(len, (size_t)n);
+  assert_memory_equal(mem, want, len);
+  free(mem);
+  /* the shortest exact text */
+  char b[40];
+  assert_int_equal(hd_format_shortest(b, sizeof b, 58.6), 4);
+  assert_string_equal(b, "58.6");
+  hd_format_shortest(b, sizeof b, 0.1 + 0.2);
+  assert_string_equal(b, "0.30000000000000004");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_random_bits),
       cmocka_unit_test(test_common_magnitudes),
       cmocka_unit_test(test_ties),
       cmocka_unit_test(test_edges),
+      cmocka_unit_test(test_csv_writer),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
