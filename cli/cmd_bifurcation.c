@@ -350,7 +350,7 @@ int cmd_bifurcation(const cli_command *cmd, int argc, char **argv) {
     const hd_settings *s = &c->r.set;
     long per =
         s->sweep.points *
-        (s->sweep.mode == HD_SWEEP_USER_FOLLOW && s->sweep.direction == HD_SWEEP_USER_BOTH ? 2 : 1);
+        (s->sweep.mode == HD_SWEEP_FOLLOW && s->sweep.direction == HD_DIR_BOTH ? 2 : 1);
     long total = per * c->nconfig;
     st.both = per == 2 * s->sweep.points;
     st.compare = c->nconfig > 1;

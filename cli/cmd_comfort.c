@@ -427,8 +427,8 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv) {
     rc = exposure_of(&c->cfg[k].set, &st.ex[k]);
   if (rc == CLI_CONTINUE) {
     const hd_settings *s = &c->r.set;
-    st.both = c->sweeping && s->sweep.mode == HD_SWEEP_USER_FOLLOW &&
-              s->sweep.direction == HD_SWEEP_USER_BOTH;
+    st.both = c->sweeping && s->sweep.mode == HD_SWEEP_FOLLOW &&
+              s->sweep.direction == HD_DIR_BOTH;
     st.compare = c->nconfig > 1;
     if (c->sweeping) {
       for (size_t i = 0; i < 12; i++)

@@ -129,7 +129,7 @@ static void *mid_alloc(void *ctx) {
   memcpy(&w->cmd, st->c, sizeof w->cmd);
   hd_settings *s = &w->cmd.cfg[0].set;
   s->sweep.points = 1;
-  s->sweep.mode = HD_SWEEP_USER_FRESH;
+  s->sweep.mode = HD_SWEEP_FRESH;
   s->run.threads = 1;
   return w;
 }

@@ -357,7 +357,7 @@ static int check_sizes(const cli_sweep_cmd *c, unsigned flags) {
   const char *name = c->r.cmd->name;
   if (!c->sweeping)
     return CLI_CONTINUE; /* comfort at one point: a few key,value rows */
-  int both = s->sweep.mode == HD_SWEEP_USER_FOLLOW && s->sweep.direction == HD_SWEEP_USER_BOTH;
+  int both = s->sweep.mode == HD_SWEEP_FOLLOW && s->sweep.direction == HD_DIR_BOTH;
   int extra = both + (c->nconfig > 1);
   double P = (double)s->sweep.points, R = (double)s->run.record;
   double P2 = (flags & CLI_SW_MAP) ? (double)s->sweep.points2 : 1;
@@ -454,7 +454,7 @@ int cli_sweep_setup(cli_sweep_cmd *c, const cli_command *cmd, int argc, char **a
     cli_error("--points %ld: %s needs at least 2 points", s->sweep.points, cmd->name);
     return CLI_EXIT_USAGE;
   }
-  if (s->sweep.mode == HD_SWEEP_USER_FRESH && s->sweep.direction != HD_SWEEP_USER_UP &&
+  if (s->sweep.mode == HD_SWEEP_FRESH && s->sweep.direction != HD_DIR_UP &&
       source_of(s, "sweep", "direction") != HD_SRC_DEFAULT) {
     cli_error("--direction %s: only with --mode follow (a fresh sweep starts every point from "
               "the initial condition, in index order)",
@@ -521,8 +521,8 @@ hd_sweep *cli_sweep_make(const cli_sweep_cmd *c, int k, int psp, int comfort, do
     sc.from = s->sweep.from;
     sc.to = s->sweep.to;
     sc.points = s->sweep.points;
-    sc.mode = s->sweep.mode == HD_SWEEP_USER_FOLLOW ? HD_SWEEP_FOLLOW : HD_SWEEP_FRESH;
-    sc.direction = s->sweep.direction + 1; /* hd_sweep_dir: up 1, down 2, both 3 */
+    sc.mode = s->sweep.mode;
+    sc.direction = s->sweep.direction; /* the same values (sweep.h) */
   } else {
     sc.from = sc.to = s->run.speed_kmh;
     sc.points = 1;

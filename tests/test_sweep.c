@@ -790,7 +790,10 @@ static void test_progress_and_errors(void **state) {
   b.cfg.mode = 7;
   assert_null(hd_sweep_alloc(&b.cfg, &b.vp, &b.rp, &b.sc, &b.spec, err, sizeof err));
   setup_default(&b, 10, 2);
-  b.cfg.direction = 0;
+  b.cfg.direction = HD_DIR_BOTH + 1; /* not a direction */
+  assert_null(hd_sweep_alloc(&b.cfg, &b.vp, &b.rp, &b.sc, &b.spec, err, sizeof err));
+  setup_default(&b, 10, 2);
+  b.cfg.direction = HD_DIR_UP - 1;
   assert_null(hd_sweep_alloc(&b.cfg, &b.vp, &b.rp, &b.sc, &b.spec, err, sizeof err));
   setup_default(&b, 10, 0);
   assert_null(hd_sweep_alloc(&b.cfg, &b.vp, &b.rp, &b.sc, &b.spec, err, sizeof err));

@@ -34,6 +34,7 @@
 #include "humpdyn/road.h"
 #include "humpdyn/sim.h"
 #include "humpdyn/solver.h"
+#include "humpdyn/sweep.h"
 #include "humpdyn/vehicle.h"
 
 #ifdef __cplusplus
@@ -109,26 +110,14 @@ typedef struct hd_run_user {
   long threads;            /**< worker threads, in [1, 1024] (the caller sets all cores) */
 } hd_run_user;
 
-/** Start modes and directions of a sweep, by index (as hd_sweep_mode / hd_sweep_dir - 1:
- *  names "fresh", "follow" and "up", "down", "both"). */
-typedef enum hd_sweep_mode_user {
-  HD_SWEEP_USER_FRESH = 0,
-  HD_SWEEP_USER_FOLLOW = 1
-} hd_sweep_mode_user;
-typedef enum hd_sweep_dir_user {
-  HD_SWEEP_USER_UP = 0,
-  HD_SWEEP_USER_DOWN = 1,
-  HD_SWEEP_USER_BOTH = 2
-} hd_sweep_dir_user;
-
 /** A sweep as given ([sweep]): values in the user unit of the swept parameter (km/h for
  *  speed, mm for height/width/gap, percent for duty, SI for the vehicle keys). */
 typedef struct hd_sweep_user {
   int param;         /**< index into hd_sweep_param_names (speed) */
   double from, to;   /**< first and last value (40, 70; the defaults suit speed only) */
   long points;       /**< values, in [1, 1e7] (31) */
-  int mode;          /**< hd_sweep_mode_user (fresh) */
-  int direction;     /**< hd_sweep_dir_user, follow mode (up) */
+  int mode;          /**< hd_sweep_mode (fresh), the index of its name */
+  int direction;     /**< hd_sweep_dir, follow mode (up), the index of its name */
   int param2;        /**< second axis of a map (height) */
   double from2, to2; /**< its range (3, 15; the defaults suit height only) */
   long points2;      /**< its values, in [1, 1e5] (13) */

@@ -130,17 +130,19 @@ typedef enum hd_sweep_engine {
                                    run together in SIMD lanes with hd_sweep_config.batch */
 } hd_sweep_engine;
 
-/** Start modes. */
+/** Start modes; the values are the indices of the settings' names "fresh", "follow"
+ *  (hd_sweep_mode_names). */
 typedef enum hd_sweep_mode {
   HD_SWEEP_FRESH = 0, /**< the initial condition at every point (the paper) */
   HD_SWEEP_FOLLOW = 1 /**< each point starts from the previous point's final state */
 } hd_sweep_mode;
 
-/** Directions (follow mode). A result's direction is HD_DIR_UP or HD_DIR_DOWN. */
+/** Directions (follow mode). A result's direction is HD_DIR_UP or HD_DIR_DOWN. The values
+ *  are the indices of the settings' names "up", "down", "both" (hd_sweep_dir_names). */
 typedef enum hd_sweep_dir {
-  HD_DIR_UP = 1,   /**< value ascending in index: i = 0, 1, ... */
-  HD_DIR_DOWN = 2, /**< i = points-1, ..., 0 */
-  HD_DIR_BOTH = 3  /**< up, then down */
+  HD_DIR_UP = 0,   /**< value ascending in index: i = 0, 1, ... */
+  HD_DIR_DOWN = 1, /**< i = points-1, ..., 0 */
+  HD_DIR_BOTH = 2  /**< up, then down */
 } hd_sweep_dir;
 
 /** What to sweep and how. Fill with hd_sweep_config_default(), then set the fields. */

@@ -26,7 +26,7 @@ static const char rec_magic[] = "HDR1";
 #define REC_HEAD 16                    /* magic, length, checksum */
 #define REC_MAX ((uint32_t)1 << 30)    /* longest payload accepted */
 #define HEADER_MAX ((uint32_t)1 << 20) /* longest header text accepted */
-#define ENC_VERSION 3u /* 2: the validity (physical range) fields; 3: the motion a number */
+#define ENC_VERSION 4u /* 2: the validity fields; 3: the motion a number; 4: directions 0, 1 */
 
 uint64_t hd_fnv1a64(const void *p, size_t n, uint64_t h) {
   const unsigned char *b = p;

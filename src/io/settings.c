@@ -175,8 +175,8 @@ void hd_settings_default(hd_settings *s) {
   s->sweep.from = 40;
   s->sweep.to = 70;
   s->sweep.points = 31;
-  s->sweep.mode = HD_SWEEP_USER_FRESH;
-  s->sweep.direction = HD_SWEEP_USER_UP;
+  s->sweep.mode = HD_SWEEP_FRESH;
+  s->sweep.direction = HD_DIR_UP;
   s->sweep.param2 = 1; /* height */
   s->sweep.from2 = 3;
   s->sweep.to2 = 15;
