@@ -1,7 +1,7 @@
 # CMakeLists.txt - build of libhumpdyn, the humpdyn CLI, tests, examples and benchmarks.
 #
 # Targets:
-#   humpdyn_core  static library libhumpdyn.a   src/*.c src/solver/*.c (numerics only)
+#   humpdyn_core  static library libhumpdyn.a   src/*.c src/{model,solver,batch,chaos,analysis}/*.c
 #   humpdyn_io    static library libhumpdyn_io.a src/io/*.c (CSV, JSON, INI, PLplot)
 #   humpdyn_shared, humpdyn_io_shared   libhumpdyn.so.<major>, libhumpdyn_io.so.<major>
 #                 from the PIC objects, for installing (the CLI and tests link the static ones)
@@ -100,10 +100,15 @@ function(hd_target_defaults tgt)
 endfunction()
 
 # --------------------------------------------------------------------------- library
+# src/model (vehicle, road, the coupled system), src/solver (integrators), src/batch (the
+# batched engine), src/chaos (Lyapunov, period, 0-1 test, classification), src/analysis
+# (sweeps, comfort, design, regions) and src/*.c (status, errors)
 file(GLOB HD_CORE_SOURCES CONFIGURE_DEPENDS
-     "${CMAKE_SOURCE_DIR}/src/*.c" "${CMAKE_SOURCE_DIR}/src/solver/*.c")
+     "${CMAKE_SOURCE_DIR}/src/*.c" "${CMAKE_SOURCE_DIR}/src/model/*.c"
+     "${CMAKE_SOURCE_DIR}/src/solver/*.c" "${CMAKE_SOURCE_DIR}/src/batch/*.c"
+     "${CMAKE_SOURCE_DIR}/src/chaos/*.c" "${CMAKE_SOURCE_DIR}/src/analysis/*.c")
 if(NOT HD_CORE_SOURCES)
-  message(FATAL_ERROR "humpdyn: no library sources (src/*.c, src/solver/*.c) to build")
+  message(FATAL_ERROR "humpdyn: no library sources (src/*.c, src/*/*.c but src/io) to build")
 endif()
 add_library(humpdyn_core STATIC ${HD_CORE_SOURCES})
 set_target_properties(humpdyn_core PROPERTIES OUTPUT_NAME humpdyn LINKER_LANGUAGE C)
@@ -116,12 +121,12 @@ target_include_directories(humpdyn_core
 target_link_libraries(humpdyn_core PRIVATE OpenMP::OpenMP_C
   $<BUILD_INTERFACE:${MATH_LIBRARY}> $<INSTALL_INTERFACE:m>)
 hd_target_defaults(humpdyn_core)
-# The batched kernels (src/batch_kernel.c, with its template src/batch_kern.h) must give the
-# same bits in every instruction-set variant and whatever the dialect or -march: no
+# The batched kernels (src/batch/batch_kernel.c, with its template src/batch/batch_kern.h)
+# must give the same bits in every instruction-set variant and whatever the dialect or -march: no
 # contraction of a*b+c into fma behind the code's back (it writes fma() where it fuses).
 # -fno-trapping-math (no FP traps are ever enabled) lets GCC if-convert, hence vectorise,
 # the bookkeeping kernels; it permits no value-changing transformation.
-set_source_files_properties("${CMAKE_SOURCE_DIR}/src/batch_kernel.c"
+set_source_files_properties("${CMAKE_SOURCE_DIR}/src/batch/batch_kernel.c"
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
 
 # I/O library: CSV, JSON, INI config, figures. Uses the public headers only.

@@ -171,7 +171,7 @@ int hd_result_encode(hd_bytes *b, const hd_point_result *r, unsigned flags) {
 /* Interned strings for decoded reasons: a handful of distinct texts, shared by every
  * decoder of the process (under a lock: threads may decode at once). */
 #define INTERN_MAX 64
-#define INTERN_LEN 256 /* the divergence reasons of src/vehicle.c and src/batch.c run to 104 */
+#define INTERN_LEN 256 /* the divergence reasons of src/model/vehicle.c and src/batch/batch.c run to 104 */
 static char intern_tab[INTERN_MAX][INTERN_LEN];
 static int intern_n;
 static pthread_mutex_t intern_lock = PTHREAD_MUTEX_INITIALIZER;

@@ -1,7 +1,7 @@
 /*
  * design.c - hump design search (docs/physics.md §4.9, the paper's "parameter adjustment"
  * and its "rationality analysis"); the classification hook it runs its sweeps with is
- * src/sweep_classify.c.
+ * src/analysis/sweep_classify.c.
  *
  * Per candidate (S, phi, H): one speed sweep over the window with the classification
  * hook (motion and lambda1 at every speed, comfort figures from the sweep engine), and
