@@ -5,7 +5,7 @@
 #   humpdyn_io    static library libhumpdyn_io.a src/io/*.c (CSV, JSON, INI, PLplot)
 #   humpdyn_shared, humpdyn_io_shared   libhumpdyn.so.<major>, libhumpdyn_io.so.<major>
 #                 from the PIC objects, for installing (the CLI and tests link the static ones)
-#   humpdyn_cli   executable ${CMAKE_BINARY_DIR}/humpdyn from cli/*.c
+#   humpdyn_cli   executable ${CMAKE_BINARY_DIR}/humpdyn from cli/*.c, cli/*/*.c
 #   tests         tests/test_*.c, tests/cli/*.sh, examples/*.ini, examples/*.c (ctest)
 #   bench         builds and runs bench/*.c (never part of ctest)
 #   fuzz/         harnesses; libFuzzer targets with HUMPDYN_FUZZ=ON (fuzz/CMakeLists.txt)
@@ -204,9 +204,17 @@ if(TARGET humpdyn_io_pic)
 endif()
 
 # ------------------------------------------------------------------------------- CLI
-file(GLOB HD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.c")
+# cli/ (main, the command table, options, docgen), cli/commands (one file per command),
+# cli/runner (single runs, sweeps with journal/resume, MPI, progress), cli/paper (the paper
+# runner and its claims); each directory's headers are found from the others
+file(GLOB HD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.c"
+     "${CMAKE_SOURCE_DIR}/cli/commands/*.c" "${CMAKE_SOURCE_DIR}/cli/runner/*.c"
+     "${CMAKE_SOURCE_DIR}/cli/paper/*.c")
+set(HD_CLI_INCLUDE_DIRS "${CMAKE_SOURCE_DIR}/cli" "${CMAKE_SOURCE_DIR}/cli/commands"
+                        "${CMAKE_SOURCE_DIR}/cli/runner" "${CMAKE_SOURCE_DIR}/cli/paper")
 if(HD_CLI_SOURCES)
   add_executable(humpdyn_cli ${HD_CLI_SOURCES})
+  target_include_directories(humpdyn_cli PRIVATE ${HD_CLI_INCLUDE_DIRS})
   set_target_properties(humpdyn_cli PROPERTIES
     OUTPUT_NAME humpdyn
     RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# mpi_scaling.sh - how humpdyn's MPI distribution (cli/mpi_run.h) scales, by hand (not run
+# mpi_scaling.sh - how humpdyn's MPI distribution (cli/runner/mpi_run.h) scales, by hand (not run
 # by ctest or `make bench`; docs/cluster.md shows its numbers):
 #
 #   bash bench/mpi_scaling.sh [HUMPDYN_BINARY]        (default: build/humpdyn)

@@ -1,7 +1,7 @@
 # cmake/bind.cmake - the binding core: bindings/core/hd_bind.c, one humpdyn command run in
 # process into a table (hd_bind.h), for the Python and Octave bindings.
 #
-# humpdyn_bind (static, PIC) = hd_bind.c + every cli/*.c, compiled here a second time with
+# humpdyn_bind (static, PIC) = hd_bind.c + every CLI source, compiled here a second time with
 # bindings/core/hd_bind_shim.h force-included (it sends the CLI's --out, --summary and stderr
 # to the calling thread's memory streams and makes sigaction a no-op) and main renamed; the
 # humpdyn executable's objects are untouched. No MPI: HD_HAVE_MPI stays undefined here.
@@ -17,7 +17,7 @@ add_library(humpdyn_bind STATIC "${HD_BIND_DIR}/hd_bind.c" ${HD_CLI_SOURCES})
 set_target_properties(humpdyn_bind PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(humpdyn_bind
   PUBLIC "${HD_BIND_DIR}"
-  PRIVATE "${CMAKE_SOURCE_DIR}/cli")
+  PRIVATE ${HD_CLI_INCLUDE_DIRS})
 # a target-level definition (not a source property: those are per directory and would
 # reach the humpdyn executable's compilation of the same files)
 target_compile_definitions(humpdyn_bind PRIVATE main=humpdyn_bind_cli_main)

@@ -1,7 +1,7 @@
 # fuzz/CMakeLists.txt - fuzz harnesses, their replay under ctest, and the libFuzzer targets.
 #
 # Always (any compiler): humpdyn_fuzz_harness (the ini and params harnesses of
-# harness.h) and humpdyn_fuzz_cli (the args harness with a copy of cli/*.c, main renamed
+# harness.h) and humpdyn_fuzz_cli (the args harness with a copy of the CLI sources, main renamed
 # humpdyn_cli_main); the ctest program tests/test_fuzz_regressions.c links both and
 # replays fuzz/regressions/ and fuzz/corpus/.
 # With -DHUMPDYN_FUZZ=ON (clang, `make fuzz`): fuzz_ini, fuzz_args, fuzz_params, built
@@ -21,6 +21,7 @@ target_link_libraries(humpdyn_fuzz_harness PUBLIC ${HD_LIBS} OpenMP::OpenMP_C ${
 hd_target_defaults(humpdyn_fuzz_harness POSIX)
 
 add_library(humpdyn_fuzz_cli STATIC harness_args.c ${HD_CLI_SOURCES})
+target_include_directories(humpdyn_fuzz_cli PRIVATE ${HD_CLI_INCLUDE_DIRS})
 target_link_libraries(humpdyn_fuzz_cli PUBLIC humpdyn_fuzz_harness)
 hd_target_defaults(humpdyn_fuzz_cli POSIX)
 # Only cli/humpdyn.c defines main; the fuzzer (or the replay test) brings its own.

@@ -22,7 +22,7 @@
 #include <string.h>
 
 #include "../cli/cli.h"
-#include "../cli/run.h"
+#include "../cli/runner/run.h"
 #include "harness.h"
 
 /* The CLI's main, renamed when cli/humpdyn.c is compiled for the harness. */

@@ -1,6 +1,6 @@
 /*
  * test_paper_claims.c - the rules by which `humpdyn paper` judges the source paper's
- * claims (cli/paper_claims.c).
+ * claims (cli/paper/paper_claims.c).
  *
  * Every input here is SYNTHETIC: counts, verdicts and means made up to sit on either
  * side of a rule (often exactly on its threshold), not results of the model. Each claim
@@ -40,7 +40,7 @@
 
 /* The judges are CLI code (cli/), not part of the libraries the tests link: compile
  * them into this test directly. */
-#include "../cli/paper_claims.c"
+#include "../cli/paper/paper_claims.c"
 
 static paper_counts cnt(int total, int periodic, int p1, int maxper, int chaotic, int quasi,
                         int unsettled, int diverged) {

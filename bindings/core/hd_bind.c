@@ -2,7 +2,7 @@
  * hd_bind.c - the binding core (hd_bind.h): one humpdyn command run in process.
  *
  * How: the pairs become the argv the CLI would get ({"poincare", "--speed=60", ...,
- * "--quiet"}), and the command's own main (cli/cmd_*.c, found with cli_find_command) runs
+ * "--quiet"}), and the command's own main (cli/commands/cmd_*.c, found with cli_find_command) runs
  * with it, unchanged: the CLI's option parsing, defaults, checks, engine choice, sweep frame
  * and CSV writer. The cli sources are compiled into humpdyn_bind with hd_bind_shim.h
  * force-included, which sends --out (stdout) and --summary to memory streams of the

@@ -15,7 +15,7 @@
  *   "--set=SECTION.KEY=VALUE" for a key with a '.',
  *   "--spectrum" for spectrum=true (spectrum=false: nothing; any other value: the CLI's
  *   "--spectrum takes no value" error),
- * then "--quiet"; and the command's own main (cli/cmd_*.c) runs with it, unchanged: the
+ * then "--quiet"; and the command's own main (cli/commands/cmd_*.c) runs with it, unchanged: the
  * CLI's parsing, per-command defaults (record 500 for classify, lyapunov, regions, map),
  * checks and limits, messages, engine choice (sweeps batched by default, as the CLI) and
  * CSV writer. What it writes to --out goes to a memory stream and is read back with
@@ -63,7 +63,7 @@
  * streams; the "C" locale through uselocale, so the CSV is the CLI's whatever the host's
  * LC_NUMERIC). The run itself uses run.threads OpenMP threads (default: the online
  * cores, as the CLI); results are the same bits for any thread count. Global state of the
- * CLI code: the signal flag of cli/run.c (never set here: sigaction is a no-op in this
+ * CLI code: the signal flag of cli/runner/run.c (never set here: sigaction is a no-op in this
  * library, so no handler is installed in the host and SIGINT does not stop a run; a
  * Ctrl-C is seen by the host after hd_bind_run returns) and the journal string table of
  * src/io/journal.c (used only by --resume, which is refused). A message that CLI code

@@ -14,7 +14,7 @@
 #define HUMPDYN_BIND_SHIM_H
 
 #ifndef _XOPEN_SOURCE
-#define _XOPEN_SOURCE 700 /* cli/run.c wants realpath; it must come before the first header */
+#define _XOPEN_SOURCE 700 /* cli/runner/run.c wants realpath; it must come before the first header */
 #endif
 #include <signal.h>
 #include <stdio.h>

@@ -11,7 +11,7 @@ Writes into OUTDIR (created if missing):
   fig05_phase_58.60.png    paper's speeds of Figs. 4-6 (`humpdyn phase`), with the
   fig06_phase_66.98.png    Poincare samples of the same window as dots (`humpdyn poincare`)
 
-The settings are those of `humpdyn paper` (cli/paper.c): the paper's vehicle and road
+The settings are those of `humpdyn paper` (cli/paper/paper.c): the paper's vehicle and road
 (H = 5 mm, S = S0 = 500 mm), dop853 at rtol 1e-10, 500 transient and 100 recorded excitation
 periods, 301 speeds, 200 samples per period for the phase portraits. --quick (what the test
 runs) takes 31 speeds, 200 transient and 20 recorded periods (3 for the portraits): the

@@ -202,9 +202,9 @@ src_root=$(cd "$(dirname "$0")/../.." && pwd)
 for cmd in design paper; do
   page=$("$HUMPDYN" help "$cmd")
   in_page=$(grep -oE -- '--[a-z][a-z0-9-]*' <<<"$page" | sort -u)
-  in_src=$(grep -oE '"--[a-z][a-z0-9-]*"' "$src_root/cli/cmd_$cmd.c" | tr -d '"' | sort -u)
+  in_src=$(grep -oE '"--[a-z][a-z0-9-]*"' "$src_root/cli/commands/cmd_$cmd.c" | tr -d '"' | sort -u)
   missing=$(comm -13 <(printf '%s\n' "$in_page") <(printf '%s\n' "$in_src") | tr '\n' ' ')
-  check "$cmd: every option named in cli/cmd_$cmd.c is on its help page (${missing:-all there})" \
+  check "$cmd: every option named in cli/commands/cmd_$cmd.c is on its help page (${missing:-all there})" \
     test -z "$missing"
   own=$(awk '/^Options:/ { on = 1; next } on && /^$/ { exit } on' <<<"$page" |
     grep -oE -- '--[a-z][a-z0-9-]*' | sort -u)

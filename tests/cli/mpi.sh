@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# mpi.sh - sweeps under mpirun (cli/mpi_run.h): for 1, 2 and 4 ranks on localhost the
+# mpi.sh - sweeps under mpirun (cli/runner/mpi_run.h): for 1, 2 and 4 ranks on localhost the
 # outputs are byte-identical to a single-process run (bifurcation with --summary and
 # --compare, map, comfort, regions (its grid; the bisection on rank 0), design with
 # --shortlist (its candidates over the ranks); follow mode, which rank 0 runs alone); a

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# mpi_fail.sh - a distributed run that loses a rank (cli/mpi_run.h, "Failures"): a worker
+# mpi_fail.sh - a distributed run that loses a rank (cli/runner/mpi_run.h, "Failures"): a worker
 # killed with SIGKILL under mpirun -np 3 (mpirun then ends every rank), rank 0 killed, rank
 # 0 stopped by SIGTERM (as mpirun or a batch system does), a worker that hangs (SIGSTOP)
 # and one killed where the launcher lets the others run on (orte_enable_recovery: rank 0's

@@ -6,7 +6,7 @@
  * at one speed, means or samples of a column) and fills one paper_claim with the claim's
  * id, what the paper says, what humpdyn computes (the numbers, and the rule where it is
  * not obvious) and the verdict. No I/O, no globals, no allocation. `humpdyn paper`
- * (cli/paper.c) fills a paper_evidence from its sweeps and walks the table with
+ * (cli/paper/paper.c) fills a paper_evidence from its sweeps and walks the table with
  * paper_judge_all; tests/test_paper_claims.c feeds the judges synthetic evidence.
  */
 #ifndef HUMPDYN_CLI_PAPER_CLAIMS_H

@@ -333,7 +333,7 @@ static int draw_bif(paper *p, const char *path, void *vctx) {
 
 /* ---- regions --------------------------------------------------------------------------- */
 
-/* a maximal interval of one (motion, period) (cli/paper_claims.h) */
+/* a maximal interval of one (motion, period) (cli/paper/paper_claims.h) */
 typedef paper_region region;
 
 /* Classify one speed like a sweep point: a 1-point sweep with the hook, the class from
