@@ -233,17 +233,12 @@ static int draw(bif_state *st) {
     cli_error("--plot %s: out of memory", r->set.plot_path);
     return CLI_EXIT_FAIL;
   }
-  long npts = r->set.sweep.points; /* the grid's step (a both-way sweep visits it twice) */
-  double half =
-      npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1) : 0.5;
+  /* the grid's step (a both-way sweep visits it twice) */
+  double half = cli_half_step(r->set.sweep.from, r->set.sweep.to, r->set.sweep.points);
   if (ndead) {
     size_t nb = 0;
     for (int k = 0; k < c->nconfig; k++)
-      for (size_t i = 0; i < st->dead[k].n; i++) {
-        band[2 * nb] = st->dead[k].x[i] - half;
-        band[2 * nb + 1] = st->dead[k].x[i] + half;
-        nb++;
-      }
+      nb = cli_bands_add(band, nb, st->dead[k].x, st->dead[k].n, half);
     o.xband = band;
     o.nxband = nb;
     snprintf(note, sizeof note, "grey: %ld of %ld points diverged (no samples)", st->diverged,
@@ -252,11 +247,7 @@ static int draw(bif_state *st) {
   if (nout) { /* outside the physical range: hatched, the samples drawn over it */
     size_t nb = 0;
     for (int k = 0; k < c->nconfig; k++)
-      for (size_t i = 0; i < st->outp[k].n; i++) {
-        hatch[2 * nb] = st->outp[k].x[i] - half;
-        hatch[2 * nb + 1] = st->outp[k].x[i] + half;
-        nb++;
-      }
+      nb = cli_bands_add(hatch, nb, st->outp[k].x, st->outp[k].n, half);
     o.xhatch = hatch;
     o.nxhatch = nb;
     snprintf(onote, sizeof onote, "hatched: %ld of %ld points outside the model (%s)",

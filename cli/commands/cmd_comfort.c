@@ -313,13 +313,8 @@ static int draw(comfort_state *st) {
     return CLI_EXIT_FAIL;
   }
   if (st->nout) {
-    long npts = r->set.sweep.points;
-    double half =
-        npts > 1 ? 0.5 * fabs(r->set.sweep.to - r->set.sweep.from) / (double)(npts - 1) : 0.5;
-    for (size_t i = 0; i < st->nout; i++) {
-      hatch[2 * i] = st->outv[i] - half;
-      hatch[2 * i + 1] = st->outv[i] + half;
-    }
+    double half = cli_half_step(r->set.sweep.from, r->set.sweep.to, r->set.sweep.points);
+    cli_bands_add(hatch, 0, st->outv, st->nout, half);
     o.xhatch = hatch;
     o.nxhatch = st->nout;
   }

@@ -32,6 +32,7 @@
 #include "humpdyn/report.h"
 #include "design_out.h"
 #include "paper_claims.h"
+#include "run.h"
 
 /* ---- small utilities ----------------------------------------------------------------- */
 
@@ -300,16 +301,12 @@ static int outside_bands(const sweep_data *d, hd_fig_opts *fo, double **band, ch
       why |= d->why[i];
     }
   if (!n) return 0;
-  double half = d->n > 1 ? 0.5 * fabs(d->v[d->n - 1] - d->v[0]) / (double)(d->n - 1) : 0.5;
+  double half = cli_half_step(d->v[0], d->v[d->n - 1], d->n);
   *band = malloc(2 * n * sizeof **band);
   if (!*band) return 1;
   size_t k = 0;
   for (long i = 0; i < d->n; ++i)
-    if (!d->valid[i]) {
-      (*band)[2 * k] = d->v[i] - half;
-      (*band)[2 * k + 1] = d->v[i] + half;
-      k++;
-    }
+    if (!d->valid[i]) k = cli_bands_add(*band, k, &d->v[i], 1, half);
   fo->xhatch = *band;
   fo->nxhatch = n;
   snprintf(note, len, "hatched: %zu of %ld points outside the model (%s)", n, d->n,

@@ -596,6 +596,18 @@ void cli_warn_outside(const hd_settings *s, const hd_validity *v) {
           cli_outside_remedy(s, v->why, rem, sizeof rem));
 }
 
+double cli_half_step(double from, double to, long points) {
+  return points > 1 ? 0.5 * fabs(to - from) / (double)(points - 1) : 0.5;
+}
+
+size_t cli_bands_add(double *band, size_t nb, const double *x, size_t n, double half) {
+  for (size_t i = 0; i < n; i++, nb++) {
+    band[2 * nb] = x[i] - half;
+    band[2 * nb + 1] = x[i] + half;
+  }
+  return nb;
+}
+
 void cli_figure_init(cli_run *r, hd_figure *fig, int kind, hd_solver_config *sc, char *sub,
                      size_t sublen) {
   hd_settings_to_params(&r->set, NULL, NULL, sc, NULL);

@@ -137,6 +137,13 @@ void cli_warn_outside(const hd_settings *s, const hd_validity *v);
  *  lower hump or speed; into @p buf, which it returns. */
 const char *cli_outside_remedy(const hd_settings *s, unsigned why, char *buf, size_t len);
 
+/** Half the step of a grid of @p points values from @p from to @p to (0.5 for one point):
+ *  how far a sweep figure's band reaches either side of a value. */
+double cli_half_step(double from, double to, long points);
+/** Append the bands [x_i - half, x_i + half] of the @p n values @p x to @p band (pairs, nb
+ *  of them there already). @return the new count. */
+size_t cli_bands_add(double *band, size_t nb, const double *x, size_t n, double half);
+
 
 /**
  * The figure of a single-point command (simulate, phase, poincare, psp): kind @p kind, the
