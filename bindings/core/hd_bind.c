@@ -223,9 +223,11 @@ static int read_num(const char *s, double *v) {
 
 /* Keys and columns that hold text even where the CLI leaves them empty. */
 static int text_name(const char *name) {
-  static const char *const names[] = {"key",     "motion",       "direction", "reason",
-                                      "derived", "refined_motion", "converged", "settled",
-                                      "lambda_agree", "comfort_category", "verdict"};
+  static const char *const names[] = {"key",          "motion",           "direction",
+                                      "reason",       "derived",          "refined_motion",
+                                      "converged",    "settled",          "lambda_agree",
+                                      "comfort_category", "verdict",      "valid",
+                                      "valid_reason", "transient_outside"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
     if (strcmp(name, names[i]) == 0)
       return 1;
