@@ -1261,7 +1261,9 @@ static int stage_report(paper *p, results *R) {
   hd_report_heading(p->rep, 2, "Files");
   hd_report_para(p->rep, "Each figure is written as PNG and SVG with its CSV data beside it: "
                          "<stem>.csv (value,k,x_s,v_s,x_u,v_u), <stem>_summary.csv "
-                         "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread).");
+                         "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid,"
+                         "valid_reason,outside_fraction: whether the point's motion stayed "
+                         "inside the model's physical range).");
   const char *dir = p->o->out_dir;
   if (hd_report_write(p->rep, dir, "report.md", "report.html", p->err, p->errlen)) return 1;
   if (!p->o->quiet)
