@@ -26,16 +26,14 @@ enum {
   KV_NUM,
   KV_TEXT,
   KV_LONG,
-  KV_BOOL,
-  KV_TEXTN /* text, JSON null when empty */
+  KV_BOOL
 };
 
-#define NKV 25
+#define NKV 20
 
 static size_t collect(const hd_classify_result *res, kv *out) {
   const hd_chaos_evidence *ev = &res->ev;
   int div = res->motion == HD_MOTION_DIVERGED || res->motion == HD_MOTION_OUTSIDE;
-  const hd_validity *va = &res->validity;
   int checked = res->converged >= 0 && res->refined_status == HD_OK;
   size_t n = 0;
 #define NUM(k, v) out[n++] = (kv){k, KV_NUM, v, NULL, 0}
@@ -68,11 +66,6 @@ static size_t collect(const hd_classify_result *res, kv *out) {
        res->motion == HD_MOTION_OUTSIDE
            ? "stopped where the motion left the model's physical range (--stop-outside)"
            : div ? (res->why ? res->why : "the state blew up") : (ev->reason ? ev->reason : ""));
-  BOOL("valid", va->valid != 0);
-  out[n++] = (kv){"valid_reason", KV_TEXTN, 0, hd_outside_name(va->why), 0};
-  NUM("outside_fraction", va->valid ? 0.0 : va->fraction);
-  NUM("outside_from_s", va->valid ? NAN : va->t_first);
-  out[n++] = (kv){"transient_outside", KV_TEXTN, 0, hd_outside_name(va->transient_why), 0};
 #undef NUM
 #undef TEXT
 #undef LONG
@@ -88,7 +81,6 @@ static int write_rows(cli_run *r, const kv *v, size_t n) {
       rc = cli_kv_num(r->out.fp, v[i].key, v[i].num);
       break;
     case KV_TEXT:
-    case KV_TEXTN:
       rc = cli_kv_text(r->out.fp, v[i].key, v[i].text);
       break;
     case KV_LONG:
@@ -119,14 +111,13 @@ static int add_results(hd_summary *j, void *ctx) {
       rc = hd_summary_result_double(j, v->key, v->num);
     else if (v->type == KV_TEXT)
       rc = hd_summary_result_text(j, v->key, v->text);
-    else if (v->type == KV_TEXTN)
-      rc = v->text[0] ? hd_summary_result_text(j, v->key, v->text)
-                      : hd_summary_result_bool(j, v->key, -1);
     else if (v->type == KV_LONG)
       rc = hd_summary_result_long(j, v->key, v->l);
     else
       rc = hd_summary_result_bool(j, v->key, v->l < 0 ? -1 : v->l != 0);
   }
+  if (rc == HD_OK)
+    rc = cli_json_validity(j, &c->res->validity);
   const hd_chaos_evidence *ev = &c->res->ev;
   if (rc == HD_OK)
     rc = hd_summary_result_double(j, "lambda1_spread", ev->lambda1_spread);
@@ -195,6 +186,8 @@ int cmd_classify(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE) {
     jc.n = collect(&res, v);
     rc = write_rows(&r, v, jc.n);
+    if (rc == CLI_CONTINUE && cli_kv_validity(r.out.fp, &res.validity))
+      rc = cli_write_failed(&r, "--out", r.set.out_path);
     if (rc == CLI_CONTINUE && res.motion != HD_MOTION_OUTSIDE)
       cli_warn_outside(&r.set, &res.validity);
   }
