@@ -16,6 +16,9 @@ int hd_fail(char *err, size_t errlen, int status, const char *fmt, ...)
 #endif
     ;
 
+/* pi to double precision (the one definition inside the library). */
+#define HD_PI 3.14159265358979323846
+
 /* 1 if x is finite. */
 static inline int hd_isfinite(double x) { return x - x == 0.0; }
 
@@ -26,10 +29,10 @@ void hd_lyap_series_stats(const double *lg, long n, double tau, double *lambda, 
                           double *sem);
 
 /* The norm scales of the Lyapunov tangent vectors of model @p m (lyapunov.c, the scales of
- * hd_model_lyap_system, which the batched engine uses too): displacements X, velocities
- * X w_b. */
+ * hd_model_lyap_system, which the batched engine uses too): the class's norm_scales at the
+ * road's height and period. */
 struct hd_model;
-void hd_model_lyap_scales(const struct hd_model *m, double scale[4]);
+void hd_model_lyap_scales(const struct hd_model *m, double *scale);
 
 /* Worker threads of a threads setting: itself when > 0, else OpenMP's default (1 without
  * OpenMP); at least 1. */

@@ -117,6 +117,30 @@ static void test_snap_through_refused(void **state) {
   assert_non_null(strstr(err, "positive roots"));
 }
 
+/* k3 = 0: eq. (5) is k1 d - k2 d^2 = Ms g, solved here by the quadratic formula. */
+static void test_k3_zero(void **state) {
+  (void)state;
+  hd_vehicle_params p;
+  hd_vehicle v;
+  char err[256] = "";
+  hd_vehicle_params_default(&p);
+  const double w = p.ms * p.g;
+  p.k3 = 0.0;
+  p.k2 = 0.0; /* linear: d = Ms g / k1 */
+  assert_int_equal(hd_vehicle_init(&v, &p, err, sizeof err), HD_OK);
+  assert_true(fabs(v.delta_s - w / p.k1) <= 4e-16 * (w / p.k1));
+  p.k2 = -73696.0; /* stiffening: the positive root of -k2 d^2 + k1 d - w = 0 */
+  assert_int_equal(hd_vehicle_init(&v, &p, err, sizeof err), HD_OK);
+  const double d = (-p.k1 + sqrt(p.k1 * p.k1 - 4.0 * p.k2 * w)) / (-2.0 * p.k2);
+  assert_true(fabs(v.delta_s - d) <= 1e-14 * d);
+  p.k2 = 100000.0; /* softening, k1^2 < 4 k2 w: no positive root */
+  assert_int_equal(hd_vehicle_init(&v, &p, err, sizeof err), HD_EROOTS);
+  assert_non_null(strstr(err, "no positive root"));
+  p.k2 = 100.0; /* softening, k1^2 > 4 k2 w: two positive roots */
+  assert_int_equal(hd_vehicle_init(&v, &p, err, sizeof err), HD_EROOTS);
+  assert_non_null(strstr(err, "2 positive roots"));
+}
+
 static void test_bad_parameters(void **state) {
   (void)state;
   hd_vehicle_params p;
@@ -127,6 +151,7 @@ static void test_bad_parameters(void **state) {
   const double bad[] = {0.0, -1.0, NAN, INFINITY};
   for (size_t i = 0; i < sizeof fields / sizeof fields[0]; ++i)
     for (size_t b = 0; b < 4; ++b) {
+      if (fields[i] == &p.k3 && bad[b] == 0.0) continue; /* k3 = 0: test_k3_zero */
       hd_vehicle_params_default(&p);
       *fields[i] = bad[b];
       err[0] = 0;
@@ -148,6 +173,7 @@ int main(void) {
       cmocka_unit_test(test_tire_deflection),
       cmocka_unit_test(test_equilibrium_is_rest),
       cmocka_unit_test(test_closed_form_on_other_parameters),
+      cmocka_unit_test(test_k3_zero),
       cmocka_unit_test(test_snap_through_refused),
       cmocka_unit_test(test_bad_parameters),
   };

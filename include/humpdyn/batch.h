@@ -227,7 +227,9 @@ size_t hd_batch_workspace_bytes(size_t max_lanes, long record);
  *         nlanes = 0 or > max_lanes, spec->record > the workspace's record, a bad spec
  *         (transient < 0, record < 1, theta outside [0, 1)) or a bad configuration
  *         (a method without a batched kernel, steps_per_period < 1, steps_per_wheel < 0
- *         or not finite, block_lanes, isa unknown or not supported by this CPU);
+ *         or not finite, block_lanes, isa unknown or not supported by this CPU), or a
+ *         model whose vehicle class is not the quarter car (hd_vehicle_quarter: the
+ *         kernels and the rows of hd_batch_out are its four states);
  *         HD_ENOMEM. @p st (may be NULL) gets the run's counters.
  */
 int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlanes,

@@ -329,14 +329,15 @@ typedef struct hd_model_lyap {
   hd_model_ode_ctx ctx; /**< the model's ode context (first: the callbacks cast to it) */
   hd_ode ode;
   hd_lyap_system sys;
-  double scale[4]; /**< norm scales: X, X w_b, X, X w_b with X = max(H, delta_u/10)
-                             m and w_b (1/s) the body-mode frequency linearised at the
-                             static equilibrium */
+  double scale[HD_STATE_MAX]; /**< norm scales, the class's norm_scales (quarter car:
+                                   X, X w_b, X, X w_b with X = max(H, delta_u/10) m and
+                                   w_b (1/s) the body-mode frequency linearised at the
+                                   static equilibrium) */
 } hd_model_lyap;
 
 /**
  * Fill @p ml for @p m with the ode positioned at time @p t0 (s): hd_model_ode, the
- * frozen-mode Jacobian (hd_vehicle_jacobian with the current x_r), and the hump edge's
+ * frozen-mode Jacobian (the vehicle class's, with the current x_r), and the hump edge's
  * jump map applied to a copy of the context (hd_model_apply_breakpoint), whose Jacobian
  * is taken by central differences. @p ml must not move after this call (it points into
  * itself).
@@ -344,16 +345,16 @@ typedef struct hd_model_lyap {
 void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml);
 
 /**
- * lambda_1 (or the spectrum, m = 4) of the vehicle model from @p x0 at t = 0: integrates
+ * lambda_1 (or the spectrum, m = n) of the vehicle model from @p x0 at t = 0: integrates
  * @p transient excitation periods on the base system, then hd_lyapunov_ode with
  * tau = T, phase theta, k0 = transient (o->interval and o->phase are replaced by T and
- * @p theta). The workspace must have n = 4.
+ * @p theta). The workspace must have n = hd_model_dim(m).
  */
-int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double *x0, long transient,
                       double theta, const hd_lyap_opts *o, hd_lyap_result *res);
 
 /** The same with hd_benettin_ode. */
-int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double *x0, long transient,
                       double theta, const hd_lyap_opts *o, hd_lyap_result *res);
 
 /* ====================================================================================
@@ -417,7 +418,7 @@ typedef struct hd_chaos_evidence {
   int settled;                /**< copy of contraction.settled */
   long transient_used;        /**< periods discarded (auto may extend them) */
   long record;                /**< periods recorded */
-  double tol[4];              /**< period tolerances used (m, m/s, m, m/s) */
+  double tol[HD_STATE_MAX];   /**< period tolerances used per state component (m or m/s) */
   long ncross;                /**< saltation matrices applied in the record */
   double salt_dev;            /**< max |S - I| of those (0 for this model: continuous field) */
   double jump_dev;            /**< max |S - I| of the hump edges' jump matrices */
@@ -438,14 +439,15 @@ typedef struct hd_classify_result {
                                  (e.g. HD_ESTEPSIZE at rtol/100) leaves converged = 0 */
   hd_motion refined_motion; /**< the refined run's verdict (when checked) */
   int refined_period;
-  double refined_lambda1; /**< 1/s */
-  double t_final;         /**< s: end of the record (or divergence time) */
-  double x_final[4];      /**< state there (left limit), for follow-mode sweeps */
-  const char *why;        /**< divergence reason (or the outside reasons when stopped
+  double refined_lambda1;       /**< 1/s */
+  double t_final;               /**< s: end of the record (or divergence time) */
+  double x_final[HD_STATE_MAX]; /**< state there (left limit), hd_model_dim values, for
+                                     follow-mode sweeps */
+  const char *why;              /**< divergence reason (or the outside reasons when stopped
                                there), else NULL */
-  double T;               /**< excitation period used, s */
-  hd_solver_stats stats;  /**< solver counters summed over the runs */
-  hd_validity validity;   /**< over the record window the verdict rests on, with what the
+  double T;                     /**< excitation period used, s */
+  hd_solver_stats stats;        /**< solver counters summed over the runs */
+  hd_validity validity;         /**< over the record window the verdict rests on, with what the
                                discarded transient met (transient_why) */
 } hd_classify_result;
 
@@ -481,8 +483,8 @@ size_t hd_classify_workspace_bytes(const hd_classify_opts *opts);
  * @param settled  receives 1 if the last window was settled (always 1 without auto).
  * @return HD_OK or the solver's error (HD_EDIVERGED: res_why receives the reason).
  */
-int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double x0[4],
-                       double x_out[4], long *transient_used, int *settled, const char **why);
+int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double *x0, double *x_out,
+                       long *transient_used, int *settled, const char **why);
 
 /**
  * Classify the motion at one parameter point from @p x0 (NULL: the paper's initial

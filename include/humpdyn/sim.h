@@ -37,8 +37,12 @@ typedef struct hd_model {
 int hd_model_init(hd_model *m, const hd_vehicle_params *vp, const hd_road_params *rp,
                   char *err, size_t errlen);
 
-/** The paper's initial condition [-delta_s, 0, -delta_u, 0]. */
-void hd_model_initial_state(const hd_model *m, double x[4]);
+/** State dimension of the model's vehicle class (4 for the quarter car). */
+size_t hd_model_dim(const hd_model *m);
+
+/** The paper's initial condition (the class's: [-delta_s, 0, -delta_u, 0] for the quarter
+ *  car), hd_model_dim(m) values. */
+void hd_model_initial_state(const hd_model *m, double *x);
 
 /** Set up a solver configuration's reference period to the model's excitation period. */
 void hd_model_solver_config(const hd_model *m, hd_solver_config *cfg);
@@ -59,8 +63,8 @@ void hd_run_spec_default(hd_run_spec *s);
 /** Sinks (any may be NULL). Return 0 to go on. */
 typedef struct hd_sinks {
   void *ctx;
-  int (*grid)(void *ctx, double t, const double x[4], double xr, double a_s);
-  int (*section)(void *ctx, long k, double t, const double x[4]);
+  int (*grid)(void *ctx, double t, const double *x, double xr, double a_s);
+  int (*section)(void *ctx, long k, double t, const double *x);
   int (*psp)(void *ctx, long k, double t0, double xmin, double xmax);
   /** Optional: every accepted step (for analyses that need the dense solution). */
   int (*step)(void *ctx, const hd_step_info *s);
@@ -95,21 +99,21 @@ void hd_validity_merge(hd_validity *a, const hd_validity *b);
 
 /** Outcome of a run. */
 typedef struct hd_run_result {
-  int status;            /**< HD_OK, HD_EDIVERGED, HD_EOUTSIDE (stop_outside), ... */
-  double t_reached;      /**< s */
-  double x_final[4];     /**< state at t_reached (left limit) */
-  const char *why;       /**< static reason when diverged or stopped outside, else NULL */
+  int status;                   /**< HD_OK, HD_EDIVERGED, HD_EOUTSIDE (stop_outside), ... */
+  double t_reached;             /**< s */
+  double x_final[HD_STATE_MAX]; /**< state at t_reached (left limit), hd_model_dim values */
+  const char *why;              /**< static reason when diverged or stopped outside, else NULL */
   hd_solver_stats stats;
   hd_validity validity;  /**< over the record window, from (transient + theta) T to
                               t_reached */
 } hd_run_result;
 
 /**
- * Run one trajectory from @p x0 at t = 0. The solver must have dimension 4; it is reset
+ * Run one trajectory from @p x0 at t = 0. The solver must have dimension hd_model_dim(m); it is reset
  * and its reference period set to the model's T. @return the run's status.
  */
-int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
-                      const hd_run_spec *spec, const hd_sinks *sinks, hd_run_result *res);
+int hd_trajectory_run(const hd_model *m, hd_solver *s, const double *x0, const hd_run_spec *spec,
+                      const hd_sinks *sinks, hd_run_result *res);
 
 /**
  * The coupled system as a generic hd_ode over [0, inf) with stops at every hump edge;

@@ -15,6 +15,13 @@
  *   Mu xdd_u =  F_ks + F_cs - F_ku - F_cu - Mu g                   (eq. 2 / 8)
  *
  * The vehicle knows nothing of humps beyond x_r and its rate.
+ *
+ * The model interface (docs/design.md, "Model and road"): every analysis reaches a vehicle
+ * through its class, hd_vehicle.cls, a const table of functions (state dimension,
+ * right-hand side, Jacobian, switching surfaces, the jump at a road edge, the validity
+ * tests, initial state and outputs). hd_vehicle_init() picks the class from
+ * hd_vehicle_params.model: the quarter car above (the default), or the single-degree-of-
+ * freedom body on its suspension over a rigid wheel (hd_vehicle_sdof below).
  */
 #ifndef HUMPDYN_VEHICLE_H
 #define HUMPDYN_VEHICLE_H
@@ -26,32 +33,106 @@ extern "C" {
 #endif
 
 /** Physical parameters (SI). Defaults are the paper's. */
+/** Largest state dimension of any vehicle model (the full car has 14). */
+#define HD_STATE_MAX 16
+
+/** Which vehicle model the parameters describe (hd_vehicle_params.model). */
+typedef enum hd_vehicle_model {
+  HD_VEHICLE_QUARTER = 0, /**< the paper's 2-DOF quarter car, state [x_s, v_s, x_u, v_u] */
+  HD_VEHICLE_SDOF = 1     /**< the body on its suspension over a rigid wheel, state
+                               [x_s, v_s]: y = x_s - x_r - delta_s, w = v_s - xdot_r,
+                               Ms xdd_s = -F_ks(y) - F_cs(w) - Ms g, with the quarter car's
+                               force laws (k1, k2, k3, c1, c2); mu, ku, c3, c4, n unused */
+} hd_vehicle_model;
+
 typedef struct hd_vehicle_params {
-  double ms; /**< sprung (body) mass, kg (315) */
-  double mu; /**< unsprung (wheel) mass, kg (30) */
-  double k1; /**< linear suspension stiffness, N/m (12394) */
-  double k2; /**< quadratic suspension stiffness, N/m^2 (-73696) */
-  double k3; /**< cubic suspension stiffness, N/m^3 (3170400) */
-  double ku; /**< tire stiffness coefficient, N/m^n scaled by 100^(n-1) (187000) */
-  double c1; /**< linear suspension damping, N s/m (1385.4) */
-  double c2; /**< quadratic suspension damping, N s^2/m^2 (524.28) */
-  double c3; /**< tire damping when v_u - xdot_r >= 0, N s/m (8) */
-  double c4; /**< tire damping when v_u - xdot_r < 0, N s/m (5) */
-  double n;  /**< tire force exponent, dimensionless (1.2) */
-  double g;  /**< gravitational acceleration, m/s^2 (9.81) */
-  int symmetric_damper; /**< 0: F_cs = c1 w + c2 w^2 (paper); 1: c1 w + c2 w|w| */
-  int tire_liftoff;     /**< 0: tire pulls in tension when z > 0 (paper); 1: no tire force then */
-  double travel_max;    /**< suspension travel limit |x_s - x_u|, m, from the static
+  double ms;              /**< sprung (body) mass, kg (315) */
+  double mu;              /**< unsprung (wheel) mass, kg (30) */
+  double k1;              /**< linear suspension stiffness, N/m (12394) */
+  double k2;              /**< quadratic suspension stiffness, N/m^2 (-73696) */
+  double k3;              /**< cubic suspension stiffness, N/m^3 (3170400) */
+  double ku;              /**< tire stiffness coefficient, N/m^n scaled by 100^(n-1) (187000) */
+  double c1;              /**< linear suspension damping, N s/m (1385.4) */
+  double c2;              /**< quadratic suspension damping, N s^2/m^2 (524.28) */
+  double c3;              /**< tire damping when v_u - xdot_r >= 0, N s/m (8) */
+  double c4;              /**< tire damping when v_u - xdot_r < 0, N s/m (5) */
+  double n;               /**< tire force exponent, dimensionless (1.2) */
+  double g;               /**< gravitational acceleration, m/s^2 (9.81) */
+  int symmetric_damper;   /**< 0: F_cs = c1 w + c2 w^2 (paper); 1: c1 w + c2 w|w| */
+  int tire_liftoff;       /**< 0: tire pulls in tension when z > 0 (paper); 1: no tire force then */
+  double travel_max;      /**< suspension travel limit |x_s - x_u|, m, from the static
                              equilibrium; beyond it the state is outside the model
                              (0: no limit, the default) */
-  int stop_outside;     /**< run policy carried with the vehicle, so every run of it obeys:
+  int stop_outside;       /**< run policy carried with the vehicle, so every run of it obeys:
                              1 stops a run where the state leaves the physical range
                              (HD_EOUTSIDE, motion "outside"); 0 (default) goes on and
                              reports it (hd_validity) */
+  hd_vehicle_model model; /**< the vehicle model (HD_VEHICLE_QUARTER by default) */
 } hd_vehicle_params;
 
+typedef struct hd_vehicle hd_vehicle;
+
+/**
+ * A vehicle model: the functions every analysis calls. States are arrays of dim values;
+ * the road enters per wheel (xr[w], xr_rate[w], w < nwheels), as the height under that
+ * wheel and its rate. Modes are bit sets: bit i set iff guard i < 0, and every function
+ * taking a mode evaluates the smooth extension of that branch (frozen mode).
+ */
+typedef struct hd_vehicle_class {
+  const char *name;                /**< "quarter", "sdof" */
+  size_t dim;                      /**< state dimension (<= HD_STATE_MAX) */
+  size_t nwheels;                  /**< road contacts */
+  const char *const *state_names;  /**< dim names for outputs ("x_s", "v_s", ...) */
+  const unsigned char *state_kind; /**< dim kinds: 0 a displacement (m), 1 a velocity (m/s) */
+  /** Number of guards (switching functions) in use (<= 8, the solver's limit). */
+  size_t (*nguards)(const hd_vehicle *v);
+  /** Guard values at a state: the field has a kink where one changes sign. */
+  void (*guards)(const hd_vehicle *v, const double *x, const double *xr, const double *xr_rate,
+                 double *g);
+  /** dx/dt in a frozen mode. */
+  void (*rhs)(const hd_vehicle *v, const double *x, const double *xr, const double *xr_rate,
+              unsigned mode, double *f);
+  /** Jacobian of rhs (row-major dim x dim) in a frozen mode. */
+  void (*jacobian)(const hd_vehicle *v, const double *x, const double *xr, const double *xr_rate,
+                   unsigned mode, double *J);
+  /** The jump of the state, in place, when the road under @p wheel jumps by @p dxr (m)
+   *  under the impulse road-rate treatment (the Dirac part of a damper on the road). The
+   *  jump does not depend on the state, so its Jacobian is the identity. */
+  void (*road_jump)(const hd_vehicle *v, size_t wheel, double dxr, double *x);
+  /** 1 if bounded (not diverged, hd_vehicle_state_bounded), else 0 with a static reason. */
+  int (*bounded)(const hd_vehicle *v, const double *x, double road_height, const char **why);
+  /** hd_outside bits of the state (0: inside the model's physical range). */
+  unsigned (*outside)(const hd_vehicle *v, const double *x, const double *xr,
+                      const double *xr_rate);
+  /** The paper's initial condition: springs unloaded, at rest (the static deflections
+   *  below the equilibrium). */
+  void (*initial_state)(const hd_vehicle *v, double *x);
+  /** Body (sprung mass) vertical acceleration, m/s^2, in the true mode. */
+  double (*body_accel)(const hd_vehicle *v, const double *x, const double *xr,
+                       const double *xr_rate);
+  /** Suspension travel from the static equilibrium, m (x_s - x_u; x_s - x_r for sdof). */
+  double (*travel)(const hd_vehicle *v, const double *x, const double *xr);
+  /** Vertical contact force of the road on @p wheel, N, up positive: at rest the weight
+   *  the wheel carries; 0 when the tire has lifted off. True mode. */
+  double (*contact_force)(const hd_vehicle *v, size_t wheel, const double *x, const double *xr,
+                          const double *xr_rate);
+  /** Mechanical energy relative to the flat-road equilibrium, J. */
+  double (*energy)(const hd_vehicle *v, const double *x, const double *xr);
+  /** dim norm scales for Lyapunov renormalisation at road height @p h (m) and excitation
+   *  period @p T (s): a displacement X, velocities X times a natural frequency. */
+  void (*norm_scales)(const hd_vehicle *v, double h, double T, double *scale);
+} hd_vehicle_class;
+
+/** The classes: the quarter car and the single-degree-of-freedom body. */
+extern const hd_vehicle_class *const hd_vehicle_quarter;
+extern const hd_vehicle_class *const hd_vehicle_sdof;
+
+/** The class of a model enum, or NULL when it is unknown. */
+const hd_vehicle_class *hd_vehicle_class_of(hd_vehicle_model model);
+
 /** Vehicle with derived quantities; fill with hd_vehicle_init(). */
-typedef struct hd_vehicle {
+struct hd_vehicle {
+  const hd_vehicle_class *cls; /**< the model's functions (from p.model) */
   hd_vehicle_params p;
   double delta_s; /**< static suspension deflection, m (eq. 5/7) */
   double delta_u; /**< static tire deflection, m (eq. 6) */
@@ -61,7 +142,7 @@ typedef struct hd_vehicle {
   double x_bound; /**< |x_s|,|x_u| beyond this (plus the road height): diverged, m */
   double v_bound; /**< |v_s|,|v_u| beyond this: diverged, m/s (10 x_bound omega_u, omega_u
                        the wheel-hop frequency at the static equilibrium) */
-} hd_vehicle;
+};
 
 /**
  * Why a state is outside the model's physical range (docs/physics.md §8): bits, 0 when
@@ -173,6 +254,11 @@ double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr);
  */
 int hd_vehicle_state_bounded(const hd_vehicle *v, const double x[4], double road_height,
                              const char **why);
+
+/** hd_vehicle_state_bounded over the state of v's class (displacements at even indices,
+ *  velocities at odd ones). */
+int hd_vehicle_state_bounded_n(const hd_vehicle *v, const double *x, double road_height,
+                               const char **why);
 
 /**
  * Whether the state is inside the model's physical range at road height @p xr: the

@@ -214,6 +214,13 @@ hd_sweep *hd_sweep_alloc(const hd_sweep_config *cfg, const hd_vehicle_params *vp
     return NULL;
   }
   const char *pn = param_table[cfg->param].name;
+  if (vp->model != HD_VEHICLE_QUARTER) {
+    /* the point results (hd_point_result: Poincare rows, x_final, journal records) hold
+     * the quarter car's four states */
+    hd_fail(err, errlen, HD_EINVAL, "sweep %s: vehicle.model %d: sweeps run the quarter car only",
+            pn, (int)vp->model);
+    return NULL;
+  }
   if (cfg->points < 1) {
     hd_fail(err, errlen, HD_EINVAL, "sweep %s: points = %ld: must be >= 1", pn, cfg->points);
     return NULL;

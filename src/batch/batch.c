@@ -47,7 +47,6 @@
 #include "humpdyn/status.h"
 #include "internal.h"
 
-#define HD_PI 3.14159265358979323846
 /* Rounds of crossing resolution inside one step (a second crossing, a start on the far
  * side); the scalar driver allows the same chattering guard twice in a row. */
 #define FIX_ROUNDS 8
@@ -1353,6 +1352,9 @@ int hd_batch_run(hd_batch_workspace *w, const hd_batch_config *cfg, size_t nlane
   const hd_bk_ops *ops = hd_bk_ops_get(cfg->isa);
   if (!ops)
     return HD_EINVAL;
+  for (size_t i = 0; i < nlanes; ++i)
+    if (models[i].veh.cls != hd_vehicle_quarter)
+      return HD_EINVAL; /* the lanes' rows are the quarter car's four states */
   int nt = hd_threads_resolve(cfg->threads);
   int rcode = ensure_threads(w, nt, cfg->block_lanes);
   if (rcode != HD_OK)

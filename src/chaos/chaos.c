@@ -21,18 +21,18 @@
 #include "humpdyn/status.h"
 #include "internal.h"
 
-#define HD_PI 3.14159265358979323846
-
 struct hd_classify_workspace {
   hd_classify_opts o;
   hd_solver_config cfg, fine;
   hd_lyap_workspace *lw, *lw_fine;
-  hd_solver *base, *base_fine; /* 4-dim solvers for the transient */
+  hd_solver *base, *base_fine; /* n-dim solvers for the transient */
   hd_zero_one_workspace *zw;
+  size_t n;        /* state dimension the solvers and buffers are for (4 at first; a model of
+                      another class reallocates them, ensure_dim) */
   long window;     /* settling window, samples */
-  double *samples; /* record x 4 */
+  double *samples; /* record x n */
   double *series;  /* record */
-  double *win;     /* window x 4 */
+  double *win;     /* window x n */
 };
 
 static const char *const motion_names[HD_MOTION_COUNT] = {
@@ -100,9 +100,9 @@ static long settle_window_of(const hd_classify_opts *o) {
   long wmin = 2L * o->max_period + 8;
   return o->settle_window ? o->settle_window : (o->record > wmin ? o->record : wmin);
 }
-static size_t samples_len(size_t R) { return 4 * R; }
+static size_t samples_len(size_t R, size_t n) { return n * R; }
 static size_t series_len(size_t R) { return R; }
-static size_t win_len(long window) { return 4 * (size_t)window; }
+static size_t win_len(long window, size_t n) { return n * (size_t)window; }
 
 size_t hd_classify_workspace_bytes(const hd_classify_opts *opts) {
   hd_classify_opts def;
@@ -114,7 +114,55 @@ size_t hd_classify_workspace_bytes(const hd_classify_opts *opts) {
     return 0;
   size_t R = (size_t)opts->record;
   return sizeof(hd_classify_workspace) + hd_zero_one_bytes(R, opts->k01_nc) +
-         (samples_len(R) + series_len(R) + win_len(settle_window_of(opts))) * sizeof(double);
+         (samples_len(R, 4) + series_len(R) + win_len(settle_window_of(opts), 4)) * sizeof(double);
+}
+
+/* The workspace's n-dimensional parts: solvers, tangent workspaces and sample buffers. */
+static void free_dim(hd_classify_workspace *w) {
+  hd_lyap_free(w->lw);
+  hd_lyap_free(w->lw_fine);
+  hd_solver_free(w->base);
+  hd_solver_free(w->base_fine);
+  free(w->samples);
+  free(w->win);
+  w->lw = w->lw_fine = NULL;
+  w->base = w->base_fine = NULL;
+  w->samples = w->win = NULL;
+  w->n = 0;
+}
+
+static int alloc_dim(hd_classify_workspace *w, size_t n, char *err, size_t errlen) {
+  free_dim(w);
+  w->lw = hd_lyap_alloc(&w->cfg, n, 1, err, errlen);
+  w->lw_fine = w->lw ? hd_lyap_alloc(&w->fine, n, 1, err, errlen) : NULL;
+  w->base = w->lw_fine ? hd_solver_alloc(&w->cfg, n, err, errlen) : NULL;
+  w->base_fine = w->base ? hd_solver_alloc(&w->fine, n, err, errlen) : NULL;
+  if (!w->base_fine) {
+    free_dim(w);
+    return HD_EINVAL;
+  }
+  w->samples = malloc(samples_len((size_t)w->o.record, n) * sizeof *w->samples);
+  w->win = malloc(win_len(w->window, n) * sizeof *w->win);
+  if (!w->samples || !w->win) {
+    free_dim(w);
+    return hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
+  }
+  w->n = n;
+  return HD_OK;
+}
+
+/* The workspace ready for model @p m's state dimension. */
+static int ensure_dim(hd_classify_workspace *w, const hd_model *m) {
+  const size_t n = hd_model_dim(m);
+  return w->n == n ? HD_OK : alloc_dim(w, n, NULL, 0);
+}
+
+/* Period-tolerance floors per state component: tol_floor for a displacement, tol_floor
+ * 2 pi / T for a velocity (the class's state kinds). */
+static void tol_floors(const hd_vehicle_class *cls, double f, double T, double *floor) {
+  const double fv = f * 2.0 * HD_PI / T;
+  for (size_t i = 0; i < cls->dim; ++i)
+    floor[i] = cls->state_kind[i] ? fv : f;
 }
 
 hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_classify_opts *opts,
@@ -139,21 +187,15 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_c
   w->cfg = *cfg;
   hd_solver_config_refined(cfg, &w->fine);
   w->window = settle_window_of(opts);
-  w->lw = hd_lyap_alloc(&w->cfg, 4, 1, err, errlen);
-  w->lw_fine = w->lw ? hd_lyap_alloc(&w->fine, 4, 1, err, errlen) : NULL;
-  w->base = w->lw_fine ? hd_solver_alloc(&w->cfg, 4, err, errlen) : NULL;
-  w->base_fine = w->base ? hd_solver_alloc(&w->fine, 4, err, errlen) : NULL;
   size_t R = (size_t)opts->record;
   w->zw = hd_zero_one_alloc(R, opts->k01_nc);
-  w->samples = malloc(samples_len(R) * sizeof *w->samples);
   w->series = malloc(series_len(R) * sizeof *w->series);
-  w->win = malloc(win_len(w->window) * sizeof *w->win);
-  if (!w->base_fine) {
+  if (!w->zw || !w->series) {
+    hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
     hd_classify_free(w);
     return NULL;
   }
-  if (!w->zw || !w->samples || !w->series || !w->win) {
-    hd_fail(err, errlen, HD_ENOMEM, "classify: out of memory");
+  if (alloc_dim(w, 4, err, errlen)) {
     hd_classify_free(w);
     return NULL;
   }
@@ -163,24 +205,19 @@ hd_classify_workspace *hd_classify_alloc(const hd_solver_config *cfg, const hd_c
 void hd_classify_free(hd_classify_workspace *w) {
   if (!w)
     return;
-  hd_lyap_free(w->lw);
-  hd_lyap_free(w->lw_fine);
-  hd_solver_free(w->base);
-  hd_solver_free(w->base_fine);
+  free_dim(w);
   hd_zero_one_free(w->zw);
-  free(w->samples);
   free(w->series);
-  free(w->win);
   free(w);
 }
 
-/* A base (4-dim) run continued period by period. */
+/* A base (n-dim) run continued period by period. */
 typedef struct base_run {
   hd_model_ode_ctx ctx;
   hd_ode ode;
   hd_solver *s;
   double t;
-  double x[4];
+  double x[HD_STATE_MAX];
   double T, theta;
 } base_run;
 
@@ -188,12 +225,12 @@ static int base_advance(base_run *b, long k) {
   return hd_solver_run(b->s, &b->ode, &b->t, b->x, ((double)k + b->theta) * b->T);
 }
 
-static void tolerances(const hd_classify_workspace *w, const hd_solver_config *cfg, double T,
-                       const double *samples, size_t n, double tol[4]) {
-  double f = w->o.tol_floor, fv = f * 2.0 * HD_PI / T;
-  double floor[4] = {f, fv, f, fv};
+static void tolerances(const hd_classify_workspace *w, const hd_solver_config *cfg,
+                       const base_run *b, const double *samples, size_t n, double *tol) {
+  double floor[HD_STATE_MAX];
+  tol_floors(b->ctx.m->veh.cls, w->o.tol_floor, b->T, floor);
   double rel = hd_step_type_is_adaptive(cfg->method) ? w->o.tol_factor * cfg->rtol : 0.0;
-  hd_period_tolerance(samples, n, 4, rel, floor, tol);
+  hd_period_tolerance(samples, n, w->n, rel, floor, tol);
 }
 
 /* The counters only: the refined run and the two-trajectory cross-check integrate the
@@ -216,21 +253,21 @@ static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_ru
   *settled = 1;
   if (rc || !o->transient_auto)
     return rc;
-  const size_t W = (size_t)w->window;
+  const size_t W = (size_t)w->window, n = w->n;
   for (;;) {
     for (size_t j = 0; j < W; ++j) {
-      memcpy(w->win + 4 * j, b->x, sizeof b->x);
+      memcpy(w->win + n * j, b->x, n * sizeof *b->x);
       rc = base_advance(b, *used + (long)j + 1);
       if (rc)
         return rc;
     }
     *used += (long)W;
-    double tol[4];
-    tolerances(w, cfg, b->T, w->win, W, tol);
+    double tol[HD_STATE_MAX];
+    tolerances(w, cfg, b, w->win, W, tol);
     hd_period_result pr;
     hd_contraction cr;
-    hd_detect_period(w->win, W, 4, o->max_period, tol, &pr);
-    hd_contraction_estimate(w->win, W, 4, o->max_period, tol, pr.period, &cr);
+    hd_detect_period(w->win, W, n, o->max_period, tol, &pr);
+    hd_contraction_estimate(w->win, W, n, o->max_period, tol, pr.period, &cr);
     if (cr.settled) {
       *settled = 1;
       return HD_OK;
@@ -249,14 +286,15 @@ static int settle(hd_classify_workspace *w, const hd_solver_config *cfg, base_ru
   }
 }
 
-static void set_diverged(hd_classify_result *res, const char *why, double t, const double *x) {
+static void set_diverged(hd_classify_result *res, const char *why, double t, const double *x,
+                         size_t n) {
   res->status = HD_OK;
   res->motion = HD_MOTION_DIVERGED;
   res->period = 0;
   res->why = why ? why : "the state blew up";
   res->ev.reason = "the state blew up: non-finite or beyond its bound (docs/physics.md §8)";
   res->t_final = t;
-  memcpy(res->x_final, x, 4 * sizeof *x);
+  memcpy(res->x_final, x, n * sizeof *x);
 }
 
 static void decide(const hd_classify_opts *o, double T, hd_classify_result *res) {
@@ -310,7 +348,7 @@ static void decide(const hd_classify_opts *o, double T, hd_classify_result *res)
 }
 
 /* Stopped where the state left the physical range (stop_outside): a verdict. */
-static void set_outside(hd_classify_result *res, double t, const double *x) {
+static void set_outside(hd_classify_result *res, double t, const double *x, size_t n) {
   res->status = HD_OK;
   res->motion = HD_MOTION_OUTSIDE;
   res->period = 0;
@@ -318,29 +356,30 @@ static void set_outside(hd_classify_result *res, double t, const double *x) {
   res->ev.reason = "stopped where the state left the model's physical range "
                    "(stop_outside, docs/physics.md §8)";
   res->t_final = t;
-  memcpy(res->x_final, x, 4 * sizeof *x);
+  memcpy(res->x_final, x, n * sizeof *x);
 }
 
 /* Period detection, transient diagnosis and the 0-1 test on the R Poincare samples of the
  * record window (tolerance rel, see hd_period_tolerance), then the verdict. @p lazy_k01:
  * the 0-1 test only where the verdict needs it (settled, no period); elsewhere k01 = NaN. */
-static void analyse_window(const hd_classify_opts *o, double rel, double T, const double *samples,
-                           size_t R, double *series, hd_zero_one_workspace *zw, int lazy_k01,
-                           hd_classify_result *res) {
+static void analyse_window(const hd_classify_opts *o, const hd_vehicle_class *cls, double rel,
+                           double T, const double *samples, size_t R, double *series,
+                           hd_zero_one_workspace *zw, int lazy_k01, hd_classify_result *res) {
   hd_chaos_evidence *ev = &res->ev;
-  double f = o->tol_floor, fv = f * 2.0 * HD_PI / T;
-  double floor[4] = {f, fv, f, fv};
-  hd_period_tolerance(samples, R, 4, rel, floor, ev->tol);
+  const size_t n = cls->dim;
+  double floor[HD_STATE_MAX];
+  tol_floors(cls, o->tol_floor, T, floor);
+  hd_period_tolerance(samples, R, n, rel, floor, ev->tol);
   hd_period_result pr;
-  hd_detect_period(samples, R, 4, o->max_period, ev->tol, &pr);
+  hd_detect_period(samples, R, n, o->max_period, ev->tol, &pr);
   ev->period = pr.period;
   ev->period_residual = pr.residual;
-  hd_contraction_estimate(samples, R, 4, o->max_period, ev->tol, pr.period, &ev->contraction);
+  hd_contraction_estimate(samples, R, n, o->max_period, ev->tol, pr.period, &ev->contraction);
   ev->settled = ev->contraction.settled;
   ev->k01 = NAN;
   if (!lazy_k01 || (ev->settled && ev->period == 0)) {
     for (size_t k = 0; k < R; ++k)
-      series[k] = samples[4 * k];
+      series[k] = samples[n * k];
     hd_zero_one_opts zo;
     hd_zero_one_opts_default(&zo);
     zo.nc = o->k01_nc;
@@ -361,7 +400,7 @@ static void analyse_window(const hd_classify_opts *o, double rel, double T, cons
  * the verdict. Returns HD_OK (verdict in res), or an error; a divergence is a verdict. */
 static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
                              const hd_solver_config *cfg, const hd_model *m, long k0, long ntt,
-                             double tstart, const double xstart[4], hd_classify_result *res,
+                             double tstart, const double *xstart, hd_classify_result *res,
                              hd_solver_stats *rec) {
   const hd_classify_opts *o = &w->o;
   const double T = m->road.period;
@@ -381,11 +420,11 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
   add_stats(&res->stats, &lr.stats);
   *rec = lr.stats;
   if (rc == HD_EDIVERGED) {
-    set_diverged(res, lr.why ? lr.why : ml.ctx.why, lr.t_end, lr.x_end);
+    set_diverged(res, lr.why ? lr.why : ml.ctx.why, lr.t_end, lr.x_end, w->n);
     return HD_OK;
   }
   if (rc == HD_EOUTSIDE) {
-    set_outside(res, lr.t_end, lr.x_end);
+    set_outside(res, lr.t_end, lr.x_end, w->n);
     return HD_OK;
   }
   /* The tangent equation is rougher than the state's (the tire law |z|^n, n = 1.2, has a
@@ -410,7 +449,7 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
     ev->salt_dev = lr.salt_dev;
     ev->jump_dev = lr.jump_dev;
     res->t_final = lr.t_end;
-    memcpy(res->x_final, lr.x_end, sizeof res->x_final);
+    memcpy(res->x_final, lr.x_end, w->n * sizeof *lr.x_end);
   }
 
   /* the two-trajectory cross-check over the same window */
@@ -440,16 +479,16 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
         if (hd_isfinite(br.sem) && 2.0 * br.sem > unc)
           unc = 2.0 * br.sem;
         res->t_final = br.t_end;
-        memcpy(res->x_final, br.x_end, sizeof res->x_final);
+        memcpy(res->x_final, br.x_end, w->n * sizeof *br.x_end);
       }
     } else if (!var_ok) {
       *rec = br.stats;
       if (rc == HD_EDIVERGED) {
-        set_diverged(res, br.why ? br.why : mb.ctx.why, br.t_end, br.x_end);
+        set_diverged(res, br.why ? br.why : mb.ctx.why, br.t_end, br.x_end, w->n);
         return HD_OK;
       }
       if (rc == HD_EOUTSIDE) {
-        set_outside(res, br.t_end, br.x_end);
+        set_outside(res, br.t_end, br.x_end, w->n);
         return HD_OK;
       }
       return rc;
@@ -462,7 +501,7 @@ static int record_and_decide(hd_classify_workspace *w, hd_lyap_workspace *lw,
 
   /* period, transient, 0-1 test */
   double rel = hd_step_type_is_adaptive(cfg->method) ? o->tol_factor * cfg->rtol : 0.0;
-  analyse_window(o, rel, T, w->samples, (size_t)o->record, w->series, w->zw, 0, res);
+  analyse_window(o, m->veh.cls, rel, T, w->samples, (size_t)o->record, w->series, w->zw, 0, res);
   return HD_OK;
 }
 
@@ -485,9 +524,9 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   const hd_classify_opts *o = &w->o;
   const double T = m->road.period;
   result_clear(res, T);
-  double x0[4];
+  double x0[HD_STATE_MAX];
   if (x0in)
-    memcpy(x0, x0in, sizeof x0);
+    memcpy(x0, x0in, w->n * sizeof *x0);
   else
     hd_model_initial_state(m, x0);
 
@@ -499,7 +538,7 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   b.ctx.judge_from = INFINITY; /* the transient is discarded, not judged */
   hd_solver_reset(b.s);
   hd_solver_set_ref_period(b.s, T);
-  memcpy(b.x, x0, sizeof x0);
+  memcpy(b.x, x0, w->n * sizeof *x0);
   b.T = T;
   b.theta = o->theta;
   long ntt = o->tangent_transient;
@@ -520,12 +559,12 @@ static int classify_one(hd_classify_workspace *w, hd_lyap_workspace *lw, hd_solv
   double rec_t0 = INFINITY;
   for (;;) {
     if (rc == HD_EDIVERGED) {
-      set_diverged(res, b.ctx.why, b.t, b.x);
+      set_diverged(res, b.ctx.why, b.t, b.x, w->n);
       rc = HD_OK; /* a verdict, not an error */
       break;
     }
     if (rc == HD_EOUTSIDE) {
-      set_outside(res, b.t, b.x);
+      set_outside(res, b.t, b.x, w->n);
       rc = HD_OK;
       break;
     }
@@ -619,11 +658,11 @@ static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size
       r->ev.record = R;
       r->validity = out.validity[i];
       if (out.status[i] == HD_EDIVERGED) {
-        set_diverged(r, out.why[i], out.t_reached[i], out.x_final + 4 * i);
+        set_diverged(r, out.why[i], out.t_reached[i], out.x_final + 4 * i, 4);
         continue;
       }
       if (out.status[i] == HD_EOUTSIDE) {
-        set_outside(r, out.t_reached[i], out.x_final + 4 * i);
+        set_outside(r, out.t_reached[i], out.x_final + 4 * i, 4);
         r->why = out.why[i];
         continue;
       }
@@ -654,10 +693,11 @@ static int batch_pass(const hd_batch_config *bc, const hd_classify_opts *o, size
       ev->lambda1_unc = unc;
       ev->ncross = out.ncross[i];
       r->t_final = out.t_reached[i];
-      memcpy(r->x_final, out.x_final + 4 * i, sizeof r->x_final);
+      memcpy(r->x_final, out.x_final + 4 * i, 4 * sizeof *r->x_final);
       /* the numerical map of a fixed-step method is autonomous: the floor alone (rel 0) */
-      analyse_window(o, 0.0, T, out.sections + (i * (size_t)rec + (size_t)ntt) * 4, (size_t)R,
-                     series, zw, 1, r);
+      analyse_window(o, hd_vehicle_quarter, 0.0, T,
+                     out.sections + (i * (size_t)rec + (size_t)ntt) * 4, (size_t)R, series, zw, 1,
+                     r);
     }
     hd_zero_one_free(zw);
     free(series);
@@ -702,10 +742,13 @@ int hd_classify_batch(const hd_batch_config *bc, const hd_classify_opts *opts, i
   return rc;
 }
 
-int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double x0[4],
-                       double x_out[4], long *transient_used, int *settled, const char **why) {
+int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double *x0, double *x_out,
+                       long *transient_used, int *settled, const char **why) {
   if (!w || !m || !x0 || !x_out || !transient_used || !settled)
     return HD_EINVAL;
+  int rc = ensure_dim(w, m);
+  if (rc)
+    return rc;
   base_run b;
   memset(&b, 0, sizeof b);
   b.s = w->base;
@@ -713,11 +756,11 @@ int hd_classify_settle(hd_classify_workspace *w, const hd_model *m, const double
   b.ctx.judge_from = INFINITY; /* the transient is discarded, not judged */
   hd_solver_reset(b.s);
   hd_solver_set_ref_period(b.s, m->road.period);
-  memcpy(b.x, x0, sizeof b.x);
+  memcpy(b.x, x0, w->n * sizeof *x0);
   b.T = m->road.period;
   b.theta = w->o.theta;
-  int rc = settle(w, &w->cfg, &b, w->o.transient, transient_used, settled);
-  memcpy(x_out, b.x, sizeof b.x);
+  rc = settle(w, &w->cfg, &b, w->o.transient, transient_used, settled);
+  memcpy(x_out, b.x, w->n * sizeof *x_out);
   if (why)
     *why = rc == HD_EDIVERGED ? b.ctx.why : NULL;
   return rc;
@@ -731,6 +774,12 @@ int hd_classify_run(hd_classify_workspace *w, const hd_model *m, const double *x
     memset(res, 0, sizeof *res);
     res->status = HD_EINVAL;
     return HD_EINVAL;
+  }
+  int rc = ensure_dim(w, m);
+  if (rc) {
+    memset(res, 0, sizeof *res);
+    res->status = rc;
+    return rc;
   }
   return classify_one(w, w->lw, w->base, &w->cfg, m, x0, res);
 }

@@ -39,7 +39,6 @@
 #include "humpdyn/status.h"
 #include "internal.h"
 
-#define HD_PI 3.14159265358979323846
 #define MAX_GUARDS 8
 /* Batches of the batch-means standard error. */
 #define NBATCH 10
@@ -861,37 +860,21 @@ int hd_benettin_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
 
 static void model_jacobian(void *ctx, double t, const double *x, unsigned mode, double *J) {
   const hd_model_ode_ctx *c = ctx;
+  const hd_vehicle *v = &c->m->veh;
   (void)t;
-  hd_vehicle_jacobian(&c->m->veh, x, c->xr, c->xr_rate, mode, J);
+  v->cls->jacobian(v, x, &c->xr, &c->xr_rate, mode, J);
 }
 
 /* The pending hump edge's jump applied to a copy of the context (pure). */
 static void model_jump_map(void *ctx, double t, const double *xm, double *xp) {
   hd_model_ode_ctx copy = *(const hd_model_ode_ctx *)ctx;
   (void)t;
-  memcpy(xp, xm, 4 * sizeof *xp);
+  memcpy(xp, xm, copy.m->veh.cls->dim * sizeof *xp);
   hd_model_apply_breakpoint(&copy, xp);
 }
 
-void hd_model_lyap_scales(const hd_model *m, double scale[4]) {
-  /* Displacements X, velocities X w_b with w_b the body-mode frequency of the model
-   * linearised at the static equilibrium (suspension stiffness
-   * K0 = k1 - 2 k2 delta_s + 3 k3 delta_s^2 in series with the tire's
-   * kz0 = n kt delta_u^(n-1)). In this norm the leading (body-mode) Floquet pair turns
-   * on a near circle, so the finite-time exponents oscillate least around their limit. */
-  const hd_vehicle *v = &m->veh;
-  const hd_vehicle_params *p = &v->p;
-  double X = fmax(m->road.p.height, 0.1 * v->delta_u);
-  double K0 = p->k1 - 2.0 * p->k2 * v->delta_s + 3.0 * p->k3 * v->delta_s * v->delta_s;
-  double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
-  double keff = (K0 > 0.0 && kz0 > 0.0) ? K0 * kz0 / (K0 + kz0) : p->k1;
-  double om = sqrt(keff / p->ms);
-  if (!(om > 0.0) || !hd_isfinite(om))
-    om = 2.0 * HD_PI / m->road.period;
-  scale[0] = X;
-  scale[1] = X * om;
-  scale[2] = X;
-  scale[3] = X * om;
+void hd_model_lyap_scales(const hd_model *m, double *scale) {
+  m->veh.cls->norm_scales(&m->veh, m->road.p.height, m->road.period, scale);
 }
 
 void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
@@ -906,8 +889,8 @@ void hd_model_lyap_system(const hd_model *m, double t0, hd_model_lyap *ml) {
 }
 
 /* Base integration over the transient: x at t = (transient + theta) T. */
-static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double x0[4],
-                           long transient, double theta, double x[4], double *t, const char **why,
+static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double *x0,
+                           long transient, double theta, double *x, double *t, const char **why,
                            unsigned *transient_why) {
   hd_model_ode_ctx bc;
   hd_ode bode;
@@ -915,7 +898,7 @@ static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double
   bc.judge_from = INFINITY; /* the discarded transient is not judged */
   hd_solver_reset(w->base);
   hd_solver_set_ref_period(w->base, m->road.period);
-  memcpy(x, x0, 4 * sizeof *x);
+  memcpy(x, x0, m->veh.cls->dim * sizeof *x);
   *t = 0.0;
   int rc = hd_solver_run(w->base, &bode, t, x, ((double)transient + theta) * m->road.period);
   *why = rc == HD_EDIVERGED ? bc.why : NULL;
@@ -926,22 +909,23 @@ static int model_transient(hd_lyap_workspace *w, const hd_model *m, const double
 typedef int (*lyap_fn)(hd_lyap_workspace *, const hd_lyap_system *, const hd_lyap_opts *, long,
                        const double *, hd_lyap_result *);
 
-static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const double x0[4],
+static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const double *x0,
                      long transient, double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
   if (!res)
     return HD_EINVAL;
   memset(res, 0, sizeof *res);
   res->status = HD_EINVAL;
-  if (!w || !m || !x0 || !o || w->n != 4 || transient < 0 || !(theta >= 0.0) || !(theta < 1.0))
+  if (!w || !m || !x0 || !o || w->n != m->veh.cls->dim || transient < 0 || !(theta >= 0.0) ||
+      !(theta < 1.0))
     return HD_EINVAL;
-  double x[4], t;
+  double x[HD_STATE_MAX], t;
   const char *why = NULL;
   unsigned trw = 0;
   int rc = model_transient(w, m, x0, transient, theta, x, &t, &why, &trw);
   if (rc) {
     res->status = rc;
     res->t_end = t;
-    memcpy(res->x_end, x, sizeof x);
+    memcpy(res->x_end, x, w->n * sizeof *x);
     res->why = why;
     hd_solver_get_stats(w->base, &res->stats);
     hd_validity_of(&res->stats, 0.0, &res->validity);
@@ -962,12 +946,12 @@ static int model_run(lyap_fn fn, hd_lyap_workspace *w, const hd_model *m, const 
   return rc;
 }
 
-int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+int hd_lyapunov_model(hd_lyap_workspace *w, const hd_model *m, const double *x0, long transient,
                       double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
   return model_run(hd_lyapunov_ode, w, m, x0, transient, theta, o, res);
 }
 
-int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double x0[4], long transient,
+int hd_benettin_model(hd_lyap_workspace *w, const hd_model *m, const double *x0, long transient,
                       double theta, const hd_lyap_opts *o, hd_lyap_result *res) {
   return model_run(hd_benettin_ode, w, m, x0, transient, theta, o, res);
 }

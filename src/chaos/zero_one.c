@@ -24,8 +24,6 @@
 #include "humpdyn/status.h"
 #include "internal.h"
 
-#define HD_PI 3.14159265358979323846
-
 struct hd_zero_one_workspace {
   size_t nmax;
   int nc;

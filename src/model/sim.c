@@ -18,16 +18,19 @@
 int hd_model_init(hd_model *m, const hd_vehicle_params *vp, const hd_road_params *rp,
                   char *err, size_t errlen) {
   int rc = hd_vehicle_init(&m->veh, vp, err, errlen);
-  if (rc) return rc;
+  if (rc)
+    return rc;
+  if (vp->model == HD_VEHICLE_SDOF && vp->c2 != 0.0 && rp->xr_rate == HD_XR_IMPULSE)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "vehicle.c2 = %g N s^2/m^2 with the sdof model: a quadratic damper on the "
+                   "road has no finite impulse at a hump edge; set c2 = 0 or road.xr_rate = ignore",
+                   vp->c2);
   return hd_road_init(&m->road, hd_road_rectangular, rp, err, errlen);
 }
 
-void hd_model_initial_state(const hd_model *m, double x[4]) {
-  x[0] = -m->veh.delta_s;
-  x[1] = 0.0;
-  x[2] = -m->veh.delta_u;
-  x[3] = 0.0;
-}
+size_t hd_model_dim(const hd_model *m) { return m->veh.cls->dim; }
+
+void hd_model_initial_state(const hd_model *m, double *x) { m->veh.cls->initial_state(&m->veh, x); }
 
 void hd_model_solver_config(const hd_model *m, hd_solver_config *cfg) {
   cfg->ref_period = m->road.period;
@@ -47,14 +50,16 @@ void hd_run_spec_default(hd_run_spec *s) {
 
 static void model_rhs(void *vctx, double t, const double *x, unsigned mode, double *f) {
   const hd_model_ode_ctx *c = vctx;
+  const hd_vehicle *v = &c->m->veh;
   (void)t;
-  hd_vehicle_rhs(&c->m->veh, x, c->xr, c->xr_rate, mode, f);
+  v->cls->rhs(v, x, &c->xr, &c->xr_rate, mode, f);
 }
 
 static void model_guards(void *vctx, double t, const double *x, double *g) {
   const hd_model_ode_ctx *c = vctx;
+  const hd_vehicle *v = &c->m->veh;
   (void)t;
-  hd_vehicle_guards(&c->m->veh, x, c->xr, c->xr_rate, g);
+  v->cls->guards(v, x, &c->xr, &c->xr_rate, g);
 }
 
 static double model_next_stop(void *vctx) { return ((hd_model_ode_ctx *)vctx)->bp_t; }
@@ -65,7 +70,8 @@ static void load_breakpoint(hd_model_ode_ctx *c) {
 
 void hd_model_apply_breakpoint(hd_model_ode_ctx *c, double *x) {
   const hd_model *m = c->m;
-  if (m->road.p.xr_rate == HD_XR_IMPULSE) x[3] += hd_vehicle_impulse_dv(&m->veh, c->bp_jump);
+  if (m->road.p.xr_rate == HD_XR_IMPULSE)
+    m->veh.cls->road_jump(&m->veh, 0, c->bp_jump, x);
   hd_road_eval(&m->road, c->bp_t, &c->xr, &c->xr_rate);
   c->next_bp++;
   load_breakpoint(c);
@@ -80,13 +86,14 @@ static int model_at_stop(void *vctx, double t, double *x) {
 static int model_valid(void *vctx, double t, const double *x) {
   hd_model_ode_ctx *c = vctx;
   (void)t;
-  return hd_vehicle_state_bounded(&c->m->veh, x, c->m->road.type->max_height(&c->m->road),
-                                  &c->why);
+  const hd_vehicle *v = &c->m->veh;
+  return v->cls->bounded(v, x, c->m->road.type->max_height(&c->m->road), &c->why);
 }
 
 static unsigned model_outside(void *vctx, double t, const double *x) {
   hd_model_ode_ctx *c = vctx;
-  unsigned why = hd_vehicle_state_outside(&c->m->veh, x, c->xr);
+  const hd_vehicle *v = &c->m->veh;
+  unsigned why = v->cls->outside(v, x, &c->xr, &c->xr_rate);
   if (t < c->judge_from) {
     c->transient_why |= why;
     return 0u;
@@ -138,8 +145,8 @@ static void model_ctx_init(const hd_model *m, hd_model_ode_ctx *c, double t0) {
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode) {
   model_ctx_init(m, ctx, t0);
   memset(ode, 0, sizeof *ode);
-  ode->dim = 4;
-  ode->nguard = hd_vehicle_nguards(&m->veh);
+  ode->dim = m->veh.cls->dim;
+  ode->nguard = m->veh.cls->nguards(&m->veh);
   ode->ctx = ctx;
   ode->rhs = model_rhs;
   ode->guards = model_guards;
@@ -173,7 +180,7 @@ static double grid_time(const traj *c, long j) {
 
 static int emit_grid(traj *c, double t, const double *x) {
   const hd_model *m = c->base.m;
-  double a = hd_vehicle_body_accel(&m->veh, x, c->base.xr, c->base.xr_rate);
+  double a = m->veh.cls->body_accel(&m->veh, x, &c->base.xr, &c->base.xr_rate);
   return c->sinks->grid(c->sinks->ctx, t, x, c->base.xr, a);
 }
 
@@ -274,8 +281,8 @@ static int traj_on_step(void *vctx, const hd_step_info *s) {
   return rc;
 }
 
-int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
-                      const hd_run_spec *spec, const hd_sinks *sinks, hd_run_result *res) {
+int hd_trajectory_run(const hd_model *m, hd_solver *s, const double *x0, const hd_run_spec *spec,
+                      const hd_sinks *sinks, hd_run_result *res) {
   static const hd_sinks none = {0};
   if (!sinks) sinks = &none;
   memset(res, 0, sizeof *res);
@@ -303,8 +310,9 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
 
   hd_ode ode;
   memset(&ode, 0, sizeof ode);
-  ode.dim = 4;
-  ode.nguard = hd_vehicle_nguards(&m->veh);
+  const size_t n = m->veh.cls->dim;
+  ode.dim = n;
+  ode.nguard = m->veh.cls->nguards(&m->veh);
   ode.ctx = &c;
   ode.rhs = model_rhs;
   ode.guards = model_guards;
@@ -317,7 +325,8 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
 
   hd_solver_reset(s);
   hd_solver_set_ref_period(s, c.T);
-  double x[4] = {x0[0], x0[1], x0[2], x0[3]};
+  double x[HD_STATE_MAX];
+  memcpy(x, x0, n * sizeof *x);
   double t = 0.0;
   double t_end = ((double)(spec->transient + spec->record) + spec->theta) * c.T;
   int rc = hd_solver_run(s, &ode, &t, x, t_end);
@@ -327,7 +336,7 @@ int hd_trajectory_run(const hd_model *m, hd_solver *s, const double x0[4],
   }
   res->status = rc;
   res->t_reached = t;
-  memcpy(res->x_final, x, sizeof x);
+  memcpy(res->x_final, x, n * sizeof *x);
   res->why = rc == HD_EDIVERGED ? c.base.why : NULL;
   hd_solver_get_stats(s, &res->stats);
   hd_validity_of(&res->stats, t - c.base.judge_from, &res->validity);

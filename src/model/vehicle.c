@@ -46,10 +46,9 @@ static int positive_roots_three(const hd_vehicle_params *p, double *root) {
   double q = (a * a - 3.0 * b) / 9.0, r = (2.0 * a * a * a - 9.0 * a * b + 27.0 * c) / 54.0;
   if (!(q > 0.0)) return 0;
   double sq = sqrt(q), ang = acos(fmax(-1.0, fmin(1.0, r / (q * sq))));
-  const double pi = 3.14159265358979323846;
   int count = 0;
   for (int k = 0; k < 3; ++k) {
-    double d = -2.0 * sq * cos((ang + 2.0 * pi * k) / 3.0) - a / 3.0;
+    double d = -2.0 * sq * cos((ang + 2.0 * HD_PI * k) / 3.0) - a / 3.0;
     if (d > 0.0) {
       ++count;
       *root = d;
@@ -58,8 +57,24 @@ static int positive_roots_three(const hd_vehicle_params *p, double *root) {
   return count;
 }
 
-static int check_param(char *err, size_t len, const char *name, double v, double lo,
-                       int lo_open, double hi, const char *unit) {
+/* Positive roots of k1 d - k2 d^2 = Ms g (k3 = 0): a linear spring (k2 = 0), a stiffening
+ * one (k2 < 0, one root) or a softening one (k2 > 0: two roots or none). */
+static int positive_roots_quadratic(const hd_vehicle_params *p, double *root) {
+  const double w = p->ms * p->g;
+  if (p->k2 == 0.0) {
+    *root = w / p->k1;
+    return 1;
+  }
+  const double disc = p->k1 * p->k1 - 4.0 * p->k2 * w;
+  if (p->k2 > 0.0)
+    return disc > 0.0 ? 2 : (disc == 0.0 ? 1 : 0);
+  /* -k2 d^2 + k1 d - w = 0 with -k2 > 0: the root (k1 - sqrt(disc)) / (2 k2) > 0 */
+  *root = 2.0 * w / (p->k1 + sqrt(disc));
+  return 1;
+}
+
+static int check_param(char *err, size_t len, const char *name, double v, double lo, int lo_open,
+                       double hi, const char *unit) {
   int ok = hd_isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
   if (ok) return HD_OK;
   if (hi >= 1e300)
@@ -76,7 +91,7 @@ int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t
       (st = check_param(err, errlen, "mu", p->mu, 0, 1, big, "kg")) ||
       (st = check_param(err, errlen, "k1", p->k1, 0, 1, big, "N/m")) ||
       (st = check_param(err, errlen, "k2", p->k2, -big, 0, big, "N/m^2")) ||
-      (st = check_param(err, errlen, "k3", p->k3, 0, 1, big, "N/m^3")) ||
+      (st = check_param(err, errlen, "k3", p->k3, 0, 0, big, "N/m^3")) ||
       (st = check_param(err, errlen, "ku", p->ku, 0, 1, big, "N/m^n")) ||
       (st = check_param(err, errlen, "c1", p->c1, 0, 1, big, "N s/m")) ||
       (st = check_param(err, errlen, "c2", p->c2, -big, 0, big, "N s^2/m^2")) ||
@@ -85,19 +100,30 @@ int hd_vehicle_init(hd_vehicle *v, const hd_vehicle_params *p, char *err, size_t
       (st = check_param(err, errlen, "n", p->n, 1, 0, 3, "")) ||
       (st = check_param(err, errlen, "g", p->g, 0, 1, big, "m/s^2")))
     return st;
+  const hd_vehicle_class *cls = hd_vehicle_class_of(p->model);
+  if (!cls)
+    return hd_fail(err, errlen, HD_EINVAL, "vehicle.model = %d: must be quarter or sdof",
+                   (int)p->model);
   memset(v, 0, sizeof *v);
+  v->cls = cls;
   v->p = *p;
   v->kt = pow(100.0, p->n - 1.0) * p->ku;
 
   double ds = 0.0;
-  if (hd_static_deflection_closed(p, &ds) != HD_OK) {
-    int npos = positive_roots_three(p, &ds);
-    if (npos != 1)
-      return hd_fail(err, errlen, HD_EROOTS,
-                     "vehicle: the static suspension equation Ms g = k1 d - k2 d^2 + k3 d^3 "
-                     "has %d positive roots (need exactly 1: the spring would snap through)",
-                     npos);
-  }
+  int npos = 1;
+  if (p->k3 == 0.0)
+    npos = positive_roots_quadratic(p, &ds);
+  else if (hd_static_deflection_closed(p, &ds) != HD_OK)
+    npos = positive_roots_three(p, &ds);
+  if (npos == 0)
+    return hd_fail(err, errlen, HD_EROOTS,
+                   "vehicle: the static suspension equation Ms g = k1 d - k2 d^2 + k3 d^3 has no "
+                   "positive root: the spring cannot carry the body's weight");
+  if (npos != 1)
+    return hd_fail(err, errlen, HD_EROOTS,
+                   "vehicle: the static suspension equation Ms g = k1 d - k2 d^2 + k3 d^3 "
+                   "has %d positive roots (need exactly 1: the spring would snap through)",
+                   npos);
   double dn = 0.0;
   if (hd_static_deflection_newton(p, ds, &dn) != HD_OK)
     return hd_fail(err, errlen, HD_EROOTS, "vehicle: Newton on eq. (5) did not converge");
@@ -235,21 +261,33 @@ double hd_vehicle_impulse_dv(const hd_vehicle *v, double dxr) {
 
 int hd_vehicle_state_bounded(const hd_vehicle *v, const double x[4], double road_height,
                              const char **why) {
-  for (int i = 0; i < 4; ++i)
+  return hd_vehicle_state_bounded_n(v, x, road_height, why);
+}
+
+/* Over the class's state: displacements (even indices) against x_bound, velocities (odd)
+ * against v_bound, as the quarter car's [x_s, v_s, x_u, v_u] and sdof's [x_s, v_s]. */
+int hd_vehicle_state_bounded_n(const hd_vehicle *v, const double *x, double road_height,
+                               const char **why) {
+  const size_t n = v->cls ? v->cls->dim : 4;
+  for (size_t i = 0; i < n; ++i)
     if (!hd_isfinite(x[i])) {
       if (why) *why = "non-finite state";
       return 0;
     }
   double xb = v->x_bound + fabs(road_height);
-  if (fabs(x[0]) > xb || fabs(x[2]) > xb) {
-    if (why) *why = "displacement beyond ten static deflections (x_bound)";
-    return 0;
-  }
-  if (fabs(x[1]) > v->v_bound || fabs(x[3]) > v->v_bound) {
-    if (why) *why = "velocity |v_s| or |v_u| beyond v_bound (ten x_bound per radian of the wheel-hop "
-                   "oscillation): the state blew up";
-    return 0;
-  }
+  for (size_t i = 0; i < n; i += 2)
+    if (fabs(x[i]) > xb) {
+      if (why)
+        *why = "displacement beyond ten static deflections (x_bound)";
+      return 0;
+    }
+  for (size_t i = 1; i < n; i += 2)
+    if (fabs(x[i]) > v->v_bound) {
+      if (why)
+        *why = "velocity |v_s| or |v_u| beyond v_bound (ten x_bound per radian of the wheel-hop "
+               "oscillation): the state blew up";
+      return 0;
+    }
   return 1;
 }
 
@@ -287,4 +325,118 @@ double hd_vehicle_energy(const hd_vehicle *v, const double x[4], double xr) {
   double vu_pot = e_z - v->kt * pow(fabs(z0), p->n + 1.0) / (p->n + 1.0);
   double kin = 0.5 * p->ms * x[1] * x[1] + 0.5 * p->mu * x[3] * x[3];
   return kin + vs_pot + vu_pot + p->g * (p->ms * x[0] + p->mu * x[2]);
+}
+
+/* ---- the quarter car as a vehicle class ----------------------------------------------- */
+
+static const char *const quarter_names[4] = {"x_s", "v_s", "x_u", "v_u"};
+static const unsigned char quarter_kind[4] = {0, 1, 0, 1};
+
+static size_t q_nguards(const hd_vehicle *v) { return hd_vehicle_nguards(v); }
+
+static void q_guards(const hd_vehicle *v, const double *x, const double *xr, const double *xr_rate,
+                     double *g) {
+  hd_vehicle_guards(v, x, xr[0], xr_rate[0], g);
+}
+
+static void q_rhs(const hd_vehicle *v, const double *x, const double *xr, const double *xr_rate,
+                  unsigned mode, double *f) {
+  hd_vehicle_rhs(v, x, xr[0], xr_rate[0], mode, f);
+}
+
+static void q_jacobian(const hd_vehicle *v, const double *x, const double *xr,
+                       const double *xr_rate, unsigned mode, double *J) {
+  hd_vehicle_jacobian(v, x, xr[0], xr_rate[0], mode, J);
+}
+
+static void q_road_jump(const hd_vehicle *v, size_t wheel, double dxr, double *x) {
+  (void)wheel;
+  x[3] += hd_vehicle_impulse_dv(v, dxr);
+}
+
+static unsigned q_outside(const hd_vehicle *v, const double *x, const double *xr,
+                          const double *xr_rate) {
+  (void)xr_rate;
+  return hd_vehicle_state_outside(v, x, xr[0]);
+}
+
+static void q_initial(const hd_vehicle *v, double *x) {
+  x[0] = -v->delta_s;
+  x[1] = 0.0;
+  x[2] = -v->delta_u;
+  x[3] = 0.0;
+}
+
+static double q_body_accel(const hd_vehicle *v, const double *x, const double *xr,
+                           const double *xr_rate) {
+  return hd_vehicle_body_accel(v, x, xr[0], xr_rate[0]);
+}
+
+static double q_travel(const hd_vehicle *v, const double *x, const double *xr) {
+  (void)v;
+  (void)xr;
+  return x[0] - x[2];
+}
+
+static double q_contact(const hd_vehicle *v, size_t wheel, const double *x, const double *xr,
+                        const double *xr_rate) {
+  hd_forces F;
+  (void)wheel;
+  hd_vehicle_forces(v, x, xr[0], xr_rate[0], hd_vehicle_mode(v, x, xr[0], xr_rate[0]), &F);
+  /* the road pushes the wheel up by -(F_ku + F_cu) (F_ku < 0 in compression) */
+  return -(F.fku + F.fcu);
+}
+
+static double q_energy(const hd_vehicle *v, const double *x, const double *xr) {
+  return hd_vehicle_energy(v, x, xr[0]);
+}
+
+static void q_scales(const hd_vehicle *v, double h, double T, double *scale) {
+  /* Displacements X, velocities X w_b with w_b the body-mode frequency of the model
+   * linearised at the static equilibrium (suspension stiffness
+   * K0 = k1 - 2 k2 delta_s + 3 k3 delta_s^2 in series with the tire's
+   * kz0 = n kt delta_u^(n-1)). In this norm the leading (body-mode) Floquet pair turns
+   * on a near circle, so the finite-time exponents oscillate least around their limit. */
+  const hd_vehicle_params *p = &v->p;
+  double X = fmax(h, 0.1 * v->delta_u);
+  double K0 = p->k1 - 2.0 * p->k2 * v->delta_s + 3.0 * p->k3 * v->delta_s * v->delta_s;
+  double kz0 = p->n * v->kt * pow(v->delta_u, p->n - 1.0);
+  double keff = (K0 > 0.0 && kz0 > 0.0) ? K0 * kz0 / (K0 + kz0) : p->k1;
+  double om = sqrt(keff / p->ms);
+  if (!(om > 0.0) || !hd_isfinite(om))
+    om = 2.0 * HD_PI / T;
+  scale[0] = X;
+  scale[1] = X * om;
+  scale[2] = X;
+  scale[3] = X * om;
+}
+
+static const hd_vehicle_class quarter_class = {"quarter",
+                                               4,
+                                               1,
+                                               quarter_names,
+                                               quarter_kind,
+                                               q_nguards,
+                                               q_guards,
+                                               q_rhs,
+                                               q_jacobian,
+                                               q_road_jump,
+                                               hd_vehicle_state_bounded_n,
+                                               q_outside,
+                                               q_initial,
+                                               q_body_accel,
+                                               q_travel,
+                                               q_contact,
+                                               q_energy,
+                                               q_scales};
+const hd_vehicle_class *const hd_vehicle_quarter = &quarter_class;
+
+const hd_vehicle_class *hd_vehicle_class_of(hd_vehicle_model model) {
+  switch (model) {
+  case HD_VEHICLE_QUARTER:
+    return hd_vehicle_quarter;
+  case HD_VEHICLE_SDOF:
+    return hd_vehicle_sdof;
+  }
+  return NULL;
 }
