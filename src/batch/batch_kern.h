@@ -9,13 +9,10 @@
  * -std=c11): each variant computes the same correctly rounded operations in the same
  * order, hence the same bits.
  *
- * Right-hand side of one lane (vehicle.c, frozen mode: cu, st, ws from the chunk):
- *   y = x_s - x_u - delta_s,  w = v_s - v_u,  z = x_u - x_r - delta_u
- *   F_ks = ((k3 y + k2) y + k1) y,   F_cs = c1 w + ws c2 w^2
- *   F_ku = st kt |z|^n,              F_cu = cu v_u
- *   f = [v_s, -(F_ks + F_cs)/Ms - g, v_u, (F_ks + F_cs - F_ku - F_cu)/Mu - g]
- * Tangent (variational) equations: v' = J v with the frozen-mode Jacobian
- * (hd_vehicle_jacobian): K = dF_ks/dy, C = dF_cs/dw, kz = dF_ku/dz.
+ * Right-hand side of one lane: the equations of model/quarter_body.h, the source the
+ * scalar engine compiles too (frozen mode: cu, st, ws from the chunk). Tangent
+ * (variational) equations: v' = J v with the frozen-mode Jacobian from the same file's
+ * partials K = dF_ks/dy, C = dF_cs/dw, kz = dF_ku/dz.
  */
 
 #define BK_CAT2(a, b) a##_##b
@@ -146,21 +143,50 @@ BK_INLINE double BK(hidden1)(double ga, double da, double gb, double db) {
   return same != 0.0 ? ue : 0.0;
 }
 
+/* The equations of lane j: model/quarter_body.h, the scalar engine's source, with the
+ * lane's parameters from the chunk and every multiply-add fused. */
+#define QB_FN(name) BK(qb_##name)
+#define QB_INLINE BK_INLINE
+#define QB_PARAMS const hd_bk_chunk *restrict c, int j
+#define QB_K1 (c->par[BK_K1][j])
+#define QB_K2 (c->par[BK_K2][j])
+#define QB_K3 (c->par[BK_K3][j])
+#define QB_C1 (c->par[BK_C1][j])
+#define QB_C2 (c->par[BK_C2][j])
+#define QB_KT (c->par[BK_KT][j])
+#define QB_DS (c->par[BK_DS][j])
+#define QB_DU (c->par[BK_DU][j])
+#define QB_MAD(a, b, cc) fma(a, b, cc)
+#define QB_ACCEL_S(F) fma(F, c->par[BK_IMS][j], -c->par[BK_G][j])
+#define QB_ACCEL_U(F) fma(F, c->par[BK_IMU][j], -c->par[BK_G][j])
+#include "model/quarter_body.h"
+#undef QB_FN
+#undef QB_INLINE
+#undef QB_PARAMS
+#undef QB_K1
+#undef QB_K2
+#undef QB_K3
+#undef QB_C1
+#undef QB_C2
+#undef QB_KT
+#undef QB_DS
+#undef QB_DU
+#undef QB_MAD
+#undef QB_ACCEL_S
+#undef QB_ACCEL_U
+
 /* The right-hand side (and the tangent's J v) of lane j at state y (tangent yv), in the
- * chunk's frozen mode, or in the true mode of y for BK_TRUE. */
+ * chunk's frozen mode, or in the true mode of y for BK_TRUE. Between edges the road's
+ * rate is 0 (rectangular rows). */
 BK_INLINE void BK(rhs_lane)(const hd_bk_chunk *restrict c, int j, const double y[4],
                             const double yv[4], const int var, double f[4], double fv[4]) {
-  const double k1 = c->par[BK_K1][j], k2 = c->par[BK_K2][j], k3 = c->par[BK_K3][j];
-  const double c1 = c->par[BK_C1][j], c2 = c->par[BK_C2][j];
-  const double ys = y[0] - y[2] - c->par[BK_DS][j];
-  const double w = y[1] - y[3];
-  const double z = y[2] - c->xr[j] - c->par[BK_DU][j];
+  const double z = BK(qb_tire_z)(c, j, y, c->xr[j]);
   double cu, sgn, ws;
   if (var == BK_TRUE) {
     /* indicators in {0, 1} combined by exact arithmetic: no select for GCC to turn
      * into a branch (see pow_n) */
     const double dt = z > 0.0 ? 1.0 : 0.0, dv = y[3] < 0.0 ? 1.0 : 0.0;
-    const double dw = w < 0.0 ? 1.0 : 0.0;
+    const double dw = y[1] - y[3] < 0.0 ? 1.0 : 0.0;
     const double off = 1.0 - dt * c->par[BK_LIFT][j]; /* 0: lifted off */
     cu = off * (dv * c->par[BK_C4][j] + (1.0 - dv) * c->par[BK_C3][j]);
     sgn = off * (2.0 * dt - 1.0);
@@ -170,25 +196,15 @@ BK_INLINE void BK(rhs_lane)(const hd_bk_chunk *restrict c, int j, const double y
     sgn = c->st[j];
     ws = c->ws[j];
   }
-  const double fks = fma(fma(k3, ys, k2), ys, k1) * ys;
-  const double qw = ws * ((c2 * w) * w);
-  const double fcs = fma(c1, w, qw);
-  const double az = fabs(z);
-  double pn, pn1;
+  double pn, pn1, fks, fcs, fku, fcu;
   BK(pow_n)
-  (az, c->par[BK_NF][j], c->par[BK_E2][j], c->par[BK_E3][j], &pn, var == BK_TANGENT ? &pn1 : NULL);
-  const double fku = sgn * (c->par[BK_KT][j] * pn);
-  const double fcu = cu * y[3];
-  const double fsum = fks + fcs;
-  f[0] = y[1];
-  f[1] = fma(-fsum, c->par[BK_IMS][j], -c->par[BK_G][j]);
-  f[2] = y[3];
-  f[3] = fma((fsum - fku) - fcu, c->par[BK_IMU][j], -c->par[BK_G][j]);
+  (fabs(z), c->par[BK_NF][j], c->par[BK_E2][j], c->par[BK_E3][j], &pn,
+   var == BK_TANGENT ? &pn1 : NULL);
+  BK(qb_forces)(c, j, y, 0.0, cu, sgn, ws, pn, &fks, &fcs, &fku, &fcu);
+  BK(qb_field)(c, j, y, fks, fcs, fku, fcu, f);
   if (var == BK_TANGENT) {
-    const double kk = fma(fma(3.0 * k3, ys, 2.0 * k2), ys, k1);
-    const double cc = fma(2.0 * ws * c2, w, c1);
-    const double sz = copysign(az > 0.0 ? 1.0 : 0.0, z); /* sign(z), 0 at 0 */
-    const double kz = sgn * (c->par[BK_KT][j] * c->par[BK_N][j] * pn1) * sz;
+    double kk, cc, kz;
+    BK(qb_partials)(c, j, y, z, sgn, ws, c->par[BK_N][j], pn1, &kk, &cc, &kz);
     const double dy = yv[0] - yv[2], dw = yv[1] - yv[3];
     const double fs = fma(kk, dy, cc * dw);
     fv[0] = yv[1];

@@ -181,35 +181,47 @@ unsigned hd_vehicle_mode(const hd_vehicle *v, const double x[4], double xr, doub
   return m;
 }
 
+/* The equations themselves: quarter_body.h, shared with the batched engine's lanes. */
+#define QB_FN(name) qb_scalar_##name
+#define QB_INLINE static inline
+#define QB_PARAMS const hd_vehicle *v
+#define QB_K1 (v->p.k1)
+#define QB_K2 (v->p.k2)
+#define QB_K3 (v->p.k3)
+#define QB_C1 (v->p.c1)
+#define QB_C2 (v->p.c2)
+#define QB_KT (v->kt)
+#define QB_DS (v->delta_s)
+#define QB_DU (v->delta_u)
+#define QB_MAD(a, b, c) ((a) * (b) + (c))
+#define QB_ACCEL_S(F) ((F) / v->p.ms - v->p.g)
+#define QB_ACCEL_U(F) ((F) / v->p.mu - v->p.g)
+#include "model/quarter_body.h"
+
+/* A frozen mode's coefficients (quarter_body.h): the tire damping, the sign of the tire
+ * force and the sign of the damper's quadratic term. */
+static void mode_coefs(const hd_vehicle *v, unsigned mode, double *cu, double *sgn, double *ws) {
+  const hd_vehicle_params *p = &v->p;
+  const int tension = (mode & MODE_TENSION) != 0, lifted = tension && p->tire_liftoff;
+  *cu = lifted ? 0.0 : ((mode & MODE_C4) ? p->c4 : p->c3);
+  *sgn = tension ? (p->tire_liftoff ? 0.0 : 1.0) : -1.0;
+  *ws = (p->symmetric_damper && (mode & MODE_WNEG)) ? -1.0 : 1.0;
+}
+
 void hd_vehicle_forces(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
                        unsigned mode, hd_forces *f) {
-  const hd_vehicle_params *p = &v->p;
-  double y = x[0] - x[2] - v->delta_s;
-  double w = x[1] - x[3];
-  double z = x[2] - xr - v->delta_u;
-  f->fks = ((p->k3 * y + p->k2) * y + p->k1) * y;
-  double q = p->c2 * w * w;
-  if (p->symmetric_damper && (mode & MODE_WNEG)) q = -q;
-  f->fcs = p->c1 * w + q;
-  double az = fabs(z);
-  double tire = v->kt * pow(az, p->n);
-  if (mode & MODE_TENSION) {
-    f->fku = p->tire_liftoff ? 0.0 : tire;
-  } else {
-    f->fku = -tire;
-  }
-  double cu = (mode & MODE_C4) ? p->c4 : p->c3;
-  f->fcu = (p->tire_liftoff && (mode & MODE_TENSION)) ? 0.0 : cu * (x[3] - xr_rate);
+  double cu, sgn, ws;
+  mode_coefs(v, mode, &cu, &sgn, &ws);
+  const double z = qb_scalar_tire_z(v, x, xr);
+  qb_scalar_forces(v, x, xr_rate, cu, sgn, ws, pow(fabs(z), v->p.n), &f->fks, &f->fcs,
+                   &f->fku, &f->fcu);
 }
 
 void hd_vehicle_rhs(const hd_vehicle *v, const double x[4], double xr, double xr_rate,
                     unsigned mode, double f[4]) {
   hd_forces F;
   hd_vehicle_forces(v, x, xr, xr_rate, mode, &F);
-  f[0] = x[1];
-  f[1] = -(F.fks + F.fcs) / v->p.ms - v->p.g;
-  f[2] = x[3];
-  f[3] = (F.fks + F.fcs - F.fku - F.fcu) / v->p.mu - v->p.g;
+  qb_scalar_field(v, x, F.fks, F.fcs, F.fku, F.fcu, f);
 }
 
 double hd_vehicle_body_accel(const hd_vehicle *v, const double x[4], double xr, double xr_rate) {
@@ -222,24 +234,10 @@ void hd_vehicle_jacobian(const hd_vehicle *v, const double x[4], double xr, doub
                          unsigned mode, double J[16]) {
   const hd_vehicle_params *p = &v->p;
   (void)xr_rate; /* the rate enters F_cu only as a constant shift */
-  double y = x[0] - x[2] - v->delta_s;
-  double w = x[1] - x[3];
-  double z = x[2] - xr - v->delta_u;
-  double K = (3.0 * p->k3 * y + 2.0 * p->k2) * y + p->k1;
-  double C = p->c1 + 2.0 * p->c2 * w;
-  if (p->symmetric_damper && (mode & MODE_WNEG)) C = p->c1 - 2.0 * p->c2 * w;
-  /* d/dz of s kt |z|^n = s kt n |z|^(n-1) sign(z), s = +1 tension, -1 compression */
-  double sgn = (z > 0.0) - (z < 0.0);
-  double kz = v->kt * p->n * pow(fabs(z), p->n - 1.0) * sgn;
-  double cu = (mode & MODE_C4) ? p->c4 : p->c3;
-  if (mode & MODE_TENSION) {
-    if (p->tire_liftoff) {
-      kz = 0.0;
-      cu = 0.0;
-    }
-  } else {
-    kz = -kz;
-  }
+  double cu, sgn, ws, K, C, kz;
+  mode_coefs(v, mode, &cu, &sgn, &ws);
+  const double z = qb_scalar_tire_z(v, x, xr);
+  qb_scalar_partials(v, x, z, sgn, ws, p->n, pow(fabs(z), p->n - 1.0), &K, &C, &kz);
   memset(J, 0, 16 * sizeof J[0]);
   J[1] = 1.0;
   J[4] = -K / p->ms;
