@@ -537,7 +537,8 @@ static void other_bp(const hd_road *r, long i, double *t, double *jump) {
   hd_road_rectangular->breakpoint(r, i, t, jump);
 }
 static double other_max(const hd_road *r) { return hd_road_rectangular->max_height(r); }
-static const hd_road_type other_type = {"rectangular-copy", other_eval, other_bp, other_max};
+static const hd_road_type other_type = {"rectangular-copy", other_eval, other_bp, other_max,
+                                        NULL,               NULL};
 
 static void test_options_vs_twin(void **state) {
   (void)state;

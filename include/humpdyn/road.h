@@ -13,6 +13,15 @@
  * duty phi = S / L; x_r(t) = H while frac(t/T) < phi, else 0. Breakpoint 2k is the
  * up-edge at t = k T (jump +H), breakpoint 2k+1 the down-edge at t = (k + phi) T
  * (jump -H). This equals H/2 (square(2 pi f t, 100 phi) + 1) with MATLAB's square().
+ *
+ * The road interface (docs/design.md, "Model and road"): a profile is a height z(s) of
+ * the distance s along the wheel track (hd_road_height), driven at V so that a wheel at
+ * s = V t sees x_r(t) = z(V t) and xdot_r = V dz/ds; its breakpoints (edges and kinks)
+ * come in closed form from their index, at s_i = pos_i L and t_i = pos_i T; a jump of
+ * z is an edge (the impulse of docs/physics.md §2.3), a zero jump a kink. Between two
+ * breakpoints the profile is one smooth piece, evaluated by hd_road_piece (extended
+ * smoothly past its ends, as a frozen mode is). Two profiles exist: the rectangular
+ * train and the sinusoidal hump (hd_road_sine, docs/physics.md §2.6).
  */
 #ifndef HUMPDYN_ROAD_H
 #define HUMPDYN_ROAD_H
@@ -40,18 +49,48 @@ typedef struct hd_road_type {
   void (*breakpoint)(const hd_road *r, long i, double *t, double *jump);
   /** Largest x_r over the profile (m). */
   double (*max_height)(const hd_road *r);
+  /** x_r (m) and its rate (m/s) at time t on the piece that starts at breakpoint @p i
+   *  (i = -1: the flat road before the first breakpoint), its formula extended past the
+   *  piece's ends. NULL: the profile is constant on every piece (rate 0), as the
+   *  rectangular train; a run then keeps each piece's value. */
+  void (*piece)(const hd_road *r, long i, double t, double *xr, double *xr_rate);
+  /** z (m) and dz/ds at distance s (m) along the track, right-continuous at breakpoints.
+   *  NULL: derived from eval at t = s / V. */
+  void (*height)(const hd_road *r, double s, double *z, double *slope);
 } hd_road_type;
 
 /** The rectangular consecutive-hump train of eq. (1). */
 extern const hd_road_type *const hd_road_rectangular;
 
+/**
+ * A row of sinusoidal humps (docs/physics.md §2.6): on each hump u = s - k L in [0, S],
+ * ramps of length R = ramp (0: S/2) up and down, z = H/2 (1 - cos(pi u / R)) on [0, R),
+ * H on [R, S - R), the mirror image down to 0 at u = S, flat road in the gap S0 (which may
+ * be 0: with R = S/2 and S0 = 0 the road is H/2 (1 - cos(2 pi s / L))). z and dz/ds are
+ * continuous; the curvature jumps at each piece's end, where the breakpoints (kinks, no
+ * jump) are.
+ */
+extern const hd_road_type *const hd_road_sine;
+
+/** The profiles by name for the settings. */
+typedef enum hd_road_profile {
+  HD_PROFILE_RECTANGULAR = 0, /**< the paper's rectangular train (default) */
+  HD_PROFILE_SINE = 1         /**< sinusoidal humps (hd_road_sine) */
+} hd_road_profile;
+
+/** The type of a profile, or NULL when unknown. */
+const hd_road_type *hd_road_type_of(hd_road_profile profile);
+
 /** Road geometry in SI units. */
 typedef struct hd_road_params {
-  double height; /**< H, m (paper: 0.005) */
-  double width;  /**< S, m (paper: 0.5) */
-  double gap;    /**< S0, m (paper: 0.5) */
-  double speed;  /**< V, m/s */
-  hd_xr_rate xr_rate; /**< road-rate treatment (impulse by default) */
+  double height;           /**< H, m (paper: 0.005) */
+  double width;            /**< S, m (paper: 0.5) */
+  double gap;              /**< S0, m (paper: 0.5) */
+  double speed;            /**< V, m/s */
+  hd_xr_rate xr_rate;      /**< road-rate treatment (impulse by default) */
+  hd_road_profile profile; /**< the hump shape (hd_model_init's choice of type) */
+  double ramp;             /**< R, m: the sine profile's ramp length, in (0, S/2];
+                                0: S/2 (must be 0 for the rectangular train) */
 } hd_road_params;
 
 /** A road: type, geometry and derived quantities. Fill with hd_road_init(). */
@@ -61,7 +100,11 @@ struct hd_road {
   double period_len; /**< L = S + S0, m */
   double period;     /**< T = L / V, s */
   double freq;       /**< f = V / L, Hz */
-  double duty;       /**< phi = S / L, in (0, 1) */
+  double duty;       /**< phi = S / L, in (0, 1) ((0, 1] for a profile without edges) */
+  int nbp;           /**< breakpoints per period */
+  double bp_pos[4];  /**< their positions in the period, as fractions of L, ascending */
+  int bp_kind[4];    /**< the kind of piece each one starts (the profile's own code) */
+  double ramp;       /**< the sine profile's R, m (0 for the rectangular train) */
 };
 
 /** Paper defaults: H = 5 mm, S = S0 = 500 mm, V = 50 km/h, impulse. */
@@ -79,6 +122,13 @@ void hd_road_eval(const hd_road *r, double t, double *xr, double *xr_rate);
 
 /** x_r just before time t (left limit), m. */
 double hd_road_height_left(const hd_road *r, double t);
+
+/** x_r (m) and rate (m/s) at time t on the piece that starts at breakpoint @p i (-1:
+ *  before the first); for a profile without a piece function, the piece's constant. */
+void hd_road_piece(const hd_road *r, long i, double t, double *xr, double *xr_rate);
+
+/** The profile in distance: z (m) and dz/ds at s (m), right-continuous. */
+void hd_road_height(const hd_road *r, double s, double *z, double *slope);
 
 /** Breakpoint @p i: time (s) and jump (m). */
 void hd_road_breakpoint(const hd_road *r, long i, double *t, double *jump);

@@ -134,6 +134,11 @@ typedef struct hd_model_ode_ctx {
 } hd_model_ode_ctx;
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode);
 
+/** x_r and its rate at time @p t on the current piece of @p ctx (the one that ends at
+ *  its pending breakpoint): the kept value for a profile of constant pieces, else the
+ *  piece's formula at t (hd_road_piece). */
+void hd_model_road_at(const hd_model_ode_ctx *ctx, double t, double *xr, double *xr_rate);
+
 /**
  * Apply the road breakpoint pending in @p ctx at its time to the state @p x in place
  * (x_r jumps; with the impulse treatment v_u jumps by hd_vehicle_impulse_dv) and

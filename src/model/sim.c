@@ -25,7 +25,11 @@ int hd_model_init(hd_model *m, const hd_vehicle_params *vp, const hd_road_params
                    "vehicle.c2 = %g N s^2/m^2 with the sdof model: a quadratic damper on the "
                    "road has no finite impulse at a hump edge; set c2 = 0 or road.xr_rate = ignore",
                    vp->c2);
-  return hd_road_init(&m->road, hd_road_rectangular, rp, err, errlen);
+  const hd_road_type *type = hd_road_type_of(rp->profile);
+  if (!type)
+    return hd_fail(err, errlen, HD_EINVAL, "road.profile = %d: must be rectangular or sine",
+                   (int)rp->profile);
+  return hd_road_init(&m->road, type, rp, err, errlen);
 }
 
 size_t hd_model_dim(const hd_model *m) { return m->veh.cls->dim; }
@@ -48,18 +52,30 @@ void hd_run_spec_default(hd_run_spec *s) {
 
 /* ---- the coupled system as an hd_ode ---------------------------------------------- */
 
+void hd_model_road_at(const hd_model_ode_ctx *c, double t, double *xr, double *xr_rate) {
+  const hd_road *r = &c->m->road;
+  if (!r->type->piece) { /* constant pieces: the value kept at the last breakpoint */
+    *xr = c->xr;
+    *xr_rate = c->xr_rate;
+    return;
+  }
+  r->type->piece(r, c->next_bp - 1, t, xr, xr_rate);
+}
+
 static void model_rhs(void *vctx, double t, const double *x, unsigned mode, double *f) {
   const hd_model_ode_ctx *c = vctx;
   const hd_vehicle *v = &c->m->veh;
-  (void)t;
-  v->cls->rhs(v, x, &c->xr, &c->xr_rate, mode, f);
+  double xr, rate;
+  hd_model_road_at(c, t, &xr, &rate);
+  v->cls->rhs(v, x, &xr, &rate, mode, f);
 }
 
 static void model_guards(void *vctx, double t, const double *x, double *g) {
   const hd_model_ode_ctx *c = vctx;
   const hd_vehicle *v = &c->m->veh;
-  (void)t;
-  v->cls->guards(v, x, &c->xr, &c->xr_rate, g);
+  double xr, rate;
+  hd_model_road_at(c, t, &xr, &rate);
+  v->cls->guards(v, x, &xr, &rate, g);
 }
 
 static double model_next_stop(void *vctx) { return ((hd_model_ode_ctx *)vctx)->bp_t; }
@@ -93,7 +109,9 @@ static int model_valid(void *vctx, double t, const double *x) {
 static unsigned model_outside(void *vctx, double t, const double *x) {
   hd_model_ode_ctx *c = vctx;
   const hd_vehicle *v = &c->m->veh;
-  unsigned why = v->cls->outside(v, x, &c->xr, &c->xr_rate);
+  double xr, rate;
+  hd_model_road_at(c, t, &xr, &rate);
+  unsigned why = v->cls->outside(v, x, &xr, &rate);
   if (t < c->judge_from) {
     c->transient_why |= why;
     return 0u;
@@ -180,8 +198,10 @@ static double grid_time(const traj *c, long j) {
 
 static int emit_grid(traj *c, double t, const double *x) {
   const hd_model *m = c->base.m;
-  double a = m->veh.cls->body_accel(&m->veh, x, &c->base.xr, &c->base.xr_rate);
-  return c->sinks->grid(c->sinks->ctx, t, x, c->base.xr, a);
+  double xr, rate;
+  hd_model_road_at(&c->base, t, &xr, &rate);
+  double a = m->veh.cls->body_accel(&m->veh, x, &xr, &rate);
+  return c->sinks->grid(c->sinks->ctx, t, x, xr, a);
 }
 
 static double traj_next_stop(void *vctx) {
