@@ -131,6 +131,8 @@ typedef struct hd_model_ode_ctx {
   double judge_from; /**< s: the physical range is judged from here on (hd_model_ode sets
                           t0; INFINITY for a transient that is not judged) */
   unsigned transient_why; /**< hd_outside reasons met before judge_from */
+  int sloped;        /**< the road has sloped pieces (hd_road_type.piece): x_r and its rate
+                          are evaluated at every call, not kept in xr, xr_rate */
 } hd_model_ode_ctx;
 void hd_model_ode(const hd_model *m, hd_model_ode_ctx *ctx, double t0, hd_ode *ode);
 

@@ -53,18 +53,21 @@ void hd_run_spec_default(hd_run_spec *s) {
 /* ---- the coupled system as an hd_ode ---------------------------------------------- */
 
 void hd_model_road_at(const hd_model_ode_ctx *c, double t, double *xr, double *xr_rate) {
-  const hd_road *r = &c->m->road;
-  if (!r->type->piece) { /* constant pieces: the value kept at the last breakpoint */
+  if (!c->sloped) { /* constant pieces: the value kept at the last breakpoint */
     *xr = c->xr;
     *xr_rate = c->xr_rate;
     return;
   }
-  r->type->piece(r, c->next_bp - 1, t, xr, xr_rate);
+  c->m->road.type->piece(&c->m->road, c->next_bp - 1, t, xr, xr_rate);
 }
 
 static void model_rhs(void *vctx, double t, const double *x, unsigned mode, double *f) {
   const hd_model_ode_ctx *c = vctx;
   const hd_vehicle *v = &c->m->veh;
+  if (!c->sloped) {
+    v->cls->rhs(v, x, &c->xr, &c->xr_rate, mode, f);
+    return;
+  }
   double xr, rate;
   hd_model_road_at(c, t, &xr, &rate);
   v->cls->rhs(v, x, &xr, &rate, mode, f);
@@ -73,6 +76,10 @@ static void model_rhs(void *vctx, double t, const double *x, unsigned mode, doub
 static void model_guards(void *vctx, double t, const double *x, double *g) {
   const hd_model_ode_ctx *c = vctx;
   const hd_vehicle *v = &c->m->veh;
+  if (!c->sloped) {
+    v->cls->guards(v, x, &c->xr, &c->xr_rate, g);
+    return;
+  }
   double xr, rate;
   hd_model_road_at(c, t, &xr, &rate);
   v->cls->guards(v, x, &xr, &rate, g);
@@ -157,6 +164,7 @@ static void model_ctx_init(const hd_model *m, hd_model_ode_ctx *c, double t0) {
   /* x_r on the piece that ends at the pending breakpoint (left limit at t0). */
   c->xr = hd_road_height_left(&m->road, c->bp_t);
   c->xr_rate = 0.0;
+  c->sloped = m->road.type->piece != NULL;
   c->judge_from = t0;
 }
 
