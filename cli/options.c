@@ -53,6 +53,8 @@ static const cli_option options[] = {
     KEY("--duty", "PCT", "road", "duty_pct", CLI_G_PARAM),
     KEY("--keep", "width|period", "road", "keep", CLI_G_PARAM),
     KEY("--xr-rate", "impulse|ignore", "road", "xr_rate", CLI_G_PARAM),
+    KEY("--profile", "rectangular|sine", "road", "profile", CLI_G_PARAM),
+    KEY("--ramp", "MM", "road", "ramp_mm", CLI_G_PARAM),
     {"--config", "FILE", K_CONFIG, NULL, NULL, CLI_G_PARAM,
      "INI file, sections [vehicle] [road] [solver] [run] [sweep] [chaos] [comfort] "
      "(repeatable, read in order)"},

@@ -8,7 +8,7 @@
  * is named, typed, range-checked and documented in exactly one place. Sections and keys:
  *
  *   [vehicle] ms mu k1 k2 k3 ku c1 c2 c3 c4 n g symmetric_damper tire_liftoff   (SI)
- *   [road]    height_mm width_mm gap_mm duty_pct keep xr_rate
+ *   [road]    height_mm width_mm gap_mm duty_pct keep xr_rate profile ramp_mm
  *   [solver]  method rtol atol steps_per_period
  *   [run]     speed_kmh transient record phase samples_per_period threads
  *   [sweep]   param from to points mode direction param2 from2 to2 points2 resolution
@@ -77,10 +77,12 @@ enum {
 typedef struct hd_road_user {
   double height_mm; /**< H, mm, in (0, 200] (5) */
   double width_mm;  /**< S, mm, in (0, 100000] (500) */
-  double gap_mm;    /**< S0, mm, in (0, 100000] (500) */
+  double gap_mm;    /**< S0, mm, in [0, 100000] (500; 0 only for the sine profile) */
   double duty_pct;  /**< phi, percent, in (0, 100); from S and S0 unless given (50) */
   int keep;         /**< hd_keep: what --duty keeps fixed (width) */
   int xr_rate;      /**< hd_xr_rate: road-rate treatment (impulse) */
+  int profile;      /**< hd_road_profile: the hump shape (rectangular) */
+  double ramp_mm;   /**< R, mm: the sine profile's ramp, in (0, S/2]; 0: S/2 (0) */
   unsigned derived; /**< HD_DERIVED_* bits, set by hd_settings_resolve() */
 } hd_road_user;
 
@@ -301,6 +303,8 @@ extern const char *const hd_method_names[];
 extern const char *const hd_engine_names[];
 extern const char *const hd_keep_names[];
 extern const char *const hd_xr_rate_names[];
+/** Names of hd_road_profile values ("rectangular", "sine"; NULL-terminated). */
+extern const char *const hd_profile_names[];
 
 /**
  * Derive the road (docs/physics.md §2.5): with no duty given, or a duty overridden by a

@@ -27,13 +27,16 @@ static double twin_step(hd_solver *s, int method, double t, double h, const doub
   double *y = s->ytmp;
   memcpy(s->k[0], f0, n * sizeof *f0);
   for (int st = 1; st < tb->stages; ++st) {
+    double c = 0.0; /* the stage's node c = sum_j a[st][j]: its time t + c h */
+    for (int j = 0; j < st; ++j)
+      c += tb->a[st][j];
     for (size_t i = 0; i < n; ++i) {
       double acc = 0.0;
       for (int j = 0; j < st; ++j)
         acc += tb->a[st][j] * s->k[j][i];
       y[i] = x[i] + h * acc;
     }
-    hd_solver_rhs(s, t, y, s->k[st]);
+    hd_solver_rhs(s, t + c * h, y, s->k[st]);
   }
   for (size_t i = 0; i < n; ++i) {
     double acc = 0.0;

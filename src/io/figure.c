@@ -1835,6 +1835,8 @@ char *hd_fig_describe(char *buf, size_t len, const hd_road_params *rp, int speed
   } while (0)
   if (rp) {
     double L = rp->width + rp->gap;
+    if (rp->profile == HD_PROFILE_SINE)
+      PUT("sine humps, R = %.4g mm, ", 1e3 * (rp->ramp > 0 ? rp->ramp : 0.5 * rp->width));
     PUT("H = %.4g mm, S = %.4g mm, S#d0#u = %.4g mm (#gf = %.4g %%)", 1e3 * rp->height,
         1e3 * rp->width, 1e3 * rp->gap, L > 0 ? 100.0 * rp->width / L : NAN);
     if (speed_too)

@@ -108,7 +108,7 @@ static int derive_from_duty(hd_settings *s, char *err, size_t errlen) {
   return HD_OK;
 }
 
-int hd_settings_resolve(hd_settings *s, char *err, size_t errlen) {
+static int resolve_duty(hd_settings *s, char *err, size_t errlen) {
   hd_road_user *r = &s->road;
   unsigned char ld = src_of(s, "duty_pct");
   /* No duty, or one overridden by a width and a gap both given at a higher precedence. */
@@ -118,6 +118,43 @@ int hd_settings_resolve(hd_settings *s, char *err, size_t errlen) {
     return HD_OK;
   }
   return derive_from_duty(s, err, errlen);
+}
+
+/* The profile's own constraints, in the user's units: a rectangular row needs a gap and
+ * has no ramp; a sine ramp fits in half the hump. */
+static int check_profile(const hd_settings *s, char *err, size_t errlen) {
+  const hd_road_user *r = &s->road;
+  const int rect = r->profile == HD_PROFILE_RECTANGULAR;
+  char name[64], v[40];
+  if (rect && r->ramp_mm != 0.0) {
+    name_input(s, "ramp_mm", "--ramp", name, sizeof name);
+    if (err)
+      snprintf(err, errlen, "%s %s mm: the rectangular profile has no ramp (give --profile sine)",
+               name, value_of(s, "ramp_mm", v));
+    return HD_EINVAL;
+  }
+  if (rect && !(r->gap_mm > 0.0)) {
+    name_input(s, "gap_mm", "--gap", name, sizeof name);
+    if (err)
+      snprintf(err, errlen,
+               "%s %s mm: a rectangular row needs a gap > 0 mm (--profile sine "
+               "allows 0)",
+               name, value_of(s, "gap_mm", v));
+    return HD_EINVAL;
+  }
+  if (!rect && r->ramp_mm > 0.5 * r->width_mm) {
+    name_input(s, "ramp_mm", "--ramp", name, sizeof name);
+    if (err)
+      snprintf(err, errlen, "%s %s mm: must be at most half the hump width, S/2 = %.6g mm (0: S/2)",
+               name, value_of(s, "ramp_mm", v), 0.5 * r->width_mm);
+    return HD_EINVAL;
+  }
+  return HD_OK;
+}
+
+int hd_settings_resolve(hd_settings *s, char *err, size_t errlen) {
+  int rc = resolve_duty(s, err, errlen);
+  return rc != HD_OK ? rc : check_profile(s, err, errlen);
 }
 
 const char *hd_derived_text(unsigned derived) {
@@ -143,6 +180,8 @@ void hd_settings_to_params(const hd_settings *s, hd_vehicle_params *vp, hd_road_
     rp->gap = s->road.gap_mm / 1000.0;
     rp->speed = hd_kmh_to_ms(s->run.speed_kmh);
     rp->xr_rate = s->road.xr_rate == HD_XR_IGNORE ? HD_XR_IGNORE : HD_XR_IMPULSE;
+    rp->profile = s->road.profile == HD_PROFILE_SINE ? HD_PROFILE_SINE : HD_PROFILE_RECTANGULAR;
+    rp->ramp = s->road.ramp_mm / 1000.0;
   }
   if (sc) {
     hd_solver_config_default(sc);

@@ -22,6 +22,7 @@ const char *const hd_method_names[] = {"rk4", "dopri5", "dop853", NULL};
 const char *const hd_engine_names[] = {"auto", "batch", "scalar", NULL};
 const char *const hd_keep_names[] = {"width", "period", NULL};
 const char *const hd_xr_rate_names[] = {"impulse", "ignore", NULL};
+const char *const hd_profile_names[] = {"rectangular", "sine", NULL};
 /* In hd_param_id order (sweep.h), as the help lists them; the CLI maps a name to its id
  * with hd_param_by_name. */
 const char *const hd_sweep_param_names[] = {"speed", "height", "width", "gap", "duty", "ms",
@@ -69,14 +70,18 @@ static const hd_key keys[] = {
      "hump height H"},
     {"road", "width_mm", HD_KEY_DOUBLE, OFF(road.width_mm), 0, 100000, 1, 0, NULL, "mm",
      "hump width S"},
-    {"road", "gap_mm", HD_KEY_DOUBLE, OFF(road.gap_mm), 0, 100000, 1, 0, NULL, "mm",
-     "gap S0 between humps"},
+    {"road", "gap_mm", HD_KEY_DOUBLE, OFF(road.gap_mm), 0, 100000, 0, 0, NULL, "mm",
+     "gap S0 between humps (> 0 for the rectangular profile)"},
     {"road", "duty_pct", HD_KEY_DOUBLE, OFF(road.duty_pct), 0, 100, 1, 1, NULL, "percent",
      "duty cycle phi = S/(S+S0)"},
     {"road", "keep", HD_KEY_ENUM, OFF(road.keep), 0, 0, 0, 0, hd_keep_names, "",
      "what the duty keeps fixed (S, or S+S0)"},
     {"road", "xr_rate", HD_KEY_ENUM, OFF(road.xr_rate), 0, 0, 0, 0, hd_xr_rate_names, "",
      "road-rate treatment at hump edges"},
+    {"road", "profile", HD_KEY_ENUM, OFF(road.profile), 0, 0, 0, 0, hd_profile_names, "",
+     "hump shape: the paper's rectangles, or humps with sinusoidal ramps"},
+    {"road", "ramp_mm", HD_KEY_DOUBLE, OFF(road.ramp_mm), 0, 50000, 0, 0, NULL, "mm",
+     "ramp length R of the sine profile, up to S/2 (0: S/2)"},
     {"solver", "engine", HD_KEY_ENUM, OFF(solver.engine), 0, 0, 0, 0, hd_engine_names, "",
      "engine of the sweeps: batch (SIMD lanes, dp8) or scalar (--method); auto: batch for "
      "bifurcation, regions, map, design unless a method is given, else scalar"},
@@ -160,6 +165,8 @@ void hd_settings_default(hd_settings *s) {
   s->road.duty_pct = 50;
   s->road.keep = HD_KEEP_WIDTH;
   s->road.xr_rate = HD_XR_IMPULSE;
+  s->road.profile = HD_PROFILE_RECTANGULAR;
+  s->road.ramp_mm = 0;
   s->solver.engine = HD_ENGINE_AUTO;
   s->solver.method = HD_METHOD_DOP853;
   s->solver.rtol = 1e-10;
@@ -491,8 +498,12 @@ static int key_given(const hd_settings *s, const char *section, const char *name
 
 int hd_settings_engine_resolve(hd_settings *s, int batch_by_default, char *err, size_t errlen) {
   int method_given = key_given(s, "solver", "method");
+  /* the batched kernels are the rectangular train's: other profiles run scalar unless the
+   * batched engine is asked for (its lanes then take its scalar twin, batch.h) */
+  const int kernel = s->road.profile == HD_PROFILE_RECTANGULAR;
   if (s->solver.engine == HD_ENGINE_AUTO)
-    s->solver.engine = batch_by_default && !method_given ? HD_ENGINE_BATCH : HD_ENGINE_SCALAR;
+    s->solver.engine =
+        batch_by_default && !method_given && kernel ? HD_ENGINE_BATCH : HD_ENGINE_SCALAR;
   if (s->solver.engine != HD_ENGINE_BATCH)
     return HD_OK;
   if (method_given && s->solver.method != HD_METHOD_RK4) {
