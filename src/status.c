@@ -9,6 +9,7 @@ const char *hd_strerror(int status) {
   case HD_ENOMEM: return "out of memory";
   case HD_EDIVERGED: return "the state blew up (diverged: non-finite or beyond its bound)";
   case HD_EOUTSIDE: return "the state left the model's physical range (stopped: --stop-outside)";
+  case HD_ENOCONV: return "the iteration did not converge";
   case HD_ESTEPSIZE: return "step size below round-off: the tolerance cannot be met";
   case HD_EMAXSTEPS: return "too many steps inside one smooth segment";
   case HD_EROOTS: return "the static equilibrium has no unique positive root";

@@ -30,6 +30,7 @@
 #include <gsl/gsl_odeiv2.h>
 
 #include "humpdyn/humpdyn.h"
+#include "sdof_closed.h"
 
 /* The paper's body mass, suspension and road at 50 km/h, on the sdof model. */
 static void sdof_setup(hd_model *m, int linear, double kmh) {
@@ -47,51 +48,7 @@ static void sdof_setup(hd_model *m, int linear, double kmh) {
   assert_int_equal(hd_model_dim(m), 2);
 }
 
-/* ---- closed form of the linear model ----------------------------------------------- */
-
-typedef struct lin {
-  double a, b, H, c_over_m, T, phi;
-} lin;
-
-/* u = x - r, v = u' over tau: u'' + a u' + b u = 0, underdamped (b > a^2/4). */
-static void propagate(const lin *L, double r, double tau, double *x, double *v) {
-  const double al = 0.5 * L->a, be = sqrt(L->b - al * al);
-  const double u0 = *x - r, v0 = *v, e = exp(-al * tau), c = cos(be * tau), s = sin(be * tau);
-  *x = r + e * (u0 * c + (v0 + al * u0) / be * s);
-  *v = e * (v0 * c - (al * v0 + L->b * u0) / be * s);
-}
-
-/* One period from the left limit at t = kT: up-edge, hump, down-edge, gap. */
-static void period_map(const lin *L, const double in[2], double out[2]) {
-  double x = in[0], v = in[1] + L->c_over_m * L->H;
-  propagate(L, L->H, L->phi * L->T, &x, &v);
-  v -= L->c_over_m * L->H;
-  propagate(L, 0.0, (1.0 - L->phi) * L->T, &x, &v);
-  out[0] = x;
-  out[1] = v;
-}
-
-/* The fixed point of the affine map P(x) = M x + p: M's columns from P(e_i) - P(0). */
-static void fixed_point(const lin *L, double xs[2]) {
-  const double z[2] = {0, 0}, e1[2] = {1, 0}, e2[2] = {0, 1};
-  double p[2], q1[2], q2[2];
-  period_map(L, z, p);
-  period_map(L, e1, q1);
-  period_map(L, e2, q2);
-  /* (I - M) x = p */
-  const double a11 = 1.0 - (q1[0] - p[0]), a12 = -(q2[0] - p[0]);
-  const double a21 = -(q1[1] - p[1]), a22 = 1.0 - (q2[1] - p[1]);
-  const double det = a11 * a22 - a12 * a21;
-  xs[0] = (p[0] * a22 - a12 * p[1]) / det;
-  xs[1] = (a11 * p[1] - a21 * p[0]) / det;
-}
-
-static lin lin_of(const hd_model *m) {
-  const hd_vehicle_params *p = &m->veh.p;
-  lin L = {p->c1 / p->ms, p->k1 / p->ms,  m->road.p.height,
-           p->c1 / p->ms, m->road.period, m->road.duty};
-  return L;
-}
+/* ---- closed form of the linear model: tests/sdof_closed.c ------------------------- */
 
 typedef struct secs {
   long n;
@@ -147,12 +104,12 @@ static void test_linear_steady_state(void **state) {
     for (int j = 0; j < 2; ++j) {
       hd_model m;
       sdof_setup(&m, 1, kmhs[i]);
-      lin L = lin_of(&m);
+      sdof_lin L = sdof_lin_of(&m);
       double xs[2];
-      fixed_point(&L, xs);
+      sdof_fixed_point(&L, xs);
       /* inside the hump: theta = phi / 2, the closed form propagated that far */
       double xh = xs[0], vh = xs[1] + L.c_over_m * L.H;
-      propagate(&L, L.H, 0.5 * L.phi * L.T, &xh, &vh);
+      sdof_propagate(&L, L.H, 0.5 * L.phi * L.T, &xh, &vh);
       secs a, b;
       hd_run_result res;
       run_sections(&m, methods[j], 0.0, 300, 20, &a, &res);

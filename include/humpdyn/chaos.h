@@ -322,6 +322,30 @@ int hd_saltation_surface(size_t n, const double *fm, const double *fp, const dou
 void hd_jump_jacobian_fd(size_t n, void (*G)(void *ctx, double t, const double *xm, double *xp),
                          void *ctx, double t, const double *xm, const double *scale, double *S);
 
+/** The monodromy matrix of one interval (hd_monodromy_ode). */
+typedef struct hd_monodromy {
+  int status;                 /**< HD_OK or the error that stopped the run */
+  double t_end;               /**< s, where it ended (t1 unless it failed) */
+  double x_end[HD_LYAP_MAX_DIM]; /**< the base state there (left limit): P(x0) */
+  double M[HD_LYAP_MAX_DIM * HD_LYAP_MAX_DIM]; /**< d x_end / d x0, row-major n x n */
+  long ncross, njump, ngraze; /**< saltation crossings, jumps, grazing crossings skipped */
+  hd_solver_stats stats;
+  hd_validity validity;       /**< over [t0, t_end] */
+} hd_monodromy;
+
+/**
+ * The monodromy matrix of the base system over [t0, t1] from @p x0: the variational
+ * equations with n tangent vectors (the columns of the identity), with the saltation
+ * matrix at every located guard crossing (@p saltation) and the Jacobian of every stop's
+ * jump map, as hd_lyapunov_ode integrates them, without renormalisation. The workspace
+ * needs m = n. The ode's context must be positioned at t0 (hd_model_lyap_system). Give
+ * t0 and t1 as the stops are computed ((k + theta) T each), so that a stop at t1 is not
+ * crossed by a rounding of t0 + N T: the state at t1 is its left limit.
+ * @return HD_OK, HD_EINVAL, or the solver's error (res->status).
+ */
+int hd_monodromy_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, double t0, double t1,
+                     int saltation, const double *x0, hd_monodromy *res);
+
 /* ---- the vehicle model --------------------------------------------------------------- */
 
 /** The model as an hd_lyap_system (filled by hd_model_lyap_system). Caller storage. */

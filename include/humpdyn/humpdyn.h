@@ -23,6 +23,7 @@
 #include "humpdyn/motion.h"
 #include "humpdyn/sweep.h"
 #include "humpdyn/chaos.h"
+#include "humpdyn/floquet.h"
 #include "humpdyn/sweep_classify.h"
 #include "humpdyn/design.h"
 #include "humpdyn/regions.h"

@@ -25,8 +25,9 @@ typedef enum hd_status {
   HD_ESINK = -7,        /**< a sink callback reported an error */
   HD_EIO = -8,          /**< input/output failure (io layer only) */
   HD_EINTERRUPTED = -9, /**< interrupted by a signal (io/cli layer only) */
-  HD_EOUTSIDE = -10     /**< the state left the model's physical range and the run was
+  HD_EOUTSIDE = -10,    /**< the state left the model's physical range and the run was
                              asked to stop there (docs/physics.md §8) */
+  HD_ENOCONV = -11      /**< an iteration did not converge (Newton on a periodic orbit) */
 } hd_status;
 
 /** Human-readable, static string for a status code (never NULL). */

@@ -605,6 +605,109 @@ static int orthonormalise(size_t n, int m, const double *scale, double *V, doubl
   return 1;
 }
 
+/* The variational system of @p sys with @p m tangent vectors (the first m coordinate
+ * directions, unit in the scaled norm) from x0, on the workspace's solver, reset with
+ * reference period @p tau. */
+static void var_setup(hd_lyap_workspace *w, const hd_lyap_system *sys, int m, double tau,
+                      int saltation, const double *x0, var_ctx *c, hd_ode *aug, double *X) {
+  const size_t n = w->n;
+  const hd_ode *b = sys->ode;
+  hd_solver *s = w->var;
+  const hd_solver_config *cfg = hd_solver_get_config(s);
+  memset(c, 0, sizeof *c);
+  c->sys = sys;
+  c->b = b;
+  c->n = n;
+  c->m = m;
+  c->used = n + n * (size_t)m;
+  c->tau = tau;
+  c->detect =
+      saltation && b->nguard > 0 && hd_step_type_is_adaptive(cfg->method) && cfg->locate_events;
+  c->rtol = cfg->rtol;
+  c->atol = cfg->atol;
+
+  /* The workspace's solver has room for w->m vectors; unused ones stay zero. */
+  memset(aug, 0, sizeof *aug);
+  aug->dim = var_dim(n, w->m);
+  aug->nguard = b->nguard;
+  aug->ctx = c;
+  aug->rhs = var_rhs;
+  aug->guards = b->nguard ? var_guards : NULL;
+  aug->next_stop = var_next_stop;
+  aug->at_stop = var_at_stop;
+  aug->valid = var_valid;
+  aug->outside = b->outside ? var_outside : NULL;
+  aug->stop_outside = b->stop_outside;
+  aug->on_step = var_on_step;
+  /* rhs writes dims n + n m + 1 only; the spare vectors (m < w->m) get f = 0 there. */
+  memset(X, 0, HD_SOLVER_MAX_DIM * sizeof *X);
+  memcpy(X, x0, n * sizeof *X);
+  for (int k = 0; k < m; ++k)
+    X[n + (size_t)k * n + (size_t)k] = sys->scale ? sys->scale[k] : 1.0;
+  c->itr = aug->dim - 1;
+
+  hd_solver_reset(s);
+  hd_solver_set_ref_period(s, tau);
+}
+
+/* Integrate the variational system to t_target, applying the saltation matrices of the
+ * located crossings between the runs they stop (at most @p restart_cap of them). */
+static int var_interval(hd_solver *s, hd_ode *aug, var_ctx *c, double *t, double *X,
+                        double t_target, long restart_cap) {
+  X[c->itr] = 0.0;
+  c->logdet = 0.0;
+  long restarts = 0;
+  for (;;) {
+    int rc = hd_solver_run(s, aug, t, X, t_target);
+    if (rc == HD_STOPPED && c->crossed) {
+      c->crossed = 0;
+      apply_saltation(c, *t, X);
+      if (++restarts > restart_cap)
+        return HD_EMAXSTEPS;
+      continue;
+    }
+    return rc;
+  }
+}
+
+int hd_monodromy_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, double t0, double t1,
+                     int saltation, const double *x0, hd_monodromy *res) {
+  const double tau = t1 - t0;
+  if (!res)
+    return HD_EINVAL;
+  memset(res, 0, sizeof *res);
+  res->status = HD_EINVAL;
+  if (!w || !sys || !sys->ode || !sys->jacobian || !x0 || w->m < (int)w->n ||
+      sys->ode->dim != w->n || !(tau > 0.0) || !hd_isfinite(tau) || !hd_isfinite(t0))
+    return HD_EINVAL;
+  const size_t n = w->n;
+  for (size_t i = 0; i < n; ++i)
+    if (!hd_isfinite(x0[i]))
+      return HD_EINVAL;
+  hd_solver *s = w->var;
+  var_ctx c;
+  hd_ode aug;
+  double X[HD_SOLVER_MAX_DIM];
+  var_setup(w, sys, (int)n, tau, saltation, x0, &c, &aug, X);
+  double t = t0;
+  int rc = var_interval(s, &aug, &c, &t, X, t1, hd_solver_get_config(s)->max_steps_segment);
+  res->status = rc;
+  res->t_end = t;
+  memcpy(res->x_end, X, n * sizeof *X);
+  /* column k of M: the tangent started along e_k (scaled by scale_k) */
+  for (size_t k = 0; k < n; ++k) {
+    const double sk = sys->scale ? sys->scale[k] : 1.0;
+    for (size_t i = 0; i < n; ++i)
+      res->M[i * n + k] = X[n + k * n + i] / sk;
+  }
+  res->ncross = c.ncross;
+  res->njump = c.njump;
+  res->ngraze = c.ngraze;
+  hd_solver_get_stats(s, &res->stats);
+  hd_validity_of(&res->stats, t - t0, &res->validity);
+  return rc;
+}
+
 static void finish_fail(hd_lyap_result *res, int rc, double t, const double *x, size_t n, long k,
                         const hd_solver *s, double t0) {
   res->status = rc;
@@ -625,48 +728,12 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
     return HD_EINVAL;
   const size_t n = w->n;
   const int m = o->m;
-  const hd_ode *b = sys->ode;
   hd_solver *s = w->var;
   const hd_solver_config *cfg = hd_solver_get_config(s);
-
   var_ctx c;
-  memset(&c, 0, sizeof c);
-  c.sys = sys;
-  c.b = b;
-  c.n = n;
-  c.m = m;
-  c.used = n + n * (size_t)m;
-  c.tau = o->interval;
-  c.detect =
-      o->saltation && b->nguard > 0 && hd_step_type_is_adaptive(cfg->method) && cfg->locate_events;
-  c.rtol = cfg->rtol;
-  c.atol = cfg->atol;
-
-  /* The workspace's solver has room for w->m vectors; unused ones stay zero. */
   hd_ode aug;
-  memset(&aug, 0, sizeof aug);
-  aug.dim = var_dim(n, w->m);
-  aug.nguard = b->nguard;
-  aug.ctx = &c;
-  aug.rhs = var_rhs;
-  aug.guards = b->nguard ? var_guards : NULL;
-  aug.next_stop = var_next_stop;
-  aug.at_stop = var_at_stop;
-  aug.valid = var_valid;
-  aug.outside = b->outside ? var_outside : NULL;
-  aug.stop_outside = b->stop_outside;
-  aug.on_step = var_on_step;
-  /* rhs writes dims n + n m + 1 only; the spare vectors (m < w->m) get f = 0 there. */
   double X[HD_SOLVER_MAX_DIM];
-  memset(X, 0, sizeof X);
-  memcpy(X, x0, n * sizeof *X);
-  /* initial tangent vectors: the first m coordinate directions, unit in the scaled norm */
-  for (int k = 0; k < m; ++k)
-    X[n + (size_t)k * n + (size_t)k] = sys->scale ? sys->scale[k] : 1.0;
-  c.itr = aug.dim - 1;
-
-  hd_solver_reset(s);
-  hd_solver_set_ref_period(s, o->interval);
+  var_setup(w, sys, m, o->interval, o->saltation, x0, &c, &aug, X);
   stats st;
   stats_init(&st, m, o->n_record, o->interval);
   double trsum = 0.0;
@@ -678,23 +745,7 @@ int hd_lyapunov_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, const hd_ly
     if (j >= 0 && o->state_out)
       memcpy(o->state_out + (size_t)j * n, X, n * sizeof *X);
     double t_target = interval_end(o, k0 + k + 1);
-    X[c.itr] = 0.0;
-    c.logdet = 0.0;
-    long restarts = 0;
-    int rc;
-    for (;;) {
-      rc = hd_solver_run(s, &aug, &t, X, t_target);
-      if (rc == HD_STOPPED && c.crossed) {
-        c.crossed = 0;
-        apply_saltation(&c, t, X);
-        if (++restarts > restart_cap) {
-          rc = HD_EMAXSTEPS;
-          break;
-        }
-        continue;
-      }
-      break;
-    }
+    int rc = var_interval(s, &aug, &c, &t, X, t_target, restart_cap);
     if (rc) {
       finish_fail(res, rc, t, X, n, k0 + k, s, interval_end(o, k0));
       return rc;
