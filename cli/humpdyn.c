@@ -154,6 +154,35 @@ static const cli_command commands[] = {
      "the time average of the divergence: equals sum, a check); then valid, valid_reason,\n"
      "outside_fraction, outside_from_s, transient_outside (the recorded motion inside the\n"
      "model's physical range or not)."},
+    {"floquet", "periodic orbit at one point and its Floquet multipliers",
+     "The period-N orbit (--period, 1 by default) near the attractor reached from the\n"
+     "paper's initial condition after --transient periods: a fixed point of N periods of the\n"
+     "Poincare map found by Newton's method, with the monodromy matrix from the variational\n"
+     "equations (the hump edges' jumps, saltation at the tire's switching surface). Rows\n"
+     "key,value: period, stable, lambda1 (1/s), residual, iterations, the fixed point\n"
+     "x_s,v_s,x_u,v_u, the multipliers mu1..mu4 (re, im, abs, arg) by decreasing modulus.",
+     "key,value (period, stable, lambda1, residual, x_s..v_u, mu1_re..mu4_arg, ...)",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_FLOQUET, 0, NULL, cmd_floquet, NULL,
+     "humpdyn floquet --speed 58.6\n"
+     "humpdyn floquet --speed 50 --height 8 --period 2 --json orbit.json\n",
+     "The period-N orbit (--period N, 1 to 64; key stability.period) of the model, found\n"
+     "from the state reached after --transient periods from the paper's initial condition\n"
+     "(so near the attractor there): Newton's method on x -> P^N(x) - x, P the map from\n"
+     "the state at t_k = (k + --phase) T to the state one period later, with the monodromy\n"
+     "matrix M = dP^N/dx from the variational equations (the Jacobian of each hump edge's\n"
+     "jump, the saltation matrix at each located crossing of the c3/c4 switch or of tire\n"
+     "contact) and the step halved while the residual grows. It stops when\n"
+     "|P^N(x) - x| <= stability.newton_tol (1e-9, in the Lyapunov code's scaled norm:\n"
+     "displacements over X = max(H, delta_u/10), velocities over X w_b) or after\n"
+     "stability.newton_max_iter iterations (40: then exit 1 with the residual). Rows\n"
+     "key,value: period, stable (true: every multiplier inside the unit circle), lambda1\n"
+     "(ln|mu1| / (N T), 1/s: the orbit's largest Lyapunov exponent, which lyapunov\n"
+     "estimates too), residual (scaled), iterations, T_s, the fixed point x_s, v_s, x_u,\n"
+     "v_u (m, m/s; left limit at the section), then mu1_re, mu1_im, mu1_abs, mu1_arg (rad)\n"
+     "to mu4_* by decreasing modulus (a complex pair: positive imaginary part first),\n"
+     "saltation_crossings, and the validity keys of the orbit (valid, valid_reason,\n"
+     "outside_fraction, outside_from_s, transient_outside). An unstable orbit is found\n"
+     "only from a start near it."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"

@@ -86,6 +86,7 @@ static const cli_option options[] = {
     KEY("--points2", "N", "sweep", "points2", CLI_G_SWEEP2),
     KEY("--resolution", "X", "sweep", "resolution", CLI_G_RESOLUTION),
     KEY("--max-period", "N", "chaos", "max_period", CLI_G_CLASSIFY | CLI_G_SUMMARY),
+    KEY("--period", "N", "stability", "period", CLI_G_FLOQUET),
     KEY("--exposure", "SECONDS", "comfort", "exposure_s", CLI_G_EXPOSURE),
     KEY("--humps", "N", "comfort", "humps", CLI_G_EXPOSURE),
     {"--compare", "SPEC", K_COMPARE, NULL, NULL, CLI_G_COMPARE,

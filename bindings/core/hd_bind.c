@@ -136,9 +136,9 @@ static char *dup_str(const char *s) {
   return d;
 }
 
-static const char *const bind_commands[] = {"info",     "simulate",    "poincare", "phase",
-                                            "psp",      "comfort",     "classify", "lyapunov",
-                                            "bifurcation", "map",      "regions",  NULL};
+static const char *const bind_commands[] = {
+    "info",     "simulate", "poincare",    "phase", "psp",     "comfort", "classify",
+    "lyapunov", "floquet",  "bifurcation", "map",   "regions", NULL};
 
 const char *const *hd_bind_commands(void) { return bind_commands; }
 

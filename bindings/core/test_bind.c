@@ -209,6 +209,8 @@ static const bcase cases[] = {
      "lyapunov --speed 60 --transient 30 --record 50", 6},
     {"lyapunov", {{"speed", "60"}, {"transient", "30"}, {"record", "50"}, {"spectrum", "true"}},
      "lyapunov --speed 60 --transient 30 --record 50 --spectrum", 12},
+    {"floquet", {{"speed", "60"}, {"transient", "50"}, {"period", "2"}},
+     "floquet --speed 60 --transient 50 --period 2", 30},
     {"bifurcation",
      {{"param", "speed"}, {"from", "50"}, {"to", "60"}, {"points", "4"}, {"transient", "20"},
       {"record", "5"}},

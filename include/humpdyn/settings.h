@@ -140,6 +140,13 @@ typedef struct hd_comfort_user {
   long humps;        /**< exposure as a number of humps passed, in [1, 1e9] (100) */
 } hd_comfort_user;
 
+/** Periodic orbits and their stability as given ([stability]; the floquet command). */
+typedef struct hd_stability_user {
+  long period;          /**< N of the period-N orbit, in [1, 64] (1) */
+  double newton_tol;    /**< Newton's residual tolerance, scaled norm, in (0, 1e-2] (1e-9) */
+  long newton_max_iter; /**< Newton iterations, in [1, 1000] (40) */
+} hd_stability_user;
+
 /** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */
 extern const char *const hd_sweep_param_names[];
 /** Names of hd_sweep_mode_user and hd_sweep_dir_user values (NULL-terminated lists). */
@@ -161,6 +168,7 @@ typedef struct hd_settings {
   hd_sweep_user sweep;                          /**< [sweep] */
   hd_chaos_user chaos;                          /**< [chaos] */
   hd_comfort_user comfort;                      /**< [comfort] */
+  hd_stability_user stability;                  /**< [stability] */
   unsigned char source[HD_SETTINGS_MAX_KEYS];   /**< hd_source of each key, table order */
   int quiet;                                    /**< 1: no progress output */
   int force;                                    /**< 1: --force, run past the CLI's size limits */
@@ -185,7 +193,8 @@ typedef enum hd_key_type {
 
 /** One settings key: the single place where it is named, typed, bounded, documented. */
 typedef struct hd_key {
-  const char *section; /**< "vehicle", "road", "solver", "run", "sweep", "chaos" */
+  const char *section; /**< "vehicle", "road", "solver", "run", "sweep", "chaos", "comfort",
+                            "stability" */
   const char *name;    /**< key inside the section */
   hd_key_type type;
   size_t offset;              /**< of the value inside hd_settings */

@@ -226,6 +226,30 @@ static int multipliers(hd_floquet_result *res, double tau) {
   int rc = hd_eigenvalues(n, res->M, re, im);
   if (rc != HD_OK)
     return rc;
+  /* M is real: its complex eigenvalues come in conjugate pairs, which the complex QR
+   * returns a rounding apart; each pair is made exactly conjugate (the mean of one and the
+   * other's conjugate), so that its two multipliers share one modulus */
+  int paired[HD_LYAP_MAX_DIM] = {0};
+  for (size_t i = 0; i < n; ++i) {
+    if (paired[i] || im[i] <= 0.0)
+      continue;
+    size_t best = n;
+    double dbest = INFINITY;
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i || paired[j] || im[j] >= 0.0)
+        continue;
+      double dj = hypot(re[j] - re[i], im[j] + im[i]);
+      if (dj < dbest)
+        best = j, dbest = dj;
+    }
+    if (best == n || dbest > 1e-8 * hypot(re[i], im[i]))
+      continue;
+    const double mr = 0.5 * (re[i] + re[best]), mi = 0.5 * (im[i] - im[best]);
+    re[i] = re[best] = mr;
+    im[i] = mi;
+    im[best] = -mi;
+    paired[i] = paired[best] = 1;
+  }
   int used[HD_LYAP_MAX_DIM] = {0};
   for (size_t k = 0; k < n; ++k) {
     size_t best = n;

@@ -136,6 +136,13 @@ static const hd_key keys[] = {
      "exposure time of the VDV (0: not set, comfort.humps gives it; not with comfort.humps)"},
     {"comfort", "humps", HD_KEY_LONG, OFF(comfort.humps), 1, 1e9, 0, 0, NULL, "",
      "exposure of the VDV as humps passed (not with comfort.exposure_s)"},
+    {"stability", "period", HD_KEY_LONG, OFF(stability.period), 1, 64, 0, 0, NULL, "periods",
+     "N of the period-N orbit the floquet command looks for"},
+    {"stability", "newton_tol", HD_KEY_DOUBLE, OFF(stability.newton_tol), 0, 1e-2, 1, 0, NULL, "",
+     "Newton's tolerance on |P^N(x) - x| (scaled: displacements over X = max(H, delta_u/10), "
+     "velocities over X w_b)"},
+    {"stability", "newton_max_iter", HD_KEY_LONG, OFF(stability.newton_max_iter), 1, 1000, 0, 0,
+     NULL, "", "Newton iterations of the floquet command"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -193,6 +200,9 @@ void hd_settings_default(hd_settings *s) {
   s->chaos.transient_auto = 0;
   s->comfort.exposure_s = 0; /* not set: the exposure is comfort.humps */
   s->comfort.humps = 100;
+  s->stability.period = 1;
+  s->stability.newton_tol = 1e-9;
+  s->stability.newton_max_iter = 40;
 }
 
 /* ---- message subjects ------------------------------------------------------------- */

@@ -19,8 +19,21 @@
 #include "humpdyn/io.h"
 #include "humpdyn/status.h"
 
-static const char *const sections[] = {"vehicle", "road",  "solver",  "run",
-                                        "sweep",   "chaos", "comfort", NULL};
+static const char *const sections[] = {"vehicle", "road",    "solver",    "run", "sweep",
+                                        "chaos",   "comfort", "stability", NULL};
+
+/* "vehicle, road, ..." for messages, into @p buf. */
+static const char *section_list(char *buf, size_t len) {
+  size_t used = 0;
+  buf[0] = '\0';
+  for (size_t i = 0; sections[i] && used + 1 < len; i++) {
+    int w = snprintf(buf + used, len - used, "%s%s", i ? ", " : "", sections[i]);
+    if (w < 0)
+      break;
+    used += (size_t)w;
+  }
+  return buf;
+}
 
 static int known_section(const char *name) {
   for (size_t i = 0; sections[i]; i++)
@@ -49,9 +62,9 @@ static const hd_key *find_or_explain(const char *section, const char *name, char
   char known[256];
   const hd_key *k;
   if (!known_section(section)) {
-    snprintf(why, len, "unknown section [%s] (sections: vehicle, road, solver, run, sweep, chaos, "
-             "comfort)",
-             section);
+    char names[128];
+    snprintf(why, len, "unknown section [%s] (sections: %s)", section,
+             section_list(names, sizeof names));
     return NULL;
   }
   k = hd_settings_find_key(section, name);
@@ -201,10 +214,8 @@ static int on_key(void *user, const char *section, const char *name, const char 
   snprintf(where, sizeof where, "%s:%d", c->path, c->line);
   if (!section[0]) {
     if (c->err)
-      snprintf(c->err, c->errlen,
-               "%s: key '%s' outside any section (sections: vehicle, road, "
-               "solver, run, sweep, chaos, comfort)",
-               where, name);
+      snprintf(c->err, c->errlen, "%s: key '%s' outside any section (sections: %s)", where, name,
+               section_list(why, sizeof why));
     c->failed = 1;
     return 0;
   }

@@ -30,7 +30,7 @@ Results: a :class:`Result`, a dict. The table commands (simulate, poincare, phas
 bifurcation, map, regions, comfort sweeps) map each CSV column name of the CLI, in order,
 to a numpy float64 array (NaN where the CLI writes an empty field) or, for text columns
 (``motion``, ``direction``), a numpy array of str ("" where the CLI writes nothing).
-The key,value commands (info, comfort at one point, classify, lyapunov) map each key of
+The key,value commands (info, comfort at one point, classify, lyapunov, floquet) map each key of
 the CLI to a float or a str (NaN / "" where the CLI writes an empty value); the texts
 "true" and "false" become True and False. Warnings the CLI prints on stderr (diverged
 sweep points) are issued as :class:`HumpdynWarning` and kept in ``Result.warnings``
@@ -57,7 +57,7 @@ from . import _humpdyn
 from ._humpdyn import Error, InputError, RunError
 
 __all__ = [
-    "simulate", "poincare", "phase", "psp", "comfort", "classify", "lyapunov",
+    "simulate", "poincare", "phase", "psp", "comfort", "classify", "lyapunov", "floquet",
     "bifurcation", "map", "regions", "info", "run", "commands", "Result", "Error", "InputError",
     "RunError", "ArgumentTypeError", "HumpdynWarning", "__version__",
 ]
@@ -253,6 +253,11 @@ lyapunov = _command(
     "lyapunov", "Largest Lyapunov exponent at one point (humpdyn lyapunov).",
     "Also: spectrum=True (all four exponents); record defaults to 500 here.",
     "keys lyapunov_per_s, lyapunov_per_period, lyapunov_benettin_per_s, ...")
+floquet = _command(
+    "floquet", "Periodic orbit at one point and its Floquet multipliers (humpdyn floquet).",
+    "Also: period (N of the period-N orbit, 1 to 64).",
+    "keys period, stable (bool), lambda1, residual, iterations, T_s, x_s, v_s, x_u, v_u,\n"
+    "    mu1_re, mu1_im, mu1_abs, mu1_arg, ... mu4_arg, saltation_crossings, valid (bool), ...")
 bifurcation = _command(
     "bifurcation", "Sweep of one parameter: Poincare samples against it (humpdyn "
     "bifurcation).",

@@ -130,6 +130,14 @@ def test_lyapunov_and_spectrum():
     assert "lambda_4" in r
 
 
+def test_floquet():
+    kw = dict(speed=58.6, transient=50, period=2)
+    r = humpdyn.floquet(**kw)
+    check_scalars("floquet", kw, r)
+    assert isinstance(r["stable"], bool) and r["period"] == 2.0
+    assert r["mu1_abs"] >= r["mu4_abs"]
+
+
 def test_bifurcation_batched_and_scalar():
     kw = dict(param="speed", from_=50.0, to=60.0, points=4, transient=5, record=3)
     r = humpdyn.bifurcation(**kw)

@@ -14,7 +14,7 @@ def test_version_is_the_library_s():
 
 def test_functions_and_commands():
     for name in ["simulate", "poincare", "phase", "psp", "comfort", "classify", "lyapunov",
-                 "bifurcation", "map", "info"]:
+                 "floquet", "bifurcation", "map", "info"]:
         f = getattr(humpdyn, name)
         assert callable(f) and f.__name__ == name and f.__doc__
         assert name in humpdyn.commands()
