@@ -40,7 +40,7 @@ enum {
   CLI_G_SPECTRUM = 1u << 14,   /* --spectrum (lyapunov) */
   CLI_G_EXPOSURE = 1u << 15,   /* --exposure --humps (comfort) */
   CLI_G_PLOT_TRANSIENT = 1u << 16, /* --plot-transient (simulate) */
-  CLI_G_FLOQUET = 1u << 17         /* --period (floquet) */
+  CLI_G_FLOQUET = 1u << 17         /* --period (floquet, continue) */
 };
 
 /* --record default of the CLI_G_CLASSIFY commands (the 0-1 test wants >= 200 samples). */
@@ -111,6 +111,7 @@ int cmd_comfort(const cli_command *cmd, int argc, char **argv);
 int cmd_classify(const cli_command *cmd, int argc, char **argv);
 int cmd_lyapunov(const cli_command *cmd, int argc, char **argv);
 int cmd_floquet(const cli_command *cmd, int argc, char **argv);
+int cmd_continue(const cli_command *cmd, int argc, char **argv);
 int cmd_regions(const cli_command *cmd, int argc, char **argv);
 int cmd_map(const cli_command *cmd, int argc, char **argv);
 

@@ -183,6 +183,33 @@ static const cli_command commands[] = {
      "saltation_crossings, and the validity keys of the orbit (valid, valid_reason,\n"
      "outside_fraction, outside_from_s, transient_outside). An unstable orbit is found\n"
      "only from a start near it."},
+    {"continue", "branch of periodic orbits in one parameter: stability and its changes",
+     "Follow the period-N orbit (--period) in --param from --from to --to by\n"
+     "pseudo-arclength continuation, stable and unstable alike, from the orbit floquet finds\n"
+     "at --from. One row per point along the branch, and one per located event: fold,\n"
+     "period doubling (pd), Neimark-Sacker (ns), or the orbit entering or leaving the\n"
+     "model's physical range (valid).",
+     "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,...",
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET, 0, NULL,
+     cmd_continue, NULL,
+     "humpdyn continue --param speed --from 40 --to 70\n"
+     "humpdyn continue --param height --from 5 --to 12 --speed 58.6 --json b.json\n",
+     "The orbit at --from is found as floquet finds it (Newton after --transient periods\n"
+     "from the paper's initial condition); from there each step predicts along the\n"
+     "branch's tangent in the scaled (state, parameter) space (the state over the Lyapunov\n"
+     "code's norm scales, the parameter over |--to - --from|) and corrects by Newton on\n"
+     "P^N(x; p) = x with the arclength condition, so that unstable orbits and folds are\n"
+     "followed too. The first step is the spacing of a --points sweep (at most a quarter of\n"
+     "the range); a step grows by half where the corrector converges in two iterations (up\n"
+     "to four spacings, at most a quarter of the range) and is halved\n"
+     "where it fails. The branch ends at --to (or back at --from after a fold). Between two\n"
+     "points an event is located by bisection along the arc, to 1e-6 of the range: fold (a\n"
+     "multiplier crosses +1), pd (-1), ns (a complex pair crosses the unit circle), valid\n"
+     "(the orbit's validity changes). Rows\n"
+     "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,valid_reason,\n"
+     "outside_fraction (value in the parameter's unit; mu1 the multiplier of largest modulus;\n"
+     "lambda1 = ln|mu1| / (N T); event empty at a regular point). No orbit at --from: exit 1,\n"
+     "nothing written; a branch that cannot be continued ends there with a warning."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"

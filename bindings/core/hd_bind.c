@@ -138,7 +138,7 @@ static char *dup_str(const char *s) {
 
 static const char *const bind_commands[] = {
     "info",     "simulate", "poincare",    "phase", "psp",     "comfort", "classify",
-    "lyapunov", "floquet",  "bifurcation", "map",   "regions", NULL};
+    "lyapunov", "floquet",  "continue", "bifurcation", "map",   "regions", NULL};
 
 const char *const *hd_bind_commands(void) { return bind_commands; }
 
@@ -227,7 +227,8 @@ static int text_name(const char *name) {
                                       "reason",       "derived",          "refined_motion",
                                       "converged",    "settled",          "lambda_agree",
                                       "comfort_category", "verdict",      "valid",
-                                      "valid_reason", "transient_outside"};
+                                      "valid_reason", "transient_outside", "stable",
+                                      "event"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
     if (strcmp(name, names[i]) == 0)
       return 1;

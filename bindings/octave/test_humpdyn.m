@@ -53,6 +53,7 @@ function nfail = test_humpdyn()
     {'lyapunov', 'speed', 60, 'transient', 5, 'record', 20}
     {'lyapunov', 'speed', 60, 'transient', 5, 'record', 20, 'spectrum', true}
     {'floquet', 'speed', 60, 'transient', 50, 'period', 2}
+    {'continue', 'from', 50, 'to', 52, 'points', 3}
     {'bifurcation', 'from', 40, 'to', 50, 'points', 5, 'transient', 5, 'record', 4}
     {'bifurcation', 'param', 'height', 'from', 3, 'to', 30, 'points', 2, 'transient', 5, ...
      'record', 3}

@@ -24,6 +24,7 @@
 #include "humpdyn/sweep.h"
 #include "humpdyn/chaos.h"
 #include "humpdyn/floquet.h"
+#include "humpdyn/continuation.h"
 #include "humpdyn/sweep_classify.h"
 #include "humpdyn/design.h"
 #include "humpdyn/regions.h"

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "humpdyn/floquet.h"
+#include "floquet_internal.h"
 #include "humpdyn/status.h"
 #include "internal.h"
 
@@ -148,9 +149,7 @@ static double scaled_norm(size_t n, const double *r, const double *scale) {
   return sqrt(acc);
 }
 
-/* Solve A y = b (n x n, row-major, destroyed) by Gaussian elimination with partial
- * pivoting. Returns 0 when A is singular to working precision. */
-static int solve(size_t n, double *A, double *b) {
+int hd_linsolve(size_t n, double *A, double *b) {
   for (size_t k = 0; k < n; ++k) {
     size_t p = k;
     for (size_t i = k + 1; i < n; ++i)
@@ -219,8 +218,7 @@ static int settle(const hd_solver_config *cfg, const hd_model *m, const double *
   return rc;
 }
 
-/* The multipliers of M by decreasing modulus, lambda1 and stability into res. */
-static int multipliers(hd_floquet_result *res, double tau) {
+int hd_floquet_multipliers(hd_floquet_result *res, double tau) {
   const size_t n = res->n;
   double re[HD_LYAP_MAX_DIM], im[HD_LYAP_MAX_DIM];
   int rc = hd_eigenvalues(n, res->M, re, im);
@@ -228,7 +226,8 @@ static int multipliers(hd_floquet_result *res, double tau) {
     return rc;
   /* M is real: its complex eigenvalues come in conjugate pairs, which the complex QR
    * returns a rounding apart; each pair is made exactly conjugate (the mean of one and the
-   * other's conjugate), so that its two multipliers share one modulus */
+   * other's conjugate), so that its two multipliers share one modulus; a real eigenvalue
+   * comes back with a rounding's imaginary part, which is dropped */
   int paired[HD_LYAP_MAX_DIM] = {0};
   for (size_t i = 0; i < n; ++i) {
     if (paired[i] || im[i] <= 0.0)
@@ -250,6 +249,9 @@ static int multipliers(hd_floquet_result *res, double tau) {
     im[best] = -mi;
     paired[i] = paired[best] = 1;
   }
+  for (size_t i = 0; i < n; ++i) /* without a conjugate partner an eigenvalue is real */
+    if (!paired[i])
+      im[i] = 0.0;
   int used[HD_LYAP_MAX_DIM] = {0};
   for (size_t k = 0; k < n; ++k) {
     size_t best = n;
@@ -312,7 +314,7 @@ static int newton(hd_lyap_workspace *w, const hd_model *m, const hd_floquet_opts
         A[i * n + j] = md->M[i * n + j] - (i == j ? 1.0 : 0.0);
       dx[i] = -r[i];
     }
-    if (!solve(n, A, dx))
+    if (!hd_linsolve(n, A, dx))
       return HD_ENOCONV; /* a multiplier at 1: the orbit is not isolated */
     /* halve the step while the residual grows (at most 20 times) */
     double xn[HD_LYAP_MAX_DIM], rt[HD_LYAP_MAX_DIM], rtn = INFINITY;
@@ -370,7 +372,7 @@ int hd_floquet_model(const hd_model *m, const hd_solver_config *cfg, const doubl
     memcpy(res->M, md.M, n * n * sizeof *md.M);
     res->ncross = md.ncross;
     res->validity = md.validity;
-    int er = multipliers(res, tau);
+    int er = hd_floquet_multipliers(res, tau);
     if (er != HD_OK && rc == HD_OK)
       rc = er;
   }

@@ -58,7 +58,7 @@ from ._humpdyn import Error, InputError, RunError
 
 __all__ = [
     "simulate", "poincare", "phase", "psp", "comfort", "classify", "lyapunov", "floquet",
-    "bifurcation", "map", "regions", "info", "run", "commands", "Result", "Error", "InputError",
+    "continue_", "bifurcation", "map", "regions", "info", "run", "commands", "Result", "Error", "InputError",
     "RunError", "ArgumentTypeError", "HumpdynWarning", "__version__",
 ]
 
@@ -258,6 +258,12 @@ floquet = _command(
     "Also: period (N of the period-N orbit, 1 to 64).",
     "keys period, stable (bool), lambda1, residual, iterations, T_s, x_s, v_s, x_u, v_u,\n"
     "    mu1_re, mu1_im, mu1_abs, mu1_arg, ... mu4_arg, saltation_crossings, valid (bool), ...")
+continue_ = _command(
+    "continue", "A branch of periodic orbits in one parameter (humpdyn continue).",
+    "Also: param, from_, to, points (the first step), period. Named continue_ (continue is a\n"
+    "    Python keyword).",
+    "columns value, period, stable (str), mu1_abs, mu1_arg, lambda1, x_s, v_s, x_u, v_u,\n"
+    "    event (str), valid (str), valid_reason, outside_fraction.")
 bifurcation = _command(
     "bifurcation", "Sweep of one parameter: Poincare samples against it (humpdyn "
     "bifurcation).",

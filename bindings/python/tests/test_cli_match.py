@@ -138,6 +138,14 @@ def test_floquet():
     assert r["mu1_abs"] >= r["mu4_abs"]
 
 
+def test_continue():
+    kw = dict(param="speed", from_=15.0, to=18.0, height=80,
+              set={"vehicle.symmetric_damper": "true", "vehicle.tire_liftoff": "true"})
+    r = humpdyn.continue_(**kw)
+    header, rows = check_table("continue", kw, r)
+    assert list(r["event"]).count("pd") == 1 and r["stable"].dtype.kind == "U"
+
+
 def test_bifurcation_batched_and_scalar():
     kw = dict(param="speed", from_=50.0, to=60.0, points=4, transient=5, record=3)
     r = humpdyn.bifurcation(**kw)

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# continue.sh - `humpdyn continue`: a branch of periodic orbits and its events
+# (docs/physics.md §9.2, docs/cli.md §7.8b).
+#
+# Checked against other outputs, not the program's verdict:
+#  * points of the paper's branch against `floquet` run on its own at the same speed;
+#  * the period-doubling row: mu1 = -1 there, stable changes across it, and `floquet` just
+#    below and above it says unstable and stable;
+#  * the columns, the ends at --from and --to, the JSON counts;
+# then the refusals.
+source "$(dirname "$0")/lib.bash"
+
+PY=/usr/bin/python3
+d=$TMPROOT
+kv() { awk -F, -v k="$2" '$1 == k { print $2 }' "$1"; }
+PD=(--height 80 --set vehicle.symmetric_damper=true --set vehicle.tire_liftoff=true)
+
+"$HUMPDYN" continue --param speed --from 40 --to 70 --out "$d/b.csv" --json "$d/b.json"
+check "the header" test "$(head -1 "$d/b.csv")" = \
+  "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,valid_reason,outside_fraction"
+check "the branch runs from --from to --to" "$PY" - "$d/b.csv" <<'PYEOF'
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+v = [float(x['value']) for x in r]
+sys.exit(0 if v[0] == 40 and v[-1] == 70 and v == sorted(v) and len(r) > 20 else 1)
+PYEOF
+# three points of the branch against floquet alone
+"$PY" - "$d/b.csv" > "$d/picks" <<'PYEOF'
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+for x in (r[5], r[len(r) // 2], r[-6]):
+    print(x['value'], x['x_s'], x['v_u'], x['mu1_abs'])
+PYEOF
+while read -r v xs vu mu; do
+  "$HUMPDYN" floquet --speed "$v" --out "$d/f.csv"
+  check "the branch at $v km/h is floquet's orbit there" "$PY" -c "
+import sys
+ok = abs($xs - $(kv "$d/f.csv" x_s)) <= 1e-11 and abs($vu - $(kv "$d/f.csv" v_u)) <= 1e-9
+ok = ok and abs($mu - $(kv "$d/f.csv" mu1_abs)) <= 1e-8
+sys.exit(0 if ok else 1)"
+done < "$d/picks"
+check "JSON: points and no events on the paper's branch" \
+  "$PY" -c "
+import json, sys
+j = json.load(open('$d/b.json'))['results']
+sys.exit(0 if j['events'] == 0 and j['complete'] is True and j['points'] > 20 else 1)"
+
+"$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --out "$d/pd.csv"
+pd=$(awk -F, '$11 == "pd" { print $1 }' "$d/pd.csv")
+check "one period doubling between 15 and 18 km/h (at $pd)" test -n "$pd"
+check "mu1 = -1 at the pd row, stable false before and true after" "$PY" - "$d/pd.csv" <<'PYEOF'
+import csv, math, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+i = [k for k, x in enumerate(r) if x['event'] == 'pd'][0]
+ok = abs(float(r[i]['mu1_abs']) - 1) < 1e-5 and abs(float(r[i]['mu1_arg']) - math.pi) < 1e-12
+ok = ok and r[i - 1]['stable'] == 'false' and r[i + 1]['stable'] == 'true'
+sys.exit(0 if ok else 1)
+PYEOF
+lo=$("$PY" -c "print($pd - 0.01)")
+hi=$("$PY" -c "print($pd + 0.01)")
+"$HUMPDYN" floquet --speed "$lo" "${PD[@]}" --out "$d/lo.csv"
+"$HUMPDYN" floquet --speed "$hi" "${PD[@]}" --out "$d/hi.csv"
+check "floquet alone: unstable 0.01 km/h below the pd, stable above" \
+  test "$(kv "$d/lo.csv" stable),$(kv "$d/hi.csv" stable)" = "false,true"
+
+expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
+expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
+expect_error_msg 2 "--period 0" "period 0" continue --period 0
+expect_error_msg 1 "no orbit at --from" "no period-1 orbit at --from 40" \
+  continue --transient 0 --set stability.newton_tol=1e-15
+
+finish

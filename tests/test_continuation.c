@@ -1,0 +1,211 @@
+/*
+ * test_continuation.c - pseudo-arclength continuation of periodic orbits
+ * (continuation.h), checked by routes that do not use it:
+ *
+ *  - the paper's period-1 branch over 40-70 km/h: every point against the orbit that
+ *    hd_floquet_model finds there on its own (a transient from the paper's initial
+ *    condition, then Newton at that parameter alone);
+ *  - the period doubling of the quarter car with the symmetric damper and tire lift-off
+ *    over 80 mm humps near 16.6 km/h: located by the continuation, then checked by plain
+ *    trajectory runs (no variational equations, no multipliers) started a small distance
+ *    from the period-1 orbit 0.01 km/h below and above it: the distance grows below (the
+ *    orbit is unstable, |mu1| > 1) and shrinks above (stable);
+ *  - the refusals.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "humpdyn/humpdyn.h"
+
+typedef struct pts {
+  long n;
+  hd_cont_point p[400];
+} pts;
+
+static int keep(void *ctx, const hd_cont_point *p) {
+  pts *s = ctx;
+  if (s->n < 400)
+    s->p[s->n] = *p;
+  s->n++;
+  return 0;
+}
+
+static void test_paper_branch(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  static pts s;
+  memset(&s, 0, sizeof s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
+  assert_true(s.n >= 20 && s.n <= 400);
+  assert_true(s.p[0].value == 40.0 && s.p[s.n - 1].value == 70.0);
+  assert_int_equal(r.events, 0);
+  double worst = 0.0, wmu = 0.0;
+  for (long i = 0; i < s.n; i += 3) {
+    const hd_cont_point *p = &s.p[i];
+    assert_true(i == 0 || p->value > s.p[i - 1].value); /* no fold here */
+    assert_true(p->orbit.stable);
+    hd_road_params q = rp;
+    q.speed = p->value / 3.6;
+    hd_model m;
+    assert_int_equal(hd_model_init(&m, &vp, &q, NULL, 0), HD_OK);
+    hd_floquet_opts fo;
+    hd_floquet_opts_default(&fo);
+    hd_floquet_result f;
+    assert_int_equal(hd_floquet_model(&m, &cfg, NULL, &fo, &f, err, sizeof err), HD_OK);
+    hd_model_lyap ml;
+    hd_model_lyap_system(&m, 0.0, &ml);
+    for (int k = 0; k < 4; ++k)
+      worst = fmax(worst, fabs(f.x[k] - p->orbit.x[k]) / ml.scale[k]);
+    wmu = fmax(wmu, fabs(f.mu_abs[0] - p->orbit.mu_abs[0]));
+  }
+  print_message("paper branch: %ld points; against floquet alone: state %.1e (scaled), |mu1| "
+                "%.1e\n",
+                s.n, worst, wmu);
+  /* both solve P(x) = x to 1e-9 in the scaled norm, and M - I is well conditioned here
+   * (|mu| <= 0.95): the two solutions agree to a few times that */
+  assert_true(worst <= 1e-8);
+  assert_true(wmu <= 1e-8);
+}
+
+typedef struct devs {
+  const double *xs;
+  double first, last;
+  long k_last;
+} devs;
+
+static int on_sec(void *ctx, long k, double t, const double *x) {
+  devs *d = ctx;
+  (void)t;
+  double a = 0.0;
+  for (int i = 0; i < 4; ++i)
+    a = fmax(a, fabs(x[i] - d->xs[i]));
+  if (k == 0)
+    d->first = a;
+  d->last = a;
+  d->k_last = k;
+  return 0;
+}
+
+/* The distance from the period-1 orbit after 2000 periods over the distance at the start,
+ * by a plain run from the orbit's point displaced by 1e-7 m in x_s. */
+static double growth(const hd_vehicle_params *vp, const hd_road_params *rp, double kmh) {
+  hd_road_params q = *rp;
+  q.speed = kmh / 3.6;
+  hd_model m;
+  assert_int_equal(hd_model_init(&m, vp, &q, NULL, 0), HD_OK);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_floquet_opts fo;
+  hd_floquet_opts_default(&fo);
+  hd_floquet_result f;
+  char err[200];
+  assert_int_equal(hd_floquet_model(&m, &cfg, NULL, &fo, &f, err, sizeof err), HD_OK);
+  hd_model_solver_config(&m, &cfg);
+  hd_solver *s = hd_solver_alloc(&cfg, 4, NULL, 0);
+  double x0[4];
+  memcpy(x0, f.x, sizeof x0);
+  x0[0] += 1e-7;
+  devs d = {f.x, 0, 0, 0};
+  hd_run_spec sp;
+  hd_run_spec_default(&sp);
+  sp.transient = 0;
+  sp.record = 2001;
+  hd_sinks sk = {0};
+  sk.ctx = &d;
+  sk.section = on_sec;
+  hd_run_result res;
+  assert_int_equal(hd_trajectory_run(&m, s, x0, &sp, &sk, &res), HD_OK);
+  hd_solver_free(s);
+  assert_int_equal(d.k_last, 2000);
+  return d.last / d.first;
+}
+
+static void test_period_doubling(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  vp.symmetric_damper = 1;
+  vp.tire_liftoff = 1;
+  rp.height = 0.08;
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  o.from = 15.0;
+  o.to = 18.0;
+  static pts s;
+  memset(&s, 0, sizeof s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
+  long ipd = -1;
+  for (long i = 0; i < s.n; ++i)
+    if (s.p[i].event == HD_CONT_PD)
+      ipd = i;
+  assert_true(ipd > 0 && r.events == 1);
+  const hd_cont_point *pd = &s.p[ipd];
+  /* at the event the leading multiplier is -1 */
+  assert_true(fabs(pd->orbit.mu_re[0] + 1.0) <= 1e-5 && pd->orbit.mu_im[0] == 0.0);
+  assert_true(!s.p[ipd - 1].orbit.stable && s.p[ipd + 1].orbit.stable);
+  const double gb = growth(&vp, &rp, pd->value - 0.01), ga = growth(&vp, &rp, pd->value + 0.01);
+  print_message("period doubling at %.5f km/h; a plain run's distance from the period-1 orbit "
+                "after 2000 periods: x%.3g at %.5f km/h, x%.3g at %.5f km/h\n",
+                pd->value, gb, pd->value - 0.01, ga, pd->value + 0.01);
+  assert_true(gb > 10.0);
+  assert_true(ga < 0.1);
+}
+
+static void test_refusals(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_result r;
+  char err[200] = "";
+  hd_cont_opts_default(&o);
+  o.to = o.from;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_EINVAL);
+  hd_cont_opts_default(&o);
+  o.param = 999;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_EINVAL);
+  hd_cont_opts_default(&o);
+  o.period = 0;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_EINVAL);
+  /* no orbit at the start: Newton cannot reach 1e-15 */
+  hd_cont_opts_default(&o);
+  o.tol = 1e-15;
+  o.transient = 0;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_ENOCONV);
+  assert_int_equal(r.points, 0);
+  assert_true(r.start.residual > 1e-15);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_paper_branch),
+      cmocka_unit_test(test_period_doubling),
+      cmocka_unit_test(test_refusals),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
