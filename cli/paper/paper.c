@@ -646,6 +646,90 @@ static int draw_overlay(paper *p, const char *path, void *vctx) {
   return rc != HD_OK;
 }
 
+/* ---- stability of the period-1 orbit ----------------------------------------------------- */
+
+/* The branch of the period-1 orbit over 40-70 km/h by continuation (continuation.h):
+ * |mu1| at every point, the events and the points' stability. */
+typedef struct branch {
+  paper *p;
+  hd_outfile csv;
+  double *v, *mu; /* speed (km/h) and |mu1| of the regular points */
+  long n, cap;
+  long unstable, events, outside;
+  double mu_max, v_max, mu_min, v_min;
+  int status;
+} branch;
+
+static int on_orbit(void *ctx, const hd_cont_point *q) {
+  branch *b = ctx;
+  const hd_floquet_result *f = &q->orbit;
+  hd_csv_writer w;
+  hd_csv_begin(&w, b->csv.fp, NULL);
+  hd_csv_value(&w, q->value);
+  hd_csv_long(&w, f->period);
+  hd_csv_bool(&w, f->stable);
+  hd_csv_num(&w, f->mu_abs[0]);
+  hd_csv_num(&w, f->mu_arg[0]);
+  hd_csv_num(&w, f->lambda1);
+  for (int i = 0; i < 4; ++i) hd_csv_num(&w, f->x[i]);
+  hd_csv_text(&w, hd_cont_event_name(q->event));
+  hd_csv_bool(&w, f->validity.valid);
+  if (hd_csv_end(&w)) return 1;
+  if (q->event != HD_CONT_NONE) {
+    b->events++;
+    return 0;
+  }
+  if (b->n == b->cap) {
+    long cap = b->cap ? 2 * b->cap : 256;
+    double *nv = realloc(b->v, (size_t)cap * sizeof *nv);
+    if (nv) b->v = nv;
+    double *nm = nv ? realloc(b->mu, (size_t)cap * sizeof *nm) : NULL;
+    if (!nm) return 1;
+    b->mu = nm;
+    b->cap = cap;
+  }
+  b->v[b->n] = q->value;
+  b->mu[b->n] = f->mu_abs[0];
+  if (b->n == 0 || f->mu_abs[0] > b->mu_max) b->mu_max = f->mu_abs[0], b->v_max = q->value;
+  if (b->n == 0 || f->mu_abs[0] < b->mu_min) b->mu_min = f->mu_abs[0], b->v_min = q->value;
+  b->unstable += !f->stable;
+  b->outside += !f->validity.valid;
+  b->n++;
+  return 0;
+}
+
+static int draw_branch(paper *p, const char *path, void *vctx) {
+  const branch *b = vctx;
+  hd_fig_series s[2];
+  memset(s, 0, sizeof s);
+  const double ones[2] = {1.0, 1.0}, ends[2] = {b->v[0], b->v[b->n - 1]};
+  s[0].name = "|mu1|, the largest Floquet multiplier of the period-1 orbit";
+  s[0].x = b->v;
+  s[0].y = b->mu;
+  s[0].n = (size_t)b->n;
+  s[0].style = HD_FIG_LINE;
+  s[0].color = 0;
+  s[1].name = "1: the stability limit";
+  s[1].x = ends;
+  s[1].y = ones;
+  s[1].n = 2;
+  s[1].style = HD_FIG_LINE;
+  s[1].color = 1;
+  s[1].dashed = 1;
+  hd_fig_opts fo;
+  char sub[512], solver[128];
+  hd_fig_opts_default(&fo);
+  fo.title = "The period-1 orbit's largest Floquet multiplier against speed";
+  hd_fig_describe(sub, sizeof sub, &p->o->rp, 0, NULL, NULL);
+  size_t used = strlen(sub);
+  snprintf(sub + used, sizeof sub - used, "; %s, Newton after %ld transient periods",
+           hd_fig_solver_text(&p->o->sc, solver, sizeof solver), p->spec.transient);
+  fo.subtitle = sub;
+  fo.xlabel = "speed V (km/h)";
+  fo.ylabel = "|#gm#d1#u|";
+  return hd_fig_xy(path, &fo, s, 2, p->err, p->errlen) != HD_OK;
+}
+
 /* ---- design ------------------------------------------------------------------------------ */
 
 typedef struct design_acc {
@@ -773,6 +857,7 @@ typedef struct results {
   speed_run sr[3];
   speed_verdict sv[3];
   design_acc dacc;
+  branch br; /* the period-1 orbit's branch over 40-70 km/h (continuation) */
   hd_design_config dc;
   paper_claim cl[20];
   char verdict[20][128]; /* the verdict column: paper_verdict_text, or undecided (quick) */
@@ -787,6 +872,8 @@ static void results_free(results *R) {
   sweep_data_free(&R->f3l);
   for (int i = 0; i < 3; ++i) free(R->sr[i].grid);
   free(R->dacc.c);
+  free(R->br.v);
+  free(R->br.mu);
   free(R);
 }
 
@@ -898,6 +985,30 @@ static int stage_scatter(paper *p, results *R) {
                      sizeof path),
              &fo, R->f3l.pv, R->f3l.px, R->f3l.npx, 0, p->err, p->errlen) != HD_OK;
   return rc;
+}
+
+static int stage_stability(paper *p, results *R) {
+  stage(p, "Continuing the period-1 orbit over 40-70 km/h (Floquet multipliers)");
+  branch *b = &R->br;
+  b->p = p;
+  char path[1024];
+  if (hd_outfile_open(&b->csv, path_in(p, "stability_period1.csv", path, sizeof path), "paper",
+                      p->err, p->errlen))
+    return 1;
+  static const char *const cols[] = {"value", "period", "stable", "mu1_abs", "mu1_arg",
+                                     "lambda1", "x_s", "v_s", "x_u", "v_u", "event", "valid"};
+  hd_csv_header(b->csv.fp, cols, sizeof cols / sizeof cols[0]);
+  hd_cont_opts co;
+  hd_cont_opts_default(&co);
+  co.from = 40.0;
+  co.to = 70.0;
+  co.transient = p->o->transient;
+  hd_cont_result cr;
+  b->status = hd_continue(&p->o->vp, &R->base, &p->o->sc, &co, on_orbit, b, &cr, p->err,
+                          p->errlen);
+  if (hd_outfile_commit(&b->csv, "paper", p->err, p->errlen)) return 1;
+  if (b->n < 2) return 0; /* reported as not found */
+  return both_formats(p, "stability_period1", draw_branch, b);
 }
 
 static int stage_design(paper *p, results *R) {
@@ -1122,6 +1233,31 @@ static void report_design_top(hd_report *r, const design_acc *dacc) {
   free(sorted);
 }
 
+static void report_stability(paper *p, const results *R) {
+  const branch *b = &R->br;
+  hd_report *r = p->rep;
+  hd_report_heading(r, 2, "How far the period-1 motion is from instability, 40-70 km/h");
+  if (b->n < 2) {
+    hd_report_para(r, "The period-1 orbit could not be continued over 40-70 km/h (%s): no "
+                      "multipliers are reported.", hd_strerror(b->status));
+    return;
+  }
+  hd_report_para(r,
+                 "The paper's regions B and C (quasiperiodic and chaotic motion) would need the "
+                 "period-1 orbit to lose its stability somewhere in 40-70 km/h: a Floquet "
+                 "multiplier reaching the unit circle. Continued by pseudo-arclength from 40 to "
+                 "70 km/h (humpdyn continue, docs/physics.md 9.2), the orbit has %ld points, %ld "
+                 "of them unstable, and %ld events (fold, period doubling, Neimark-Sacker or a "
+                 "change of validity); %ld points are outside the physical range. The largest "
+                 "multiplier's modulus |mu1| goes from %.4f (at %.2f km/h) to %.4f (at %.2f "
+                 "km/h): the margin to instability is %.1f %% at its smallest.",
+                 b->n, b->unstable, b->events, b->outside, b->mu_min, b->v_min, b->mu_max,
+                 b->v_max, 100.0 * (1.0 - b->mu_max));
+  hd_report_figure(r, "stability_period1.png", "stability_period1.svg",
+                   "|mu1| of the period-1 orbit against speed, with the stability limit 1 "
+                   "(stability_period1.csv: every point and event)");
+}
+
 static void report_design(paper *p, const results *R) {
   if (!p->o->design) return;
   hd_report *r = p->rep;
@@ -1257,13 +1393,16 @@ static int stage_report(paper *p, results *R) {
   quick_banner(p, R);
   report_intro(p, R);
   report_figures(p, R);
+  report_stability(p, R);
   report_design(p, R);
   hd_report_heading(p->rep, 2, "Files");
   hd_report_para(p->rep, "Each figure is written as PNG and SVG with its CSV data beside it: "
                          "<stem>.csv (value,k,x_s,v_s,x_u,v_u), <stem>_summary.csv "
                          "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid,"
                          "valid_reason,outside_fraction: whether the point's motion stayed "
-                         "inside the model's physical range).");
+                         "inside the model's physical range). stability_period1.csv holds the "
+                         "continued period-1 orbit (value,period,stable,mu1_abs,mu1_arg,lambda1,"
+                         "x_s,v_s,x_u,v_u,event,valid).");
   const char *dir = p->o->out_dir;
   if (hd_report_write(p->rep, dir, "report.md", "report.html", p->err, p->errlen)) return 1;
   if (!p->o->quiet)
@@ -1275,9 +1414,10 @@ static int stage_report(paper *p, results *R) {
 typedef int (*stage_fn)(paper *p, results *R);
 
 int paper_run(const paper_opts *o, char *err, size_t errlen) {
-  static const stage_fn stages[] = {stage_fig3,   stage_speeds, stage_fig7,
-                                    stage_fig8,   stage_overlays, stage_ignore,
-                                    stage_scatter, stage_design, stage_report};
+  static const stage_fn stages[] = {stage_fig3,    stage_speeds,    stage_fig7,
+                                    stage_fig8,    stage_overlays,  stage_ignore,
+                                    stage_scatter, stage_stability, stage_design,
+                                    stage_report};
   paper P;
   memset(&P, 0, sizeof P);
   paper *p = &P;
@@ -1285,7 +1425,7 @@ int paper_run(const paper_opts *o, char *err, size_t errlen) {
   p->err = err;
   p->errlen = errlen;
   p->t0 = now();
-  p->nstages = o->design ? 9 : 8;
+  p->nstages = o->design ? 10 : 9;
   if (mkdir_p(o->out_dir))
     return fail(p, "paper: --out-dir %s: cannot create the directory: %s", o->out_dir,
                 strerror(errno));
