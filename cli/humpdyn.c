@@ -190,7 +190,10 @@ static const cli_command commands[] = {
      "period doubling (pd), Neimark-Sacker (ns), or the orbit entering or leaving the\n"
      "model's physical range (valid).",
      "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,...",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET, 0, NULL,
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET,
+     0,
+     "the branch in two panels: x_s at the section (mm) and |mu1| against the parameter, "
+     "stable solid, unstable dashed, the events marked",
      cmd_continue, NULL,
      "humpdyn continue --param speed --from 40 --to 70\n"
      "humpdyn continue --param height --from 5 --to 12 --speed 58.6 --json b.json\n",

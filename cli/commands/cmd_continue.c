@@ -5,10 +5,12 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "humpdyn/continuation.h"
+#include "humpdyn/figure.h"
 #include "sweep_run.h"
 
 static const char *const cols[] = {
@@ -22,7 +24,41 @@ typedef struct cont_out {
   long events[HD_CONT_VALID + 1];
   long unstable;
   int failed;
+  /* --plot: every point, in branch order */
+  double *v, *xs, *mu;
+  int *stable, *ev;
+  long n, cap;
 } cont_out;
+
+static int keep_point(cont_out *o, const hd_cont_point *p) {
+  if (o->n == o->cap) {
+    long cap = o->cap ? 2 * o->cap : 256;
+    double *v = realloc(o->v, (size_t)cap * sizeof *v);
+    if (v)
+      o->v = v;
+    double *xs = v ? realloc(o->xs, (size_t)cap * sizeof *xs) : NULL;
+    if (xs)
+      o->xs = xs;
+    double *mu = xs ? realloc(o->mu, (size_t)cap * sizeof *mu) : NULL;
+    if (mu)
+      o->mu = mu;
+    int *st = mu ? realloc(o->stable, (size_t)cap * sizeof *st) : NULL;
+    if (st)
+      o->stable = st;
+    int *ev = st ? realloc(o->ev, (size_t)cap * sizeof *ev) : NULL;
+    if (!ev)
+      return -1;
+    o->ev = ev;
+    o->cap = cap;
+  }
+  o->v[o->n] = p->value;
+  o->xs[o->n] = 1e3 * p->orbit.x[0];
+  o->mu[o->n] = p->orbit.mu_abs[0];
+  o->stable[o->n] = p->orbit.stable;
+  o->ev[o->n] = p->event;
+  o->n++;
+  return 0;
+}
 
 static int on_point(void *ctx, const hd_cont_point *p) {
   cont_out *o = ctx;
@@ -45,7 +81,98 @@ static int on_point(void *ctx, const hd_cont_point *p) {
   }
   o->events[p->event]++;
   o->unstable += !f->stable && p->event == HD_CONT_NONE;
+  if (o->r->set.plot_path && keep_point(o, p)) {
+    o->failed = 2;
+    return 1;
+  }
   return cli_interrupted() ? 1 : 0;
+}
+
+/* The branch in two panels sharing the parameter axis: x_s of the orbit (mm) and |mu1|,
+ * stable solid, unstable dashed (an event's point belongs to both, so the line is
+ * continuous), each kind of event a marker; |mu1| = 1 a reference line. */
+static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_config *sc) {
+  static const char *const ev_names[] = {NULL, "fold", "period doubling", "Neimark-Sacker",
+                                         "validity changes"};
+  const cli_run *r = o->r;
+  const size_t n = (size_t)o->n;
+  double *buf = malloc(4 * n * sizeof *buf + 1);
+  double *evy[2][HD_CONT_VALID + 1] = {{0}};
+  int ok = buf != NULL;
+  for (int e = 1; ok && e <= HD_CONT_VALID; e++)
+    for (int q = 0; ok && q < 2; q++)
+      ok = (evy[q][e] = malloc(n * sizeof(double) + 1)) != NULL;
+  int rc = CLI_CONTINUE;
+  if (!ok) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    rc = CLI_EXIT_FAIL;
+  }
+  if (rc == CLI_CONTINUE) {
+    double *ys[2] = {buf, buf + n}, *yu[2] = {buf + 2 * n, buf + 3 * n};
+    const double *y[2] = {o->xs, o->mu};
+    hd_fig_series s[2][2 + HD_CONT_VALID];
+    size_t ns[2] = {0, 0};
+    memset(s, 0, sizeof s);
+    for (int q = 0; q < 2; q++) {
+      for (size_t i = 0; i < n; i++) {
+        ys[q][i] = o->stable[i] || o->ev[i] ? y[q][i] : NAN;
+        yu[q][i] = !o->stable[i] || o->ev[i] ? y[q][i] : NAN;
+        for (int e = 1; e <= HD_CONT_VALID; e++)
+          evy[q][e][i] = o->ev[i] == e ? y[q][i] : NAN;
+      }
+      hd_fig_series *t = &s[q][ns[q]++];
+      t->name = q == 0 ? "stable" : NULL;
+      t->x = o->v, t->y = ys[q], t->n = n, t->style = HD_FIG_LINE, t->color = 0;
+      t = &s[q][ns[q]++];
+      t->name = q == 0 ? "unstable" : NULL;
+      t->x = o->v, t->y = yu[q], t->n = n, t->style = HD_FIG_LINE, t->color = 1, t->dashed = 1;
+      for (int e = 1; e <= HD_CONT_VALID; e++) {
+        if (!o->events[e])
+          continue;
+        t = &s[q][ns[q]++];
+        t->name = q == 0 ? ev_names[e] : NULL;
+        t->x = o->v, t->y = evy[q][e], t->n = n, t->style = HD_FIG_MARKERS, t->color = 1 + e;
+        t->size = 2.5;
+      }
+    }
+    const double one = 1.0;
+    hd_fig_panel pn[2];
+    memset(pn, 0, sizeof pn);
+    pn[0].ylabel = "x#ds#u at the section (mm)";
+    pn[1].ylabel = "|#gm#d1#u|";
+    for (int q = 0; q < 2; q++) {
+      pn[q].s = s[q];
+      pn[q].ns = ns[q];
+      pn[q].ylo = pn[q].yhi = NAN;
+    }
+    pn[0].legend = 1;
+    pn[1].hlines = &one;
+    pn[1].nh = 1;
+    const hd_param_info *pi = hd_param_info_get(co->param);
+    char title[160], sub[512], solver[128];
+    snprintf(title, sizeof title, "humpdyn continue: the period-%d orbit against %s", co->period,
+             pi->name);
+    hd_road_params rp;
+    hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
+    hd_fig_describe(sub, sizeof sub, &rp, strcmp(pi->name, "speed") != 0, NULL, NULL);
+    size_t used = strlen(sub);
+    snprintf(sub + used, sizeof sub - used, "; %s", hd_fig_solver_text(sc, solver, sizeof solver));
+    hd_fig_opts fo;
+    hd_fig_opts_default(&fo);
+    fo.title = title;
+    fo.subtitle = sub;
+    fo.xlabel = pi->label;
+    char err[512];
+    if (hd_fig_stack(r->set.plot_path, &fo, pn, 2, err, sizeof err) != HD_OK) {
+      cli_error("%s", err);
+      rc = CLI_EXIT_FAIL;
+    }
+  }
+  free(buf);
+  for (int e = 1; e <= HD_CONT_VALID; e++)
+    for (int q = 0; q < 2; q++)
+      free(evy[q][e]);
+  return rc;
 }
 
 typedef struct json_ctx {
@@ -118,7 +245,10 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE) {
     cli_install_signals();
     int st = hd_continue(&vp, &rp, &sc, &o, on_point, &out, &res, r.err, sizeof r.err);
-    if (out.failed) {
+    if (out.failed == 2) {
+      cli_error("--plot %s: out of memory", r.set.plot_path);
+      rc = CLI_EXIT_FAIL;
+    } else if (out.failed) {
       rc = cli_write_failed(&r, "--out", r.set.out_path);
     } else if (cli_interrupted()) {
       cli_error("interrupted; no output written");
@@ -139,10 +269,17 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
               hd_param_info_get(o.param)->name, res.stopped_at, hd_strerror(st));
     }
   }
+  if (rc == CLI_CONTINUE && r.set.plot_path && out.n > 0)
+    rc = draw(&out, &o, &sc);
   json_ctx jc = {&out, &res, r.set.out_path};
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&r, NULL, add_results, &jc, NULL);
   hd_summary_table_free(out.tab);
+  free(out.v);
+  free(out.xs);
+  free(out.mu);
+  free(out.stable);
+  free(out.ev);
   cli_cleanup(&r);
   return rc;
 }

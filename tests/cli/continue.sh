@@ -63,6 +63,10 @@ hi=$("$PY" -c "print($pd + 0.01)")
 check "floquet alone: unstable 0.01 km/h below the pd, stable above" \
   test "$(kv "$d/lo.csv" stable),$(kv "$d/hi.csv" stable)" = "false,true"
 
+"$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --plot "$d/pd.png" --out "$d/pd2.csv"
+check "--plot writes the branch's figure" test -s "$d/pd.png"
+check "--plot leaves the rows as they are" cmp -s "$d/pd.csv" "$d/pd2.csv"
+
 expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
 expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
 expect_error_msg 2 "--period 0" "period 0" continue --period 0
