@@ -40,7 +40,8 @@ enum {
   CLI_G_SPECTRUM = 1u << 14,   /* --spectrum (lyapunov) */
   CLI_G_EXPOSURE = 1u << 15,   /* --exposure --humps (comfort) */
   CLI_G_PLOT_TRANSIENT = 1u << 16, /* --plot-transient (simulate) */
-  CLI_G_FLOQUET = 1u << 17         /* --period (floquet, continue) */
+  CLI_G_FLOQUET = 1u << 17,        /* --period (floquet, continue) */
+  CLI_G_SWITCH = 1u << 18          /* --switch-pd (continue) */
 };
 
 /* --record default of the CLI_G_CLASSIFY commands (the 0-1 test wants >= 200 samples). */

@@ -190,7 +190,8 @@ static const cli_command commands[] = {
      "period doubling (pd), Neimark-Sacker (ns), or the orbit entering or leaving the\n"
      "model's physical range (valid).",
      "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,...",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET,
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET |
+         CLI_G_SWITCH,
      0,
      "the branch in two panels: x_s at the section (mm) and |mu1| against the parameter, "
      "stable solid, unstable dashed, the events marked",
@@ -211,8 +212,11 @@ static const cli_command commands[] = {
      "(the orbit's validity changes). Rows\n"
      "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,valid_reason,\n"
      "outside_fraction (value in the parameter's unit; mu1 the multiplier of largest modulus;\n"
-     "lambda1 = ln|mu1| / (N T); event empty at a regular point). No orbit at --from: exit 1,\n"
-     "nothing written; a branch that cannot be continued ends there with a warning."},
+     "lambda1 = ln|mu1| / (N T); event empty at a regular point). --switch-pd (key\n"
+     "stability.switch_pd): at the first period doubling of a branch, follow the period-2N\n"
+     "branch born there instead (its first step along the eigenvector of the multiplier -1;\n"
+     "its rows have period 2N), and so on up to period 64: a cascade. No orbit at --from:\n"
+     "exit 1, nothing written; a branch that cannot be continued ends there with a warning."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"

@@ -30,6 +30,7 @@ typedef enum opt_kind {
   K_SPECTRUM,
   K_PLOT_TRANSIENT,
   K_STOP_OUTSIDE,
+  K_SWITCH_PD,
   K_HELP
 } opt_kind;
 
@@ -87,6 +88,8 @@ static const cli_option options[] = {
     KEY("--resolution", "X", "sweep", "resolution", CLI_G_RESOLUTION),
     KEY("--max-period", "N", "chaos", "max_period", CLI_G_CLASSIFY | CLI_G_SUMMARY),
     KEY("--period", "N", "stability", "period", CLI_G_FLOQUET),
+    {"--switch-pd", NULL, K_SWITCH_PD, NULL, NULL, CLI_G_SWITCH,
+     "at a period doubling, follow the period-2N branch born there (and so on: a cascade)"},
     KEY("--exposure", "SECONDS", "comfort", "exposure_s", CLI_G_EXPOSURE),
     KEY("--humps", "N", "comfort", "humps", CLI_G_EXPOSURE),
     {"--compare", "SPEC", K_COMPARE, NULL, NULL, CLI_G_COMPARE,
@@ -282,6 +285,9 @@ static int apply_kind(hd_settings *s, const pending *list, size_t n, opt_kind ki
       s->spectrum = 1;
     if (kind == K_PLOT_TRANSIENT)
       s->plot_transient = 1;
+    if (kind == K_SWITCH_PD)
+      rc = hd_settings_set(s, hd_settings_find_key("stability", "switch_pd"), "true",
+                           HD_SRC_OPTION, o->name, err, errlen);
     if (kind == K_STOP_OUTSIDE)
       rc = hd_settings_set(s, hd_settings_find_key("run", "stop_outside"), "true", HD_SRC_OPTION,
                            o->name, err, errlen);
@@ -352,7 +358,7 @@ int cli_parse_options(const cli_command *cmd, int argc, char **argv, hd_settings
                       char *err, size_t errlen) {
   static const opt_kind order[] = {K_CONFIG, K_SET,   K_KEY,     K_OUT,     K_JSON,   K_PLOT,
                                    K_QUIET,  K_FORCE, K_SUMMARY, K_COMPARE, K_RESUME, K_SPECTRUM,
-                                   K_PLOT_TRANSIENT, K_STOP_OUTSIDE};
+                                   K_PLOT_TRANSIENT, K_STOP_OUTSIDE, K_SWITCH_PD};
   pending *list;
   size_t n = 0;
   int rc;

@@ -10,6 +10,8 @@
  *    trajectory runs (no variational equations, no multipliers) started a small distance
  *    from the period-1 orbit 0.01 km/h below and above it: the distance grows below (the
  *    orbit is unstable, |mu1| > 1) and shrinks above (stable);
+ *  - the branch switch at that period doubling: the period-2 orbit born there, against
+ *    the attractors plain runs reach from the paper's initial condition;
  *  - the refusals.
  */
 #include <math.h>
@@ -172,6 +174,115 @@ static void test_period_doubling(void **state) {
   assert_true(ga < 0.1);
 }
 
+typedef struct last3 {
+  double x[3][4];
+  long n;
+} last3;
+
+static int on_last(void *ctx, long k, double t, const double *x) {
+  last3 *l = ctx;
+  (void)t;
+  memcpy(l->x[k % 3], x, 4 * sizeof *x);
+  l->n = k + 1;
+  return 0;
+}
+
+/* The attractor reached from @p from (NULL: the paper's initial state) after 3000
+ * periods: its last three Poincare samples (oldest first). */
+static void attractor(const hd_vehicle_params *vp, const hd_road_params *rp, double kmh,
+                      const double *from, double x[3][4]) {
+  hd_road_params q = *rp;
+  q.speed = kmh / 3.6;
+  hd_model m;
+  assert_int_equal(hd_model_init(&m, vp, &q, NULL, 0), HD_OK);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_model_solver_config(&m, &cfg);
+  hd_solver *s = hd_solver_alloc(&cfg, 4, NULL, 0);
+  double x0[4];
+  hd_model_initial_state(&m, x0);
+  if (from)
+    memcpy(x0, from, sizeof x0);
+  last3 l;
+  memset(&l, 0, sizeof l);
+  hd_run_spec sp;
+  hd_run_spec_default(&sp);
+  sp.transient = 3000;
+  sp.record = 3;
+  hd_sinks sk = {0};
+  sk.ctx = &l;
+  sk.section = on_last;
+  hd_run_result res;
+  assert_int_equal(hd_trajectory_run(&m, s, x0, &sp, &sk, &res), HD_OK);
+  hd_solver_free(s);
+  for (int k = 0; k < 3; ++k)
+    memcpy(x[k], l.x[(l.n - 3 + k) % 3], sizeof x[k]);
+}
+
+static double dist4(const double *a, const double *b) {
+  double d = 0.0;
+  for (int i = 0; i < 4; ++i)
+    d = fmax(d, fabs(a[i] - b[i]));
+  return d;
+}
+
+/* The branch switch at the period doubling: the period-2 branch born there (subcritical:
+ * unstable, to a fold, then stable back down in speed). Checked by plain runs: from the
+ * paper's initial state the stable period-2 orbit near 16 km/h is the attractor there (one
+ * of its two Poincare points within 1e-8 m of the branch's point); started from the
+ * branch's stable point nearest the fold, the motion keeps period 2 0.02 km/h below the
+ * fold and falls to period 1 0.02 km/h above it, where the period-2 orbit is gone. */
+static void test_switch_at_period_doubling(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  vp.symmetric_damper = 1;
+  vp.tire_liftoff = 1;
+  rp.height = 0.08;
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  o.from = 15.0;
+  o.to = 18.0;
+  o.switch_pd = 1;
+  static pts s;
+  memset(&s, 0, sizeof s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
+  assert_int_equal(r.switches, 1);
+  long ifold = -1, inear = -1, iedge = -1;
+  for (long i = 0; i < s.n && i < 400; ++i) {
+    const hd_cont_point *p = &s.p[i];
+    if (p->orbit.period == 2 && p->event == HD_CONT_FOLD)
+      ifold = i;
+    if (p->orbit.period == 2 && p->event == HD_CONT_NONE && p->orbit.stable &&
+        (inear < 0 || fabs(p->value - 16.0) < fabs(s.p[inear].value - 16.0)))
+      inear = i;
+  }
+  assert_true(ifold > 0 && inear > 0);
+  const double vf = s.p[ifold].value;
+  for (long i = ifold + 1; i < s.n && i < 400; ++i) /* the stable side nearest vf - 0.02 */
+    if (s.p[i].orbit.period == 2 && s.p[i].orbit.stable &&
+        (iedge < 0 || fabs(s.p[i].value - (vf - 0.02)) < fabs(s.p[iedge].value - (vf - 0.02))))
+      iedge = i;
+  assert_true(iedge > 0);
+  double x[3][4];
+  attractor(&vp, &rp, s.p[inear].value, NULL, x);
+  const double d = fmin(dist4(x[2], s.p[inear].orbit.x), dist4(x[1], s.p[inear].orbit.x));
+  print_message("period-2 branch: fold at %.5f km/h; its stable point at %.5f km/h against the "
+                "attractor there: %.1e m\n",
+                vf, s.p[inear].value, d);
+  assert_true(d <= 1e-8);
+  attractor(&vp, &rp, vf - 0.02, s.p[iedge].orbit.x, x); /* below the fold: period 2 */
+  assert_true(dist4(x[2], x[0]) <= 1e-8 && dist4(x[2], x[1]) > 1e-3);
+  attractor(&vp, &rp, vf + 0.02, s.p[iedge].orbit.x, x); /* above: period 1 */
+  assert_true(dist4(x[2], x[1]) <= 1e-8);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   hd_vehicle_params vp;
@@ -205,6 +316,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_paper_branch),
       cmocka_unit_test(test_period_doubling),
+      cmocka_unit_test(test_switch_at_period_doubling),
       cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

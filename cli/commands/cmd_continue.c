@@ -28,7 +28,24 @@ typedef struct cont_out {
   double *v, *xs, *mu;
   int *stable, *ev;
   long n, cap;
+  int last_period;
 } cont_out;
+
+static int keep_point(cont_out *o, const hd_cont_point *p);
+
+/* One point, after a break (NaN) where a new branch begins (another period). */
+static int keep(cont_out *o, const hd_cont_point *p) {
+  if (o->n > 0 && p->orbit.period != o->last_period) {
+    hd_cont_point gap = *p;
+    gap.event = HD_CONT_NONE;
+    gap.orbit.x[0] = NAN;
+    gap.orbit.mu_abs[0] = NAN;
+    if (keep_point(o, &gap))
+      return -1;
+  }
+  o->last_period = p->orbit.period;
+  return keep_point(o, p);
+}
 
 static int keep_point(cont_out *o, const hd_cont_point *p) {
   if (o->n == o->cap) {
@@ -81,7 +98,7 @@ static int on_point(void *ctx, const hd_cont_point *p) {
   }
   o->events[p->event]++;
   o->unstable += !f->stable && p->event == HD_CONT_NONE;
-  if (o->r->set.plot_path && keep_point(o, p)) {
+  if (o->r->set.plot_path && keep(o, p)) {
     o->failed = 2;
     return 1;
   }
@@ -150,8 +167,14 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
     pn[1].nh = 1;
     const hd_param_info *pi = hd_param_info_get(co->param);
     char title[160], sub[512], solver[128];
-    snprintf(title, sizeof title, "humpdyn continue: the period-%d orbit against %s", co->period,
-             pi->name);
+    if (co->switch_pd)
+      snprintf(title, sizeof title,
+               "humpdyn continue: the period-%d orbit and the branches of its period doublings, "
+               "against %s",
+               co->period, pi->name);
+    else
+      snprintf(title, sizeof title, "humpdyn continue: the period-%d orbit against %s", co->period,
+               pi->name);
     hd_road_params rp;
     hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
     hd_fig_describe(sub, sizeof sub, &rp, strcmp(pi->name, "speed") != 0, NULL, NULL);
@@ -194,6 +217,8 @@ static int add_results(hd_summary *j, void *ctx) {
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "unstable_points", c->o->unstable);
   if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "branch_switches", c->res->switches);
+  if (rc == HD_OK)
     rc = hd_summary_result_bool(j, "complete", c->res->status == HD_OK);
   if (rc == HD_OK)
     rc = hd_summary_result_double(j, "stopped_at", c->res->stopped_at);
@@ -224,6 +249,7 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     o.transient = r.spec.transient;
     o.theta = r.spec.theta;
     o.tol = r.set.stability.newton_tol;
+    o.switch_pd = r.set.stability.switch_pd;
     if (r.set.sweep.points < 2 || o.from == o.to) {
       cli_error("continue: --from %g, --to %g, --points %ld: need two different ends and at "
                 "least 2 points (the first step is a sweep's spacing)",

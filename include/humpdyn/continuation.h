@@ -55,6 +55,10 @@ typedef struct hd_cont_opts {
   int max_iter;    /**< Newton iterations per correction (12; 40 for the start) */
   double locate;   /**< events located to this width in the parameter, user unit;
                            0: 1e-6 |to - from| */
+  int switch_pd;   /**< 1: at the first period doubling of a branch, stop following it and
+                        follow the period-2N branch born there instead (its first step
+                        along the eigenvector of the multiplier -1), and so on up to period
+                        HD_FLOQUET_MAX_PERIOD: a cascade (0) */
 } hd_cont_opts;
 
 /** Defaults as documented in hd_cont_opts. */
@@ -77,6 +81,7 @@ typedef struct hd_cont_result {
                           the smallest step), a run's error, HD_STOPPED */
   long points;             /**< points given to the sink (events included) */
   long events;             /**< events located */
+  long switches;           /**< branch switches at period doublings (switch_pd) */
   double stopped_at;       /**< the parameter of the last point, user unit */
   hd_floquet_result start; /**< the orbit at `from` (its residual when Newton failed) */
 } hd_cont_result;

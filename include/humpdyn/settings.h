@@ -145,6 +145,7 @@ typedef struct hd_stability_user {
   long period;          /**< N of the period-N orbit, in [1, 64] (1) */
   double newton_tol;    /**< Newton's residual tolerance, scaled norm, in (0, 1e-2] (1e-9) */
   long newton_max_iter; /**< Newton iterations, in [1, 1000] (40) */
+  int switch_pd;        /**< continue: switch to the period-2N branch at a period doubling */
 } hd_stability_user;
 
 /** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */

@@ -51,6 +51,7 @@ typedef struct cont {
   hd_lyap_workspace *w;
   hd_solver *base;
   size_t n;
+  int N;          /* the period of the branch being followed (o->period, doubled by a switch) */
   double s[NMAX]; /* scales of x */
   double range;   /* to - from, user unit */
 } cont;
@@ -75,7 +76,7 @@ static int model_at(const cont *c, double value, hd_model *m) {
 /* The section times of model m: (theta) T and (N + theta) T, as the stops are computed. */
 static void times(const cont *c, const hd_model *m, double *t0, double *t1) {
   *t0 = c->o->theta * m->road.period;
-  *t1 = ((double)c->o->period + c->o->theta) * m->road.period;
+  *t1 = ((double)c->N + c->o->theta) * m->road.period;
 }
 
 /* P^N(x) at parameter value v by a plain run. */
@@ -130,7 +131,7 @@ static int eval(const cont *c, const double *y, double *G, double *J, hd_floquet
   }
   memset(orb, 0, sizeof *orb);
   orb->status = HD_OK;
-  orb->period = c->o->period;
+  orb->period = c->N;
   orb->n = n;
   memcpy(orb->x, x, n * sizeof *x);
   memcpy(orb->M, md.M, n * n * sizeof *md.M);
@@ -139,7 +140,7 @@ static int eval(const cont *c, const double *y, double *G, double *J, hd_floquet
   orb->t0 = t0;
   for (size_t i = 0; i < n; ++i)
     orb->residual_si[i] = md.x_end[i] - x[i];
-  return hd_floquet_multipliers(orb, (double)c->o->period * m.road.period);
+  return hd_floquet_multipliers(orb, (double)c->N * m.road.period);
 }
 
 static double norm(size_t n, const double *v) {
@@ -349,17 +350,16 @@ static int finish(const cont *c, const node *a, double target, node *b) {
   return correct(c, ystar, row, b);
 }
 
-static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char *err,
-               size_t errlen) {
+/* Follow the branch from a (tangent a->t) to the end of the range; with @p npd, keep the
+ * located period doublings (up to @p maxpd) in pd[] (*npd of them). */
+static int follow(cont *c, node *a0, int switched, hd_cont_sink sink, void *ctx,
+                  hd_cont_result *res, node *pd, int maxpd, int *npd) {
   const hd_cont_opts *o = c->o;
   const size_t n = c->n, w = n + 1;
-  node a, b;
-  int rc = start(c, &a, res, err, errlen);
-  if (rc != HD_OK)
-    return rc;
-  rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
+  node a = *a0, b;
+  int rc = HD_OK;
   double ds = o->ds;
-  for (long k = 1; rc == HD_OK && k < o->max_steps; ++k) {
+  for (long k = 1; rc == HD_OK && res->points < o->max_steps; ++k) {
     double ystar[NMAX + 1];
     for (size_t i = 0; i < w; ++i)
       ystar[i] = a.y[i] + ds * a.t[i];
@@ -385,7 +385,9 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
     for (size_t i = 0; i < w; ++i)
       dist += (b.y[i] - a.y[i]) * a.t[i];
     for (int e = HD_CONT_FOLD; e <= HD_CONT_VALID; ++e)
-      if (changed((hd_cont_event)e, &ta, &tb) &&
+      /* the first step of a branch born at a period doubling leaves its branch point,
+       * where the period-2N map has the multiplier +1: not a fold */
+      if (!(switched && k == 1 && e == HD_CONT_FOLD) && changed((hd_cont_event)e, &ta, &tb) &&
           locate(c, &a, dist, (hd_cont_event)e, &ev[ne]) == HD_OK)
         kind[ne++] = (hd_cont_event)e;
     for (int i = 1; i < ne; ++i) /* insertion sort by arc position from a */
@@ -404,8 +406,11 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
         kind[j] = kind[j - 1];
         kind[j - 1] = te;
       }
-    for (int i = 0; rc == HD_OK && i < ne; ++i)
+    for (int i = 0; rc == HD_OK && i < ne; ++i) {
       rc = emit(c, sink, ctx, &ev[i], kind[i], res);
+      if (rc == HD_OK && npd && kind[i] == HD_CONT_PD && *npd < maxpd)
+        pd[(*npd)++] = ev[i];
+    }
     if (rc == HD_OK)
       rc = emit(c, sink, ctx, &b, HD_CONT_NONE, res);
     if (rc != HD_OK || last)
@@ -415,6 +420,91 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
     else if (b.orbit.iterations > 5)
       ds *= 0.7;
     a = b;
+  }
+  return rc;
+}
+
+/* The eigenvector of M for the multiplier -1 at a period doubling, by inverse iteration
+ * on M + (1 + 1e-7) I, in the scaled coordinates, unit norm. */
+static int pd_vector(const cont *c, const node *pd, double *v) {
+  const size_t n = c->n;
+  for (size_t i = 0; i < n; ++i)
+    v[i] = 1.0 / sqrt((double)n);
+  for (int it = 0; it < 8; ++it) {
+    double A[NMAX * NMAX], z[NMAX];
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j)
+        A[i * n + j] = pd->orbit.M[i * n + j] * c->s[j] / c->s[i] + (i == j ? 1.0 + 1e-7 : 0.0);
+      z[i] = v[i];
+    }
+    if (!hd_linsolve(n, A, z))
+      return HD_ENOCONV;
+    const double nz = norm(n, z);
+    if (!(nz > 0.0) || !hd_isfinite(nz))
+      return HD_ENOCONV;
+    for (size_t i = 0; i < n; ++i)
+      v[i] = z[i] / nz;
+  }
+  return HD_OK;
+}
+
+/* The period-2N branch from the period doubling pd: the point itself, tangent along the
+ * critical eigenvector with the parameter held. */
+static int switch_branch(cont *c, const node *pd, node *a) {
+  const size_t n = c->n;
+  double v[NMAX];
+  int rc = pd_vector(c, pd, v);
+  if (rc != HD_OK)
+    return rc;
+  c->N *= 2;
+  memset(a, 0, sizeof *a);
+  memcpy(a->y, pd->y, (n + 1) * sizeof *a->y);
+  double G[NMAX + 1];
+  rc = eval(c, a->y, G, a->J, &a->orbit);
+  if (rc != HD_OK)
+    return rc;
+  memcpy(a->t, v, n * sizeof *v);
+  a->t[n] = 0.0;
+  return HD_OK;
+}
+
+#define MAX_SWITCHES 16
+
+static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char *err,
+               size_t errlen) {
+  /* the branch from the start, then (switch_pd) the period-2N branch of each period
+   * doubling found, breadth first: each level's branches in the order their doublings were
+   * met, at most MAX_SWITCHES in all */
+  static _Thread_local node queue[MAX_SWITCHES];
+  int qn[MAX_SWITCHES]; /* the period of the branch each doubling lies on */
+  int head = 0, tail = 0;
+  node a;
+  int rc = start(c, &a, res, err, errlen);
+  if (rc != HD_OK)
+    return rc;
+  rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
+  int np = 0;
+  if (rc == HD_OK)
+    rc = follow(c, &a, 0, sink, ctx, res, queue, c->o->switch_pd ? MAX_SWITCHES : 0, &np);
+  for (int i = 0; i < np; ++i)
+    qn[i] = c->N;
+  tail = np;
+  while (rc == HD_OK && head < tail) {
+    const node pd = queue[head];
+    c->N = qn[head++];
+    if (2 * c->N > HD_FLOQUET_MAX_PERIOD)
+      continue;
+    rc = switch_branch(c, &pd, &a);
+    if (rc != HD_OK)
+      return rc;
+    res->switches++;
+    rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
+    int found = 0;
+    if (rc == HD_OK)
+      rc = follow(c, &a, 1, sink, ctx, res, queue + tail, MAX_SWITCHES - tail, &found);
+    for (int i = 0; i < found; ++i)
+      qn[tail + i] = c->N;
+    tail += found;
   }
   return rc;
 }
@@ -446,6 +536,7 @@ int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_
                                  "invalid",
                                  o->from);
   c.n = hd_model_dim(&m);
+  c.N = o->period;
   c.cfg = *cfg;
   hd_model_solver_config(&m, &c.cfg);
   c.w = hd_lyap_alloc(&c.cfg, c.n, (int)c.n, err, errlen);

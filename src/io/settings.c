@@ -143,6 +143,8 @@ static const hd_key keys[] = {
      "velocities over X w_b)"},
     {"stability", "newton_max_iter", HD_KEY_LONG, OFF(stability.newton_max_iter), 1, 1000, 0, 0,
      NULL, "", "Newton iterations of the floquet command"},
+    {"stability", "switch_pd", HD_KEY_BOOL, OFF(stability.switch_pd), 0, 1, 0, 0, NULL, "",
+     "continue: at a period doubling, follow the period-2N branch born there (a cascade)"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -203,6 +205,7 @@ void hd_settings_default(hd_settings *s) {
   s->stability.period = 1;
   s->stability.newton_tol = 1e-9;
   s->stability.newton_max_iter = 40;
+  s->stability.switch_pd = 0;
 }
 
 /* ---- message subjects ------------------------------------------------------------- */

@@ -67,6 +67,20 @@ check "floquet alone: unstable 0.01 km/h below the pd, stable above" \
 check "--plot writes the branch's figure" test -s "$d/pd.png"
 check "--plot leaves the rows as they are" cmp -s "$d/pd.csv" "$d/pd2.csv"
 
+"$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --switch-pd --out "$d/sw.csv" --json "$d/sw.json"
+check "--switch-pd follows the period-2 branch born at the pd, to its fold" "$PY" - "$d/sw.csv" <<'PYEOF'
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+p1 = [x for x in r if x['period'] == '1']
+p2 = [x for x in r if x['period'] == '2']
+folds = [float(x['value']) for x in p2 if x['event'] == 'fold']
+ok = len(p2) > 5 and len(folds) == 1 and float(p1[-1]['value']) == 18
+ok = ok and any(x['stable'] == 'true' for x in p2) and any(x['stable'] == 'false' for x in p2)
+print('period-2 fold at', folds)
+sys.exit(0 if ok else 1)
+PYEOF
+check "... and counts the switch in its JSON" grep -q '"branch_switches": *1' "$d/sw.json"
+
 expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
 expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
 expect_error_msg 2 "--period 0" "period 0" continue --period 0
