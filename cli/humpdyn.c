@@ -162,7 +162,8 @@ static const cli_command commands[] = {
      "key,value: period, stable, lambda1 (1/s), residual, iterations, the fixed point\n"
      "x_s,v_s,x_u,v_u, the multipliers mu1..mu4 (re, im, abs, arg) by decreasing modulus.",
      "key,value (period, stable, lambda1, residual, x_s..v_u, mu1_re..mu4_arg, ...)",
-     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_QUIET | CLI_G_FLOQUET, 0, NULL, cmd_floquet, NULL,
+     CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_FLOQUET, 0,
+     "the multipliers in the complex plane with the unit circle", cmd_floquet, NULL,
      "humpdyn floquet --speed 58.6\n"
      "humpdyn floquet --speed 50 --height 8 --period 2 --json orbit.json\n",
      "The period-N orbit (--period N, 1 to 64; key stability.period) of the model, found\n"

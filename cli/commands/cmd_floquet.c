@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "humpdyn/figure.h"
 #include "humpdyn/floquet.h"
 #include "sweep_run.h"
 
@@ -73,6 +74,64 @@ static int add_results(hd_summary *j, void *ctx) {
   return rc;
 }
 
+/* --plot: the multipliers in the complex plane with the unit circle. */
+static int draw(const cli_run *r, const hd_floquet_result *o, const hd_solver_config *sc) {
+  enum {
+    NC = 361
+  };
+  double cx[NC], cy[NC], re[HD_LYAP_MAX_DIM], im[HD_LYAP_MAX_DIM], lim = 1.15;
+  for (int i = 0; i < NC; i++) {
+    cx[i] = cos(2.0 * 3.14159265358979323846 * i / (NC - 1));
+    cy[i] = sin(2.0 * 3.14159265358979323846 * i / (NC - 1));
+  }
+  for (size_t i = 0; i < o->n; i++) {
+    re[i] = o->mu_re[i];
+    im[i] = o->mu_im[i];
+    lim = fmax(lim, 1.1 * o->mu_abs[i]);
+  }
+  hd_fig_series s[2];
+  memset(s, 0, sizeof s);
+  char name[96];
+  snprintf(name, sizeof name, "Floquet multipliers (%s)", o->stable ? "stable" : "unstable");
+  hd_fig_opts fo;
+  hd_fig_opts_default(&fo);
+  s[0].name = "the unit circle";
+  s[0].x = cx, s[0].y = cy, s[0].n = NC, s[0].style = HD_FIG_LINE, s[0].color = 1;
+  s[0].dashed = 1;
+  s[1].name = name;
+  s[1].x = re, s[1].y = im, s[1].n = o->n, s[1].style = HD_FIG_MARKERS, s[1].color = 0;
+  s[1].size = 3.0;
+  char title[256], sub[512], solver[128];
+  char note[160];
+  snprintf(title, sizeof title,
+           "humpdyn floquet: the period-%d orbit's multipliers (dots), unit circle (dashed)",
+           o->period);
+  snprintf(note, sizeof note, "|#gm#d1#u| = %.4g, #gl#d1#u = %.4g 1/s: %s", o->mu_abs[0],
+           o->lambda1, o->stable ? "stable" : "unstable");
+  fo.note = note;
+  hd_road_params rp;
+  hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
+  hd_fig_describe(sub, sizeof sub, &rp, 1, NULL, NULL);
+  size_t used = strlen(sub);
+  snprintf(sub + used, sizeof sub - used, "; %s", hd_fig_solver_text(sc, solver, sizeof solver));
+  fo.title = title;
+  fo.subtitle = sub;
+  fo.xlabel = "Re #gm";
+  fo.ylabel = "Im #gm";
+  fo.xmin = fo.ymin = -lim;
+  fo.xmax = lim;
+  fo.ymax = lim + 0.25 * lim; /* room for the note above the circle */
+  fo.width = 1000;
+  fo.legend = 0; /* the title says what is drawn: a legend would sit on the circle */
+  fo.height = 900;
+  char err[512];
+  if (hd_fig_xy(r->set.plot_path, &fo, s, 2, err, sizeof err) != HD_OK) {
+    cli_error("%s", err);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
 static int failed(const hd_settings *s, const hd_floquet_result *res, double tol) {
   if (res->status == HD_ENOCONV)
     cli_error("floquet: Newton on the period-%d map did not converge in %d iterations: residual "
@@ -131,6 +190,8 @@ int cmd_floquet(const cli_command *cmd, int argc, char **argv) {
     rc = cli_open_out(&r, cols, 2);
   if (rc == CLI_CONTINUE)
     rc = write_rows(&r, &res, r.model.road.period);
+  if (rc == CLI_CONTINUE && r.set.plot_path)
+    rc = draw(&r, &res, &sc);
   json_ctx jc = {&res, r.model.veh.cls};
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&r, NULL, add_results, &jc, NULL);

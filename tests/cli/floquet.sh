@@ -44,6 +44,10 @@ sys.exit(0 if ok and b['period'] == '2' else 1)
 PYEOF
 check "the JSON says stable as a boolean" grep -q '"stable": *true' "$d/f1.json"
 
+"$HUMPDYN" floquet --speed 58.6 --plot "$d/f.png" --out "$d/fp.csv"
+check "--plot draws the multipliers" test -s "$d/f.png"
+check "--plot leaves the rows as they are" cmp -s "$d/f1.csv" "$d/fp.csv"
+
 expect_error_msg 2 "--period 0" "period 0: must be in \[1, 64\]" floquet --period 0
 expect_error_msg 2 "--period 65" "period 65: must be in \[1, 64\]" floquet --period 65
 expect_error_msg 2 "--period text" "period" floquet --period two
