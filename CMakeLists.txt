@@ -347,7 +347,9 @@ if(BUILD_TESTING)
   # the sweep commands as a user runs them: default (batched) engine against --engine scalar
   list(APPEND HD_BENCH_COMMANDS
     COMMAND "${CMAKE_COMMAND}" -E echo "== bench/cli_engines.sh =="
-    COMMAND bash "${CMAKE_SOURCE_DIR}/bench/cli_engines.sh" $<TARGET_FILE:humpdyn_cli>)
+    COMMAND bash "${CMAKE_SOURCE_DIR}/bench/cli_engines.sh" $<TARGET_FILE:humpdyn_cli>
+    COMMAND "${CMAKE_COMMAND}" -E echo "== bench/cli_stability.sh =="
+    COMMAND bash "${CMAKE_SOURCE_DIR}/bench/cli_stability.sh" $<TARGET_FILE:humpdyn_cli>)
   add_custom_target(bench ${HD_BENCH_COMMANDS}
     WORKING_DIRECTORY "${CMAKE_BINARY_DIR}"
     USES_TERMINAL
