@@ -654,10 +654,16 @@ typedef struct branch {
   paper *p;
   hd_outfile csv;
   double *v, *mu; /* speed (km/h) and |mu1| of the regular points */
+  int *per;       /* and their period */
   long n, cap;
   long unstable, events, outside;
   double mu_max, v_max, mu_min, v_min;
   int status;
+  long switches;
+  const hd_road_params *rp; /* the road of the figure's subtitle (NULL: the base road) */
+  /* the located events: speed, kind, period of the branch */
+  double ev_v[16];
+  int ev_kind[16], ev_per[16], nev;
 } branch;
 
 static int on_orbit(void *ctx, const hd_cont_point *q) {
@@ -676,6 +682,11 @@ static int on_orbit(void *ctx, const hd_cont_point *q) {
   hd_csv_bool(&w, f->validity.valid);
   if (hd_csv_end(&w)) return 1;
   if (q->event != HD_CONT_NONE) {
+    if (b->nev < 16) {
+      b->ev_v[b->nev] = q->value;
+      b->ev_kind[b->nev] = q->event;
+      b->ev_per[b->nev++] = f->period;
+    }
     b->events++;
     return 0;
   }
@@ -684,12 +695,15 @@ static int on_orbit(void *ctx, const hd_cont_point *q) {
     double *nv = realloc(b->v, (size_t)cap * sizeof *nv);
     if (nv) b->v = nv;
     double *nm = nv ? realloc(b->mu, (size_t)cap * sizeof *nm) : NULL;
-    if (!nm) return 1;
-    b->mu = nm;
+    if (nm) b->mu = nm;
+    int *np = nm ? realloc(b->per, (size_t)cap * sizeof *np) : NULL;
+    if (!np) return 1;
+    b->per = np;
     b->cap = cap;
   }
   b->v[b->n] = q->value;
   b->mu[b->n] = f->mu_abs[0];
+  b->per[b->n] = f->period;
   if (b->n == 0 || f->mu_abs[0] > b->mu_max) b->mu_max = f->mu_abs[0], b->v_max = q->value;
   if (b->n == 0 || f->mu_abs[0] < b->mu_min) b->mu_min = f->mu_abs[0], b->v_min = q->value;
   b->unstable += !f->stable;
@@ -700,34 +714,59 @@ static int on_orbit(void *ctx, const hd_cont_point *q) {
 
 static int draw_branch(paper *p, const char *path, void *vctx) {
   const branch *b = vctx;
-  hd_fig_series s[2];
+  hd_fig_series s[4];
   memset(s, 0, sizeof s);
-  const double ones[2] = {1.0, 1.0}, ends[2] = {b->v[0], b->v[b->n - 1]};
-  s[0].name = "|mu1|, the largest Floquet multiplier of the period-1 orbit";
-  s[0].x = b->v;
-  s[0].y = b->mu;
-  s[0].n = (size_t)b->n;
-  s[0].style = HD_FIG_LINE;
-  s[0].color = 0;
-  s[1].name = "1: the stability limit";
-  s[1].x = ends;
-  s[1].y = ones;
-  s[1].n = 2;
-  s[1].style = HD_FIG_LINE;
-  s[1].color = 1;
-  s[1].dashed = 1;
+  double lo = b->v[0], hi = b->v[0];
+  for (long i = 0; i < b->n; ++i) lo = fmin(lo, b->v[i]), hi = fmax(hi, b->v[i]);
+  const double ones[2] = {1.0, 1.0}, ends[2] = {lo, hi};
+  /* one series per period (1, 2, 4), NaN where a point has another */
+  double *y = malloc(3 * (size_t)b->n * sizeof *y);
+  if (!y) return fail(p, "paper: out of memory");
+  static const char *const names[3] = {"|mu1| of the period-1 orbit", "|mu1| of the period-2 orbit",
+                                       "|mu1| of the period-4 orbit"};
+  size_t ns = 0;
+  for (int k = 0; k < 3; ++k) {
+    long used = 0;
+    for (long i = 0; i < b->n; ++i) {
+      const int mine = b->per[i] == (1 << k);
+      /* a break where the branch of this period restarts (after a switch) */
+      const int restart = mine && i > 0 && b->per[i - 1] != b->per[i];
+      y[k * b->n + i] = mine && !restart ? b->mu[i] : NAN;
+      used += mine;
+    }
+    if (!used) continue;
+    s[ns].name = names[k];
+    s[ns].x = b->v;
+    s[ns].y = y + k * b->n;
+    s[ns].n = (size_t)b->n;
+    s[ns].style = HD_FIG_LINE;
+    s[ns].color = k == 0 ? 0 : 1 + k;
+    ++ns;
+  }
+  s[ns].name = "1: the stability limit";
+  s[ns].x = ends;
+  s[ns].y = ones;
+  s[ns].n = 2;
+  s[ns].style = HD_FIG_LINE;
+  s[ns].color = 1;
+  s[ns].dashed = 1;
+  ++ns;
   hd_fig_opts fo;
   char sub[512], solver[128];
   hd_fig_opts_default(&fo);
-  fo.title = "The period-1 orbit's largest Floquet multiplier against speed";
-  hd_fig_describe(sub, sizeof sub, &p->o->rp, 0, NULL, NULL);
+  fo.title = b->switches ? "Largest Floquet multiplier of the period-1 orbit and of the "
+                           "period-2 orbit born at its doubling (symmetric damper, lift-off)"
+                         : "The period-1 orbit's largest Floquet multiplier against speed";
+  hd_fig_describe(sub, sizeof sub, b->rp ? b->rp : &p->o->rp, 0, NULL, NULL);
   size_t used = strlen(sub);
   snprintf(sub + used, sizeof sub - used, "; %s, Newton after %ld transient periods",
            hd_fig_solver_text(&p->o->sc, solver, sizeof solver), p->spec.transient);
   fo.subtitle = sub;
   fo.xlabel = "speed V (km/h)";
   fo.ylabel = "|#gm#d1#u|";
-  return hd_fig_xy(path, &fo, s, 2, p->err, p->errlen) != HD_OK;
+  const int rc = hd_fig_xy(path, &fo, s, ns, p->err, p->errlen) != HD_OK;
+  free(y);
+  return rc;
 }
 
 /* ---- design ------------------------------------------------------------------------------ */
@@ -857,7 +896,10 @@ typedef struct results {
   speed_run sr[3];
   speed_verdict sv[3];
   design_acc dacc;
-  branch br; /* the period-1 orbit's branch over 40-70 km/h (continuation) */
+  branch br;   /* the period-1 orbit's branch over 40-70 km/h (continuation) */
+  branch pd80; /* and, beyond the paper, the symmetric damper with lift-off over 80 mm:
+                  its period doubling and the period-2 branch born there */
+  hd_road_params r80;
   hd_design_config dc;
   paper_claim cl[20];
   char verdict[20][128]; /* the verdict column: paper_verdict_text, or undecided (quick) */
@@ -874,6 +916,10 @@ static void results_free(results *R) {
   free(R->dacc.c);
   free(R->br.v);
   free(R->br.mu);
+  free(R->br.per);
+  free(R->pd80.v);
+  free(R->pd80.mu);
+  free(R->pd80.per);
   free(R);
 }
 
@@ -987,28 +1033,43 @@ static int stage_scatter(paper *p, results *R) {
   return rc;
 }
 
-static int stage_stability(paper *p, results *R) {
-  stage(p, "Continuing the period-1 orbit over 40-70 km/h (Floquet multipliers)");
-  branch *b = &R->br;
+/* One continuation into branch b: CSV <stem>.csv, figure <stem>.png/.svg. */
+static int continue_into(paper *p, branch *b, const char *stem, const hd_vehicle_params *vp,
+                         const hd_road_params *rp, double from, double to, int switch_pd) {
   b->p = p;
-  char path[1024];
-  if (hd_outfile_open(&b->csv, path_in(p, "stability_period1.csv", path, sizeof path), "paper",
-                      p->err, p->errlen))
+  b->rp = rp;
+  char path[1024], fn[256];
+  snprintf(fn, sizeof fn, "%s.csv", stem);
+  if (hd_outfile_open(&b->csv, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
     return 1;
   static const char *const cols[] = {"value", "period", "stable", "mu1_abs", "mu1_arg",
                                      "lambda1", "x_s", "v_s", "x_u", "v_u", "event", "valid"};
   hd_csv_header(b->csv.fp, cols, sizeof cols / sizeof cols[0]);
   hd_cont_opts co;
   hd_cont_opts_default(&co);
-  co.from = 40.0;
-  co.to = 70.0;
+  co.from = from;
+  co.to = to;
   co.transient = p->o->transient;
+  co.switch_pd = switch_pd;
   hd_cont_result cr;
-  b->status = hd_continue(&p->o->vp, &R->base, &p->o->sc, &co, on_orbit, b, &cr, p->err,
-                          p->errlen);
+  char err[256];
+  b->status = hd_continue(vp, rp, &p->o->sc, &co, on_orbit, b, &cr, err, sizeof err);
+  b->switches = cr.switches;
   if (hd_outfile_commit(&b->csv, "paper", p->err, p->errlen)) return 1;
   if (b->n < 2) return 0; /* reported as not found */
-  return both_formats(p, "stability_period1", draw_branch, b);
+  return both_formats(p, stem, draw_branch, b);
+}
+
+static int stage_stability(paper *p, results *R) {
+  stage(p, "Continuing the period-1 orbit (Floquet multipliers, period doublings)");
+  if (continue_into(p, &R->br, "stability_period1", &p->o->vp, &R->base, 40.0, 70.0, 0))
+    return 1;
+  hd_vehicle_params v80 = p->o->vp;
+  v80.symmetric_damper = 1;
+  v80.tire_liftoff = 1;
+  R->r80 = R->base;
+  R->r80.height = 0.080;
+  return continue_into(p, &R->pd80, "stability_pd80", &v80, &R->r80, 15.0, 18.0, 1);
 }
 
 static int stage_design(paper *p, results *R) {
@@ -1256,6 +1317,40 @@ static void report_stability(paper *p, const results *R) {
   hd_report_figure(r, "stability_period1.png", "stability_period1.svg",
                    "|mu1| of the period-1 orbit against speed, with the stability limit 1 "
                    "(stability_period1.csv: every point and event)");
+  const branch *c = &R->pd80;
+  hd_report_heading(r, 3, "Beyond the paper: a period doubling, with the symmetric damper and "
+                          "tire lift-off over 80 mm humps");
+  if (c->n < 2) {
+    hd_report_para(r, "The period-1 orbit could not be continued over 15-18 km/h (%s).",
+                   hd_strerror(c->status));
+    return;
+  }
+  char evs[1024] = "";
+  size_t used = 0;
+  for (int i = 0; i < c->nev && used + 1 < sizeof evs; ++i) {
+    int k = snprintf(evs + used, sizeof evs - used, "%s%s of the period-%d orbit at %.5f km/h",
+                     i ? "; " : "", c->ev_kind[i] == HD_CONT_PD     ? "period doubling"
+                                    : c->ev_kind[i] == HD_CONT_FOLD ? "fold"
+                                    : c->ev_kind[i] == HD_CONT_NS   ? "Neimark-Sacker point"
+                                                                    : "change of validity",
+                     c->ev_per[i], c->ev_v[i]);
+    if (k < 0) break;
+    used += (size_t)k;
+  }
+  hd_report_para(r,
+                 "Does a variant of the paper's model double its period, the road to chaos "
+                 "that regions B and C would suggest? With the symmetric damper (c1 w + c2 "
+                 "w|w|) and tire lift-off over 80 mm humps, the period-1 orbit continued over "
+                 "15-18 km/h, with a switch onto the period-2 branch at each period doubling "
+                 "(humpdyn continue --switch-pd; %ld switch), meets: %s. A period-2 branch "
+                 "that leaves "
+                 "its period doubling unstable and turns stable at a fold is a subcritical "
+                 "doubling: between the two, period 1 and period 2 coexist, and which one a run "
+                 "reaches depends on its start, not on the speed alone (docs/physics.md 9.2).",
+                 c->switches, c->nev ? evs : "no event");
+  hd_report_figure(r, "stability_pd80.png", "stability_pd80.svg",
+                   "|mu1| of the period-1 orbit and of the period-2 orbit born at its period "
+                   "doubling (stability_pd80.csv)");
 }
 
 static void report_design(paper *p, const results *R) {
@@ -1402,7 +1497,9 @@ static int stage_report(paper *p, results *R) {
                          "valid_reason,outside_fraction: whether the point's motion stayed "
                          "inside the model's physical range). stability_period1.csv holds the "
                          "continued period-1 orbit (value,period,stable,mu1_abs,mu1_arg,lambda1,"
-                         "x_s,v_s,x_u,v_u,event,valid).");
+                         "x_s,v_s,x_u,v_u,event,valid), stability_pd80.csv the same for the "
+                         "symmetric damper with lift-off over 80 mm humps, with the period-2 "
+                         "branch.");
   const char *dir = p->o->out_dir;
   if (hd_report_write(p->rep, dir, "report.md", "report.html", p->err, p->errlen)) return 1;
   if (!p->o->quiet)
