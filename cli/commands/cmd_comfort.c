@@ -176,22 +176,10 @@ static int write_one(comfort_state *st) {
   FILE *fp = r->out.fp;
   double t_exp, vdv_exp;
   exposure_point(&st->ex[0], f, st->one.freq, &t_exp, &vdv_exp);
-  if (st->one.status == HD_EOUTSIDE) {
-    char rem[256];
-    cli_error("the motion left the model's physical range at t = %.9g s (%s), and "
-              "--stop-outside stopped it there; no output written (%s)",
-              st->one.t_reached, hd_outside_name(st->one.validity.first),
-              cli_outside_remedy(&r->set, st->one.validity.first, rem, sizeof rem));
-    return CLI_EXIT_FAIL;
-  }
-  if (st->one.status != HD_OK) {
-    cli_error("the state diverged at t = %.9g s (%s); no output written (the model is not "
-              "valid there: %s)",
-              st->one.t_reached, st->one.why ? st->one.why : "the state blew up",
-              cli_diverged_remedy(&r->set,
-                                  st->one.validity.why | st->one.validity.transient_why));
-    return CLI_EXIT_FAIL;
-  }
+  if (st->one.status != HD_OK) /* stopped outside, or (any other status) diverged */
+    return cli_point_failed(&r->set, NULL,
+                            st->one.status == HD_EOUTSIDE ? HD_EOUTSIDE : HD_EDIVERGED,
+                            st->one.t_reached, st->one.why, &st->one.validity);
   if (cli_kv_num(fp, "a_rms", f->a_rms) || cli_kv_num(fp, "vs_db", f->vs_db) ||
       cli_kv_num(fp, "a_w", f->a_w) || cli_kv_num(fp, "vdv", f->vdv) ||
       cli_kv_num(fp, "crest", f->crest) || cli_kv_num(fp, "peak_w", f->peak) ||

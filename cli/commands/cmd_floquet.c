@@ -138,21 +138,8 @@ static int failed(const hd_settings *s, const hd_floquet_result *res, double tol
               "%.3g (tolerance %.3g); no output written (try a longer --transient, another "
               "--period, or --set stability.newton_max_iter)",
               res->period, res->iterations, res->residual, tol);
-  else if (res->status == HD_EDIVERGED)
-    cli_error("floquet: the state diverged (%s); no output written (the model is not valid "
-              "there: %s)",
-              res->why ? res->why : "the state blew up",
-              cli_diverged_remedy(s, res->validity.why | res->validity.transient_why));
-  else if (res->status == HD_EOUTSIDE) {
-    char rem[256];
-    cli_error("floquet: the motion left the model's physical range (%s), and --stop-outside "
-              "stopped it there; no output written (%s)",
-              hd_outside_name(res->validity.first),
-              cli_outside_remedy(s, res->validity.first, rem, sizeof rem));
-  } else
-    cli_error("floquet: the solver failed: %s; no output written (try --method or a looser "
-              "--rtol/--atol)",
-              hd_strerror(res->status));
+  else
+    return cli_point_failed(s, "floquet", res->status, NAN, res->why, &res->validity);
   return CLI_EXIT_FAIL;
 }
 

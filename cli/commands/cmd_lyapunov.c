@@ -78,23 +78,7 @@ static int add_results(hd_summary *j, void *ctx) {
 }
 
 static int failed(const hd_settings *s, const char *what, const hd_lyap_result *res) {
-  if (res->status == HD_EDIVERGED)
-    cli_error("%s: the state diverged at t = %.9g s (%s); no output written (the model is not "
-              "valid there: %s)",
-              what, res->t_end, res->why ? res->why : "the state blew up",
-              cli_diverged_remedy(s, res->validity.why | res->validity.transient_why));
-  else if (res->status == HD_EOUTSIDE) {
-    char rem[256];
-    cli_error("%s: the motion left the model's physical range at t = %.9g s (%s), and "
-              "--stop-outside stopped it there; no output written (%s)",
-              what, res->t_end, hd_outside_name(res->validity.first),
-              cli_outside_remedy(s, res->validity.first, rem, sizeof rem));
-  }
-  else
-    cli_error("%s: the solver failed at t = %.9g s: %s; no output written (try --method or a "
-              "looser --rtol/--atol)",
-              what, res->t_end, hd_strerror(res->status));
-  return CLI_EXIT_FAIL;
+  return cli_point_failed(s, what, res->status, res->t_end, res->why, &res->validity);
 }
 
 int cmd_lyapunov(const cli_command *cmd, int argc, char **argv) {

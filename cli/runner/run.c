@@ -645,6 +645,31 @@ static int sink_failed(cli_run *r) {
   }
 }
 
+int cli_point_failed(const hd_settings *s, const char *what, int status, double t, const char *why,
+                     const hd_validity *v) {
+  char at[64] = "", pre[64] = "";
+  if (isfinite(t))
+    snprintf(at, sizeof at, " at t = %.9g s", t);
+  if (what)
+    snprintf(pre, sizeof pre, "%s: ", what);
+  if (status == HD_EDIVERGED) {
+    cli_error("%sthe state diverged%s (%s); no output written (the model is not valid there: "
+              "%s)",
+              pre, at, why ? why : "the state blew up",
+              cli_diverged_remedy(s, v->why | v->transient_why));
+  } else if (status == HD_EOUTSIDE) {
+    char rem[256];
+    cli_error("%sthe motion left the model's physical range%s (%s), and --stop-outside stopped "
+              "it there; no output written (%s)",
+              pre, at, hd_outside_name(v->first), cli_outside_remedy(s, v->first, rem, sizeof rem));
+  } else {
+    cli_error("%sthe solver failed%s: %s; no output written (try --method or a looser "
+              "--rtol/--atol)",
+              pre, at, hd_strerror(status));
+  }
+  return CLI_EXIT_FAIL;
+}
+
 static int run_failed(cli_run *r, const hd_run_result *res) {
   const char *what = r->out.is_stdout ? "the output on stdout is incomplete" : "no output written";
   double T = r->model.road.period;

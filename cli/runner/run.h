@@ -137,6 +137,16 @@ void cli_warn_outside(const hd_settings *s, const hd_validity *v);
  *  lower hump or speed; into @p buf, which it returns. */
 const char *cli_outside_remedy(const hd_settings *s, unsigned why, char *buf, size_t len);
 
+/**
+ * The one-line error of a single-point analysis whose run stopped, nothing written:
+ * diverged (@p why, and what would bring the model back), stopped outside the physical
+ * range by --stop-outside (the reasons and what would keep it inside), or a solver failure
+ * (@p status). @p what prefixes the message ("lyapunov: "; NULL: none); @p t is the time
+ * it stopped (NaN: not known, left out). @return CLI_EXIT_FAIL.
+ */
+int cli_point_failed(const hd_settings *s, const char *what, int status, double t,
+                     const char *why, const hd_validity *v);
+
 /** Half the step of a grid of @p points values from @p from to @p to (0.5 for one point):
  *  how far a sweep figure's band reaches either side of a value. */
 double cli_half_step(double from, double to, long points);
