@@ -13,11 +13,6 @@
 #include "humpdyn/figure.h"
 #include "sweep_run.h"
 
-static const char *const cols[] = {
-    "value", "period", "stable", "mu1_abs", "mu1_arg", "lambda1",      "x_s",
-    "v_s",   "x_u",    "v_u",    "event",   "valid",   "valid_reason", "outside_fraction"};
-#define NCOLS (sizeof cols / sizeof cols[0])
-
 typedef struct cont_out {
   cli_run *r;
   hd_summary_table *tab;
@@ -30,22 +25,6 @@ typedef struct cont_out {
   long n, cap;
   int last_period;
 } cont_out;
-
-static int keep_point(cont_out *o, const hd_cont_point *p);
-
-/* One point, after a break (NaN) where a new branch begins (another period). */
-static int keep(cont_out *o, const hd_cont_point *p) {
-  if (o->n > 0 && p->orbit.period != o->last_period) {
-    hd_cont_point gap = *p;
-    gap.event = HD_CONT_NONE;
-    gap.orbit.x[0] = NAN;
-    gap.orbit.mu_abs[0] = NAN;
-    if (keep_point(o, &gap))
-      return -1;
-  }
-  o->last_period = p->orbit.period;
-  return keep_point(o, p);
-}
 
 static int keep_point(cont_out *o, const hd_cont_point *p) {
   if (o->n == o->cap) {
@@ -77,22 +56,24 @@ static int keep_point(cont_out *o, const hd_cont_point *p) {
   return 0;
 }
 
+/* One point, after a break (NaN) where a new branch begins (another period). */
+static int keep(cont_out *o, const hd_cont_point *p) {
+  if (o->n > 0 && p->orbit.period != o->last_period) {
+    hd_cont_point gap = *p;
+    gap.event = HD_CONT_NONE;
+    gap.orbit.x[0] = NAN;
+    gap.orbit.mu_abs[0] = NAN;
+    if (keep_point(o, &gap))
+      return -1;
+  }
+  o->last_period = p->orbit.period;
+  return keep_point(o, p);
+}
+
 static int on_point(void *ctx, const hd_cont_point *p) {
   cont_out *o = ctx;
   const hd_floquet_result *f = &p->orbit;
-  hd_csv_writer w;
-  hd_csv_begin(&w, o->r->out.fp, o->tab);
-  hd_csv_value(&w, p->value);
-  hd_csv_long(&w, f->period);
-  hd_csv_bool(&w, f->stable);
-  hd_csv_num(&w, f->mu_abs[0]);
-  hd_csv_num(&w, f->mu_arg[0]);
-  hd_csv_num(&w, f->lambda1);
-  for (size_t i = 0; i < 4; i++)
-    hd_csv_num(&w, i < f->n ? f->x[i] : NAN);
-  hd_csv_text(&w, hd_cont_event_name(p->event));
-  cli_csv_validity(&w, &f->validity);
-  if (hd_csv_end(&w)) {
+  if (cli_cont_row(o->r->out.fp, o->tab, p)) {
     o->failed = 1;
     return 1;
   }
@@ -263,10 +244,10 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     }
   }
   if (rc == CLI_CONTINUE) {
-    rc = cli_open_out(&r, cols, NCOLS);
+    rc = cli_open_out(&r, cli_cont_cols, CLI_CONT_NCOLS);
     out.r = &r;
     if (rc == CLI_CONTINUE)
-      rc = cli_json_table(&r, cols, NCOLS, &out.tab);
+      rc = cli_json_table(&r, cli_cont_cols, CLI_CONT_NCOLS, &out.tab);
   }
   if (rc == CLI_CONTINUE) {
     cli_install_signals();

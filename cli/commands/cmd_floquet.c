@@ -133,13 +133,12 @@ static int draw(const cli_run *r, const hd_floquet_result *o, const hd_solver_co
 }
 
 static int failed(const hd_settings *s, const hd_floquet_result *res, double tol) {
-  if (res->status == HD_ENOCONV)
-    cli_error("floquet: Newton on the period-%d map did not converge in %d iterations: residual "
-              "%.3g (tolerance %.3g); no output written (try a longer --transient, another "
-              "--period, or --set stability.newton_max_iter)",
-              res->period, res->iterations, res->residual, tol);
-  else
+  if (res->status != HD_ENOCONV)
     return cli_point_failed(s, "floquet", res->status, NAN, res->why, &res->validity);
+  cli_error("floquet: Newton on the period-%d map did not converge in %d iterations: residual "
+            "%.3g (tolerance %.3g); no output written (try a longer --transient, another "
+            "--period, or --set stability.newton_max_iter)",
+            res->period, res->iterations, res->residual, tol);
   return CLI_EXIT_FAIL;
 }
 

@@ -33,6 +33,7 @@
 #include "design_out.h"
 #include "paper_claims.h"
 #include "run.h"
+#include "sweep_run.h"
 
 /* ---- small utilities ----------------------------------------------------------------- */
 
@@ -669,18 +670,7 @@ typedef struct branch {
 static int on_orbit(void *ctx, const hd_cont_point *q) {
   branch *b = ctx;
   const hd_floquet_result *f = &q->orbit;
-  hd_csv_writer w;
-  hd_csv_begin(&w, b->csv.fp, NULL);
-  hd_csv_value(&w, q->value);
-  hd_csv_long(&w, f->period);
-  hd_csv_bool(&w, f->stable);
-  hd_csv_num(&w, f->mu_abs[0]);
-  hd_csv_num(&w, f->mu_arg[0]);
-  hd_csv_num(&w, f->lambda1);
-  for (int i = 0; i < 4; ++i) hd_csv_num(&w, f->x[i]);
-  hd_csv_text(&w, hd_cont_event_name(q->event));
-  hd_csv_bool(&w, f->validity.valid);
-  if (hd_csv_end(&w)) return 1;
+  if (cli_cont_row(b->csv.fp, NULL, q)) return 1;
   if (q->event != HD_CONT_NONE) {
     if (b->nev < 16) {
       b->ev_v[b->nev] = q->value;
@@ -1042,9 +1032,7 @@ static int continue_into(paper *p, branch *b, const char *stem, const hd_vehicle
   snprintf(fn, sizeof fn, "%s.csv", stem);
   if (hd_outfile_open(&b->csv, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
     return 1;
-  static const char *const cols[] = {"value", "period", "stable", "mu1_abs", "mu1_arg",
-                                     "lambda1", "x_s", "v_s", "x_u", "v_u", "event", "valid"};
-  hd_csv_header(b->csv.fp, cols, sizeof cols / sizeof cols[0]);
+  hd_csv_header(b->csv.fp, cli_cont_cols, CLI_CONT_NCOLS); /* as `continue` writes them */
   hd_cont_opts co;
   hd_cont_opts_default(&co);
   co.from = from;
@@ -1496,8 +1484,8 @@ static int stage_report(paper *p, results *R) {
                          "(value,motion,period,lyapunov,psp_mean,vs_rms,k01,xs_spread,valid,"
                          "valid_reason,outside_fraction: whether the point's motion stayed "
                          "inside the model's physical range). stability_period1.csv holds the "
-                         "continued period-1 orbit (value,period,stable,mu1_abs,mu1_arg,lambda1,"
-                         "x_s,v_s,x_u,v_u,event,valid), stability_pd80.csv the same for the "
+                         "continued period-1 orbit in the columns of humpdyn continue (value,period,"
+                         "stable,mu1_abs,...,event,valid,...), stability_pd80.csv the same for the "
                          "symmetric damper with lift-off over 80 mm humps, with the period-2 "
                          "branch.");
   const char *dir = p->o->out_dir;

@@ -8,6 +8,7 @@
  * settings layer converts, so that a swept 58.6 km/h is bit-identical to --speed 58.6.
  */
 #include "sweep_run.h"
+#include "humpdyn/continuation.h"
 
 #include <errno.h>
 #include <math.h>
@@ -1504,6 +1505,27 @@ void cli_csv_validity(hd_csv_writer *c, const hd_validity *v) {
   hd_csv_bool(c, v->valid != 0);
   hd_csv_text(c, hd_outside_name(v->why));
   hd_csv_num(c, v->valid ? 0.0 : v->fraction);
+}
+
+const char *const cli_cont_cols[CLI_CONT_NCOLS] = {
+    "value", "period", "stable", "mu1_abs", "mu1_arg", "lambda1",      "x_s",
+    "v_s",   "x_u",    "v_u",    "event",   "valid",   "valid_reason", "outside_fraction"};
+
+int cli_cont_row(FILE *fp, hd_summary_table *tab, const hd_cont_point *p) {
+  const hd_floquet_result *f = &p->orbit;
+  hd_csv_writer w;
+  hd_csv_begin(&w, fp, tab);
+  hd_csv_value(&w, p->value);
+  hd_csv_long(&w, f->period);
+  hd_csv_bool(&w, f->stable);
+  hd_csv_num(&w, f->mu_abs[0]);
+  hd_csv_num(&w, f->mu_arg[0]);
+  hd_csv_num(&w, f->lambda1);
+  for (size_t i = 0; i < 4; i++)
+    hd_csv_num(&w, i < f->n ? f->x[i] : NAN);
+  hd_csv_text(&w, hd_cont_event_name(p->event));
+  cli_csv_validity(&w, &f->validity);
+  return hd_csv_end(&w);
 }
 
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why) {

@@ -320,6 +320,16 @@ int cli_kv_text(FILE *fp, const char *key, const char *v);
 int cli_kv_validity(FILE *fp, const hd_validity *v);
 /** The three validity fields of a CSV row: valid, valid_reason, outside_fraction. */
 void cli_csv_validity(hd_csv_writer *c, const hd_validity *v);
+
+struct hd_cont_point;
+/** The columns of a branch's rows (`continue`, and the paper's stability files) and their
+ *  number: value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,
+ *  valid_reason,outside_fraction. */
+extern const char *const cli_cont_cols[];
+#define CLI_CONT_NCOLS 14
+/** One branch point as a row of those columns on @p fp (and @p tab, NULL: none).
+ *  @return 0, or -1 when a write failed. */
+int cli_cont_row(FILE *fp, hd_summary_table *tab, const struct hd_cont_point *p);
 /** One warning line when @p outside of @p total points left the physical range, with the
  *  reasons @p why seen (nothing when none). */
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why);

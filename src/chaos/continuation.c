@@ -475,14 +475,15 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
   /* the branch from the start, then (switch_pd) the period-2N branch of each period
    * doubling found, breadth first: each level's branches in the order their doublings were
    * met, at most MAX_SWITCHES in all */
-  static _Thread_local node queue[MAX_SWITCHES];
+  node *queue = malloc(MAX_SWITCHES * sizeof *queue);
   int qn[MAX_SWITCHES]; /* the period of the branch each doubling lies on */
   int head = 0, tail = 0;
   node a;
+  if (!queue)
+    return HD_ENOMEM;
   int rc = start(c, &a, res, err, errlen);
-  if (rc != HD_OK)
-    return rc;
-  rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
+  if (rc == HD_OK)
+    rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
   int np = 0;
   if (rc == HD_OK)
     rc = follow(c, &a, 0, sink, ctx, res, queue, c->o->switch_pd ? MAX_SWITCHES : 0, &np);
@@ -496,7 +497,7 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
       continue;
     rc = switch_branch(c, &pd, &a);
     if (rc != HD_OK)
-      return rc;
+      break;
     res->switches++;
     rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
     int found = 0;
@@ -506,6 +507,7 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
       qn[tail + i] = c->N;
     tail += found;
   }
+  free(queue);
   return rc;
 }
 
