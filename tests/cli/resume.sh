@@ -39,6 +39,12 @@ resume_case() {
     check "$desc: finished before the signal; output identical" cmp -s "$d/x.csv" "$ref/x.csv"
     return
   fi
+  if [ -e "$d/x.csv" ] && [ ! -e "$d/x.csv.journal" ]; then
+    # the signal came after the run had written its outputs and removed its journal, while
+    # it was exiting (a sanitizer build spends a while there): the outputs are complete
+    check "$desc: signalled while exiting; output identical" cmp -s "$d/x.csv" "$ref/x.csv"
+    return
+  fi
   local want=137
   [ "$sig" = INT ] && want=130
   [ "$sig" = TERM ] && want=143
@@ -202,7 +208,7 @@ reference 1 "${FOLLOW[@]}"
 FREF=$REF
 resume_case "follow both, SIGKILL in the up sweep" KILL "$(rand_delay 5 40)" 1 "$FREF" \
   "${FOLLOW[@]}"
-resume_case "follow both, SIGKILL in the down sweep" KILL "$(rand_delay 55 90)" 1 "$FREF" \
+resume_case "follow both, SIGKILL in the down sweep" KILL "$(rand_delay 55 85)" 1 "$FREF" \
   "${FOLLOW[@]}"
 
 echo "# map, regions, comfort"
