@@ -41,7 +41,8 @@ enum {
   CLI_G_EXPOSURE = 1u << 15,   /* --exposure --humps (comfort) */
   CLI_G_PLOT_TRANSIENT = 1u << 16, /* --plot-transient (simulate) */
   CLI_G_FLOQUET = 1u << 17,        /* --period (floquet, continue) */
-  CLI_G_SWITCH = 1u << 18          /* --switch-pd (continue) */
+  CLI_G_SWITCH = 1u << 18,         /* --switch-pd (continue) */
+  CLI_G_LOCUS = 1u << 19           /* --locus, --param2 --from2 --to2 (continue) */
 };
 
 /* --record default of the CLI_G_CLASSIFY commands (the 0-1 test wants >= 200 samples). */
@@ -115,5 +116,6 @@ int cmd_floquet(const cli_command *cmd, int argc, char **argv);
 int cmd_continue(const cli_command *cmd, int argc, char **argv);
 int cmd_regions(const cli_command *cmd, int argc, char **argv);
 int cmd_map(const cli_command *cmd, int argc, char **argv);
+int cmd_basins(const cli_command *cmd, int argc, char **argv);
 
 #endif

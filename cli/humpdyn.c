@@ -192,7 +192,7 @@ static const cli_command commands[] = {
      "model's physical range (valid).",
      "value,period,stable,mu1_abs,mu1_arg,lambda1,x_s,v_s,x_u,v_u,event,valid,...",
      CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET |
-         CLI_G_SWITCH,
+         CLI_G_SWITCH | CLI_G_LOCUS,
      0,
      "the branch in two panels: x_s at the section (mm) and |mu1| against the parameter, "
      "stable solid, unstable dashed, the events marked",
@@ -218,6 +218,41 @@ static const cli_command commands[] = {
      "branch born there instead (its first step along the eigenvector of the multiplier -1;\n"
      "its rows have period 2N), and so on up to period 64: a cascade. No orbit at --from:\n"
      "exit 1, nothing written; a branch that cannot be continued ends there with a warning."},
+    {"basins", "basins of attraction over a grid of initial states",
+     "Run a grid of initial states in a plane of the state (--plane, two of x_s, v_s,\n"
+     "x_u, v_u; the other two at the paper's initial condition) to their attractors on the\n"
+     "batched engine, tell the attractors apart by their Poincare points and count their\n"
+     "basins. Rows x0,y0,attractor,motion,period,valid,valid_reason,outside_fraction.",
+     "x0,y0,attractor,motion,period,valid,valid_reason,outside_fraction",
+     RUN_GROUPS | CLI_G_CLASSIFY, 0,
+     "the grid of initial states coloured by attractor, the legend with the basin fractions",
+     cmd_basins,
+     "--plane A,B\tthe two state components of the grid (default x_s,v_s)\n"
+     "--x-from V --x-to V\trange of the first, m or m/s (default -0.1 0.1 m, -1 1 m/s)\n"
+     "--y-from V --y-to V\trange of the second, the same defaults\n"
+     "--points N --points2 M\tgrid values per axis, in [2, 100000] (default 41 41)\n"
+     "--match-tol M\torbits within this (m; m/s: times 2 pi/T) are one (default 1e-6)\n",
+     "humpdyn basins --speed 50 --points 21 --points2 21 --plot basins.png\n"
+     "humpdyn basins --speed 16.8 --height 80 --set vehicle.symmetric_damper=true --set "
+     "vehicle.tire_liftoff=true --json b.json\n",
+     "A grid of --points x --points2 initial states, evenly spaced over --x-from..--x-to\n"
+     "and --y-from..--y-to (SI: m, m/s) in the plane --plane A,B of the state, the other two\n"
+     "components at the paper's initial condition (x_s = -delta_s, x_u = -delta_u, at\n"
+     "rest). Each runs --transient + --record periods (500 + 500 by default) on the batched\n"
+     "engine; its record window is judged by the rule of classify (the Poincare samples\n"
+     "repeat with period N within 1e-9 m, and no geometric contraction is left): periodic,\n"
+     "unsettled, diverged, outside; a settled window without a period is classified again\n"
+     "(largest Lyapunov exponent and 0-1 test: quasiperiodic, chaotic or unsettled). Two\n"
+     "periodic points share an attractor when their periods are equal and their last N\n"
+     "Poincare points coincide as sets (any cyclic shift) within --match-tol in every\n"
+     "component. Other motions are grouped by motion type only: one group for all chaotic\n"
+     "points, and so on, which does not prove they share one attractor. Groups are\n"
+     "numbered A1, A2, ... by decreasing basin size. Rows x0,y0,attractor,motion,period,\n"
+     "valid,valid_reason,outside_fraction, x0 varying fastest; the same for any --threads.\n"
+     "--json: the attractors (label, motion, period, count, fraction, the first Poincare\n"
+     "point from the smallest x_s, outside_points) and every section point of each. A grid\n"
+     "whose rows or memory would be too large is refused before the run. The run cannot be\n"
+     "interrupted halfway: SIGINT stops it at the end with nothing written."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"

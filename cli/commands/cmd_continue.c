@@ -19,8 +19,9 @@ typedef struct cont_out {
   long events[HD_CONT_VALID + 1];
   long unstable;
   int failed;
+  int locus; /* --locus: rows with value2, the figure in the two parameters' plane */
   /* --plot: every point, in branch order */
-  double *v, *xs, *mu;
+  double *v, *v2, *xs, *mu;
   int *stable, *ev;
   long n, cap;
   int last_period;
@@ -32,7 +33,10 @@ static int keep_point(cont_out *o, const hd_cont_point *p) {
     double *v = realloc(o->v, (size_t)cap * sizeof *v);
     if (v)
       o->v = v;
-    double *xs = v ? realloc(o->xs, (size_t)cap * sizeof *xs) : NULL;
+    double *v2 = v ? realloc(o->v2, (size_t)cap * sizeof *v2) : NULL;
+    if (v2)
+      o->v2 = v2;
+    double *xs = v2 ? realloc(o->xs, (size_t)cap * sizeof *xs) : NULL;
     if (xs)
       o->xs = xs;
     double *mu = xs ? realloc(o->mu, (size_t)cap * sizeof *mu) : NULL;
@@ -48,6 +52,7 @@ static int keep_point(cont_out *o, const hd_cont_point *p) {
     o->cap = cap;
   }
   o->v[o->n] = p->value;
+  o->v2[o->n] = p->value2;
   o->xs[o->n] = 1e3 * p->orbit.x[0];
   o->mu[o->n] = p->orbit.mu_abs[0];
   o->stable[o->n] = p->orbit.stable;
@@ -73,7 +78,7 @@ static int keep(cont_out *o, const hd_cont_point *p) {
 static int on_point(void *ctx, const hd_cont_point *p) {
   cont_out *o = ctx;
   const hd_floquet_result *f = &p->orbit;
-  if (cli_cont_row(o->r->out.fp, o->tab, p)) {
+  if (cli_cont_row(o->r->out.fp, o->tab, p, o->locus)) {
     o->failed = 1;
     return 1;
   }
@@ -179,6 +184,61 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
   return rc;
 }
 
+/* The locus in the plane of the two parameters: one line, its first point (the event
+ * located on the branch) marked. */
+static int draw_locus(const cont_out *o, const hd_cont_opts *co, const hd_solver_config *sc) {
+  const cli_run *r = o->r;
+  const size_t n = (size_t)o->n;
+  double *mark = malloc(n * sizeof *mark + 1);
+  if (!mark) {
+    cli_error("--plot %s: out of memory", r->set.plot_path);
+    return CLI_EXIT_FAIL;
+  }
+  for (size_t i = 0; i < n; i++)
+    mark[i] = o->ev[i] ? o->v2[i] : NAN;
+  const char *what = co->curve == HD_CONT_PD ? "period doubling" : "fold";
+  char lname[96], mname[96];
+  snprintf(lname, sizeof lname, "%s of the period-%d orbit", what, co->period);
+  snprintf(mname, sizeof mname, "located on the branch in %s", hd_param_info_get(co->param)->name);
+  hd_fig_series s[2];
+  memset(s, 0, sizeof s);
+  s[0].name = lname, s[0].x = o->v, s[0].y = o->v2, s[0].n = n, s[0].style = HD_FIG_LINE;
+  s[1].name = mname, s[1].x = o->v, s[1].y = mark, s[1].n = n, s[1].style = HD_FIG_MARKERS;
+  s[1].color = 2, s[1].size = 2.5;
+  const hd_param_info *pi = hd_param_info_get(co->param), *p2 = hd_param_info_get(co->param2);
+  hd_fig_panel pn;
+  memset(&pn, 0, sizeof pn);
+  pn.s = s;
+  pn.ns = 2;
+  pn.ylabel = p2->label;
+  pn.ylo = pn.yhi = NAN;
+  pn.legend = 1;
+  char title[160], sub[512], solver[128];
+  snprintf(title, sizeof title, "humpdyn continue: the locus of the %s, %s against %s", what,
+           p2->name, pi->name);
+  hd_road_params rp;
+  hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
+  char base[400];
+  hd_fig_describe(base, sizeof base, &rp,
+                  strcmp(pi->name, "speed") != 0 && strcmp(p2->name, "speed") != 0, NULL, NULL);
+  snprintf(sub, sizeof sub, "from the base point %s", base);
+  size_t used = strlen(sub);
+  snprintf(sub + used, sizeof sub - used, "; %s", hd_fig_solver_text(sc, solver, sizeof solver));
+  hd_fig_opts fo;
+  hd_fig_opts_default(&fo);
+  fo.title = title;
+  fo.subtitle = sub;
+  fo.xlabel = pi->label;
+  char err[512];
+  int rc = CLI_CONTINUE;
+  if (hd_fig_stack(r->set.plot_path, &fo, &pn, 1, err, sizeof err) != HD_OK) {
+    cli_error("%s", err);
+    rc = CLI_EXIT_FAIL;
+  }
+  free(mark);
+  return rc;
+}
+
 typedef struct json_ctx {
   const cont_out *o;
   const hd_cont_result *res;
@@ -187,7 +247,9 @@ typedef struct json_ctx {
 
 static int add_results(hd_summary *j, void *ctx) {
   const json_ctx *c = ctx;
-  int rc = hd_summary_result_long(j, "points", c->res->points);
+  int rc = hd_summary_result_text(j, "locus", hd_locus_names[c->o->locus]);
+  if (rc == HD_OK)
+    rc = hd_summary_result_long(j, "points", c->res->points);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "events", c->res->events);
   for (int e = HD_CONT_FOLD; rc == HD_OK && e <= HD_CONT_VALID; e++) {
@@ -231,6 +293,11 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     o.theta = r.spec.theta;
     o.tol = r.set.stability.newton_tol;
     o.switch_pd = r.set.stability.switch_pd;
+    out.locus = r.set.stability.locus;
+    o.curve = out.locus == 1 ? HD_CONT_PD : out.locus == 2 ? HD_CONT_FOLD : 0;
+    o.param2 = r.set.sweep.param2;
+    o.from2 = r.set.sweep.from2;
+    o.to2 = r.set.sweep.to2;
     if (r.set.sweep.points < 2 || o.from == o.to) {
       cli_error("continue: --from %g, --to %g, --points %ld: need two different ends and at "
                 "least 2 points (the first step is a sweep's spacing)",
@@ -244,10 +311,12 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     }
   }
   if (rc == CLI_CONTINUE) {
-    rc = cli_open_out(&r, cli_cont_cols, CLI_CONT_NCOLS);
+    const char *const *cols = out.locus ? cli_locus_cols : cli_cont_cols;
+    const size_t ncols = CLI_CONT_NCOLS + (out.locus ? 1 : 0);
+    rc = cli_open_out(&r, cols, ncols);
     out.r = &r;
     if (rc == CLI_CONTINUE)
-      rc = cli_json_table(&r, cli_cont_cols, CLI_CONT_NCOLS, &out.tab);
+      rc = cli_json_table(&r, cols, ncols, &out.tab);
   }
   if (rc == CLI_CONTINUE) {
     cli_install_signals();
@@ -263,6 +332,9 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     } else if (st == HD_EINVAL) {
       cli_error("%s", r.err);
       rc = CLI_EXIT_USAGE;
+    } else if (st != HD_OK && res.points == 0 && o.curve && res.start.status == HD_OK) {
+      cli_error("%s; no output written", r.err);
+      rc = CLI_EXIT_FAIL;
     } else if (st != HD_OK && res.points == 0) {
       cli_error("continue: no period-%d orbit at --from %g: %s (residual %.3g after %d "
                 "iterations); no output written (try a longer --transient or another --period)",
@@ -277,12 +349,13 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     }
   }
   if (rc == CLI_CONTINUE && r.set.plot_path && out.n > 0)
-    rc = draw(&out, &o, &sc);
+    rc = out.locus ? draw_locus(&out, &o, &sc) : draw(&out, &o, &sc);
   json_ctx jc = {&out, &res, r.set.out_path};
   if (rc == CLI_CONTINUE)
     rc = cli_finish(&r, NULL, add_results, &jc, NULL);
   hd_summary_table_free(out.tab);
   free(out.v);
+  free(out.v2);
   free(out.xs);
   free(out.mu);
   free(out.stable);

@@ -670,7 +670,7 @@ typedef struct branch {
 static int on_orbit(void *ctx, const hd_cont_point *q) {
   branch *b = ctx;
   const hd_floquet_result *f = &q->orbit;
-  if (cli_cont_row(b->csv.fp, NULL, q)) return 1;
+  if (cli_cont_row(b->csv.fp, NULL, q, 0)) return 1;
   if (q->event != HD_CONT_NONE) {
     if (b->nev < 16) {
       b->ev_v[b->nev] = q->value;

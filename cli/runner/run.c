@@ -55,7 +55,7 @@ void cli_install_signals(void) {
 }
 
 int cli_batch_by_default(const cli_command *cmd) {
-  static const char *const names[] = {"bifurcation", "regions", "map", "design"};
+  static const char *const names[] = {"bifurcation", "regions", "map", "design", "basins"};
   for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
     if (strcmp(cmd->name, names[i]) == 0)
       return 1;

@@ -1511,11 +1511,17 @@ const char *const cli_cont_cols[CLI_CONT_NCOLS] = {
     "value", "period", "stable", "mu1_abs", "mu1_arg", "lambda1",      "x_s",
     "v_s",   "x_u",    "v_u",    "event",   "valid",   "valid_reason", "outside_fraction"};
 
-int cli_cont_row(FILE *fp, hd_summary_table *tab, const hd_cont_point *p) {
+const char *const cli_locus_cols[CLI_CONT_NCOLS + 1] = {
+    "value", "value2", "period", "stable",  "mu1_abs", "mu1_arg",      "lambda1",         "x_s",
+    "v_s",   "x_u",    "v_u",    "event",   "valid",   "valid_reason", "outside_fraction"};
+
+int cli_cont_row(FILE *fp, hd_summary_table *tab, const hd_cont_point *p, int locus) {
   const hd_floquet_result *f = &p->orbit;
   hd_csv_writer w;
   hd_csv_begin(&w, fp, tab);
   hd_csv_value(&w, p->value);
+  if (locus)
+    hd_csv_value(&w, p->value2);
   hd_csv_long(&w, f->period);
   hd_csv_bool(&w, f->stable);
   hd_csv_num(&w, f->mu_abs[0]);

@@ -327,9 +327,12 @@ struct hd_cont_point;
  *  valid_reason,outside_fraction. */
 extern const char *const cli_cont_cols[];
 #define CLI_CONT_NCOLS 14
-/** One branch point as a row of those columns on @p fp (and @p tab, NULL: none).
- *  @return 0, or -1 when a write failed. */
-int cli_cont_row(FILE *fp, hd_summary_table *tab, const struct hd_cont_point *p);
+/** The columns of a locus's rows (`continue --locus`): value2 (the second parameter)
+ *  after value, then those of a branch; CLI_CONT_NCOLS + 1 of them. */
+extern const char *const cli_locus_cols[];
+/** One branch point as a row of those columns on @p fp (and @p tab, NULL: none); with
+ *  @p locus, of a locus's columns. @return 0, or -1 when a write failed. */
+int cli_cont_row(FILE *fp, hd_summary_table *tab, const struct hd_cont_point *p, int locus);
 /** One warning line when @p outside of @p total points left the physical range, with the
  *  reasons @p why seen (nothing when none). */
 void cli_warn_outside_points(const hd_settings *s, long outside, long total, unsigned why);

@@ -59,6 +59,11 @@ typedef struct hd_cont_opts {
                         follow the period-2N branch born there instead (its first step
                         along the eigenvector of the multiplier -1), and so on up to period
                         HD_FLOQUET_MAX_PERIOD: a cascade (0) */
+  int curve;       /**< 0: the branch; HD_CONT_PD or HD_CONT_FOLD: the locus of the branch's
+                        first such event in two parameters, param and param2 (0) */
+  int param2;      /**< the second parameter of a locus (hd_param_id) */
+  double from2, to2; /**< its range, user unit; its base value (in the base parameters)
+                          must lie in it: the event is found there first */
 } hd_cont_opts;
 
 /** Defaults as documented in hd_cont_opts. */
@@ -67,6 +72,7 @@ void hd_cont_opts_default(hd_cont_opts *o);
 /** One point of a branch. */
 typedef struct hd_cont_point {
   double value;            /**< the parameter, user unit */
+  double value2;           /**< on a locus, the second parameter (user unit); else NaN */
   hd_cont_event event;     /**< HD_CONT_NONE for a step's point, else the located event */
   hd_floquet_result orbit; /**< the orbit there: x, multipliers, stable, lambda1, validity */
 } hd_cont_point;
@@ -87,7 +93,13 @@ typedef struct hd_cont_result {
 } hd_cont_result;
 
 /**
- * Continue the period-N orbit from @p from to @p to. @p vp, @p rp: the base parameters
+ * Continue the period-N orbit from @p from to @p to. With o->curve, follow instead the
+ * locus of its first fold or period doubling there (found on the branch at the base value
+ * of param2) in (param, param2), in both directions from it, until it leaves the box
+ * [from, to] x [from2, to2] or closes; every point of the locus is an orbit with a
+ * multiplier at +1 (fold) or -1 (pd); the first point found is given with event = curve,
+ * the others with HD_CONT_NONE, in order along the locus (res->points counts the locus's
+ * points only; HD_ENOCONV with a message when the branch has no such event). @p vp, @p rp: the base parameters
  * (the swept one replaced), @p cfg the solver (an adaptive method: saltation matrices).
  * @return res->status; HD_EINVAL for bad options (message in @p err).
  */

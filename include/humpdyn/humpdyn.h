@@ -28,6 +28,7 @@
 #include "humpdyn/sweep_classify.h"
 #include "humpdyn/design.h"
 #include "humpdyn/regions.h"
+#include "humpdyn/basins.h"
 
 #ifdef __cplusplus
 extern "C" {

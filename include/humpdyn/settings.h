@@ -146,6 +146,8 @@ typedef struct hd_stability_user {
   double newton_tol;    /**< Newton's residual tolerance, scaled norm, in (0, 1e-2] (1e-9) */
   long newton_max_iter; /**< Newton iterations, in [1, 1000] (40) */
   int switch_pd;        /**< continue: switch to the period-2N branch at a period doubling */
+  int locus;            /**< continue: 0 the branch; 1 the locus of its first pd, 2 of its
+                             first fold, in --param and --param2 (hd_locus_names) */
 } hd_stability_user;
 
 /** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */
@@ -315,6 +317,8 @@ extern const char *const hd_keep_names[];
 extern const char *const hd_xr_rate_names[];
 /** Names of hd_road_profile values ("rectangular", "sine"; NULL-terminated). */
 extern const char *const hd_profile_names[];
+/** Names of hd_stability_user.locus values ("none", "pd", "fold"; NULL-terminated). */
+extern const char *const hd_locus_names[];
 
 /**
  * Derive the road (docs/physics.md §2.5): with no duty given, or a duty overridden by a

@@ -23,6 +23,7 @@ const char *const hd_engine_names[] = {"auto", "batch", "scalar", NULL};
 const char *const hd_keep_names[] = {"width", "period", NULL};
 const char *const hd_xr_rate_names[] = {"impulse", "ignore", NULL};
 const char *const hd_profile_names[] = {"rectangular", "sine", NULL};
+const char *const hd_locus_names[] = {"none", "pd", "fold", NULL};
 /* In hd_param_id order (sweep.h), as the help lists them; the CLI maps a name to its id
  * with hd_param_by_name. */
 const char *const hd_sweep_param_names[] = {"speed", "height", "width", "gap", "duty", "ms",
@@ -145,6 +146,9 @@ static const hd_key keys[] = {
      NULL, "", "Newton iterations of the floquet command"},
     {"stability", "switch_pd", HD_KEY_BOOL, OFF(stability.switch_pd), 0, 1, 0, 0, NULL, "",
      "continue: at a period doubling, follow the period-2N branch born there (a cascade)"},
+    {"stability", "locus", HD_KEY_ENUM, OFF(stability.locus), 0, 0, 0, 0, hd_locus_names, "",
+     "continue: none follows the branch; pd or fold the locus of its first period doubling "
+     "or fold in --param and --param2 (--from2, --to2)"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])

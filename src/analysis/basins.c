@@ -1,0 +1,419 @@
+/*
+ * basins.c - basins of attraction over a grid of initial states (basins.h,
+ * docs/physics.md §9.4): the lanes run block by block on the batched engine, each record
+ * window judged by the rule of hd_classify_batch, the periodic lanes grouped into
+ * attractors by their Poincare points (as sets, up to the cyclic shift), the others by
+ * motion type; groups numbered by decreasing count.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "humpdyn/basins.h"
+#include "humpdyn/status.h"
+#include "humpdyn/vehicle.h"
+#include "internal.h"
+
+void hd_basins_opts_default(hd_basins_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->match_tol = 1e-6;
+  o->block = 4096;
+}
+
+double hd_basins_axis(double from, double to, long n, long i) {
+  if (n <= 1 || i <= 0)
+    return from;
+  if (i >= n - 1)
+    return to;
+  return from + (double)i * (to - from) / (double)(n - 1);
+}
+
+static const char *const axis_names[4] = {"x_s", "v_s", "x_u", "v_u"};
+
+int hd_basins_check(const hd_basins_grid *g, const hd_classify_opts *co, const hd_basins_opts *o,
+                    char *err, size_t errlen) {
+  if (!g || !co || !o)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: missing argument");
+  if (g->ix < 0 || g->ix > 3 || g->iy < 0 || g->iy > 3 || g->ix == g->iy)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "basins: plane components %d,%d: must be two different of 0..3", g->ix, g->iy);
+  const double r[4] = {g->x_from, g->x_to, g->y_from, g->y_to};
+  for (int k = 0; k < 4; ++k)
+    if (!hd_isfinite(r[k]))
+      return hd_fail(err, errlen, HD_EINVAL, "basins: the range of %s is not finite",
+                     axis_names[k < 2 ? g->ix : g->iy]);
+  if (!(g->x_from < g->x_to) || !(g->y_from < g->y_to))
+    return hd_fail(err, errlen, HD_EINVAL, "basins: the range of %s is empty (from %g >= to %g)",
+                   axis_names[g->x_from < g->x_to ? g->iy : g->ix],
+                   g->x_from < g->x_to ? g->y_from : g->x_from,
+                   g->x_from < g->x_to ? g->y_to : g->x_to);
+  if (g->nx < 2 || g->nx > 1000000 || g->ny < 2 || g->ny > 1000000)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: %ld x %ld points: each must be in [2, 1e6]",
+                   g->nx, g->ny);
+  if ((double)g->nx * (double)g->ny > 1e12)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: %ld x %ld points: more than 1e12", g->nx,
+                   g->ny);
+  for (int k = 0; k < 4; ++k)
+    if (!hd_isfinite(g->base[k]))
+      return hd_fail(err, errlen, HD_EINVAL, "basins: base state %s is not finite", axis_names[k]);
+  if (co->transient_auto)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "basins: --transient auto is not available on the batched engine");
+  if (co->max_period < 1 || co->max_period > HD_BASINS_MAX_PERIOD)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: max_period %d: must be in [1, %d]",
+                   co->max_period, HD_BASINS_MAX_PERIOD);
+  if (co->transient < 0 || co->record < 2L * co->max_period + 8)
+    return hd_fail(err, errlen, HD_EINVAL,
+                   "basins: record %ld: must be >= 2 max_period + 8 = %d (transient %ld >= 0)",
+                   co->record, 2 * co->max_period + 8, co->transient);
+  if (!hd_isfinite(o->match_tol) || !(o->match_tol > 0.0))
+    return hd_fail(err, errlen, HD_EINVAL, "basins: match tolerance %g: must be finite and > 0",
+                   o->match_tol);
+  if (o->block < 8)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: block %ld: must be >= 8", o->block);
+  return HD_OK;
+}
+
+/* a + b bytes, HUGE_VAL past 2^62 */
+static double bytes_add(double a, double b) {
+  double s = a + b;
+  return s > 4.6e18 ? HUGE_VAL : s;
+}
+
+double hd_basins_bytes(const hd_basins_grid *g, const hd_classify_opts *co,
+                       const hd_basins_opts *o) {
+  if (hd_basins_check(g, co, o, NULL, 0) != HD_OK)
+    return 0;
+  const double n = (double)g->nx * (double)g->ny;
+  const long block = (long)fmin((double)o->block, n);
+  long ntt = co->tangent_transient < co->transient ? co->tangent_transient : co->transient;
+  size_t run = hd_batch_workspace_bytes((size_t)block, co->record);
+  size_t cls = hd_batch_workspace_bytes((size_t)block, ntt + co->record);
+  if (run == 0 || cls == 0)
+    return 0;
+  double b = n * (double)(sizeof(int) + sizeof(hd_validity));
+  b = bytes_add(b, (double)HD_BASINS_MAX_GROUPS * (double)sizeof(hd_basins_group));
+  b = bytes_add(b,
+                (double)block * (double)(4 * sizeof(double) + sizeof(hd_model) + 2 * sizeof(int) +
+                                         sizeof(size_t) + sizeof(hd_classify_result)));
+  b = bytes_add(b, (double)run);
+  b = bytes_add(b, (double)cls);
+  return b;
+}
+
+/* ---- grouping ------------------------------------------------------------------------- */
+
+typedef struct basins_work {
+  const hd_basins_grid *g;
+  const hd_classify_opts *co;
+  double tol[4]; /* match tolerances per component */
+  hd_basins_result *res;
+  hd_basins_group *grp; /* HD_BASINS_MAX_GROUPS, in the order they were found */
+  size_t ngrp;
+} basins_work;
+
+/* Whether the N points @p a and @p b (rows of 4) coincide within tol for a cyclic shift. */
+static int same_orbit(const double *a, const double *b, int N, const double *tol) {
+  for (int s = 0; s < N; ++s) {
+    int ok = 1;
+    for (int k = 0; ok && k < N; ++k) {
+      const double *p = a + 4 * k, *q = b + 4 * ((k + s) % N);
+      for (int c = 0; ok && c < 4; ++c)
+        ok = fabs(p[c] - q[c]) <= tol[c];
+    }
+    if (ok)
+      return 1;
+  }
+  return 0;
+}
+
+/* A new group for lane @p idx: its points (periodic: @p pts, N rows, shifted to start at the
+ * smallest x_s; else the single state @p pts). @return its index, or -1 when full. */
+static int group_new(basins_work *w, hd_motion motion, int N, const double *pts, long idx) {
+  if (w->ngrp == HD_BASINS_MAX_GROUPS)
+    return -1;
+  hd_basins_group *gr = &w->grp[w->ngrp];
+  memset(gr, 0, sizeof *gr);
+  gr->motion = motion;
+  gr->period = motion == HD_MOTION_PERIODIC ? N : 0;
+  gr->first = idx;
+  gr->npoints = motion == HD_MOTION_PERIODIC ? N : 1;
+  int k0 = 0;
+  for (int k = 1; k < gr->npoints; ++k)
+    if (pts[4 * k] < pts[4 * k0])
+      k0 = k;
+  for (int k = 0; k < gr->npoints; ++k)
+    memcpy(gr->points[k], pts + 4 * ((k + k0) % gr->npoints), 4 * sizeof(double));
+  return (int)w->ngrp++;
+}
+
+/* The group of lane @p idx (motion, period N, its points @p pts). @return its index or -1. */
+static int group_of(basins_work *w, hd_motion motion, int N, const double *pts, long idx) {
+  for (size_t k = 0; k < w->ngrp; ++k) {
+    const hd_basins_group *gr = &w->grp[k];
+    if (gr->motion != motion)
+      continue;
+    if (motion != HD_MOTION_PERIODIC)
+      return (int)k;
+    if (gr->period == N && same_orbit(&gr->points[0][0], pts, N, w->tol))
+      return (int)k;
+  }
+  return group_new(w, motion, N, pts, idx);
+}
+
+/* ---- one block ------------------------------------------------------------------------ */
+
+/* The verdict of lane @p i's record window by the rule of hd_classify_batch (period tolerance
+ * the floor alone): periodic (period into *N), unsettled, or quasiperiodic as a stand-in for
+ * "settled, no period" (classified again later). */
+static hd_motion window_verdict(const hd_classify_opts *co, double T, const double *samples, long R,
+                                int *N) {
+  double tol[4];
+  const double fv = co->tol_floor * 2.0 * HD_PI / T;
+  for (int c = 0; c < 4; ++c)
+    tol[c] = hd_vehicle_quarter->state_kind[c] ? fv : co->tol_floor;
+  hd_period_result pr;
+  hd_contraction ct;
+  *N = 0;
+  if (hd_detect_period(samples, (size_t)R, 4, co->max_period, tol, &pr) != HD_OK ||
+      hd_contraction_estimate(samples, (size_t)R, 4, co->max_period, tol, pr.period, &ct) != HD_OK)
+    return HD_MOTION_UNKNOWN;
+  if (!ct.settled)
+    return HD_MOTION_UNSETTLED;
+  if (pr.period > 0) {
+    *N = pr.period;
+    return HD_MOTION_PERIODIC;
+  }
+  return HD_MOTION_QUASIPERIODIC; /* settled, no period: to be classified */
+}
+
+typedef struct block_buf {
+  size_t cap;
+  double *x0; /* [cap][4] */
+  hd_model *models;
+  hd_motion *motion;
+  int *period;
+  size_t *redo; /* lanes to classify again */
+  hd_classify_result *cres;
+  double *x0r; /* [cap][4]: their initial states */
+  hd_batch_workspace *bw;
+} block_buf;
+
+static void block_free(block_buf *b) {
+  free(b->x0);
+  free(b->models);
+  free(b->motion);
+  free(b->period);
+  free(b->redo);
+  free(b->cres);
+  free(b->x0r);
+  hd_batch_free(b->bw);
+}
+
+static int block_alloc(block_buf *b, size_t cap, long record) {
+  memset(b, 0, sizeof *b);
+  b->cap = cap;
+  b->x0 = malloc(cap * 4 * sizeof *b->x0);
+  b->x0r = malloc(cap * 4 * sizeof *b->x0r);
+  b->models = malloc(cap * sizeof *b->models);
+  b->motion = malloc(cap * sizeof *b->motion);
+  b->period = malloc(cap * sizeof *b->period);
+  b->redo = malloc(cap * sizeof *b->redo);
+  b->cres = malloc(cap * sizeof *b->cres);
+  b->bw = hd_batch_alloc(cap, record);
+  if (!b->x0 || !b->x0r || !b->models || !b->motion || !b->period || !b->redo || !b->cres ||
+      !b->bw) {
+    block_free(b);
+    return HD_ENOMEM;
+  }
+  return HD_OK;
+}
+
+/* Classify again the settled lanes without a period (b->redo[0..nr-1]): hd_classify_batch,
+ * and where it cannot (tire lift-off) hd_classify_run with the batched method's scalar
+ * twin. A periodic verdict there disagrees with the batched window: unsettled. */
+static int reclassify(basins_work *w, const hd_batch_config *bc, block_buf *b, size_t nr) {
+  for (size_t r = 0; r < nr; ++r)
+    memcpy(b->x0r + 4 * r, b->x0 + 4 * b->redo[r], 4 * sizeof(double));
+  int rc = hd_classify_batch(bc, w->co, 0, nr, b->models, b->x0r, b->cres);
+  if (rc != HD_OK)
+    return rc;
+  hd_classify_workspace *cw = NULL;
+  for (size_t r = 0; r < nr; ++r) {
+    hd_classify_result *cr = &b->cres[r];
+    if (cr->status == HD_EINVAL) {
+      if (!cw) {
+        hd_solver_config sc;
+        if (hd_batch_twin_config_lane(bc, &b->models[0], &sc) != HD_OK)
+          return HD_EINVAL;
+        hd_model_solver_config(&b->models[0], &sc);
+        cw = hd_classify_alloc(&sc, w->co, NULL, 0);
+        if (!cw)
+          return HD_ENOMEM;
+      }
+      hd_classify_run(cw, &b->models[0], b->x0r + 4 * r, cr);
+      w->res->scalar_lanes++;
+    } else {
+      w->res->batch_lanes++;
+    }
+    hd_motion mo = cr->status == HD_OK ? cr->motion : HD_MOTION_UNKNOWN;
+    b->motion[b->redo[r]] = mo == HD_MOTION_PERIODIC ? HD_MOTION_UNSETTLED : mo;
+  }
+  hd_classify_free(cw);
+  return HD_OK;
+}
+
+/* Run lanes [i0, i0 + nb) of the grid, judge and group them. */
+static int run_block(basins_work *w, const hd_model *m, const hd_batch_config *bc, block_buf *b,
+                     long i0, size_t nb, char *err, size_t errlen) {
+  const hd_basins_grid *g = w->g;
+  const long R = w->co->record;
+  for (size_t l = 0; l < nb; ++l) {
+    const long idx = i0 + (long)l, i = idx % g->nx, j = idx / g->nx;
+    double *x = b->x0 + 4 * l;
+    memcpy(x, g->base, 4 * sizeof *x);
+    x[g->ix] = hd_basins_axis(g->x_from, g->x_to, g->nx, i);
+    x[g->iy] = hd_basins_axis(g->y_from, g->y_to, g->ny, j);
+    b->models[l] = *m;
+  }
+  hd_run_spec spec;
+  hd_run_spec_default(&spec);
+  spec.transient = w->co->transient;
+  spec.record = R;
+  spec.theta = w->co->theta;
+  spec.samples_per_period = 0;
+  spec.psp = 0;
+  hd_batch_config c = *bc;
+  c.lyapunov = 0;
+  hd_batch_out out;
+  int rc = hd_batch_run(b->bw, &c, nb, b->models, b->x0, &spec, &out, NULL);
+  if (rc != HD_OK)
+    return hd_fail(err, errlen, rc, "basins: the batched run failed: %s", hd_strerror(rc));
+  const double T = m->road.period;
+  size_t nr = 0;
+  for (size_t l = 0; l < nb; ++l) {
+    b->period[l] = 0;
+    if (out.status[l] == HD_EDIVERGED)
+      b->motion[l] = HD_MOTION_DIVERGED;
+    else if (out.status[l] == HD_EOUTSIDE)
+      b->motion[l] = HD_MOTION_OUTSIDE;
+    else if (out.status[l] != HD_OK)
+      b->motion[l] = HD_MOTION_UNKNOWN;
+    else
+      b->motion[l] = window_verdict(w->co, T, out.sections + (size_t)R * 4 * l, R, &b->period[l]);
+    if (b->motion[l] == HD_MOTION_QUASIPERIODIC)
+      b->redo[nr++] = l;
+  }
+  /* (hd_classify_batch has its own workspace: `out` stays valid for the grouping) */
+  if (nr && (rc = reclassify(w, bc, b, nr)) != HD_OK)
+    return hd_fail(err, errlen, rc, "basins: the classification failed: %s", hd_strerror(rc));
+  for (size_t l = 0; l < nb; ++l) {
+    const long idx = i0 + (long)l;
+    const int N = b->period[l];
+    const double *pts = b->motion[l] == HD_MOTION_PERIODIC
+                            ? out.sections + ((size_t)R * l + (size_t)(R - N)) * 4
+                            : out.x_final + 4 * l;
+    int k = group_of(w, b->motion[l], N, pts, idx);
+    if (k < 0)
+      return hd_fail(err, errlen, HD_EINVAL,
+                     "basins: more than %d attractors and motion groups (a match tolerance "
+                     "too tight for the orbits' spread?)",
+                     HD_BASINS_MAX_GROUPS);
+    w->grp[k].count++;
+    w->res->label[idx] = k;
+    w->res->validity[idx] = out.validity[l];
+    if (!out.validity[l].valid) {
+      w->grp[k].outside++;
+      w->grp[k].outside_why |= out.validity[l].why;
+    }
+  }
+  return HD_OK;
+}
+
+/* ---- numbering ------------------------------------------------------------------------ */
+
+static int group_cmp(const void *pa, const void *pb) {
+  const hd_basins_group *a = pa, *b = pb;
+  if (a->count != b->count)
+    return a->count > b->count ? -1 : 1;
+  return (a->first > b->first) - (a->first < b->first);
+}
+
+/* Number the groups by decreasing count (ties: first point), relabel the points. */
+static int number_groups(basins_work *w) {
+  hd_basins_result *res = w->res;
+  int *newlab = malloc(HD_BASINS_MAX_GROUPS * sizeof *newlab);
+  res->group = malloc((w->ngrp ? w->ngrp : 1) * sizeof *res->group);
+  if (!newlab || !res->group) {
+    free(newlab);
+    return HD_ENOMEM;
+  }
+  memcpy(res->group, w->grp, w->ngrp * sizeof *res->group);
+  qsort(res->group, w->ngrp, sizeof *res->group, group_cmp);
+  res->ngroups = w->ngrp;
+  for (size_t k = 0; k < w->ngrp; ++k) {
+    res->group[k].label = (int)k + 1;
+    res->group[k].fraction = (double)res->group[k].count / (double)res->n;
+    for (size_t q = 0; q < w->ngrp; ++q)
+      if (w->grp[q].first == res->group[k].first)
+        newlab[q] = (int)k + 1;
+  }
+  for (long i = 0; i < res->n; ++i)
+    res->label[i] = newlab[res->label[i]];
+  free(newlab);
+  return HD_OK;
+}
+
+int hd_basins_run(const hd_model *m, const hd_batch_config *bc, const hd_classify_opts *co,
+                  const hd_basins_grid *g, const hd_basins_opts *o, hd_basins_result *res,
+                  char *err, size_t errlen) {
+  if (!res)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: missing argument");
+  memset(res, 0, sizeof *res);
+  int rc = hd_basins_check(g, co, o, err, errlen);
+  if (rc != HD_OK)
+    return rc;
+  if (!m || !bc || m->veh.cls != hd_vehicle_quarter)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: the batched engine runs the quarter car only");
+  basins_work w;
+  memset(&w, 0, sizeof w);
+  w.g = g;
+  w.co = co;
+  w.res = res;
+  for (int c = 0; c < 4; ++c)
+    w.tol[c] = hd_vehicle_quarter->state_kind[c] ? o->match_tol * 2.0 * HD_PI / m->road.period
+                                                 : o->match_tol;
+  const long n = g->nx * g->ny;
+  const size_t cap = (size_t)(o->block < n ? o->block : n);
+  block_buf b;
+  res->n = n;
+  res->label = malloc((size_t)n * sizeof *res->label);
+  res->validity = malloc((size_t)n * sizeof *res->validity);
+  w.grp = malloc(HD_BASINS_MAX_GROUPS * sizeof *w.grp);
+  if (!res->label || !res->validity || !w.grp || block_alloc(&b, cap, co->record) != HD_OK) {
+    free(w.grp);
+    hd_basins_result_free(res);
+    return hd_fail(err, errlen, HD_ENOMEM, "basins: out of memory");
+  }
+  for (long i0 = 0; rc == HD_OK && i0 < n; i0 += (long)cap) {
+    size_t nb = (size_t)(n - i0 < (long)cap ? n - i0 : (long)cap);
+    rc = run_block(&w, m, bc, &b, i0, nb, err, errlen);
+  }
+  block_free(&b);
+  if (rc == HD_OK && (rc = number_groups(&w)) != HD_OK)
+    hd_fail(err, errlen, rc, "basins: out of memory");
+  free(w.grp);
+  if (rc != HD_OK)
+    hd_basins_result_free(res);
+  return rc;
+}
+
+void hd_basins_result_free(hd_basins_result *res) {
+  if (!res)
+    return;
+  free(res->label);
+  free(res->validity);
+  free(res->group);
+  memset(res, 0, sizeof *res);
+}
