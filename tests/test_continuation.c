@@ -12,6 +12,11 @@
  *    orbit is unstable, |mu1| > 1) and shrinks above (stable);
  *  - the branch switch at that period doubling: the period-2 orbit born there, against
  *    the attractors plain runs reach from the paper's initial condition;
+ *  - the locus of that period doubling in speed x height (a bordered test function,
+ *    Newton in three more unknowns): points of it against the doubling the one-parameter
+ *    continuation locates at that height alone (bisection on the sign of det(M + I)), and
+ *    one of them against plain runs as above; the locus of the period-2 orbit's fold the
+ *    same way against the one-parameter fold;
  *  - the refusals.
  */
 #include <math.h>
@@ -283,6 +288,128 @@ static void test_switch_at_period_doubling(void **state) {
   assert_true(dist4(x[2], x[1]) <= 1e-8);
 }
 
+/* The first event of kind e on the period-N branch over [from, to] km/h at height h (m),
+ * by one-parameter continuation; its speed. */
+static double event_at(const hd_vehicle_params *vp, const hd_road_params *rp, double h, int N,
+                       hd_cont_event e, double from, double to) {
+  hd_road_params q = *rp;
+  q.height = h;
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  o.from = from;
+  o.to = to;
+  o.period = N;
+  static pts s;
+  memset(&s, 0, sizeof s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(vp, &q, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
+  for (long i = 0; i < s.n && i < 400; ++i)
+    if (s.p[i].event == e)
+      return s.p[i].value;
+  fail_msg("no %s at %g mm", hd_cont_event_name(e), 1e3 * h);
+  return NAN;
+}
+
+/* The locus of event e of the period-N orbit in speed x height from the base height
+ * rp->height, over [from, to] km/h x [h_lo, h_hi] mm, into *s; checks every point has a
+ * multiplier at the critical value (-1 for pd, +1 for fold). */
+static void locus(const hd_vehicle_params *vp, const hd_road_params *rp, int N, hd_cont_event e,
+                  double from, double to, double h_lo, double h_hi, pts *s) {
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  o.from = from;
+  o.to = to;
+  o.period = N;
+  o.curve = e;
+  o.param2 = HD_PARAM_HEIGHT;
+  o.from2 = h_lo;
+  o.to2 = h_hi;
+  o.ds = 0.02;
+  o.ds_max = 0.05;
+  memset(s, 0, sizeof *s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(vp, rp, &cfg, &o, keep, s, &r, err, sizeof err), HD_OK);
+  assert_true(s->n >= 5 && s->n <= 400 && r.points == s->n);
+  const double crit = e == HD_CONT_PD ? -1.0 : 1.0;
+  int nstart = 0;
+  for (long i = 0; i < s->n; ++i) {
+    const hd_floquet_result *f = &s->p[i].orbit;
+    double best = INFINITY;
+    for (size_t k = 0; k < f->n; ++k)
+      best = fmin(best, hypot(f->mu_re[k] - crit, f->mu_im[k]));
+    assert_true(best <= 1e-6);
+    assert_true(s->p[i].value2 >= h_lo - 1e-9 && s->p[i].value2 <= h_hi + 1e-9);
+    nstart += s->p[i].event == e;
+  }
+  assert_int_equal(nstart, 1); /* the point located on the branch at the base height */
+}
+
+static void test_pd_locus(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  vp.symmetric_damper = 1;
+  vp.tire_liftoff = 1;
+  rp.height = 0.08;
+  static pts s;
+  locus(&vp, &rp, 1, HD_CONT_PD, 15.0, 18.0, 60.0, 100.0, &s);
+  /* three points far from the base height: the doubling located there alone */
+  double worst = 0.0;
+  const double want[3] = {62.0, 72.0, 84.0};
+  long used[3];
+  for (int q = 0; q < 3; ++q) {
+    long best = 0;
+    for (long i = 1; i < s.n; ++i)
+      if (fabs(s.p[i].value2 - want[q]) < fabs(s.p[best].value2 - want[q]))
+        best = i;
+    used[q] = best;
+    const hd_cont_point *p = &s.p[best];
+    const double v1 = event_at(&vp, &rp, p->value2 / 1e3, 1, HD_CONT_PD, 15.0, 18.0);
+    worst = fmax(worst, fabs(v1 - p->value));
+    print_message("pd locus: %.5f km/h at %.4f mm; one-parameter continuation there: %.5f\n",
+                  p->value, p->value2, v1);
+  }
+  assert_true(worst <= 2e-5);
+  /* plain runs 0.01 km/h either side of the locus at the first of them */
+  hd_road_params q = rp;
+  q.height = s.p[used[0]].value2 / 1e3;
+  const double gb = growth(&vp, &q, s.p[used[0]].value - 0.01);
+  const double ga = growth(&vp, &q, s.p[used[0]].value + 0.01);
+  print_message("pd locus at %.4f mm: plain-run growth x%.3g below, x%.3g above\n",
+                1e3 * q.height, gb, ga);
+  assert_true(gb > 10.0 && ga < 0.1);
+}
+
+static void test_fold_locus(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  vp.symmetric_damper = 1;
+  vp.tire_liftoff = 1;
+  rp.height = 0.08;
+  static pts s;
+  locus(&vp, &rp, 2, HD_CONT_FOLD, 15.0, 18.0, 75.0, 82.0, &s);
+  double worst = 0.0;
+  for (long i = 0; i < s.n; i += s.n / 3) {
+    const hd_cont_point *p = &s.p[i];
+    const double v1 = event_at(&vp, &rp, p->value2 / 1e3, 2, HD_CONT_FOLD, 15.0, 18.0);
+    worst = fmax(worst, fabs(v1 - p->value));
+    print_message("fold locus: %.5f km/h at %.4f mm; one-parameter continuation there: %.5f\n",
+                  p->value, p->value2, v1);
+  }
+  assert_true(worst <= 2e-5);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   hd_vehicle_params vp;
@@ -310,6 +437,21 @@ static void test_refusals(void **state) {
   assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_ENOCONV);
   assert_int_equal(r.points, 0);
   assert_true(r.start.residual > 1e-15);
+  /* a locus: a base value outside the second range, the same parameter twice */
+  hd_cont_opts_default(&o);
+  o.curve = HD_CONT_PD;
+  o.param2 = HD_PARAM_HEIGHT;
+  o.from2 = 10.0;
+  o.to2 = 20.0; /* the base height is 5 mm */
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_EINVAL);
+  o.param2 = o.param;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_EINVAL);
+  /* no period doubling on the paper's branch over 40-70 km/h: HD_ENOCONV, said */
+  o.param2 = HD_PARAM_HEIGHT;
+  o.from2 = 3.0;
+  o.to2 = 15.0;
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, NULL, NULL, &r, err, sizeof err), HD_ENOCONV);
+  assert_non_null(strstr(err, "no pd"));
 }
 
 int main(void) {
@@ -317,6 +459,8 @@ int main(void) {
       cmocka_unit_test(test_paper_branch),
       cmocka_unit_test(test_period_doubling),
       cmocka_unit_test(test_switch_at_period_doubling),
+      cmocka_unit_test(test_pd_locus),
+      cmocka_unit_test(test_fold_locus),
       cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

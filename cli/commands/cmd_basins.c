@@ -17,6 +17,9 @@
 
 static const char *const state_names[4] = {"x_s", "v_s", "x_u", "v_u"};
 
+/* The SI unit of state component @p k. */
+static const char *unit(int k) { return hd_vehicle_quarter->state_kind[k] ? "m/s" : "m"; }
+
 /* What basins parses itself. */
 typedef struct basins_args {
   const char *plane;
@@ -303,8 +306,9 @@ static int draw(const cli_run *r, const hd_basins_grid *g, const hd_basins_resul
     hd_fig_describe(sub, sizeof sub, &rp, 1, NULL, NULL);
     size_t used = strlen(sub);
     snprintf(solver, sizeof solver, "batched %s", hd_batch_method_name(bc.method, NULL));
-    snprintf(sub + used, sizeof sub - used, "; %s; %ld + %ld periods", solver, r->set.run.transient,
-             r->set.run.record);
+    snprintf(sub + used, sizeof sub - used, "; %s; %ld + %ld periods; %s = %.4g %s, %s = %.4g %s",
+             solver, r->set.run.transient, r->set.run.record, state_names[oth[0]], g->base[oth[0]],
+             unit(oth[0]), state_names[oth[1]], g->base[oth[1]], unit(oth[1]));
     snprintf(title, sizeof title, "humpdyn basins: attractors over initial %s and %s%s",
              state_names[g->ix], state_names[g->iy],
              outside ? "; hatched: the motion leaves the model's range" : "");
@@ -312,10 +316,8 @@ static int draw(const cli_run *r, const hd_basins_grid *g, const hd_basins_resul
     o.title = title;
     o.subtitle = sub;
     char xl[48], yl[48];
-    snprintf(xl, sizeof xl, "initial %s (%s)", state_names[g->ix],
-             hd_vehicle_quarter->state_kind[g->ix] ? "m/s" : "m");
-    snprintf(yl, sizeof yl, "initial %s (%s)", state_names[g->iy],
-             hd_vehicle_quarter->state_kind[g->iy] ? "m/s" : "m");
+    snprintf(xl, sizeof xl, "initial %s (%s)", state_names[g->ix], unit(g->ix));
+    snprintf(yl, sizeof yl, "initial %s (%s)", state_names[g->iy], unit(g->iy));
     o.xlabel = xl;
     o.ylabel = yl;
     o.cell_mark = outside ? mark : NULL;

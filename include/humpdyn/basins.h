@@ -69,7 +69,7 @@ typedef struct hd_basins_opts {
   long block;       /**< lanes per hd_batch_run, >= 8 (4096): bounds the memory */
 } hd_basins_opts;
 
-/** match_tol 1e-6 m, block 4096. */
+/** match_tol 1e-6 m, block 1024. */
 void hd_basins_opts_default(hd_basins_opts *o);
 
 /** One group of grid points: an attractor (periodic) or the lanes of one motion type. */

@@ -18,7 +18,7 @@
 void hd_basins_opts_default(hd_basins_opts *o) {
   memset(o, 0, sizeof *o);
   o->match_tol = 1e-6;
-  o->block = 4096;
+  o->block = 1024;
 }
 
 double hd_basins_axis(double from, double to, long n, long i) {
@@ -63,10 +63,13 @@ int hd_basins_check(const hd_basins_grid *g, const hd_classify_opts *co, const h
   if (co->max_period < 1 || co->max_period > HD_BASINS_MAX_PERIOD)
     return hd_fail(err, errlen, HD_EINVAL, "basins: max_period %d: must be in [1, %d]",
                    co->max_period, HD_BASINS_MAX_PERIOD);
-  if (co->transient < 0 || co->record < 2L * co->max_period + 8)
+  if (co->transient < 0)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: transient %ld: must be >= 0", co->transient);
+  if (co->record < 2L * co->max_period + 8)
     return hd_fail(err, errlen, HD_EINVAL,
-                   "basins: record %ld: must be >= 2 max_period + 8 = %d (transient %ld >= 0)",
-                   co->record, 2 * co->max_period + 8, co->transient);
+                   "basins: record %ld: must be >= 2 max_period + 8 = %d (every period tried "
+                   "seen twice)",
+                   co->record, 2 * co->max_period + 8);
   if (!hd_isfinite(o->match_tol) || !(o->match_tol > 0.0))
     return hd_fail(err, errlen, HD_EINVAL, "basins: match tolerance %g: must be finite and > 0",
                    o->match_tol);

@@ -238,8 +238,10 @@ static double norm(size_t n, const double *v) {
 }
 
 /* Newton from y* on G = 0 (on a locus also g = 0) and row . (y - y*) = 0 (row: the
- * constraint's gradient). On success b->y, b->J, b->orbit. */
-static int correct(const cont *c, const double *ystar, const double *row, node *b) {
+ * constraint's gradient). On success b->y, b->J, b->orbit. A solution farther than
+ * @p dmax from y* (dmax > 0; the step's length: farther means that Newton left the
+ * branch for another one, e.g. the other phase of a period-2 orbit) is refused. */
+static int correct(const cont *c, const double *ystar, const double *row, double dmax, node *b) {
   const size_t m = c->neq, w = m + 1;
   double y[WMAX];
   memcpy(y, ystar, w * sizeof *y);
@@ -255,6 +257,11 @@ static int correct(const cont *c, const double *ystar, const double *row, node *
     b->orbit.residual = norm(c->n, G);
     b->orbit.iterations = it;
     if (gn <= c->o->tol && fabs(con) <= c->o->tol) {
+      double d = 0.0;
+      for (size_t i = 0; i < w; ++i)
+        d += (y[i] - ystar[i]) * (y[i] - ystar[i]);
+      if (dmax > 0.0 && sqrt(d) > dmax)
+        return HD_ENOCONV;
       memcpy(b->y, y, w * sizeof *y);
       memcpy(b->J, J, m * w * sizeof *J);
       return HD_OK;
@@ -346,7 +353,7 @@ static int locate(const cont *c, const node *a, double ds, hd_cont_event e, node
     double ystar[WMAX];
     for (size_t i = 0; i < w; ++i)
       ystar[i] = a->y[i] + sm * a->t[i];
-    int rc = correct(c, ystar, a->t, &mid);
+    int rc = correct(c, ystar, a->t, ds, &mid);
     if (rc != HD_OK)
       break;
     have = 1;
@@ -450,7 +457,7 @@ static int check(const hd_cont_opts *o, char *err, size_t errlen) {
 
 /* The end: the point where unknown @p k (a parameter) reaches @p target (0 or 1: an end
  * of its range), by the corrector with it fixed. */
-static int finish(const cont *c, const node *a, size_t k, double target, node *b) {
+static int finish(const cont *c, const node *a, size_t k, double target, double ds, node *b) {
   const size_t w = c->neq + 1;
   double row[WMAX] = {0}, ystar[WMAX];
   row[k] = 1.0;
@@ -458,7 +465,7 @@ static int finish(const cont *c, const node *a, size_t k, double target, node *b
   for (size_t i = 0; i < w; ++i)
     ystar[i] = a->y[i] + f * a->t[i];
   ystar[k] = target;
-  return correct(c, ystar, row, b);
+  return correct(c, ystar, row, ds, b);
 }
 
 /* The events between a and b (at arclength dist from a along a->t), located, in order
@@ -534,8 +541,8 @@ static int follow(cont *c, node *a0, int switched, hd_cont_sink sink, void *ctx,
     for (size_t i = 0; i < w; ++i)
       ystar[i] = a.y[i] + ds * a.t[i];
     const size_t out = leaves(c, ystar);
-    int cr = out ? finish(c, &a, out, ystar[out] >= 1.0 ? 1.0 : 0.0, &b)
-                 : correct(c, ystar, a.t, &b);
+    int cr = out ? finish(c, &a, out, ystar[out] >= 1.0 ? 1.0 : 0.0, ds, &b)
+                 : correct(c, ystar, a.t, ds, &b);
     if (cr != HD_OK) {
       if (cr != HD_ENOCONV && cr != HD_ESTEPSIZE && cr != HD_EMAXSTEPS && cr != HD_EDIVERGED)
         return cr;
@@ -703,7 +710,7 @@ static int locus_start(cont *c, const node *e, node *s0) {
   memcpy(y, e->y, (n + 1) * sizeof *y);
   y[n + 1] = (c->base2 - c->o->from2) / c->range2;
   row[n + 1] = 1.0;
-  rc = correct(c, y, row, s0);
+  rc = correct(c, y, row, 0.0, s0);
   if (rc == HD_OK)
     rc = tangent(c, s0, row);
   if (rc == HD_OK)
@@ -725,13 +732,14 @@ static int run_curve(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res,
   int rc = start(c, &a, res, err, errlen);
   if (rc == HD_OK)
     rc = follow(c, &a, 0, NULL, NULL, res, &e, 1, &nk);
+  res->points = res->events = 0; /* the search's points are not the locus's */
   if (rc == HD_OK && nk == 0)
     return hd_fail(err, errlen, HD_ENOCONV,
-                   "continue: no %s on the period-%d branch from %g to %g at %s = %g",
-                   hd_cont_event_name(kind), c->N, c->o->from, c->o->to, c->info2->name, c->base2);
+                   "continue: no %s on the period-%d branch from %g to %g %s at %s %g %s",
+                   hd_cont_event_name(kind), c->N, c->o->from, c->o->to, c->info->user_unit,
+                   c->info2->name, c->base2, c->info2->user_unit);
   if (rc != HD_OK)
     return rc;
-  res->points = res->events = 0;
   c->curve = kind;
   c->neq = c->n + 1;
   rc = locus_start(c, &e, &s0);

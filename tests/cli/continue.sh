@@ -81,6 +81,37 @@ sys.exit(0 if ok else 1)
 PYEOF
 check "... and counts the switch in its JSON" grep -q '"branch_switches": *1' "$d/sw.json"
 
+# --locus: the locus of that period doubling in speed x height; a point of it far from the
+# base height against the one-parameter continuation run at that height alone
+"$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --locus pd --param2 height --from2 70 --to2 90 \
+  --out "$d/lo.csv" --json "$d/lo.json" --plot "$d/lo.png"
+check "--locus: the header has value2" test "$(head -1 "$d/lo.csv" | cut -d, -f1-3)" = \
+  "value,value2,period"
+check "--locus: the figure" test -s "$d/lo.png"
+check "--locus: JSON names the locus" grep -q '"locus": *"pd"' "$d/lo.json"
+read -r lv lh < <("$PY" - "$d/lo.csv" <<'PYEOF'
+import csv, sys
+r = list(csv.DictReader(open(sys.argv[1])))
+x = min(r, key=lambda x: abs(float(x['value2']) - 74))
+print(x['value'], x['value2'])
+PYEOF
+)
+"$HUMPDYN" continue --from 15 --to 18 --height "$lh" --set vehicle.symmetric_damper=true \
+  --set vehicle.tire_liftoff=true --out "$d/at.csv"
+one=$(awk -F, '$11 == "pd" { print $1 }' "$d/at.csv")
+check "--locus at $lh mm: $lv km/h, the one-parameter pd there $one (within 2e-5)" \
+  "$PY" -c "import sys; sys.exit(0 if abs($lv - $one) <= 2e-5 else 1)"
+expect_error_msg 1 "--locus on a branch without a pd" "no pd on the period-1 branch" \
+  continue --locus pd --param2 height --from2 3 --to2 15
+expect_error_msg 2 "--locus with the base outside --from2..--to2" "outside --from2" \
+  continue --locus pd --param2 height --from2 10 --to2 20
+expect_error_msg 2 "--locus in one parameter twice" "differ from the first" \
+  continue --locus pd --param2 speed --from2 40 --to2 70
+expect_error_msg 2 "--locus with --switch-pd" "exclude each other" \
+  continue --locus pd --switch-pd --param2 height --from2 3 --to2 15
+expect_error_msg 2 "--locus of an unknown event" "--locus" continue --locus ns
+expect_error_msg 2 "--points2 is not an option of continue" "--points2" continue --points2 3
+
 expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
 expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
 expect_error_msg 2 "--period 0" "period 0" continue --period 0
