@@ -217,7 +217,13 @@ static const cli_command commands[] = {
      "stability.switch_pd): at the first period doubling of a branch, follow the period-2N\n"
      "branch born there instead (its first step along the eigenvector of the multiplier -1;\n"
      "its rows have period 2N), and so on up to period 64: a cascade. No orbit at --from:\n"
-     "exit 1, nothing written; a branch that cannot be continued ends there with a warning."},
+     "exit 1, nothing written; a branch that cannot be continued ends there with a warning.\n"
+     "--locus pd|fold (key stability.locus): instead, the locus of the branch's first\n"
+     "period doubling (fold) in --param and --param2 (--from2, --to2; the base value of\n"
+     "--param2 must lie there, the event is located first at it), followed both ways\n"
+     "until it leaves the box or closes: rows value,value2,period,... (value2 the second\n"
+     "parameter), a multiplier at -1 (+1) on every one; stable then says whether the\n"
+     "other multipliers lie inside the unit circle. No such event: exit 1."},
     {"basins", "basins of attraction over a grid of initial states",
      "Run a grid of initial states in a plane of the state (--plane, two of x_s, v_s,\n"
      "x_u, v_u; the other two at the paper's initial condition) to their attractors on the\n"

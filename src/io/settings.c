@@ -120,7 +120,7 @@ static const hd_key keys[] = {
     {"sweep", "direction", HD_KEY_ENUM, OFF(sweep.direction), 0, 0, 0, 0, hd_sweep_dir_names, "",
      "order of a follow sweep (both: up, then down)"},
     {"sweep", "param2", HD_KEY_ENUM, OFF(sweep.param2), 0, 0, 0, 0, hd_sweep_param_names, "",
-     "second parameter of a map"},
+     "second parameter of a map or a continue --locus"},
     {"sweep", "from2", HD_KEY_DOUBLE, OFF(sweep.from2), NOLO, NOHI, 0, 0, NULL, "",
      "first value of the second parameter"},
     {"sweep", "to2", HD_KEY_DOUBLE, OFF(sweep.to2), NOLO, NOHI, 0, 0, NULL, "",
