@@ -260,10 +260,12 @@ floquet = _command(
     "    mu1_re, mu1_im, mu1_abs, mu1_arg, ... mu4_arg, saltation_crossings, valid (bool), ...")
 continue_ = _command(
     "continue", "A branch of periodic orbits in one parameter (humpdyn continue).",
-    "Also: param, from_, to, points (the first step), period. Named continue_ (continue is a\n"
-    "    Python keyword).",
+    "Also: param, from_, to, points (the first step), period, switch_pd=True; locus='pd'\n"
+    "    or 'fold' with param2, from2, to2 (the locus of the first such event in two\n"
+    "    parameters). Named continue_ (continue is a Python keyword).",
     "columns value, period, stable (str), mu1_abs, mu1_arg, lambda1, x_s, v_s, x_u, v_u,\n"
-    "    event (str), valid (str), valid_reason, outside_fraction.")
+    "    event (str), valid (str), valid_reason, outside_fraction; a locus has value2\n"
+    "    after value.")
 bifurcation = _command(
     "bifurcation", "Sweep of one parameter: Poincare samples against it (humpdyn "
     "bifurcation).",

@@ -146,6 +146,16 @@ def test_continue():
     assert list(r["event"]).count("pd") == 1 and r["stable"].dtype.kind == "U"
 
 
+def test_continue_locus():
+    kw = dict(param="speed", from_=15.0, to=18.0, height=80, locus="pd", param2="height",
+              from2=76, to2=84,
+              set={"vehicle.symmetric_damper": "true", "vehicle.tire_liftoff": "true"})
+    r = humpdyn.continue_(**kw)
+    header, rows = check_table("continue", kw, r)
+    assert header[:3] == ["value", "value2", "period"]
+    assert list(r["event"]).count("pd") == 1 and r["value2"].min() >= 76
+
+
 def test_bifurcation_batched_and_scalar():
     kw = dict(param="speed", from_=50.0, to=60.0, points=4, transient=5, record=3)
     r = humpdyn.bifurcation(**kw)
