@@ -383,8 +383,8 @@ static void test_pd_locus(void **state) {
   q.height = s.p[used[0]].value2 / 1e3;
   const double gb = growth(&vp, &q, s.p[used[0]].value - 0.01);
   const double ga = growth(&vp, &q, s.p[used[0]].value + 0.01);
-  print_message("pd locus at %.4f mm: plain-run growth x%.3g below, x%.3g above\n",
-                1e3 * q.height, gb, ga);
+  print_message("pd locus at %.4f mm: plain-run growth x%.3g below, x%.3g above\n", 1e3 * q.height,
+                gb, ga);
   assert_true(gb > 10.0 && ga < 0.1);
 }
 

@@ -41,27 +41,27 @@ const char *hd_cont_event_name(hd_cont_event e);
 
 /** What to continue and how. Fill with hd_cont_opts_default(). */
 typedef struct hd_cont_opts {
-  int param;       /**< hd_param_id (sweep.h) */
-  int keep;        /**< for a duty: 0 keeps the width, 1 the period */
-  double from, to; /**< the range, in the parameter's user unit (hd_param_info) */
-  int period;      /**< N (1) */
-  long transient;  /**< periods before the first Newton at `from` (500) */
-  double theta;    /**< section phase (0) */
-  double ds;       /**< first step, a fraction of |to - from| along the scaled arc (0.01) */
-  double ds_max;   /**< largest step, the same units (0.05) */
-  double ds_min;   /**< smallest step before giving up (1e-7) */
-  long max_steps;  /**< accepted points at most (10000) */
-  double tol;      /**< Newton tolerance, scaled norm (1e-9) */
-  int max_iter;    /**< Newton iterations per correction (12; 40 for the start) */
-  double locate;   /**< events located to this width in the parameter, user unit;
-                           0: 1e-6 |to - from| */
-  int switch_pd;   /**< 1: at the first period doubling of a branch, stop following it and
-                        follow the period-2N branch born there instead (its first step
-                        along the eigenvector of the multiplier -1), and so on up to period
-                        HD_FLOQUET_MAX_PERIOD: a cascade (0) */
-  int curve;       /**< 0: the branch; HD_CONT_PD or HD_CONT_FOLD: the locus of the branch's
-                        first such event in two parameters, param and param2 (0) */
-  int param2;      /**< the second parameter of a locus (hd_param_id) */
+  int param;         /**< hd_param_id (sweep.h) */
+  int keep;          /**< for a duty: 0 keeps the width, 1 the period */
+  double from, to;   /**< the range, in the parameter's user unit (hd_param_info) */
+  int period;        /**< N (1) */
+  long transient;    /**< periods before the first Newton at `from` (500) */
+  double theta;      /**< section phase (0) */
+  double ds;         /**< first step, a fraction of |to - from| along the scaled arc (0.01) */
+  double ds_max;     /**< largest step, the same units (0.05) */
+  double ds_min;     /**< smallest step before giving up (1e-7) */
+  long max_steps;    /**< accepted points at most (10000) */
+  double tol;        /**< Newton tolerance, scaled norm (1e-9) */
+  int max_iter;      /**< Newton iterations per correction (12; 40 for the start) */
+  double locate;     /**< events located to this width in the parameter, user unit;
+                             0: 1e-6 |to - from| */
+  int switch_pd;     /**< 1: at the first period doubling of a branch, stop following it and
+                          follow the period-2N branch born there instead (its first step
+                          along the eigenvector of the multiplier -1), and so on up to period
+                          HD_FLOQUET_MAX_PERIOD: a cascade (0) */
+  int curve;         /**< 0: the branch; HD_CONT_PD or HD_CONT_FOLD: the locus of the branch's
+                          first such event in two parameters, param and param2 (0) */
+  int param2;        /**< the second parameter of a locus (hd_param_id) */
   double from2, to2; /**< its range, user unit; its base value (in the base parameters)
                           must lie in it: the event is found there first */
 } hd_cont_opts;

@@ -66,7 +66,7 @@ typedef struct cont {
   size_t neq;     /* equations: n, or n + 1 on a locus (the unknowns: neq + 1) */
   int curve;      /* 0, or the event whose locus is followed (HD_CONT_FOLD, HD_CONT_PD) */
   const hd_param_info *info2;
-  double range2, base2; /* to2 - from2; the second parameter's base value (user unit) */
+  double range2, base2;      /* to2 - from2; the second parameter's base value (user unit) */
   double bb[NMAX], cc[NMAX]; /* the bordering vectors of the locus's test function */
   hd_cont_event keep_kind;   /* follow(): the kind of event it keeps (HD_CONT_PD) */
   int stop_kept;             /* follow(): return at the first kept event */
@@ -120,8 +120,7 @@ static int map_plain(const cont *c, double v, double v2, const double *x, double
 }
 
 /* The monodromy matrix at the unknowns y (x, p, and p2 on a locus); the model's period. */
-static int mono_at(const cont *c, const double *y, hd_monodromy *md, double *period,
-                   double *t0) {
+static int mono_at(const cont *c, const double *y, hd_monodromy *md, double *period, double *t0) {
   double x[NMAX];
   for (size_t i = 0; i < c->n; ++i)
     x[i] = y[i] * c->s[i];
@@ -812,7 +811,7 @@ int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_
   hd_model_solver_config(&m, &c.cfg);
   c.w = hd_lyap_alloc(&c.cfg, c.n, (int)c.n, err, errlen);
   c.base = c.w ? hd_solver_alloc(&c.cfg, c.n, err, errlen) : NULL;
-  rc = !c.base ? HD_ENOMEM
+  rc = !c.base    ? HD_ENOMEM
        : o->curve ? run_curve(&c, sink, ctx, res, err, errlen)
                   : run(&c, sink, ctx, res, err, errlen);
   hd_solver_free(c.base);
