@@ -194,8 +194,9 @@ static const cli_command commands[] = {
      CLI_G_PARAM | CLI_G_OUT | CLI_G_JSON | CLI_G_PLOT | CLI_G_QUIET | CLI_G_SWEEP | CLI_G_FLOQUET |
          CLI_G_SWITCH | CLI_G_LOCUS,
      0,
-     "the branch in two panels: x_s at the section (mm) and |mu1| against the parameter, "
-     "stable solid, unstable dashed, the events marked",
+     "the branch in two panels: x_s at the section (mm; every section point of a "
+     "period-N orbit) and |mu1| against the parameter, stable solid, unstable dashed, the "
+     "events marked; --diagram N adds a sweep's Poincare samples in grey behind",
      cmd_continue, NULL,
      "humpdyn continue --param speed --from 40 --to 70\n"
      "humpdyn continue --param height --from 5 --to 12 --speed 58.6 --json b.json\n",
@@ -239,8 +240,7 @@ static const cli_command commands[] = {
      "--points N --points2 M\tgrid values per axis, in [2, 100000] (default 41 41)\n"
      "--match-tol M\torbits within this (m; m/s: times 2 pi/T) are one (default 1e-6)\n",
      "humpdyn basins --speed 50 --points 21 --points2 21 --plot basins.png\n"
-     "humpdyn basins --speed 16.8 --height 80 --set vehicle.symmetric_damper=true --set "
-     "vehicle.tire_liftoff=true --json b.json\n",
+     "humpdyn basins --plane x_u,v_u --x-from -0.05 --x-to 0.05 --json b.json\n",
      "A grid of --points x --points2 initial states, evenly spaced over --x-from..--x-to\n"
      "and --y-from..--y-to (SI: m, m/s) in the plane --plane A,B of the state, the other two\n"
      "components at the paper's initial condition (x_s = -delta_s, x_u = -delta_u, at\n"
@@ -257,8 +257,8 @@ static const cli_command commands[] = {
      "valid,valid_reason,outside_fraction, x0 varying fastest; the same for any --threads.\n"
      "--json: the attractors (label, motion, period, count, fraction, the first Poincare\n"
      "point from the smallest x_s, outside_points) and every section point of each. A grid\n"
-     "whose rows or memory would be too large is refused before the run. The run cannot be\n"
-     "interrupted halfway: SIGINT stops it at the end with nothing written."},
+     "whose rows or memory would be too large is refused before the run. SIGINT or SIGTERM\n"
+     "stops it after the block of 1024 points in progress, nothing written."},
     {"bifurcation", "sweep of one parameter: Poincare samples against it",
      "Sweep --param over --points values from --from to --to; each point runs --transient\n"
      "+ --record periods and writes its --record Poincare samples. --mode follow starts\n"

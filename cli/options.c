@@ -91,6 +91,7 @@ static const cli_option options[] = {
     {"--switch-pd", NULL, K_SWITCH_PD, NULL, NULL, CLI_G_SWITCH,
      "at a period doubling, follow the period-2N branch born there (and so on: a cascade)"},
     KEY("--locus", "none|pd|fold", "stability", "locus", CLI_G_LOCUS),
+    KEY("--diagram", "N", "stability", "diagram_points", CLI_G_LOCUS),
     KEY("--exposure", "SECONDS", "comfort", "exposure_s", CLI_G_EXPOSURE),
     KEY("--humps", "N", "comfort", "humps", CLI_G_EXPOSURE),
     {"--compare", "SPEC", K_COMPARE, NULL, NULL, CLI_G_COMPARE,

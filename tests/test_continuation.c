@@ -282,6 +282,20 @@ static void test_switch_at_period_doubling(void **state) {
                 "attractor there: %.1e m\n",
                 vf, s.p[inear].value, d);
   assert_true(d <= 1e-8);
+  /* hd_floquet_sections: the orbit's two section points are the attractor's two */
+  {
+    hd_road_params q = rp;
+    q.speed = s.p[inear].value / 3.6;
+    hd_model m;
+    assert_int_equal(hd_model_init(&m, &vp, &q, NULL, 0), HD_OK);
+    double sec[2 * HD_STATE_MAX];
+    assert_int_equal(hd_floquet_sections(&m, &cfg, 0.0, 2, s.p[inear].orbit.x, sec), HD_OK);
+    const int j = dist4(x[2], sec) < dist4(x[1], sec) ? 2 : 1; /* x[j] is sec[0] */
+    const double d2 = fmax(dist4(x[j], sec), dist4(x[3 - j], sec + 4));
+    print_message("hd_floquet_sections: both points against the attractor's: %.1e m\n", d2);
+    assert_true(d2 <= 1e-8 && dist4(sec, sec + 4) > 1e-2);
+    assert_int_equal(hd_floquet_sections(&m, &cfg, 0.0, 0, s.p[inear].orbit.x, sec), HD_EINVAL);
+  }
   attractor(&vp, &rp, vf - 0.02, s.p[iedge].orbit.x, x); /* below the fold: period 2 */
   assert_true(dist4(x[2], x[0]) <= 1e-8 && dist4(x[2], x[1]) > 1e-3);
   attractor(&vp, &rp, vf + 0.02, s.p[iedge].orbit.x, x); /* above: period 1 */

@@ -20,12 +20,47 @@ typedef struct cont_out {
   long unstable;
   int failed;
   int locus; /* --locus: rows with value2, the figure in the two parameters' plane */
-  /* --plot: every point, in branch order */
-  double *v, *v2, *xs, *mu;
+  /* --plot: every point, in branch order; ph: x_s (mm) at all the N section points of
+   * its period-N orbit, PH_MAX per point (NaN past N) */
+  double *v, *v2, *xs, *mu, *ph;
   int *stable, *ev;
   long n, cap;
   int last_period;
+  /* --diagram: the Poincare samples of a sweep, behind the branch */
+  double *dv, *dx;
+  size_t dn, dcap;
+  /* for the section points of an orbit */
+  const hd_vehicle_params *vp;
+  const hd_road_params *rp;
+  const hd_solver_config *sc;
+  const hd_cont_opts *co;
 } cont_out;
+
+#define PH_MAX HD_FLOQUET_MAX_PERIOD
+
+/* x_s (mm) at the N section points of the orbit at p into ph[0 .. PH_MAX) (NaN past N, and
+ * where the run fails: the figure then shows the fixed point alone). */
+static void section_points(const cont_out *o, const hd_cont_point *p, double *ph) {
+  for (int j = 0; j < PH_MAX; j++)
+    ph[j] = NAN;
+  ph[0] = 1e3 * p->orbit.x[0];
+  const int N = p->orbit.period;
+  if (N <= 1 || N > PH_MAX || !isfinite(ph[0]))
+    return;
+  hd_vehicle_params vp = *o->vp;
+  hd_road_params rp = *o->rp;
+  hd_model m;
+  hd_param_apply(o->co->param, p->value / hd_param_info_get(o->co->param)->user_div,
+                 o->co->keep, &vp, &rp);
+  double *pts = malloc((size_t)N * HD_STATE_MAX * sizeof *pts);
+  if (pts && hd_model_init(&m, &vp, &rp, NULL, 0) == HD_OK &&
+      hd_floquet_sections(&m, o->sc, o->co->theta, N, p->orbit.x, pts) == HD_OK) {
+    const size_t n = hd_model_dim(&m);
+    for (int j = 1; j < N; j++)
+      ph[j] = 1e3 * pts[(size_t)j * n];
+  }
+  free(pts);
+}
 
 static int keep_point(cont_out *o, const hd_cont_point *p) {
   if (o->n == o->cap) {
@@ -46,9 +81,12 @@ static int keep_point(cont_out *o, const hd_cont_point *p) {
     if (st)
       o->stable = st;
     int *ev = st ? realloc(o->ev, (size_t)cap * sizeof *ev) : NULL;
-    if (!ev)
+    if (ev)
+      o->ev = ev;
+    double *ph = ev ? realloc(o->ph, (size_t)cap * PH_MAX * sizeof *ph) : NULL;
+    if (!ph)
       return -1;
-    o->ev = ev;
+    o->ph = ph;
     o->cap = cap;
   }
   o->v[o->n] = p->value;
@@ -57,6 +95,7 @@ static int keep_point(cont_out *o, const hd_cont_point *p) {
   o->mu[o->n] = p->orbit.mu_abs[0];
   o->stable[o->n] = p->orbit.stable;
   o->ev[o->n] = p->event;
+  section_points(o, p, o->ph + (size_t)o->n * PH_MAX);
   o->n++;
   return 0;
 }
@@ -91,17 +130,112 @@ static int on_point(void *ctx, const hd_cont_point *p) {
   return cli_interrupted() ? 1 : 0;
 }
 
-/* The branch in two panels sharing the parameter axis: x_s of the orbit (mm) and |mu1|,
- * stable solid, unstable dashed (an event's point belongs to both, so the line is
- * continuous), each kind of event a marker; |mu1| = 1 a reference line. */
+static int on_sample_point(void *ctx, const hd_point_result *p) {
+  cont_out *o = ctx;
+  if (p->status != HD_OK && p->status != HD_EOUTSIDE)
+    return 0;
+  for (long k = 0; k < p->nsec; k++) {
+    if (o->dn == o->dcap) {
+      size_t cap = o->dcap ? 2 * o->dcap : 4096;
+      double *v = realloc(o->dv, cap * sizeof *v);
+      if (v)
+        o->dv = v;
+      double *x = v ? realloc(o->dx, cap * sizeof *x) : NULL;
+      if (!x)
+        return -1;
+      o->dx = x;
+      o->dcap = cap;
+    }
+    o->dv[o->dn] = p->value;
+    o->dx[o->dn++] = 1e3 * p->poincare[4 * k];
+  }
+  return 0;
+}
+
+/* --diagram N: a fresh sweep of N points over the branch's range (as bifurcation runs it,
+ * the batched engine where it serves the model), its x_s samples kept for the figure. */
+static int diagram(cont_out *o, const hd_cont_opts *co) {
+  cli_run *r = o->r;
+  hd_settings s = r->set;
+  s.solver.engine = r->engine_given;
+  char err[512] = "";
+  if (hd_settings_engine_resolve(&s, 1, err, sizeof err) != HD_OK) {
+    cli_error("--diagram: %s", err);
+    return CLI_EXIT_USAGE;
+  }
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_solver_config sc;
+  hd_run_spec spec;
+  hd_settings_to_params(&s, &vp, &rp, &sc, &spec);
+  hd_sweep_config cfg;
+  hd_sweep_config_default(&cfg);
+  cfg.param = co->param;
+  cfg.unit_div = hd_param_info_get(co->param)->user_div;
+  cfg.from = co->from;
+  cfg.to = co->to;
+  cfg.points = s.stability.diagram_points;
+  cfg.keep = s.road.keep;
+  cfg.threads = (int)s.run.threads;
+  cfg.psp = 0;
+  cfg.comfort = 0;
+  if (s.solver.engine == HD_ENGINE_BATCH) {
+    cfg.engine = HD_SWEEP_ENGINE_BATCH;
+    hd_settings_batch_config(&s, &cfg.batch);
+  }
+  hd_sweep *sw = hd_sweep_alloc(&cfg, &vp, &rp, &sc, &spec, err, sizeof err);
+  if (!sw) {
+    cli_error("--diagram: %s", err[0] ? err : "cannot set up the sweep");
+    return CLI_EXIT_USAGE;
+  }
+  hd_sweep_sinks sinks = {o, on_sample_point, NULL};
+  int st = hd_sweep_run(sw, &sinks, NULL);
+  hd_sweep_free(sw);
+  if (st != HD_OK) {
+    cli_error("--diagram: the sweep failed: %s", hd_strerror(st));
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
+/* The upper panel's lines: x_s at every section point of each orbit (a period-N orbit
+ * has N), one polyline per section point j along the branch (a NaN between them), into
+ * x / ys (stable and event points) / yu (unstable and event points), nph (n + 1) values
+ * each; nph the largest period drawn. */
+static size_t phase_lines(const cont_out *o, size_t nph, double *x, double *ys, double *yu) {
+  const size_t n = (size_t)o->n;
+  size_t k = 0;
+  for (size_t j = 0; j < nph; j++) {
+    for (size_t i = 0; i < n; i++, k++) {
+      const double y = o->ph[i * PH_MAX + j];
+      x[k] = o->v[i];
+      ys[k] = o->stable[i] || o->ev[i] ? y : NAN;
+      yu[k] = !o->stable[i] || o->ev[i] ? y : NAN;
+    }
+    x[k] = ys[k] = yu[k] = NAN;
+    k++;
+  }
+  return k;
+}
+
+/* The branch in two panels sharing the parameter axis: x_s of the orbit (mm) at each of
+ * its section points and |mu1|, stable solid, unstable dashed (an event's point belongs to
+ * both, so the line is continuous), each kind of event a marker; |mu1| = 1 a reference
+ * line; with --diagram a sweep's samples in grey behind. */
 static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_config *sc) {
   static const char *const ev_names[] = {NULL, "fold", "period doubling", "Neimark-Sacker",
                                          "validity changes"};
   const cli_run *r = o->r;
   const size_t n = (size_t)o->n;
+  size_t nph = 1;
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = nph; j < PH_MAX; j++)
+      if (isfinite(o->ph[i * PH_MAX + j]))
+        nph = j + 1;
   double *buf = malloc(4 * n * sizeof *buf + 1);
+  double *pb = malloc(3 * nph * (n + 1) * sizeof *pb);
   double *evy[2][HD_CONT_VALID + 1] = {{0}};
-  int ok = buf != NULL;
+  int ok = buf != NULL && pb != NULL;
   for (int e = 1; ok && e <= HD_CONT_VALID; e++)
     for (int q = 0; ok && q < 2; q++)
       ok = (evy[q][e] = malloc(n * sizeof(double) + 1)) != NULL;
@@ -113,7 +247,10 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
   if (rc == CLI_CONTINUE) {
     double *ys[2] = {buf, buf + n}, *yu[2] = {buf + 2 * n, buf + 3 * n};
     const double *y[2] = {o->xs, o->mu};
-    hd_fig_series s[2][2 + HD_CONT_VALID];
+    hd_fig_series s[2][3 + HD_CONT_VALID];
+    char dname[96];
+    snprintf(dname, sizeof dname, "a sweep's samples (%ld points)",
+             r->set.stability.diagram_points);
     size_t ns[2] = {0, 0};
     memset(s, 0, sizeof s);
     for (int q = 0; q < 2; q++) {
@@ -123,17 +260,30 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
         for (int e = 1; e <= HD_CONT_VALID; e++)
           evy[q][e][i] = o->ev[i] == e ? y[q][i] : NAN;
       }
-      hd_fig_series *t = &s[q][ns[q]++];
+      hd_fig_series *t;
+      if (q == 0 && o->dn > 0) {
+        t = &s[q][ns[q]++];
+        t->name = dname;
+        t->x = o->dv, t->y = o->dx, t->n = o->dn, t->style = HD_FIG_DOTS;
+        t->color = HD_FIG_GREY;
+      }
+      const double *lx = o->v, *ly = ys[q], *lu = yu[q];
+      size_t ln = n;
+      if (q == 0) {
+        ln = phase_lines(o, nph, pb, pb + nph * (n + 1), pb + 2 * nph * (n + 1));
+        lx = pb, ly = pb + nph * (n + 1), lu = pb + 2 * nph * (n + 1);
+      }
+      t = &s[q][ns[q]++];
       t->name = q == 0 ? "stable" : NULL;
-      t->x = o->v, t->y = ys[q], t->n = n, t->style = HD_FIG_LINE, t->color = 0;
+      t->x = lx, t->y = ly, t->n = ln, t->style = HD_FIG_LINE, t->color = 0;
       t = &s[q][ns[q]++];
       t->name = q == 0 ? "unstable" : NULL;
-      t->x = o->v, t->y = yu[q], t->n = n, t->style = HD_FIG_LINE, t->color = 1, t->dashed = 1;
+      t->x = lx, t->y = lu, t->n = ln, t->style = HD_FIG_LINE, t->color = 1, t->dashed = 1;
       for (int e = 1; e <= HD_CONT_VALID; e++) {
         if (!o->events[e])
           continue;
         t = &s[q][ns[q]++];
-        t->name = q == 0 ? ev_names[e] : NULL;
+        t->name = q == 1 ? ev_names[e] : NULL; /* the events' legend in the lower panel */
         t->x = o->v, t->y = evy[q][e], t->n = n, t->style = HD_FIG_MARKERS, t->color = 1 + e;
         t->size = 2.5;
       }
@@ -149,6 +299,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
       pn[q].ylo = pn[q].yhi = NAN;
     }
     pn[0].legend = 1;
+    pn[1].legend = 1;
     pn[1].hlines = &one;
     pn[1].nh = 1;
     const hd_param_info *pi = hd_param_info_get(co->param);
@@ -178,6 +329,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
     }
   }
   free(buf);
+  free(pb);
   for (int e = 1; e <= HD_CONT_VALID; e++)
     for (int q = 0; q < 2; q++)
       free(evy[q][e]);
@@ -298,7 +450,11 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     o.param2 = r.set.sweep.param2;
     o.from2 = r.set.sweep.from2;
     o.to2 = r.set.sweep.to2;
-    if (r.set.sweep.points < 2 || o.from == o.to) {
+    if (r.set.stability.diagram_points > 0 && (!r.set.plot_path || out.locus)) {
+      cli_error("--diagram: the sweep's samples are drawn behind a branch's --plot (%s)",
+                out.locus ? "not a locus's" : "no --plot given");
+      rc = CLI_EXIT_USAGE;
+    } else if (r.set.sweep.points < 2 || o.from == o.to) {
       cli_error("continue: --from %g, --to %g, --points %ld: need two different ends and at "
                 "least 2 points (the first step is a sweep's spacing)",
                 o.from, o.to, r.set.sweep.points);
@@ -315,6 +471,10 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     const size_t ncols = CLI_CONT_NCOLS + (out.locus ? 1 : 0);
     rc = cli_open_out(&r, cols, ncols);
     out.r = &r;
+    out.vp = &vp;
+    out.rp = &rp;
+    out.sc = &sc;
+    out.co = &o;
     if (rc == CLI_CONTINUE)
       rc = cli_json_table(&r, cols, ncols, &out.tab);
   }
@@ -348,6 +508,9 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
               hd_param_info_get(o.param)->name, res.stopped_at, hd_strerror(st));
     }
   }
+  if (rc == CLI_CONTINUE && r.set.plot_path && out.n > 0 && !out.locus &&
+      r.set.stability.diagram_points > 0)
+    rc = diagram(&out, &o);
   if (rc == CLI_CONTINUE && r.set.plot_path && out.n > 0)
     rc = out.locus ? draw_locus(&out, &o, &sc) : draw(&out, &o, &sc);
   json_ctx jc = {&out, &res, r.set.out_path};
@@ -356,6 +519,9 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
   hd_summary_table_free(out.tab);
   free(out.v);
   free(out.v2);
+  free(out.ph);
+  free(out.dv);
+  free(out.dx);
   free(out.xs);
   free(out.mu);
   free(out.stable);

@@ -60,6 +60,9 @@ typedef enum hd_fig_style {
 
 /** Palette size (colours 0 .. HD_FIG_NCOLORS-1, Okabe-Ito order starting with blue). */
 #define HD_FIG_NCOLORS 8
+/** hd_fig_series.color of background data drawn in mid grey (e.g. a sweep's samples
+ *  behind a branch); never chosen automatically. */
+#define HD_FIG_GREY 9
 /** Most series in one panel. */
 #define HD_FIG_MAX_SERIES 16
 
@@ -70,7 +73,7 @@ typedef struct hd_fig_series {
   size_t n;
   size_t stride; /**< values apart (0, 1: contiguous; 4: rows of a Poincare array) */
   int style;     /**< hd_fig_style */
-  int color;     /**< palette index, -1: the next unused one */
+  int color;     /**< palette index, HD_FIG_GREY, -1: the next unused one */
   double size;   /**< scale of dots/markers and line width (0: 1) */
   int dashed;    /**< 1: dashed line */
 } hd_fig_series;

@@ -75,6 +75,18 @@ int hd_floquet_model(const hd_model *m, const hd_solver_config *cfg, const doubl
                      const hd_floquet_opts *o, hd_floquet_result *res, char *err, size_t errlen);
 
 /**
+ * The @p period section points of a period-N orbit of model @p m whose fixed point is
+ * @p x at phase @p theta: pts[k] = P^k(x), k = 0 .. period - 1 (left limits at the
+ * sections t = (k + theta) T), each hd_model_dim(m) values, row after row, by a plain run
+ * with solver configuration @p cfg (hd_model_solver_config applied). For the figures of a
+ * branch: a period-2 orbit has two points at every section.
+ * @return HD_OK, a run's error, HD_ENOMEM, or HD_EINVAL (period outside [1,
+ *         HD_FLOQUET_MAX_PERIOD], NULL pointers).
+ */
+int hd_floquet_sections(const hd_model *m, const hd_solver_config *cfg, double theta, int period,
+                        const double *x, double *pts);
+
+/**
  * Eigenvalues of the real n x n matrix @p A (row-major, n <= HD_LYAP_MAX_DIM): Householder
  * reduction to Hessenberg form, then the shifted complex QR algorithm with Givens
  * rotations. @return HD_OK or HD_ENOCONV.

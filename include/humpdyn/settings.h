@@ -148,6 +148,8 @@ typedef struct hd_stability_user {
   int switch_pd;        /**< continue: switch to the period-2N branch at a period doubling */
   int locus;            /**< continue: 0 the branch; 1 the locus of its first pd, 2 of its
                              first fold, in --param and --param2 (hd_locus_names) */
+  long diagram_points;  /**< continue --plot: the Poincare samples of a sweep of this many
+                             points drawn behind the branch (0: none) */
 } hd_stability_user;
 
 /** Names of the sweepable parameters, in hd_param_id order (sweep.h), NULL-terminated. */

@@ -218,6 +218,34 @@ static int settle(const hd_solver_config *cfg, const hd_model *m, const double *
   return rc;
 }
 
+int hd_floquet_sections(const hd_model *m, const hd_solver_config *cfg, double theta, int period,
+                        const double *x, double *pts) {
+  if (!m || !cfg || !x || !pts || period < 1 || period > HD_FLOQUET_MAX_PERIOD)
+    return HD_EINVAL;
+  const size_t n = hd_model_dim(m);
+  hd_solver_config c = *cfg;
+  hd_model_solver_config(m, &c);
+  const double t0 = theta * m->road.period;
+  hd_model_ode_ctx bc;
+  hd_ode ode;
+  hd_model_ode(m, &bc, t0, &ode);
+  bc.judge_from = INFINITY;
+  hd_solver *s = hd_solver_alloc(&c, n, NULL, 0);
+  if (!s)
+    return HD_ENOMEM;
+  hd_solver_set_ref_period(s, m->road.period);
+  double t = t0, y[HD_STATE_MAX];
+  memcpy(y, x, n * sizeof *y);
+  memcpy(pts, x, n * sizeof *pts);
+  int rc = HD_OK;
+  for (int k = 1; rc == HD_OK && k < period; ++k) {
+    rc = hd_solver_run(s, &ode, &t, y, ((double)k + theta) * m->road.period);
+    memcpy(pts + (size_t)k * n, y, n * sizeof *y);
+  }
+  hd_solver_free(s);
+  return rc;
+}
+
 int hd_floquet_multipliers(hd_floquet_result *res, double tau) {
   const size_t n = res->n;
   double re[HD_LYAP_MAX_DIM], im[HD_LYAP_MAX_DIM];

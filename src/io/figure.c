@@ -607,8 +607,11 @@ static void assign_colors(const hd_fig_series *s, size_t ns, int *col) {
     if (s[i].color >= 0 && s[i].color < HD_FIG_NCOLORS)
       used[s[i].color] = 1;
   for (size_t i = 0; i < ns; i++)
-    col[i] = s[i].color >= 0 && s[i].color < HD_FIG_NCOLORS ? s[i].color : next_color(used);
+    col[i] = s[i].color == HD_FIG_GREY ? HD_FIG_GREY
+             : s[i].color >= 0 && s[i].color < HD_FIG_NCOLORS ? s[i].color
+                                                               : next_color(used);
 }
+_Static_assert(COL_PAL + HD_FIG_GREY == COL_GREY, "HD_FIG_GREY is cmap0's mid grey");
 
 static void draw_line(const hd_fig_series *s, double *bx, double *by) {
   size_t run = 0;
@@ -757,9 +760,25 @@ static size_t points_in(const panel *p, const hd_fig_series *s, size_t ns, doubl
   return c;
 }
 
-/* Choose the legend corner: the one with the fewest points; if every corner is crowded,
- * make room above the data by raising the top of the y range. Returns the corner
- * (0 top right, 1 top left, 2 bottom left, 3 bottom right). */
+/* The largest share of one series' points that lie inside a box: a corner that hides a
+ * line's few vertices is as bad as one that hides much of a cloud. */
+static double share_in(const panel *p, const hd_fig_series *s, size_t ns, double bx0,
+                       double bx1, double by0, double by1) {
+  double worst = 0.0;
+  for (size_t i = 0; i < ns; i++) {
+    size_t all = points_in(p, &s[i], 1, 0, 1, 0, 1);
+    if (all > 0) {
+      double f = (double)points_in(p, &s[i], 1, bx0, bx1, by0, by1) / (double)all;
+      worst = f > worst ? f : worst;
+    }
+  }
+  return worst;
+}
+
+/* Choose the legend corner: the one where the largest share of any one series' points
+ * lies inside (at most 1/200 is fine); if every corner hides more, make room above the
+ * data by raising the top of the y range. Returns the corner (0 top right, 1 top left,
+ * 2 bottom left, 3 bottom right). */
 static int legend_auto(const page *pg, panel *p, const hd_fig_opts *o, const hd_fig_series *s,
                        size_t ns) {
   legend_box b = legend_size(pg, s, ns);
@@ -770,14 +789,13 @@ static int legend_auto(const page *pg, panel *p, const hd_fig_opts *o, const hd_
     fw = 1;
   if (fh > 1)
     fh = 1;
-  size_t total = points_in(p, s, ns, 0, 1, 0, 1);
-  size_t cnt[4] = {points_in(p, s, ns, 1 - fw, 1, 1 - fh, 1), points_in(p, s, ns, 0, fw, 1 - fh, 1),
-                   points_in(p, s, ns, 0, fw, 0, fh), points_in(p, s, ns, 1 - fw, 1, 0, fh)};
+  double cnt[4] = {share_in(p, s, ns, 1 - fw, 1, 1 - fh, 1), share_in(p, s, ns, 0, fw, 1 - fh, 1),
+                   share_in(p, s, ns, 0, fw, 0, fh), share_in(p, s, ns, 1 - fw, 1, 0, fh)};
   int best = 0;
   for (int k = 1; k < 4; k++)
     if (cnt[k] < cnt[best])
       best = k;
-  if (cnt[best] * 200 <= total || isfinite(o->ymax) || fh > 0.6)
+  if (cnt[best] <= 1.0 / 200.0 || isfinite(o->ymax) || fh > 0.6)
     return best;
   /* raise the top: data keeps the lower (1 - fh) of the frame */
   double span = p->y.hi - p->y.lo;

@@ -146,6 +146,9 @@ static const hd_key keys[] = {
      NULL, "", "Newton iterations of the floquet command"},
     {"stability", "switch_pd", HD_KEY_BOOL, OFF(stability.switch_pd), 0, 1, 0, 0, NULL, "",
      "continue: at a period doubling, follow the period-2N branch born there (a cascade)"},
+    {"stability", "diagram_points", HD_KEY_LONG, OFF(stability.diagram_points), 0, 10000, 0, 0,
+     NULL, "", "continue --plot: draw the Poincare samples of a sweep of this many points "
+     "(fresh from the paper's initial condition) behind the branch (0: none)"},
     {"stability", "locus", HD_KEY_ENUM, OFF(stability.locus), 0, 0, 0, 0, hd_locus_names, "",
      "continue: none follows the branch; pd or fold the locus of its first period doubling "
      "or fold in --param and --param2 (--from2, --to2)"},

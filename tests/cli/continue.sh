@@ -80,6 +80,12 @@ print('period-2 fold at', folds)
 sys.exit(0 if ok else 1)
 PYEOF
 check "... and counts the switch in its JSON" grep -q '"branch_switches": *1' "$d/sw.json"
+"$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --switch-pd --out "$d/sw2.csv" \
+  --plot "$d/sw.png" --diagram 31
+check "--diagram draws a sweep's samples behind the branch" test -s "$d/sw.png"
+check "--diagram and --plot leave the rows as they are" cmp -s "$d/sw.csv" "$d/sw2.csv"
+expect_error_msg 2 "--diagram without --plot" "no --plot given" continue --diagram 31
+expect_error_msg 2 "--diagram 0.5" "--diagram" continue --diagram 0.5 --plot "$d/x.png"
 
 # --locus: the locus of that period doubling in speed x height; a point of it far from the
 # base height against the one-parameter continuation run at that height alone
