@@ -259,6 +259,9 @@ static void test_switch_at_period_doubling(void **state) {
   char err[200];
   assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
   assert_int_equal(r.switches, 1);
+  /* the cascade stops at once: the period-2 branch has a fold, no doubling */
+  assert_int_equal(r.ncascade, 1);
+  assert_int_equal(r.cascade_period[0], 1);
   long ifold = -1, inear = -1, iedge = -1;
   for (long i = 0; i < s.n && i < 400; ++i) {
     const hd_cont_point *p = &s.p[i];
@@ -424,6 +427,25 @@ static void test_fold_locus(void **state) {
   assert_true(worst <= 2e-5);
 }
 
+/* hd_cont_cascade_ratios against the published ratios of the logistic map's cascade: its
+ * period doublings at r = 3, 3.449490, 3.544090, 3.564407, 3.568759, 3.569692, 3.569891,
+ * 3.569934 give 4.7514, 4.6562, 4.6683, 4.6686, 4.6692, 4.6694 (Feigenbaum's delta is
+ * 4.6692...), each within the error bound that the values' rounding gives. */
+static void test_cascade_ratios(void **state) {
+  (void)state;
+  const double r[8] = {3.0, 3.449490, 3.544090, 3.564407, 3.568759, 3.569692, 3.569891, 3.569934};
+  const double want[6] = {4.7514, 4.6562, 4.6683, 4.6686, 4.6692, 4.6694};
+  double d[8], e[8];
+  /* the values are rounded to 6 decimals: each within 5e-7 of the doubling */
+  assert_int_equal(hd_cont_cascade_ratios(r, 8, 5e-7, d, e), 6);
+  for (int k = 0; k < 6; ++k) /* the published ratio (itself to 4 decimals) within the bound */
+    assert_true(fabs(d[k] - want[k]) <= e[k] + 5e-5);
+  for (int k = 0; k < 3; ++k) /* and, while the intervals are long, close */
+    assert_true(fabs(d[k] - want[k]) <= 4e-4);
+  assert_true(fabs(e[0] - 1e-6 * (1.0 + d[0]) / (r[2] - r[1])) <= 1e-15);
+  assert_int_equal(hd_cont_cascade_ratios(r, 2, 1e-6, d, e), 0);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   hd_vehicle_params vp;
@@ -475,6 +497,7 @@ int main(void) {
       cmocka_unit_test(test_switch_at_period_doubling),
       cmocka_unit_test(test_pd_locus),
       cmocka_unit_test(test_fold_locus),
+      cmocka_unit_test(test_cascade_ratios),
       cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -391,6 +391,30 @@ static int draw_locus(const cont_out *o, const hd_cont_opts *co, const hd_solver
   return rc;
 }
 
+/* results.cascade: the cascade's period doublings (--switch-pd) with the ratios of
+ * successive intervals and their error bounds; results.located_to: the location width. */
+static int add_cascade(hd_summary *j, const hd_cont_result *res) {
+  static const char *const cols[] = {"period", "value", "delta", "delta_error"};
+  double delta[HD_CONT_MAX_CASCADE], err[HD_CONT_MAX_CASCADE];
+  const int nd = hd_cont_cascade_ratios(res->cascade, res->ncascade, res->locate_width, delta,
+                                        err);
+  hd_summary_table *t = hd_summary_table_alloc(cols, 4, HD_CONT_MAX_CASCADE);
+  int rc = t ? HD_OK : HD_ENOMEM;
+  for (int k = 0; rc == HD_OK && k < res->ncascade; k++) {
+    hd_summary_table_long(t, res->cascade_period[k]);
+    hd_summary_table_num(t, res->cascade[k]);
+    hd_summary_table_num(t, k < nd ? delta[k] : NAN);
+    hd_summary_table_num(t, k < nd ? err[k] : NAN);
+    rc = hd_summary_table_end_row(t);
+  }
+  if (rc == HD_OK)
+    rc = hd_summary_result_table(j, "cascade", t, NULL);
+  if (rc == HD_OK)
+    rc = hd_summary_result_double(j, "located_to", res->locate_width);
+  hd_summary_table_free(t);
+  return rc;
+}
+
 typedef struct json_ctx {
   const cont_out *o;
   const hd_cont_result *res;
@@ -413,6 +437,8 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "unstable_points", c->o->unstable);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "branch_switches", c->res->switches);
+  if (rc == HD_OK && c->res->ncascade > 0)
+    rc = add_cascade(j, c->res);
   if (rc == HD_OK)
     rc = hd_summary_result_bool(j, "complete", c->res->status == HD_OK);
   if (rc == HD_OK)

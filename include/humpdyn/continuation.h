@@ -27,6 +27,16 @@
 extern "C" {
 #endif
 
+/** Most branch switches (switch_pd), and so the longest cascade. */
+#define HD_CONT_MAX_CASCADE 16
+
+/**
+ * The ratio of successive intervals of a cascade, delta_k = (c[k+1] - c[k]) / (c[k+2] -
+ * c[k+1]), k = 0 .. n - 3, and a bound on its error from each value's location error
+ * @p w: |d delta| <= 2 w (1 + |delta|) / |c[k+2] - c[k+1]|. @return the count (n - 2, or 0).
+ */
+int hd_cont_cascade_ratios(const double *c, int n, double w, double *delta, double *err);
+
 /** Events on a branch. */
 typedef enum hd_cont_event {
   HD_CONT_NONE = 0, /**< a regular point */
@@ -73,6 +83,8 @@ void hd_cont_opts_default(hd_cont_opts *o);
 typedef struct hd_cont_point {
   double value;            /**< the parameter, user unit */
   double value2;           /**< on a locus, the second parameter (user unit); else NaN */
+  int branch;              /**< the branch it lies on: 0 the first, k the k-th switched to */
+  int parent;              /**< the branch whose period doubling gave birth to it; -1 */
   hd_cont_event event;     /**< HD_CONT_NONE for a step's point, else the located event */
   hd_floquet_result orbit; /**< the orbit there: x, multipliers, stable, lambda1, validity */
 } hd_cont_point;
@@ -88,6 +100,14 @@ typedef struct hd_cont_result {
   long points;             /**< points given to the sink (events included) */
   long events;             /**< events located */
   long switches;           /**< branch switches at period doublings (switch_pd) */
+  int ncascade;            /**< switch_pd: the cascade's period doublings, in order: the
+                                longest chain of doublings each on the period-2N branch
+                                born at the one before (the first found of the longest;
+                                within the HD_CONT_MAX_CASCADE switches, breadth first) */
+  double cascade[HD_CONT_MAX_CASCADE];     /**< their parameter values, user unit */
+  int cascade_period[HD_CONT_MAX_CASCADE]; /**< the period N of the branch each lies on */
+  double locate_width;     /**< the width an event is located to (user unit): each value
+                                is within it of the event */
   double stopped_at;       /**< the parameter of the last point, user unit */
   hd_floquet_result start; /**< the orbit at `from` (its residual when Newton failed) */
 } hd_cont_result;

@@ -71,6 +71,7 @@ typedef struct cont {
   hd_cont_event keep_kind;   /* follow(): the kind of event it keeps (HD_CONT_PD) */
   int stop_kept;             /* follow(): return at the first kept event */
   int closed;                /* follow(): the locus came back to its start */
+  int branch, parent;        /* emit(): the branch followed and the one it was born on */
 } cont;
 
 /* A point on the arc: the unknowns, the orbit there, the tangent. */
@@ -374,6 +375,8 @@ static int emit(const cont *c, hd_cont_sink sink, void *ctx, const node *b, hd_c
   hd_cont_point p;
   p.value = value_of(c, b->y);
   p.value2 = c->curve ? value2_of(c, b->y) : NAN;
+  p.branch = c->branch;
+  p.parent = c->parent;
   p.event = e;
   p.orbit = b->orbit;
   if (c->curve) { /* on a locus one multiplier sits at the critical value (+1 or -1) by
@@ -632,7 +635,17 @@ static int switch_branch(cont *c, const node *pd, node *a) {
   return HD_OK;
 }
 
-#define MAX_SWITCHES 16
+#define MAX_SWITCHES HD_CONT_MAX_CASCADE
+
+int hd_cont_cascade_ratios(const double *c, int n, double w, double *delta, double *err) {
+  int m = 0;
+  for (int k = 0; k + 2 < n; ++k, ++m) {
+    const double d1 = c[k + 1] - c[k], d2 = c[k + 2] - c[k + 1];
+    delta[m] = d1 / d2;
+    err[m] = 2.0 * w * (1.0 + fabs(delta[m])) / fabs(d2);
+  }
+  return m;
+}
 
 static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char *err,
                size_t errlen) {
@@ -641,7 +654,11 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
    * met, at most MAX_SWITCHES in all */
   node *queue = malloc(MAX_SWITCHES * sizeof *queue);
   int qn[MAX_SWITCHES]; /* the period of the branch each doubling lies on */
-  int head = 0, tail = 0;
+  int qb[MAX_SWITCHES]; /* and that branch */
+  int qp[MAX_SWITCHES]; /* the doubling that gave birth to that branch (-1: none) */
+  int head = 0, tail = 0, nbranch = 0;
+  c->branch = 0;
+  c->parent = -1;
   node a;
   if (!queue)
     return HD_ENOMEM;
@@ -651,10 +668,14 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
   int np = 0;
   if (rc == HD_OK)
     rc = follow(c, &a, 0, sink, ctx, res, queue, c->o->switch_pd ? MAX_SWITCHES : 0, &np);
-  for (int i = 0; i < np; ++i)
+  for (int i = 0; i < np; ++i) {
     qn[i] = c->N;
+    qb[i] = 0;
+    qp[i] = -1;
+  }
   tail = np;
   while (rc == HD_OK && head < tail) {
+    const int h = head;
     const node pd = queue[head];
     c->N = qn[head++];
     if (2 * c->N > HD_FLOQUET_MAX_PERIOD)
@@ -663,13 +684,33 @@ static int run(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res, char 
     if (rc != HD_OK)
       break;
     res->switches++;
+    c->branch = ++nbranch;
+    c->parent = qb[h];
     rc = emit(c, sink, ctx, &a, HD_CONT_NONE, res);
     int found = 0;
     if (rc == HD_OK)
       rc = follow(c, &a, 1, sink, ctx, res, queue + tail, MAX_SWITCHES - tail, &found);
-    for (int i = 0; i < found; ++i)
+    for (int i = 0; i < found; ++i) {
       qn[tail + i] = c->N;
+      qb[tail + i] = c->branch;
+      qp[tail + i] = h;
+    }
     tail += found;
+  }
+  /* the cascade: the longest chain of doublings each on the branch born at the one before
+   * (the first found of the longest) */
+  int best = -1, bestd = 0;
+  for (int i = 0; i < tail; ++i) {
+    int d = 1;
+    for (int k = qp[i]; k >= 0; k = qp[k])
+      d++;
+    if (d > bestd)
+      best = i, bestd = d;
+  }
+  res->ncascade = bestd;
+  for (int i = best, k = bestd - 1; i >= 0; i = qp[i], --k) {
+    res->cascade[k] = value_of(c, queue[i].y);
+    res->cascade_period[k] = qn[i];
   }
   free(queue);
   return rc;
@@ -797,6 +838,7 @@ int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_
                                    c.info2->name, c.base2, o->from2, o->to2);
   }
   c.keep_kind = HD_CONT_PD;
+  res->locate_width = o->locate > 0.0 ? o->locate : 1e-6 * fabs(c.range);
   hd_model m;
   int rc = model_at(&c, o->from, c.base2, &m);
   if (rc != HD_OK)
