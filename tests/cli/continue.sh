@@ -80,6 +80,14 @@ print('period-2 fold at', folds)
 sys.exit(0 if ok else 1)
 PYEOF
 check "... and counts the switch in its JSON" grep -q '"branch_switches": *1' "$d/sw.json"
+check "... and its cascade: the one doubling, at the pd row's speed, no ratio" \
+  "$PY" - "$d/sw.json" "$pd" <<'PYEOF'
+import json, sys
+j = json.load(open(sys.argv[1]))['results']
+c = j['cascade']
+ok = len(c) == 1 and c[0]['period'] == 1 and abs(c[0]['value'] - float(sys.argv[2])) < 1e-9
+sys.exit(0 if ok and c[0]['delta'] is None and j['located_to'] > 0 else 1)
+PYEOF
 "$HUMPDYN" continue --from 15 --to 18 "${PD[@]}" --switch-pd --out "$d/sw2.csv" \
   --plot "$d/sw.png" --diagram 31
 check "--diagram draws a sweep's samples behind the branch" test -s "$d/sw.png"
