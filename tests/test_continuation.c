@@ -17,6 +17,12 @@
  *    continuation locates at that height alone (bisection on the sign of det(M + I)), and
  *    one of them against plain runs as above; the locus of the period-2 orbit's fold the
  *    same way against the one-parameter fold;
+ *  - the grazes on the stable period-2 branch of that case: at each of the first two, the
+ *    number of sign changes of each switching function (written here from the documented
+ *    equations: v_u, x_r + delta_u - x_u, v_s - v_u), sampled 4000 times a period along
+ *    the orbit found alone by hd_floquet_model, differs 0.005 km/h below and above it,
+ *    and not 0.02 and 0.03 km/h past the first (sign changes at the edges' jumps are
+ *    counted too: a crossing that moves onto a jump changes no count);
  *  - the refusals.
  */
 #include <math.h>
@@ -24,6 +30,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -162,11 +169,11 @@ static void test_period_doubling(void **state) {
   hd_cont_result r;
   char err[200];
   assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
-  long ipd = -1;
+  long ipd = -1, npd = 0;
   for (long i = 0; i < s.n; ++i)
     if (s.p[i].event == HD_CONT_PD)
-      ipd = i;
-  assert_true(ipd > 0 && r.events == 1);
+      ipd = i, npd++;
+  assert_true(ipd > 0 && npd == 1); /* (the unstable orbit also grazes, at 15.66 km/h) */
   const hd_cont_point *pd = &s.p[ipd];
   /* at the event the leading multiplier is -1 */
   assert_true(fabs(pd->orbit.mu_re[0] + 1.0) <= 1e-5 && pd->orbit.mu_im[0] == 0.0);
@@ -427,6 +434,107 @@ static void test_fold_locus(void **state) {
   assert_true(worst <= 2e-5);
 }
 
+typedef struct signs {
+  const hd_model *m;
+  double prev[3];
+  long n, changes[3];
+} signs;
+
+static int on_grid(void *ctx, double t, const double *x, double xr, double a_s) {
+  signs *s = ctx;
+  (void)t;
+  (void)a_s;
+  /* between the edges x_r is constant: the tire damper's switch is at v_u = 0 */
+  const double g[3] = {x[3], xr + s->m->veh.delta_u - x[2], x[1] - x[3]};
+  for (int i = 0; i < 3; ++i) {
+    if (s->n > 0 && (g[i] < 0.0) != (s->prev[i] < 0.0))
+      s->changes[i]++;
+    s->prev[i] = g[i];
+  }
+  s->n++;
+  return 0;
+}
+
+/* The sign changes of the three switching functions along the period-2 orbit that
+ * hd_floquet_model finds at @p kmh (from the paper's initial state), sampled 4000 times a
+ * period over its two periods. */
+static void guard_signs(const hd_vehicle_params *vp, const hd_road_params *rp, double kmh,
+                        long changes[3]) {
+  hd_road_params q = *rp;
+  q.speed = kmh / 3.6;
+  hd_model m;
+  assert_int_equal(hd_model_init(&m, vp, &q, NULL, 0), HD_OK);
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_floquet_opts fo;
+  hd_floquet_opts_default(&fo);
+  fo.period = 2;
+  hd_floquet_result f;
+  char err[200];
+  assert_int_equal(hd_floquet_model(&m, &cfg, NULL, &fo, &f, err, sizeof err), HD_OK);
+  hd_model_solver_config(&m, &cfg);
+  hd_solver *s = hd_solver_alloc(&cfg, 4, NULL, 0);
+  signs sg;
+  memset(&sg, 0, sizeof sg);
+  sg.m = &m;
+  hd_run_spec sp;
+  hd_run_spec_default(&sp);
+  sp.transient = 0;
+  sp.record = 2;
+  sp.samples_per_period = 4000;
+  hd_sinks sk = {0};
+  sk.ctx = &sg;
+  sk.grid = on_grid;
+  hd_run_result res;
+  assert_int_equal(hd_trajectory_run(&m, s, f.x, &sp, &sk, &res), HD_OK);
+  hd_solver_free(s);
+  memcpy(changes, sg.changes, 3 * sizeof *changes);
+}
+
+static void test_graze(void **state) {
+  (void)state;
+  hd_vehicle_params vp;
+  hd_road_params rp;
+  hd_vehicle_params_default(&vp);
+  hd_road_params_default(&rp);
+  vp.symmetric_damper = 1;
+  vp.tire_liftoff = 1;
+  rp.height = 0.08;
+  hd_solver_config cfg;
+  hd_solver_config_default(&cfg);
+  hd_cont_opts o;
+  hd_cont_opts_default(&o);
+  o.from = 15.0;
+  o.to = 16.9;
+  o.period = 2;
+  static pts s;
+  memset(&s, 0, sizeof s);
+  hd_cont_result r;
+  char err[200];
+  assert_int_equal(hd_continue(&vp, &rp, &cfg, &o, keep, &s, &r, err, sizeof err), HD_OK);
+  double gz[8];
+  int ng = 0;
+  for (long i = 0; i < s.n && i < 400 && ng < 8; ++i)
+    if (s.p[i].event == HD_CONT_GRAZE)
+      gz[ng++] = s.p[i].value;
+  assert_true(ng >= 2);
+  for (int k = 0; k < 2; ++k) {
+    long lo[3], hi[3];
+    const double off = 0.005;
+    guard_signs(&vp, &rp, gz[k] - off, lo);
+    guard_signs(&vp, &rp, gz[k] + off, hi);
+    print_message("graze at %.5f km/h: sign changes of the switches %ld %ld %ld below, %ld %ld "
+                  "%ld above\n",
+                  gz[k], lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    assert_true(lo[0] != hi[0] || lo[1] != hi[1] || lo[2] != hi[2]);
+  }
+  /* a control: 0.025 km/h past the first graze, where the branch shows no change */
+  long lo[3], hi[3];
+  guard_signs(&vp, &rp, gz[0] + 0.02, lo);
+  guard_signs(&vp, &rp, gz[0] + 0.03, hi);
+  assert_true(lo[0] == hi[0] && lo[1] == hi[1] && lo[2] == hi[2]);
+}
+
 /* hd_cont_cascade_ratios against the published ratios of the logistic map's cascade: its
  * period doublings at r = 3, 3.449490, 3.544090, 3.564407, 3.568759, 3.569692, 3.569891,
  * 3.569934 give 4.7514, 4.6562, 4.6683, 4.6686, 4.6692, 4.6694 (Feigenbaum's delta is
@@ -497,6 +605,7 @@ int main(void) {
       cmocka_unit_test(test_switch_at_period_doubling),
       cmocka_unit_test(test_pd_locus),
       cmocka_unit_test(test_fold_locus),
+      cmocka_unit_test(test_graze),
       cmocka_unit_test(test_cascade_ratios),
       cmocka_unit_test(test_refusals),
   };

@@ -16,7 +16,7 @@
 typedef struct cont_out {
   cli_run *r;
   hd_summary_table *tab;
-  long events[HD_CONT_VALID + 1];
+  long events[HD_CONT_LAST + 1];
   long unstable;
   int failed;
   int locus; /* --locus: rows with value2, the figure in the two parameters' plane */
@@ -223,8 +223,8 @@ static size_t phase_lines(const cont_out *o, size_t nph, double *x, double *ys, 
  * both, so the line is continuous), each kind of event a marker; |mu1| = 1 a reference
  * line; with --diagram a sweep's samples in grey behind. */
 static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_config *sc) {
-  static const char *const ev_names[] = {NULL, "fold", "period doubling", "Neimark-Sacker",
-                                         "validity changes"};
+  static const char *const ev_names[] = {NULL,           "fold", "period doubling", "Neimark-Sacker",
+                                         "validity changes", "graze"};
   const cli_run *r = o->r;
   const size_t n = (size_t)o->n;
   size_t nph = 1;
@@ -234,9 +234,9 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
         nph = j + 1;
   double *buf = malloc(4 * n * sizeof *buf + 1);
   double *pb = malloc(3 * nph * (n + 1) * sizeof *pb);
-  double *evy[2][HD_CONT_VALID + 1] = {{0}};
+  double *evy[2][HD_CONT_LAST + 1] = {{0}};
   int ok = buf != NULL && pb != NULL;
-  for (int e = 1; ok && e <= HD_CONT_VALID; e++)
+  for (int e = 1; ok && e <= HD_CONT_LAST; e++)
     for (int q = 0; ok && q < 2; q++)
       ok = (evy[q][e] = malloc(n * sizeof(double) + 1)) != NULL;
   int rc = CLI_CONTINUE;
@@ -247,7 +247,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
   if (rc == CLI_CONTINUE) {
     double *ys[2] = {buf, buf + n}, *yu[2] = {buf + 2 * n, buf + 3 * n};
     const double *y[2] = {o->xs, o->mu};
-    hd_fig_series s[2][3 + HD_CONT_VALID];
+    hd_fig_series s[2][3 + HD_CONT_LAST];
     char dname[96];
     snprintf(dname, sizeof dname, "a sweep's samples (%ld points)",
              r->set.stability.diagram_points);
@@ -257,7 +257,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
       for (size_t i = 0; i < n; i++) {
         ys[q][i] = o->stable[i] || o->ev[i] ? y[q][i] : NAN;
         yu[q][i] = !o->stable[i] || o->ev[i] ? y[q][i] : NAN;
-        for (int e = 1; e <= HD_CONT_VALID; e++)
+        for (int e = 1; e <= HD_CONT_LAST; e++)
           evy[q][e][i] = o->ev[i] == e ? y[q][i] : NAN;
       }
       hd_fig_series *t;
@@ -279,7 +279,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
       t = &s[q][ns[q]++];
       t->name = q == 0 ? "unstable" : NULL;
       t->x = lx, t->y = lu, t->n = ln, t->style = HD_FIG_LINE, t->color = 1, t->dashed = 1;
-      for (int e = 1; e <= HD_CONT_VALID; e++) {
+      for (int e = 1; e <= HD_CONT_LAST; e++) {
         if (!o->events[e])
           continue;
         t = &s[q][ns[q]++];
@@ -330,7 +330,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
   }
   free(buf);
   free(pb);
-  for (int e = 1; e <= HD_CONT_VALID; e++)
+  for (int e = 1; e <= HD_CONT_LAST; e++)
     for (int q = 0; q < 2; q++)
       free(evy[q][e]);
   return rc;
@@ -428,7 +428,7 @@ static int add_results(hd_summary *j, void *ctx) {
     rc = hd_summary_result_long(j, "points", c->res->points);
   if (rc == HD_OK)
     rc = hd_summary_result_long(j, "events", c->res->events);
-  for (int e = HD_CONT_FOLD; rc == HD_OK && e <= HD_CONT_VALID; e++) {
+  for (int e = HD_CONT_FOLD; rc == HD_OK && e <= HD_CONT_LAST; e++) {
     char key[32];
     snprintf(key, sizeof key, "%s_events", hd_cont_event_name((hd_cont_event)e));
     rc = hd_summary_result_long(j, key, c->o->events[e]);

@@ -329,6 +329,9 @@ typedef struct hd_monodromy {
   double x_end[HD_LYAP_MAX_DIM]; /**< the base state there (left limit): P(x0) */
   double M[HD_LYAP_MAX_DIM * HD_LYAP_MAX_DIM]; /**< d x_end / d x0, row-major n x n */
   long ncross, njump, ngraze; /**< saltation crossings, jumps, grazing crossings skipped */
+  long guard_cross[8];        /**< located crossings of each guard (saltation applied or
+                                   skipped as grazing), ode->nguard of them; a guard's
+                                   mode changed by a jump is not counted */
   hd_solver_stats stats;
   hd_validity validity;       /**< over [t0, t_end] */
 } hd_monodromy;

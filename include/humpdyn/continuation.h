@@ -27,6 +27,9 @@
 extern "C" {
 #endif
 
+/** Samples a period of the switching functions for the graze test. */
+#define HD_CONT_GRAZE_SAMPLES 4000
+
 /** Most branch switches (switch_pd), and so the longest cascade. */
 #define HD_CONT_MAX_CASCADE 16
 
@@ -43,10 +46,17 @@ typedef enum hd_cont_event {
   HD_CONT_FOLD = 1, /**< a multiplier at +1: the branch turns back */
   HD_CONT_PD = 2,   /**< a multiplier at -1: period doubling */
   HD_CONT_NS = 3,   /**< a complex pair on the unit circle: Neimark-Sacker */
-  HD_CONT_VALID = 4 /**< the orbit enters or leaves the model's physical range */
+  HD_CONT_VALID = 4, /**< the orbit enters or leaves the model's physical range */
+  HD_CONT_GRAZE = 5, /**< the orbit starts (or stops) crossing a switching surface (tire
+                          lift-off or tension, a damper's switch) or meets one
+                          tangentially: the number of sign changes of a guard along the
+                          orbit (sampled HD_CONT_GRAZE_SAMPLES times a period, the jumps'
+                          included, so that a crossing moving onto a jump changes nothing)
+                          changes */
+  HD_CONT_LAST = HD_CONT_GRAZE
 } hd_cont_event;
 
-/** "", "fold", "pd", "ns", "valid". */
+/** "", "fold", "pd", "ns", "valid", "graze". */
 const char *hd_cont_event_name(hd_cont_event e);
 
 /** What to continue and how. Fill with hd_cont_opts_default(). */

@@ -61,6 +61,10 @@ typedef struct hd_floquet_result {
   double lambda1;                                          /**< ln|mu1| / (N T), 1/s */
   double M[HD_LYAP_MAX_DIM * HD_LYAP_MAX_DIM]; /**< the monodromy matrix at x, row-major */
   long ncross;          /**< saltation crossings on the orbit (one period-N run) */
+  long guard_cross[8];  /**< of them, the crossings of each guard (hd_monodromy) */
+  long guard_signs[8];  /**< continue: the sign changes of each guard along the orbit,
+                             sampled HD_CONT_GRAZE_SAMPLES times a period on the dense
+                             output, those at the road's jumps included (0: not counted) */
   hd_validity validity; /**< of the orbit (one period-N run from x) */
   const char *why;      /**< static reason when a run failed, else NULL */
 } hd_floquet_result;

@@ -32,8 +32,8 @@
 #define WMAX (NMAX + 2) /* unknowns at most: x, p1, p2 */
 
 const char *hd_cont_event_name(hd_cont_event e) {
-  static const char *const names[] = {"", "fold", "pd", "ns", "valid"};
-  return (int)e >= 0 && (int)e <= HD_CONT_VALID ? names[e] : "?";
+  static const char *const names[] = {"", "fold", "pd", "ns", "valid", "graze"};
+  return (int)e >= 0 && (int)e <= HD_CONT_LAST ? names[e] : "?";
 }
 
 void hd_cont_opts_default(hd_cont_opts *o) {
@@ -115,6 +115,64 @@ static int map_plain(const cont *c, double v, double v2, const double *x, double
   hd_model_ode(&m, &mc, t0, &ode);
   hd_solver_reset(c->base);
   hd_solver_set_ref_period(c->base, m.road.period);
+  memcpy(px, x, c->n * sizeof *px);
+  t = t0;
+  return hd_solver_run(c->base, &ode, &t, px, t1);
+}
+
+/* The sign changes of each guard along the orbit from x over N periods at v, v2: the
+ * guards sampled HD_CONT_GRAZE_SAMPLES times a period on the dense output of every
+ * step (the observer's context is the model's, the first member of this one). */
+typedef struct sampler {
+  hd_model_ode_ctx mc; /* first: the ode's context */
+  const hd_ode *ode;
+  double t0, dt;
+  long next; /* the next sample's index */
+  double prev[8];
+  long *count;
+} sampler;
+
+static int sample_step(void *ctx, const hd_step_info *si) {
+  sampler *sp = ctx;
+  double x[HD_SOLVER_MAX_DIM], g[8];
+  for (;;) {
+    const double ts = sp->t0 + (double)sp->next * sp->dt;
+    if (ts > si->t1)
+      return 0;
+    if (ts >= si->t0) {
+      hd_solver_dense(si->solver, ts, x);
+      sp->ode->guards(&sp->mc, ts, x, g);
+      for (size_t i = 0; i < sp->ode->nguard && i < 8; ++i) {
+        if (sp->next > 0 && (g[i] < 0.0) != (sp->prev[i] < 0.0))
+          sp->count[i]++;
+        sp->prev[i] = g[i];
+      }
+    }
+    sp->next++;
+  }
+}
+
+static int guard_signs(const cont *c, double v, double v2, const double *x, long *count) {
+  hd_model m;
+  memset(count, 0, 8 * sizeof *count);
+  if (model_at(c, v, v2, &m) != HD_OK)
+    return HD_EINVAL;
+  double t0, t1, t;
+  times(c, &m, &t0, &t1);
+  sampler sp;
+  memset(&sp, 0, sizeof sp);
+  hd_ode ode;
+  hd_model_ode(&m, &sp.mc, t0, &ode);
+  if (!ode.guards)
+    return HD_OK;
+  ode.on_step = sample_step;
+  sp.ode = &ode;
+  sp.t0 = t0;
+  sp.dt = m.road.period / HD_CONT_GRAZE_SAMPLES;
+  sp.count = count;
+  hd_solver_reset(c->base);
+  hd_solver_set_ref_period(c->base, m.road.period);
+  double px[NMAX];
   memcpy(px, x, c->n * sizeof *px);
   t = t0;
   return hd_solver_run(c->base, &ode, &t, px, t1);
@@ -223,6 +281,7 @@ static int eval(const cont *c, const double *y, double *G, double *J, hd_floquet
   memcpy(orb->x, x, n * sizeof *x);
   memcpy(orb->M, md.M, n * n * sizeof *md.M);
   orb->ncross = md.ncross;
+  memcpy(orb->guard_cross, md.guard_cross, sizeof orb->guard_cross);
   orb->validity = md.validity;
   orb->t0 = t0;
   for (size_t i = 0; i < n; ++i)
@@ -262,6 +321,9 @@ static int correct(const cont *c, const double *ystar, const double *row, double
         d += (y[i] - ystar[i]) * (y[i] - ystar[i]);
       if (dmax > 0.0 && sqrt(d) > dmax)
         return HD_ENOCONV;
+      if (!c->curve && (rc = guard_signs(c, value_of(c, y), value2_of(c, y), b->orbit.x,
+                                         b->orbit.guard_signs)) != HD_OK)
+        return rc;
       memcpy(b->y, y, w * sizeof *y);
       memcpy(b->J, J, m * w * sizeof *J);
       return HD_OK;
@@ -306,10 +368,12 @@ static int tangent(const cont *c, node *b, const double *prev) {
 typedef struct tests {
   double fold, pd;
   int ns_out, npairs, valid;
+  long cross[8]; /* the sampled sign changes of each guard */
 } tests;
 
 static tests tests_of(const hd_floquet_result *r) {
-  tests t = {1.0, 1.0, 0, 0, r->validity.valid};
+  tests t = {1.0, 1.0, 0, 0, r->validity.valid, {0}};
+  memcpy(t.cross, r->guard_signs, sizeof t.cross);
   double complex pf = 1.0, pp = 1.0;
   for (size_t i = 0; i < r->n; ++i) {
     const double complex mu = r->mu_re[i] + I * r->mu_im[i];
@@ -335,6 +399,8 @@ static int changed(hd_cont_event e, const tests *a, const tests *b) {
     return a->npairs == b->npairs && a->ns_out != b->ns_out;
   case HD_CONT_VALID:
     return a->valid != b->valid;
+  case HD_CONT_GRAZE:
+    return memcmp(a->cross, b->cross, sizeof a->cross) != 0;
   default:
     return 0;
   }
@@ -426,6 +492,9 @@ static int start(cont *c, node *a, hd_cont_result *res, char *err, size_t errlen
     return er;
   a->orbit.residual = res->start.residual;
   a->orbit.iterations = res->start.iterations;
+  er = guard_signs(c, c->o->from, c->base2, a->orbit.x, a->orbit.guard_signs);
+  if (er != HD_OK)
+    return er;
   double prev[WMAX] = {0};
   prev[n] = 1.0;
   return tangent(c, a, prev);
@@ -480,7 +549,7 @@ static int events_between(const cont *c, const node *a, const node *b, int first
   double dist = 0.0;
   for (size_t i = 0; i < w; ++i)
     dist += (b->y[i] - a->y[i]) * a->t[i];
-  for (int e = HD_CONT_FOLD; e <= HD_CONT_VALID; ++e)
+  for (int e = HD_CONT_FOLD; e <= HD_CONT_LAST; ++e)
     /* the first step of a branch born at a period doubling leaves its branch point,
      * where the period-2N map has the multiplier +1: not a fold */
     if (!(first_of_switch && e == HD_CONT_FOLD) && changed((hd_cont_event)e, &ta, &tb) &&
@@ -556,8 +625,8 @@ static int follow(cont *c, node *a0, int switched, hd_cont_sink sink, void *ctx,
     rc = tangent(c, &b, a.t);
     if (rc != HD_OK)
       return rc;
-    node ev[4];
-    hd_cont_event kind[4];
+    node ev[HD_CONT_LAST];
+    hd_cont_event kind[HD_CONT_LAST];
     const int ne = c->curve ? 0 : events_between(c, &a, &b, switched && k == 1, ev, kind);
     int stop = 0;
     for (int i = 0; rc == HD_OK && i < ne && !stop; ++i) {
@@ -628,6 +697,8 @@ static int switch_branch(cont *c, const node *pd, node *a) {
   memcpy(a->y, pd->y, (n + 1) * sizeof *a->y);
   double G[WMAX];
   rc = eval(c, a->y, G, a->J, &a->orbit);
+  if (rc == HD_OK)
+    rc = guard_signs(c, value_of(c, a->y), c->base2, a->orbit.x, a->orbit.guard_signs);
   if (rc != HD_OK)
     return rc;
   memcpy(a->t, v, n * sizeof *v);

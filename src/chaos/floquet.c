@@ -399,6 +399,7 @@ int hd_floquet_model(const hd_model *m, const hd_solver_config *cfg, const doubl
   if (rc == HD_OK || rc == HD_ENOCONV) {
     memcpy(res->M, md.M, n * n * sizeof *md.M);
     res->ncross = md.ncross;
+    memcpy(res->guard_cross, md.guard_cross, sizeof res->guard_cross);
     res->validity = md.validity;
     int er = hd_floquet_multipliers(res, tau);
     if (er != HD_OK && rc == HD_OK)

@@ -344,6 +344,7 @@ typedef struct var_ctx {
   double tau;
   double logdet; /* log|det S| of the jumps and crossings in the current interval */
   long njump, ncross, ngraze;
+  long guard_cross[8]; /* located crossings per guard */
   double jump_dev, salt_dev;
 } var_ctx;
 
@@ -553,6 +554,7 @@ static void apply_saltation(var_ctx *c, double t, double *X) {
     unsigned bit = 1u << i;
     if (!(changed & bit))
       continue;
+    c->guard_cross[i]++;
     double fm[HD_LYAP_MAX_DIM], fp[HD_LYAP_MAX_DIM], grad[HD_LYAP_MAX_DIM], dhdt;
     double S[HD_LYAP_MAX_DIM * HD_LYAP_MAX_DIM];
     b->rhs(b->ctx, t, X, cur, fm);
@@ -703,6 +705,7 @@ int hd_monodromy_ode(hd_lyap_workspace *w, const hd_lyap_system *sys, double t0,
   res->ncross = c.ncross;
   res->njump = c.njump;
   res->ngraze = c.ngraze;
+  memcpy(res->guard_cross, c.guard_cross, sizeof res->guard_cross);
   hd_solver_get_stats(s, &res->stats);
   hd_validity_of(&res->stats, t - t0, &res->validity);
   return rc;
