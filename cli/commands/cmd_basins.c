@@ -305,7 +305,8 @@ static int draw(const cli_run *r, const hd_basins_grid *g, const hd_basins_resul
     hd_settings_batch_config(&r->set, &bc);
     hd_fig_describe(sub, sizeof sub, &rp, 1, NULL, NULL);
     size_t used = strlen(sub);
-    snprintf(solver, sizeof solver, "batched %s", hd_batch_method_name(bc.method, NULL));
+    snprintf(solver, sizeof solver, "batched %s, %d steps/period",
+             hd_batch_method_name(bc.method, NULL), hd_batch_lane_steps(&bc, &r->model));
     snprintf(sub + used, sizeof sub - used, "; %s; %ld + %ld periods; %s = %.4g %s, %s = %.4g %s",
              solver, r->set.run.transient, r->set.run.record, state_names[oth[0]], g->base[oth[0]],
              unit(oth[0]), state_names[oth[1]], g->base[oth[1]], unit(oth[1]));
@@ -332,6 +333,27 @@ static int draw(const cli_run *r, const hd_basins_grid *g, const hd_basins_resul
   free(cat);
   free(mark);
   return rc;
+}
+
+/* One warning line when more than a tenth of the points is unsettled (as map). */
+static void warn_unsettled(const hd_basins_result *res) {
+  long u = 0;
+  for (size_t k = 0; k < res->ngroups; ++k)
+    if (res->group[k].motion == HD_MOTION_UNSETTLED)
+      u += res->group[k].count;
+  if (u * 10 > res->n)
+    fprintf(stderr,
+            "humpdyn: warning: %ld of %ld points unsettled (the transient has not died out, or "
+            "the evidence disagrees): give a larger --transient\n",
+            u, res->n);
+}
+
+/* Progress after every block, and the interrupt check. */
+static int on_block(void *ctx, long done, long total) {
+  cli_progress *p = ctx;
+  (void)total;
+  cli_progress_update(p, (double)done);
+  return cli_interrupted() != 0;
 }
 
 /* Parse, set up and check everything before the run. @return CLI_CONTINUE or the exit. */
@@ -390,12 +412,18 @@ int cmd_basins(const cli_command *cmd, int argc, char **argv) {
   if (rc == CLI_CONTINUE) {
     cli_install_signals();
     hd_settings_batch_config(&r.set, &bc);
-    if (hd_basins_run(&r.model, &bc, &co, &g, &bo, &res, r.err, sizeof r.err) != HD_OK) {
+    cli_progress_start(&r.prog, r.set.quiet, (double)g.nx * (double)g.ny, "points");
+    bo.progress = on_block;
+    bo.ctx = &r.prog;
+    int st = hd_basins_run(&r.model, &bc, &co, &g, &bo, &res, r.err, sizeof r.err);
+    cli_progress_finish(&r.prog);
+    if (st == HD_EINTERRUPTED || (st == HD_OK && cli_interrupted())) {
+      cli_discard_outputs(&r);
+      cli_error("interrupted by %s; no output written", cli_signal_name(cli_interrupted()));
+      rc = cli_interrupt_exit();
+    } else if (st != HD_OK) {
       cli_error("%s; no output written", r.err);
       rc = CLI_EXIT_FAIL;
-    } else if (cli_interrupted()) {
-      cli_error("interrupted; no output written");
-      rc = cli_interrupt_exit();
     }
   }
   if (rc == CLI_CONTINUE)
@@ -414,6 +442,7 @@ int cmd_basins(const cli_command *cmd, int argc, char **argv) {
       why |= res.group[k].outside_why;
     }
     cli_warn_outside_points(&r.set, outside, res.n, why);
+    warn_unsettled(&res);
     rc = cli_finish(&r, NULL, add_results, &jc, NULL);
   }
   hd_summary_table_free(jc.rows);

@@ -66,7 +66,11 @@ typedef struct hd_basins_grid {
 typedef struct hd_basins_opts {
   double match_tol; /**< m: two periodic lanes' points coincide within this (velocities:
                          match_tol 2 pi / T) (1e-6) */
-  long block;       /**< lanes per hd_batch_run, >= 8 (4096): bounds the memory */
+  long block;       /**< lanes per hd_batch_run, >= 8 (1024): bounds the memory */
+  /** Called after every block with the lanes done and in all (NULL: none); a non-zero
+   *  return stops the run (HD_EINTERRUPTED). */
+  int (*progress)(void *ctx, long done, long total);
+  void *ctx;
 } hd_basins_opts;
 
 /** match_tol 1e-6 m, block 1024. */
@@ -116,8 +120,9 @@ double hd_basins_bytes(const hd_basins_grid *g, const hd_classify_opts *co,
 /**
  * Check @p g, @p co and @p o before a run: the axes (0..3, different), the ranges (finite,
  * from < to), nx and ny in [2, 1e6], nx ny <= 1e12, base finite, co->max_period in
- * [1, HD_BASINS_MAX_PERIOD], no transient_auto, record >= 2 max_period + 8 (every period
- * tried is seen twice and the transient diagnosis has room), match_tol finite and > 0,
+ * [1, HD_BASINS_MAX_PERIOD], no transient_auto, transient >= 0, record >= 20 (as
+ * hd_classify_run; a period N is tried only when the record holds it twice), match_tol
+ * finite and > 0,
  * block >= 8. @return HD_OK or HD_EINVAL (message in @p err).
  */
 int hd_basins_check(const hd_basins_grid *g, const hd_classify_opts *co, const hd_basins_opts *o,
@@ -127,7 +132,8 @@ int hd_basins_check(const hd_basins_grid *g, const hd_classify_opts *co, const h
  * Run the grid @p g of model @p m on the batched engine @p bc (its threads), classify and
  * group the lanes (above), into @p res (allocated here).
  * @return HD_OK; HD_EINVAL (hd_basins_check fails, a bad model or configuration, or more
- *         than HD_BASINS_MAX_GROUPS groups: message in @p err); HD_ENOMEM.
+ *         than HD_BASINS_MAX_GROUPS groups: message in @p err); HD_EINTERRUPTED (the
+ *         progress callback said stop); HD_ENOMEM.
  *         On error @p res holds nothing to free.
  */
 int hd_basins_run(const hd_model *m, const hd_batch_config *bc, const hd_classify_opts *co,

@@ -65,11 +65,9 @@ int hd_basins_check(const hd_basins_grid *g, const hd_classify_opts *co, const h
                    co->max_period, HD_BASINS_MAX_PERIOD);
   if (co->transient < 0)
     return hd_fail(err, errlen, HD_EINVAL, "basins: transient %ld: must be >= 0", co->transient);
-  if (co->record < 2L * co->max_period + 8)
-    return hd_fail(err, errlen, HD_EINVAL,
-                   "basins: record %ld: must be >= 2 max_period + 8 = %d (every period tried "
-                   "seen twice)",
-                   co->record, 2 * co->max_period + 8);
+  if (co->record < 20)
+    return hd_fail(err, errlen, HD_EINVAL, "basins: record %ld: must be >= 20 (as classify)",
+                   co->record);
   if (!hd_isfinite(o->match_tol) || !(o->match_tol > 0.0))
     return hd_fail(err, errlen, HD_EINVAL, "basins: match tolerance %g: must be finite and > 0",
                    o->match_tol);
@@ -233,6 +231,39 @@ static int block_alloc(block_buf *b, size_t cap, long record) {
   return HD_OK;
 }
 
+/* hd_classify_run with the batched method's scalar twin on the lanes b->redo[r] whose
+ * r has b->cres[r].status HD_EINVAL (@p nt threads, a workspace each; each lane's result
+ * depends on that lane only). */
+static int scalar_pass(const hd_classify_opts *co, const hd_batch_config *bc, block_buf *b,
+                       size_t nr, int nt) {
+  hd_solver_config sc;
+  if (hd_batch_twin_config_lane(bc, &b->models[0], &sc) != HD_OK)
+    return HD_EINVAL;
+  hd_model_solver_config(&b->models[0], &sc);
+  int rc = HD_OK;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nt)
+#endif
+  {
+    hd_classify_workspace *cw = hd_classify_alloc(&sc, co, NULL, 0);
+    if (!cw) {
+#ifdef _OPENMP
+#pragma omp atomic write
+#endif
+      rc = HD_ENOMEM;
+    }
+#ifdef _OPENMP
+#pragma omp for schedule(dynamic, 1)
+#endif
+    for (size_t r = 0; r < nr; ++r)
+      if (cw && b->cres[r].status == HD_EINVAL)
+        hd_classify_run(cw, &b->models[0], b->x0r + 4 * r, &b->cres[r]);
+    hd_classify_free(cw);
+  }
+  (void)nt;
+  return rc;
+}
+
 /* Classify again the settled lanes without a period (b->redo[0..nr-1]): hd_classify_batch,
  * and where it cannot (tire lift-off) hd_classify_run with the batched method's scalar
  * twin. A periodic verdict there disagrees with the batched window: unsettled. */
@@ -242,28 +273,18 @@ static int reclassify(basins_work *w, const hd_batch_config *bc, block_buf *b, s
   int rc = hd_classify_batch(bc, w->co, 0, nr, b->models, b->x0r, b->cres);
   if (rc != HD_OK)
     return rc;
-  hd_classify_workspace *cw = NULL;
+  long nscalar = 0;
+  for (size_t r = 0; r < nr; ++r)
+    nscalar += b->cres[r].status == HD_EINVAL;
+  if (nscalar && (rc = scalar_pass(w->co, bc, b, nr, hd_threads_resolve(bc->threads))) != HD_OK)
+    return rc;
+  w->res->scalar_lanes += nscalar;
+  w->res->batch_lanes += (long)nr - nscalar;
   for (size_t r = 0; r < nr; ++r) {
-    hd_classify_result *cr = &b->cres[r];
-    if (cr->status == HD_EINVAL) {
-      if (!cw) {
-        hd_solver_config sc;
-        if (hd_batch_twin_config_lane(bc, &b->models[0], &sc) != HD_OK)
-          return HD_EINVAL;
-        hd_model_solver_config(&b->models[0], &sc);
-        cw = hd_classify_alloc(&sc, w->co, NULL, 0);
-        if (!cw)
-          return HD_ENOMEM;
-      }
-      hd_classify_run(cw, &b->models[0], b->x0r + 4 * r, cr);
-      w->res->scalar_lanes++;
-    } else {
-      w->res->batch_lanes++;
-    }
+    const hd_classify_result *cr = &b->cres[r];
     hd_motion mo = cr->status == HD_OK ? cr->motion : HD_MOTION_UNKNOWN;
     b->motion[b->redo[r]] = mo == HD_MOTION_PERIODIC ? HD_MOTION_UNSETTLED : mo;
   }
-  hd_classify_free(cw);
   return HD_OK;
 }
 
@@ -402,6 +423,8 @@ int hd_basins_run(const hd_model *m, const hd_batch_config *bc, const hd_classif
   for (long i0 = 0; rc == HD_OK && i0 < n; i0 += (long)cap) {
     size_t nb = (size_t)(n - i0 < (long)cap ? n - i0 : (long)cap);
     rc = run_block(&w, m, bc, &b, i0, nb, err, errlen);
+    if (rc == HD_OK && o->progress && o->progress(o->ctx, i0 + (long)nb, n))
+      rc = hd_fail(err, errlen, HD_EINTERRUPTED, "basins: interrupted");
   }
   block_free(&b);
   if (rc == HD_OK && (rc = number_groups(&w)) != HD_OK)

@@ -1,0 +1,165 @@
+#!/usr/bin/env bash
+# basins.sh - `humpdyn basins`: basins of attraction over a grid of initial states
+# (docs/physics.md §9.4, docs/cli.md §7.8c).
+#
+# The checks compare with what other commands compute, not with the program's own output:
+#  * coexistence: the symmetric damper with tire lift-off over 80 mm humps at 16.8 km/h,
+#    where `continue` (a branch of periodic orbits) finds a stable period 1 and a stable
+#    period 2 side by side (16.60-16.99 km/h): basins must find an attractor of each
+#    period, and each attractor's Poincare points must contain the fixed point that
+#    `floquet --period N` finds by Newton on the scalar dop853 solver, within 2e-5 in
+#    every component (m, m/s). Measured (x86-64, this script's commands): 8.3e-6 for
+#    period 1 (its v_u), 3.3e-6 for period 2: the batched dp8's own error at its default
+#    steps, the tolerance about 2.4 times the larger;
+#  * chaos at 12 km/h (the same vehicle): every point chaotic, as `classify` says on the
+#    scalar solver from the paper's initial condition;
+#  * a single attractor at the paper's parameters (50 km/h): one period-1 group with
+#    fraction 1, its point floquet's within the same tolerance (measured 5.1e-8);
+#  * the rows the same for --threads 1 and 2; the CSV counts equal the JSON's;
+#  * the refusals: exit 2, one line, nothing written (a grid too large for the memory
+#    allowed under `ulimit -v` included).
+source "$(dirname "$0")/lib.bash"
+
+PY=/usr/bin/python3
+d=$TMPROOT
+LIFT=(--height 80 --set vehicle.symmetric_damper=true --set vehicle.tire_liftoff=true)
+
+# the fixed point of `floquet` as "x_s v_s x_u v_u"
+fixed_point() {
+  "$HUMPDYN" floquet "$@" --out "$d/fp.csv" &&
+    echo "$(csv_value "$d/fp.csv" x_s) $(csv_value "$d/fp.csv" v_s)" \
+      "$(csv_value "$d/fp.csv" x_u) $(csv_value "$d/fp.csv" v_u)"
+}
+
+# check_attractor JSON PERIOD "x_s v_s x_u v_u": an attractor of PERIOD has a Poincare point
+# within 2e-5 (each component) of the given state.
+check_attractor() {
+  "$PY" - "$1" "$2" $3 <<'PYEOF'
+import json, sys
+r = json.load(open(sys.argv[1]))['results']
+N, ref = int(sys.argv[2]), [float(v) for v in sys.argv[3:7]]
+labels = [a['label'] for a in r['attractors'] if a['motion'] == 'periodic' and a['period'] == N]
+best = min((max(abs(p[c] - ref[i]) for i, c in enumerate(('x_s', 'v_s', 'x_u', 'v_u'))), p['label'])
+           for p in r['attractor_points'] if p['label'] in labels) if labels else (float('inf'), 0)
+print(f'period {N}: attractors {labels}, nearest point (A{best[1]}) off floquet by {best[0]:.3g}')
+sys.exit(0 if best[0] <= 2e-5 else 1)
+PYEOF
+}
+
+# counts: the CSV's points per label equal the JSON's counts, the fractions sum to 1
+check_counts() {
+  "$PY" - "$1" "$2" <<'PYEOF'
+import collections, csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+r = json.load(open(sys.argv[2]))['results']
+n = collections.Counter(int(row['attractor']) for row in rows)
+ok = all(n[a['label']] == a['count'] for a in r['attractors']) and sum(n.values()) == len(rows)
+ok = ok and abs(sum(a['fraction'] for a in r['attractors']) - 1) < 1e-12
+ok = ok and len(rows) == r['points'] * r['points2']
+sys.exit(0 if ok else 1)
+PYEOF
+}
+
+# --- coexistence: period 1 and period 2 at 16.8 km/h --------------------------------------
+"$HUMPDYN" basins --speed 16.8 "${LIFT[@]}" --points 15 --points2 15 --threads 2 \
+  --out "$d/c2.csv" --json "$d/c2.json" --plot "$d/c.png"
+"$HUMPDYN" basins --speed 16.8 "${LIFT[@]}" --points 15 --points2 15 --threads 1 \
+  --out "$d/c1.csv"
+p1=$(fixed_point --speed 16.8 "${LIFT[@]}" --period 1)
+p2=$(fixed_point --speed 16.8 "${LIFT[@]}" --period 2)
+check "coexistence: a period-1 attractor at floquet's period-1 orbit" \
+  check_attractor "$d/c2.json" 1 "$p1"
+check "coexistence: a period-2 attractor at floquet's period-2 orbit" \
+  check_attractor "$d/c2.json" 2 "$p2"
+check "coexistence: the CSV's counts are the JSON's, the fractions sum to 1" \
+  check_counts "$d/c2.csv" "$d/c2.json"
+check "the rows are the same for --threads 1 and 2" cmp -s "$d/c1.csv" "$d/c2.csv"
+check "--plot draws the map" test -s "$d/c.png"
+check "the header is x0,y0,attractor,motion,period,..." \
+  test "$(head -n 1 "$d/c2.csv" | cut -d, -f1-5)" = "x0,y0,attractor,motion,period"
+check "the legend names the basin fractions" grep -q '"A1 period [12] ([0-9.]* %)"' "$d/c2.json"
+
+# --- one attractor at the paper's parameters ------------------------------------------------
+"$HUMPDYN" basins --speed 50 --points 9 --points2 9 --x-from -0.05 --x-to 0.05 \
+  --y-from -0.5 --y-to 0.5 --out "$d/s.csv" --json "$d/s.json"
+p50=$(fixed_point --speed 50 --period 1)
+check "50 km/h: one group, period 1, fraction 1" "$PY" -c "
+import json, sys
+a = json.load(open('$d/s.json'))['results']['attractors']
+sys.exit(0 if len(a) == 1 and a[0]['period'] == 1 and a[0]['fraction'] == 1 else 1)"
+check "50 km/h: the attractor is floquet's period-1 orbit" check_attractor "$d/s.json" 1 "$p50"
+check "50 km/h: the CSV's counts are the JSON's" check_counts "$d/s.csv" "$d/s.json"
+
+# --- chaos: lift-off at 12 km/h (docs/chaos.md: chaotic over 11-13 km/h at 80 mm) --------
+# settled windows without a period are classified again: with lift-off on the scalar twin
+"$HUMPDYN" basins --speed 12 "${LIFT[@]}" --points 3 --points2 3 --out "$d/ch.csv" \
+  --json "$d/ch.json"
+"$HUMPDYN" classify --speed 12 "${LIFT[@]}" --out "$d/cl.csv"
+check "12 km/h: classify (scalar dop853, from the paper's start) says chaotic" \
+  test "$(csv_value "$d/cl.csv" motion)" = chaotic
+check "12 km/h: every grid point in one chaotic group, classified on the scalar twin" "$PY" -c "
+import json, sys
+r = json.load(open('$d/ch.json'))['results']
+a = r['attractors']
+sys.exit(0 if len(a) == 1 and a[0]['motion'] == 'chaotic' and a[0]['count'] == 9
+         and r['scalar_lanes'] == 9 else 1)"
+
+# --- refusals -------------------------------------------------------------------------------
+expect_error_msg 2 "--plane with one variable" "--plane x_s: must name two" basins --plane x_s
+expect_error_msg 2 "--plane repeated" "--plane v_s,v_s" basins --plane v_s,v_s
+expect_error_msg 2 "--plane unknown" "--plane x_s,z" basins --plane x_s,z
+expect_error_msg 2 "--x-from >= --x-to" "--x-from 0.1 must be below --x-to 0.1" basins \
+  --x-from 0.1 --x-to 0.1
+expect_error_msg 2 "--y-from > --y-to" "--y-from 1 must be below --y-to -1" basins \
+  --y-from 1 --y-to -1
+expect_error_msg 2 "--points 1" "--points 1: must be in \[2, 100000\]" basins --points 1
+expect_error_msg 2 "--points2 too big" "--points2 100001" basins --points2 100001
+expect_error_msg 2 "--x-from nan" "--x-from nan: not a finite number" basins --x-from nan
+expect_error_msg 2 "--y-to inf" "--y-to inf: not a finite number" basins --y-to inf
+expect_error_msg 2 "--points text" "--points ten: not an integer" basins --points ten
+expect_error_msg 2 "--match-tol 0" "match tolerance 0" basins --match-tol 0
+expect_error_msg 2 "--transient auto" "--transient auto" basins --transient auto
+expect_error_msg 2 "--engine scalar" "batched engine only" basins --engine scalar
+expect_error_msg 2 "an adaptive --method" "batched engine only" basins --method dop853
+expect_error_msg 2 "--record below 20" "record" basins --record 19
+expect_error_msg 2 "rows over the output limit" "more than the limit of 2 GiB" basins \
+  --points 100000 --points2 100000
+expect_error_msg 2 "a map too large to draw" "too large to draw" basins --points 3000 \
+  --points2 3000 --plot "$d/big.png"
+
+# SIGINT during a long grid (90000 points, several seconds): exit 130 after the block in
+# progress, one line, nothing written
+new_case
+rc_int=0
+"$HUMPDYN" basins --points 300 --points2 300 --out "$CASEDIR/x.csv" --json "$CASEDIR/x.json" \
+  >"$CASEDIR/stdout" 2>"$CASEDIR/stderr" &
+pid=$!
+sleep 1
+kill -INT "$pid"
+wait "$pid" || rc_int=$?
+check "SIGINT: exit 130, one line, nothing written" \
+  test "$rc_int" -eq 130 -a "$(wc -l <"$CASEDIR/stderr")" -eq 1 -a -z "$(leftovers "$CASEDIR")"
+check "SIGINT: the line says so" grep -q "^humpdyn: error: interrupted by SIGINT" "$CASEDIR/stderr"
+
+# memory: the same small grid runs under `ulimit -v 80000` (80 MB), a 1000 x 1000 grid
+# (about 96 MB by hd_basins_bytes) is refused before anything runs. Not under AddressSanitizer:
+# its shadow memory needs an address space without limit.
+if [ -n "${HD_TEST_SANITIZED:-}" ] || nm "$HUMPDYN" 2>/dev/null | grep -q '__asan_init'; then
+  echo "note - the ulimit -v checks are left out in a sanitizer build"
+else
+  new_case
+  rc_small=0 rc_big=0
+  (ulimit -v 80000 && "$HUMPDYN" basins --points 5 --points2 5 --out "$CASEDIR/s.csv") \
+    >/dev/null 2>&1 || rc_small=$?
+  (ulimit -v 80000 && "$HUMPDYN" basins --points 1000 --points2 1000 --out "$CASEDIR/x.csv") \
+    >"$CASEDIR/stdout" 2>"$CASEDIR/stderr" || rc_big=$?
+  check "under ulimit -v 80000 a 5 x 5 grid runs" test "$rc_small" -eq 0
+  check "under ulimit -v 80000 a 1000 x 1000 grid is refused: exit 2, one line, nothing written" \
+    test "$rc_big" -eq 2 -a "$(wc -l <"$CASEDIR/stderr")" -eq 1 -a ! -e "$CASEDIR/x.csv" \
+    -a -z "$(leftovers "$CASEDIR")"
+  check "the refusal states the memory and the limit" grep -qE \
+    "^humpdyn: error: basins would hold about [0-9.]+ MB in memory .*allowed by the address-space limit" \
+    "$CASEDIR/stderr"
+fi
+
+finish
