@@ -138,7 +138,7 @@ static char *dup_str(const char *s) {
 
 static const char *const bind_commands[] = {
     "info",     "simulate", "poincare",    "phase", "psp",     "comfort", "classify",
-    "lyapunov", "floquet",  "continue", "bifurcation", "map",   "regions", NULL};
+    "lyapunov", "floquet",  "continue", "bifurcation", "map",   "regions", "basins", NULL};
 
 const char *const *hd_bind_commands(void) { return bind_commands; }
 

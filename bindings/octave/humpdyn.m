@@ -7,7 +7,7 @@ function varargout = humpdyn(varargin)
 %   c = humpdyn('commands')    the commands, a 1 x n cell array of char
 %
 %   COMMAND is one of simulate, poincare, phase, psp, comfort, classify, lyapunov,
-%   floquet, continue, bifurcation, regions, map, info. NAME is an option of the humpdyn program
+%   floquet, continue, bifurcation, regions, map, basins, info. NAME is an option of the humpdyn program
 %   without the leading '--' ('speed', 'samples_per_period' or 'samples-per-period')
 %   or a config key 'SECTION.KEY' ('vehicle.ms'); `humpdyn COMMAND --help` and
 %   `humpdyn help config` in a shell list them.

@@ -59,6 +59,8 @@ function nfail = test_humpdyn()
      'record', 3}
     {'map', 'from', 40, 'to', 50, 'points', 3, 'points2', 2, 'transient', 5, 'record', 20}
     {'regions', 'from', 40, 'to', 50, 'points', 3, 'transient', 5, 'record', 20}
+    {'basins', 'speed', 50, 'points', 4, 'points2', 3, 'x_from', -0.02, 'x_to', 0.02, ...
+     'y_from', -0.2, 'y_to', 0.2, 'transient', 400, 'record', 40}
     {'info', 'speed', 55, 'vehicle.ms', 300, 'road.keep', 'period'}
   };
   for i = 1:numel(cases)

@@ -58,7 +58,7 @@ from ._humpdyn import Error, InputError, RunError
 
 __all__ = [
     "simulate", "poincare", "phase", "psp", "comfort", "classify", "lyapunov", "floquet",
-    "continue_", "bifurcation", "map", "regions", "info", "run", "commands", "Result", "Error", "InputError",
+    "continue_", "bifurcation", "map", "regions", "basins", "info", "run", "commands", "Result", "Error", "InputError",
     "RunError", "ArgumentTypeError", "HumpdynWarning", "__version__",
 ]
 
@@ -278,6 +278,12 @@ map = _command(
     "map", "Two-parameter sweep: motion type over a grid (humpdyn map).",
     "Also: param, from_, to, points, param2, from2, to2, points2, max_period.",
     "columns value1, value2, motion (str), period, lyapunov, valid (str), valid_reason,\n"
+    "    outside_fraction.")
+basins = _command(
+    "basins", "Attractors and their basins over a grid of initial states (humpdyn basins).",
+    "Also: plane ('x_s,v_s'), x_from, x_to, y_from, y_to, points, points2, match_tol,\n"
+    "    max_period. The batched engine only.",
+    "columns x0, y0, attractor, motion (str), period, valid (str), valid_reason,\n"
     "    outside_fraction.")
 regions = _command(
     "regions", "A sweep merged into intervals of one motion type (humpdyn regions).",

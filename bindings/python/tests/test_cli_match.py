@@ -192,6 +192,15 @@ def test_bifurcation_compare():
     assert sorted(set(r["config"].tolist())) == [0.0, 1.0, 2.0]
 
 
+def test_basins():
+    kw = dict(speed=50, points=4, points2=3, x_from=-0.02, x_to=0.02, y_from=-0.2,
+              y_to=0.2, transient=400, record=40)
+    r = humpdyn.basins(**kw)
+    header, rows = check_table("basins", kw, r)
+    assert header[:5] == ["x0", "y0", "attractor", "motion", "period"] and len(rows) == 12
+    assert set(r["motion"]) == {"periodic"} and set(r["period"]) == {1.0}
+
+
 def test_map():
     kw = dict(points=3, points2=2, transient=20, record=50)
     r = humpdyn.map(**kw)
