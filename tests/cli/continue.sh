@@ -5,7 +5,8 @@
 # Checked against other outputs, not the program's verdict:
 #  * points of the paper's branch against `floquet` run on its own at the same speed;
 #  * the period-doubling row: mu1 = -1 there, stable changes across it, and `floquet` just
-#    below and above it says unstable and stable;
+#    below and above it says unstable and stable; a supercritical one (86 mm) against
+#    brute-force `classify` either side;
 #  * the columns, the ends at --from and --to, the JSON counts;
 # then the refusals.
 source "$(dirname "$0")/lib.bash"
@@ -94,6 +95,20 @@ check "--diagram draws a sweep's samples behind the branch" test -s "$d/sw.png"
 check "--diagram and --plot leave the rows as they are" cmp -s "$d/sw.csv" "$d/sw2.csv"
 expect_error_msg 2 "--diagram without --plot" "no --plot given" continue --diagram 31
 expect_error_msg 2 "--diagram 0.5" "--diagram" continue --diagram 0.5 --plot "$d/x.png"
+
+# a supercritical doubling (86 mm): the period-1 branch's pd against brute-force classify
+# from the paper's initial condition 0.03 km/h either side (a long transient: near the
+# doubling the approach is slow)
+P86=(--height 86 --set vehicle.symmetric_damper=true --set vehicle.tire_liftoff=true)
+"$HUMPDYN" continue --from 17 --to 18.5 "${P86[@]}" --out "$d/p86.csv"
+pd86=$(awk -F, '$11 == "pd" { print $1 }' "$d/p86.csv")
+"$HUMPDYN" classify --speed "$("$PY" -c "print($pd86 - 0.03)")" "${P86[@]}" --transient 5000 \
+  --out "$d/c1.csv"
+"$HUMPDYN" classify --speed "$("$PY" -c "print($pd86 + 0.03)")" "${P86[@]}" --transient 5000 \
+  --out "$d/c2.csv"
+check "86 mm: pd at $pd86 km/h; classify says period 2 below and period 1 above" test \
+  "$(kv "$d/c1.csv" motion)/$(kv "$d/c1.csv" period),$(kv "$d/c2.csv" motion)/$(kv "$d/c2.csv" period)" \
+  = "periodic/2,periodic/1"
 
 # --locus: the locus of that period doubling in speed x height; a point of it far from the
 # base height against the one-parameter continuation run at that height alone
