@@ -878,6 +878,91 @@ typedef struct fig_sweep {
   int nrg;
 } fig_sweep;
 
+/* A locus of an event in speed x height (continue --locus): its rows into <stem>.csv, its
+ * points kept for the figure and the report. */
+typedef struct locus {
+  hd_outfile csv;
+  double *v, *h; /* km/h, mm, in order along the locus */
+  long n, cap;
+  int status;
+} locus;
+
+static int on_locus(void *ctx, const hd_cont_point *q) {
+  locus *l = ctx;
+  if (cli_cont_row(l->csv.fp, NULL, q, 1)) return 1;
+  if (l->n == l->cap) {
+    long cap = l->cap ? 2 * l->cap : 128;
+    double *nv = realloc(l->v, (size_t)cap * sizeof *nv);
+    if (nv) l->v = nv;
+    double *nh = nv ? realloc(l->h, (size_t)cap * sizeof *nh) : NULL;
+    if (!nh) return 1;
+    l->h = nh;
+    l->cap = cap;
+  }
+  l->v[l->n] = q->value;
+  l->h[l->n++] = q->value2;
+  return 0;
+}
+
+/* The locus of the first event @p kind of the period-N branch over 15-18 km/h at 80 mm, in
+ * speed x height over [h_lo, h_hi] mm, into <stem>.csv. */
+static int locus_into(paper *p, locus *l, const char *stem, const hd_vehicle_params *vp,
+                      const hd_road_params *rp, int period, int kind, double h_lo, double h_hi) {
+  char path[1024], fn[256];
+  snprintf(fn, sizeof fn, "%s.csv", stem);
+  if (hd_outfile_open(&l->csv, path_in(p, fn, path, sizeof path), "paper", p->err, p->errlen))
+    return 1;
+  hd_csv_header(l->csv.fp, cli_locus_cols, CLI_CONT_NCOLS + 1); /* as continue --locus */
+  hd_cont_opts co;
+  hd_cont_opts_default(&co);
+  co.from = 15.0;
+  co.to = 18.0;
+  co.period = period;
+  co.transient = p->o->transient;
+  co.curve = kind;
+  co.param2 = HD_PARAM_HEIGHT;
+  co.from2 = h_lo;
+  co.to2 = h_hi;
+  hd_cont_result cr;
+  char err[256];
+  l->status = hd_continue(vp, rp, &p->o->sc, &co, on_locus, l, &cr, err, sizeof err);
+  return hd_outfile_commit(&l->csv, "paper", p->err, p->errlen);
+}
+
+typedef struct loci_fig {
+  const locus *pd, *fold;
+} loci_fig;
+
+static int draw_loci(paper *p, const char *path, void *vctx) {
+  const loci_fig *lf = vctx;
+  hd_fig_series s[2];
+  memset(s, 0, sizeof s);
+  s[0].name = "period doubling of the period-1 orbit";
+  s[0].x = lf->pd->v, s[0].y = lf->pd->h, s[0].n = (size_t)lf->pd->n, s[0].style = HD_FIG_LINE;
+  s[0].color = 0;
+  s[1].name = "fold of the period-2 orbit";
+  s[1].x = lf->fold->v, s[1].y = lf->fold->h, s[1].n = (size_t)lf->fold->n;
+  s[1].style = HD_FIG_LINE, s[1].color = 1, s[1].dashed = 1;
+  hd_fig_panel pn;
+  memset(&pn, 0, sizeof pn);
+  pn.s = s;
+  pn.ns = lf->fold->n > 1 ? 2 : 1;
+  pn.ylabel = "hump height H (mm)";
+  pn.ylo = pn.yhi = NAN;
+  pn.legend = 1;
+  hd_fig_opts fo;
+  hd_fig_opts_default(&fo);
+  fo.title = "Where the period doubling lies in speed and height (symmetric damper, lift-off)";
+  char sub[512];
+  snprintf(sub, sizeof sub,
+           "S = %g mm, S#d0#u = %g mm; each event found at 80 mm on the branch from 15 km/h, "
+           "then followed in speed and height",
+           1e3 * p->o->rp.width, 1e3 * p->o->rp.gap);
+  fo.subtitle = sub;
+  fo.xlabel = "speed V (km/h)";
+  return hd_fig_stack(path, &fo, &pn, 1, p->err, p->errlen) != HD_OK;
+}
+
 /* everything paper_run computes (on the heap: the three speed runs alone take 0.5 MB) */
 typedef struct results {
   hd_road_params base, wide, dutyw, dutyp, ign; /* Figs. 3; 7; 8 (S kept, L kept); ignore */
@@ -890,6 +975,7 @@ typedef struct results {
   branch pd80; /* and, beyond the paper, the symmetric damper with lift-off over 80 mm:
                   its period doubling and the period-2 branch born there */
   hd_road_params r80;
+  locus lpd, lfold; /* the doubling's locus in speed x height; the period-2 fold's */
   hd_design_config dc;
   paper_claim cl[20];
   char verdict[20][128]; /* the verdict column: paper_verdict_text, or undecided (quick) */
@@ -910,6 +996,10 @@ static void results_free(results *R) {
   free(R->pd80.v);
   free(R->pd80.mu);
   free(R->pd80.per);
+  free(R->lpd.v);
+  free(R->lpd.h);
+  free(R->lfold.v);
+  free(R->lfold.h);
   free(R);
 }
 
@@ -1057,7 +1147,14 @@ static int stage_stability(paper *p, results *R) {
   v80.tire_liftoff = 1;
   R->r80 = R->base;
   R->r80.height = 0.080;
-  return continue_into(p, &R->pd80, "stability_pd80", &v80, &R->r80, 15.0, 18.0, 1);
+  if (continue_into(p, &R->pd80, "stability_pd80", &v80, &R->r80, 15.0, 18.0, 1)) return 1;
+  if (locus_into(p, &R->lpd, "stability_pd_locus", &v80, &R->r80, 1, HD_CONT_PD, 60.0, 100.0) ||
+      locus_into(p, &R->lfold, "stability_fold_locus", &v80, &R->r80, 2, HD_CONT_FOLD, 70.0,
+                 90.0))
+    return 1;
+  if (R->lpd.n < 2) return 0; /* reported as not found */
+  loci_fig lf = {&R->lpd, &R->lfold};
+  return both_formats(p, "stability_loci", draw_loci, &lf);
 }
 
 static int stage_design(paper *p, results *R) {
@@ -1282,6 +1379,43 @@ static void report_design_top(hd_report *r, const design_acc *dacc) {
   free(sorted);
 }
 
+/* The loci of the doubling and of the period-2 fold in speed x height. */
+static void report_loci(hd_report *r, const results *R) {
+  const locus *a = &R->lpd, *b = &R->lfold;
+  if (a->n < 2) {
+    hd_report_para(r, "The period doubling's locus in speed and height could not be followed "
+                      "(%s).",
+                   hd_strerror(a->status));
+    return;
+  }
+  long imin = 0, itop = 0;
+  for (long i = 1; i < a->n; ++i)
+    if (a->v[i] < a->v[imin]) imin = i;
+  for (long i = 1; i < b->n; ++i)
+    if (b->h[i] > b->h[itop]) itop = i;
+  /* the doubling's locus at the height where the fold locus turns, by linear interpolation
+   * between its points on either side of that height */
+  double vat = NAN;
+  for (long i = 1; b->n > 0 && i < a->n; ++i)
+    if ((a->h[i - 1] - b->h[itop]) * (a->h[i] - b->h[itop]) <= 0.0 && a->h[i] != a->h[i - 1])
+      vat = a->v[i - 1] + (a->v[i] - a->v[i - 1]) * (b->h[itop] - a->h[i - 1]) /
+                              (a->h[i] - a->h[i - 1]);
+  hd_report_para(r,
+                 "Where in speed and height? The period doubling followed in both (humpdyn "
+                 "continue --locus pd --param2 height, 60-100 mm; stability_pd_locus.csv) "
+                 "has its least speed, %.4f km/h, at %.2f mm: a higher or a lower hump "
+                 "doubles the period only at a higher speed. The fold of the period-2 orbit "
+                 "(humpdyn continue --period 2 --locus fold, 70-90 mm; "
+                 "stability_fold_locus.csv) rises to %.2f mm at %.4f km/h and turns back there "
+                 "on the other phase of the same orbit; the doubling's locus is at %.4f km/h at "
+                 "that height. Below it the two loci bound the speeds where period 1 and period "
+                 "2 coexist; where they meet the doubling turns from subcritical to "
+                 "supercritical (docs/physics.md 9.2a).",
+                 a->v[imin], a->h[imin], b->n ? b->h[itop] : NAN, b->n ? b->v[itop] : NAN, vat);
+  hd_report_figure(r, "stability_loci.png", "stability_loci.svg",
+                   "the period doubling's locus and the period-2 fold's, speed against height");
+}
+
 static void report_stability(paper *p, const results *R) {
   const branch *b = &R->br;
   hd_report *r = p->rep;
@@ -1315,16 +1449,26 @@ static void report_stability(paper *p, const results *R) {
   }
   char evs[1024] = "";
   size_t used = 0;
+  long ngraze = 0;
   for (int i = 0; i < c->nev && used + 1 < sizeof evs; ++i) {
+    if (c->ev_kind[i] == HD_CONT_GRAZE) { /* counted, not listed */
+      ngraze++;
+      continue;
+    }
     int k = snprintf(evs + used, sizeof evs - used, "%s%s of the period-%d orbit at %.5f km/h",
-                     i ? "; " : "", c->ev_kind[i] == HD_CONT_PD     ? "period doubling"
-                                    : c->ev_kind[i] == HD_CONT_FOLD ? "fold"
-                                    : c->ev_kind[i] == HD_CONT_NS   ? "Neimark-Sacker point"
-                                                                    : "change of validity",
+                     used ? "; " : "", c->ev_kind[i] == HD_CONT_PD     ? "period doubling"
+                                       : c->ev_kind[i] == HD_CONT_FOLD ? "fold"
+                                       : c->ev_kind[i] == HD_CONT_NS   ? "Neimark-Sacker point"
+                                                                       : "change of validity",
                      c->ev_per[i], c->ev_v[i]);
     if (k < 0) break;
     used += (size_t)k;
   }
+  if (ngraze > 0 && used + 1 < sizeof evs)
+    snprintf(evs + used, sizeof evs - used,
+             "%s%ld grazes (an orbit starts or stops touching a switching surface: tire "
+             "lift-off, a damper's switch; listed in stability_pd80.csv)",
+             used ? "; and " : "", ngraze);
   hd_report_para(r,
                  "Does a variant of the paper's model double its period, the road to chaos "
                  "that regions B and C would suggest? With the symmetric damper (c1 w + c2 "
@@ -1339,6 +1483,7 @@ static void report_stability(paper *p, const results *R) {
   hd_report_figure(r, "stability_pd80.png", "stability_pd80.svg",
                    "|mu1| of the period-1 orbit and of the period-2 orbit born at its period "
                    "doubling (stability_pd80.csv)");
+  report_loci(r, R);
 }
 
 static void report_design(paper *p, const results *R) {
@@ -1487,7 +1632,10 @@ static int stage_report(paper *p, results *R) {
                          "continued period-1 orbit in the columns of humpdyn continue (value,period,"
                          "stable,mu1_abs,...,event,valid,...), stability_pd80.csv the same for the "
                          "symmetric damper with lift-off over 80 mm humps, with the period-2 "
-                         "branch.");
+                         "branch; stability_pd_locus.csv and stability_fold_locus.csv the "
+                         "loci of its period doubling and of the period-2 fold in speed and "
+                         "height, in the columns of humpdyn continue --locus (value,value2,"
+                         "period,...).");
   const char *dir = p->o->out_dir;
   if (hd_report_write(p->rep, dir, "report.md", "report.html", p->err, p->errlen)) return 1;
   if (!p->o->quiet)

@@ -88,6 +88,25 @@ done
 check "--quick: no claim left 'not confirmed' on unsettled evidence" \
   bash -c "! grep -E '^\| C' '$q/report.md' | grep -E '\| not confirmed \|\$' | grep -qE '[1-9][0-9]* unsettled'"
 
+# the loci beyond the paper (computed in full by --quick too): the period-2 fold's locus
+# turns back where it meets the period doubling's locus (the doubling turns supercritical
+# there); checked from the two CSV files, by interpolating the doubling's locus at the
+# fold locus's highest point
+check "--quick: the period-2 fold locus meets the period-doubling locus where it turns" \
+  /usr/bin/python3 - "$q/stability_pd_locus.csv" "$q/stability_fold_locus.csv" <<'PYEOF'
+import csv, sys
+pd = [(float(r['value']), float(r['value2'])) for r in csv.DictReader(open(sys.argv[1]))]
+fo = [(float(r['value']), float(r['value2'])) for r in csv.DictReader(open(sys.argv[2]))]
+vt, ht = max(fo, key=lambda p: p[1])
+vp = None
+for (v0, h0), (v1, h1) in zip(pd, pd[1:]):
+    if (h0 - ht) * (h1 - ht) <= 0 and h1 != h0:
+        vp = v0 + (v1 - v0) * (ht - h0) / (h1 - h0)
+print('fold locus turns at %.4f km/h, %.2f mm; the doubling there at %s km/h' % (vt, ht, vp))
+sys.exit(0 if vp is not None and abs(vp - vt) < 2e-3 and 80 < ht < 90 else 1)
+PYEOF
+check "--quick: the loci's figure" test -s "$q/stability_loci.png"
+
 # bad options: one error line, exit 2
 for args in "--points 1" "--points x" "--resolution 0" "--design-points 99" "--out-dir" \
   "--bogus" "--speed -5"; do
