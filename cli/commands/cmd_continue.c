@@ -198,6 +198,29 @@ static int diagram(cont_out *o, const hd_cont_opts *co) {
   return CLI_CONTINUE;
 }
 
+/* Draw @p np panels under @p title, the subtitle @p prefix and the road of the settings
+ * (with the speed when @p speed_too) and the solver; the x axis the parameter @p pi. */
+static int stack_figure(const cli_run *r, const char *title, const char *prefix, int speed_too,
+                        const hd_solver_config *sc, const hd_param_info *pi,
+                        const hd_fig_panel *pn, size_t np) {
+  hd_road_params rp;
+  hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
+  char road[400], sub[560], solver[128], err[512];
+  hd_fig_describe(road, sizeof road, &rp, speed_too, NULL, NULL);
+  snprintf(sub, sizeof sub, "%s%s; %s", prefix, road,
+           hd_fig_solver_text(sc, solver, sizeof solver));
+  hd_fig_opts fo;
+  hd_fig_opts_default(&fo);
+  fo.title = title;
+  fo.subtitle = sub;
+  fo.xlabel = pi->label;
+  if (hd_fig_stack(r->set.plot_path, &fo, pn, np, err, sizeof err) != HD_OK) {
+    cli_error("%s", err);
+    return CLI_EXIT_FAIL;
+  }
+  return CLI_CONTINUE;
+}
+
 /* The upper panel's lines: x_s at every section point of each orbit (a period-N orbit
  * has N), one polyline per section point j along the branch (a NaN between them), into
  * x / ys (stable and event points) / yu (unstable and event points), nph (n + 1) values
@@ -303,7 +326,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
     pn[1].hlines = &one;
     pn[1].nh = 1;
     const hd_param_info *pi = hd_param_info_get(co->param);
-    char title[160], sub[512], solver[128];
+    char title[160];
     if (co->switch_pd)
       snprintf(title, sizeof title,
                "humpdyn continue: the period-%d orbit and the branches of its period doublings, "
@@ -312,21 +335,7 @@ static int draw(const cont_out *o, const hd_cont_opts *co, const hd_solver_confi
     else
       snprintf(title, sizeof title, "humpdyn continue: the period-%d orbit against %s", co->period,
                pi->name);
-    hd_road_params rp;
-    hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
-    hd_fig_describe(sub, sizeof sub, &rp, strcmp(pi->name, "speed") != 0, NULL, NULL);
-    size_t used = strlen(sub);
-    snprintf(sub + used, sizeof sub - used, "; %s", hd_fig_solver_text(sc, solver, sizeof solver));
-    hd_fig_opts fo;
-    hd_fig_opts_default(&fo);
-    fo.title = title;
-    fo.subtitle = sub;
-    fo.xlabel = pi->label;
-    char err[512];
-    if (hd_fig_stack(r->set.plot_path, &fo, pn, 2, err, sizeof err) != HD_OK) {
-      cli_error("%s", err);
-      rc = CLI_EXIT_FAIL;
-    }
+    rc = stack_figure(r, title, "", strcmp(pi->name, "speed") != 0, sc, pi, pn, 2);
   }
   free(buf);
   free(pb);
@@ -365,28 +374,12 @@ static int draw_locus(const cont_out *o, const hd_cont_opts *co, const hd_solver
   pn.ylabel = p2->label;
   pn.ylo = pn.yhi = NAN;
   pn.legend = 1;
-  char title[160], sub[512], solver[128];
+  char title[160];
   snprintf(title, sizeof title, "humpdyn continue: the locus of the %s, %s against %s", what,
            p2->name, pi->name);
-  hd_road_params rp;
-  hd_settings_to_params(&r->set, NULL, &rp, NULL, NULL);
-  char base[400];
-  hd_fig_describe(base, sizeof base, &rp,
-                  strcmp(pi->name, "speed") != 0 && strcmp(p2->name, "speed") != 0, NULL, NULL);
-  snprintf(sub, sizeof sub, "from the base point %s", base);
-  size_t used = strlen(sub);
-  snprintf(sub + used, sizeof sub - used, "; %s", hd_fig_solver_text(sc, solver, sizeof solver));
-  hd_fig_opts fo;
-  hd_fig_opts_default(&fo);
-  fo.title = title;
-  fo.subtitle = sub;
-  fo.xlabel = pi->label;
-  char err[512];
-  int rc = CLI_CONTINUE;
-  if (hd_fig_stack(r->set.plot_path, &fo, &pn, 1, err, sizeof err) != HD_OK) {
-    cli_error("%s", err);
-    rc = CLI_EXIT_FAIL;
-  }
+  const int rc = stack_figure(r, title, "from the base point ",
+                              strcmp(pi->name, "speed") != 0 && strcmp(p2->name, "speed") != 0,
+                              sc, pi, &pn, 1);
   free(mark);
   return rc;
 }
