@@ -115,6 +115,16 @@ static int on_sec(void *ctx, long k, double t, const double *x) {
   return 0;
 }
 
+/* The case of the period doubling: the symmetric damper and tire lift-off over 80 mm humps
+ * (the paper's values otherwise). */
+static void pd80(hd_vehicle_params *vp, hd_road_params *rp) {
+  hd_vehicle_params_default(vp);
+  hd_road_params_default(rp);
+  vp->symmetric_damper = 1;
+  vp->tire_liftoff = 1;
+  rp->height = 0.08;
+}
+
 /* The distance from the period-1 orbit after 2000 periods over the distance at the start,
  * by a plain run from the orbit's point displaced by 1e-7 m in x_s. */
 static double growth(const hd_vehicle_params *vp, const hd_road_params *rp, double kmh) {
@@ -153,11 +163,7 @@ static void test_period_doubling(void **state) {
   (void)state;
   hd_vehicle_params vp;
   hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  vp.symmetric_damper = 1;
-  vp.tire_liftoff = 1;
-  rp.height = 0.08;
+  pd80(&vp, &rp);
   hd_solver_config cfg;
   hd_solver_config_default(&cfg);
   hd_cont_opts o;
@@ -248,11 +254,7 @@ static void test_switch_at_period_doubling(void **state) {
   (void)state;
   hd_vehicle_params vp;
   hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  vp.symmetric_damper = 1;
-  vp.tire_liftoff = 1;
-  rp.height = 0.08;
+  pd80(&vp, &rp);
   hd_solver_config cfg;
   hd_solver_config_default(&cfg);
   hd_cont_opts o;
@@ -378,11 +380,7 @@ static void test_pd_locus(void **state) {
   (void)state;
   hd_vehicle_params vp;
   hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  vp.symmetric_damper = 1;
-  vp.tire_liftoff = 1;
-  rp.height = 0.08;
+  pd80(&vp, &rp);
   static pts s;
   locus(&vp, &rp, 1, HD_CONT_PD, 15.0, 18.0, 60.0, 100.0, &s);
   /* three points far from the base height: the doubling located there alone */
@@ -416,11 +414,7 @@ static void test_fold_locus(void **state) {
   (void)state;
   hd_vehicle_params vp;
   hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  vp.symmetric_damper = 1;
-  vp.tire_liftoff = 1;
-  rp.height = 0.08;
+  pd80(&vp, &rp);
   static pts s;
   locus(&vp, &rp, 2, HD_CONT_FOLD, 15.0, 18.0, 75.0, 82.0, &s);
   double worst = 0.0;
@@ -495,11 +489,7 @@ static void test_graze(void **state) {
   (void)state;
   hd_vehicle_params vp;
   hd_road_params rp;
-  hd_vehicle_params_default(&vp);
-  hd_road_params_default(&rp);
-  vp.symmetric_damper = 1;
-  vp.tire_liftoff = 1;
-  rp.height = 0.08;
+  pd80(&vp, &rp);
   hd_solver_config cfg;
   hd_solver_config_default(&cfg);
   hd_cont_opts o;
