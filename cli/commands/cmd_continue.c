@@ -508,7 +508,7 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     } else if (cli_interrupted()) {
       cli_error("interrupted; no output written");
       rc = cli_interrupt_exit();
-    } else if (st == HD_EINVAL) {
+    } else if (st == HD_EINVAL && r.err[0]) {
       cli_error("%s", r.err);
       rc = CLI_EXIT_USAGE;
     } else if (st != HD_OK && res.points == 0 && o.curve && res.start.status == HD_OK) {

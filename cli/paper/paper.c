@@ -976,6 +976,9 @@ typedef struct results {
                   its period doubling and the period-2 branch born there */
   hd_road_params r80;
   locus lpd, lfold; /* the doubling's locus in speed x height; the period-2 fold's */
+  branch c86;        /* 86 mm, 18 -> 14 km/h with the switches (not in a quick run) */
+  hd_road_params r86;
+  hd_cont_result cr86;
   hd_design_config dc;
   paper_claim cl[20];
   char verdict[20][128]; /* the verdict column: paper_verdict_text, or undecided (quick) */
@@ -996,6 +999,9 @@ static void results_free(results *R) {
   free(R->pd80.v);
   free(R->pd80.mu);
   free(R->pd80.per);
+  free(R->c86.v);
+  free(R->c86.mu);
+  free(R->c86.per);
   free(R->lpd.v);
   free(R->lpd.h);
   free(R->lfold.v);
@@ -1113,9 +1119,11 @@ static int stage_scatter(paper *p, results *R) {
   return rc;
 }
 
-/* One continuation into branch b: CSV <stem>.csv, figure <stem>.png/.svg. */
+/* One continuation into branch b: CSV <stem>.csv, figure <stem>.png/.svg (@p cr: NULL, or
+ * the result, without the figure). */
 static int continue_into(paper *p, branch *b, const char *stem, const hd_vehicle_params *vp,
-                         const hd_road_params *rp, double from, double to, int switch_pd) {
+                         const hd_road_params *rp, double from, double to, int switch_pd,
+                         hd_cont_result *out) {
   b->p = p;
   b->rp = rp;
   char path[1024], fn[256];
@@ -1129,25 +1137,40 @@ static int continue_into(paper *p, branch *b, const char *stem, const hd_vehicle
   co.to = to;
   co.transient = p->o->transient;
   co.switch_pd = switch_pd;
+  if (out) { /* the steps of `humpdyn continue` with its default --points 31 */
+    co.ds = 1.0 / 30.0;
+    co.ds_max = 4.0 / 30.0;
+  }
   hd_cont_result cr;
   char err[256];
   b->status = hd_continue(vp, rp, &p->o->sc, &co, on_orbit, b, &cr, err, sizeof err);
   b->switches = cr.switches;
   if (hd_outfile_commit(&b->csv, "paper", p->err, p->errlen)) return 1;
+  if (out) {
+    *out = cr;
+    return 0;
+  }
   if (b->n < 2) return 0; /* reported as not found */
   return both_formats(p, stem, draw_branch, b);
 }
 
 static int stage_stability(paper *p, results *R) {
   stage(p, "Continuing the period-1 orbit (Floquet multipliers, period doublings)");
-  if (continue_into(p, &R->br, "stability_period1", &p->o->vp, &R->base, 40.0, 70.0, 0))
+  if (continue_into(p, &R->br, "stability_period1", &p->o->vp, &R->base, 40.0, 70.0, 0, NULL))
     return 1;
   hd_vehicle_params v80 = p->o->vp;
   v80.symmetric_damper = 1;
   v80.tire_liftoff = 1;
   R->r80 = R->base;
   R->r80.height = 0.080;
-  if (continue_into(p, &R->pd80, "stability_pd80", &v80, &R->r80, 15.0, 18.0, 1)) return 1;
+  if (continue_into(p, &R->pd80, "stability_pd80", &v80, &R->r80, 15.0, 18.0, 1, NULL)) return 1;
+  if (!p->o->quick) { /* 86 mm, 18 -> 14 km/h, with the switches: the cascade */
+    R->r86 = R->base;
+    R->r86.height = 0.086;
+    if (continue_into(p, &R->c86, "stability_cascade86", &v80, &R->r86, 18.0, 14.0, 1,
+                      &R->cr86))
+      return 1;
+  }
   if (locus_into(p, &R->lpd, "stability_pd_locus", &v80, &R->r80, 1, HD_CONT_PD, 60.0, 100.0) ||
       locus_into(p, &R->lfold, "stability_fold_locus", &v80, &R->r80, 2, HD_CONT_FOLD, 70.0,
                  90.0))
@@ -1416,6 +1439,47 @@ static void report_loci(hd_report *r, const results *R) {
                    "the period doubling's locus and the period-2 fold's, speed against height");
 }
 
+/* The cascade at 86 mm: the chain of doublings and the ratios of its intervals. */
+static void report_cascade(paper *p, hd_report *r, const results *R) {
+  if (p->o->quick) {
+    hd_report_para(r, "Above the meeting point, at 86 mm, the doublings go on (a cascade, "
+                      "stability_cascade86.csv): not computed in a quick run.");
+    return;
+  }
+  const hd_cont_result *c = &R->cr86;
+  char chain[768] = "", ratios[256] = "";
+  size_t used = 0;
+  for (int k = 0; k < c->ncascade && used + 1 < sizeof chain; ++k) {
+    int n = snprintf(chain + used, sizeof chain - used, "%s%.4f km/h (period %d to %d)",
+                     k ? ", " : "", c->cascade[k], c->cascade_period[k], 2 * c->cascade_period[k]);
+    if (n < 0) break;
+    used += (size_t)n;
+  }
+  double d[HD_CONT_MAX_CASCADE], e[HD_CONT_MAX_CASCADE];
+  const int nd = hd_cont_cascade_ratios(c->cascade, c->ncascade, c->locate_width, d, e);
+  used = 0;
+  for (int k = 0; k < nd && used + 1 < sizeof ratios; ++k) {
+    int n = snprintf(ratios + used, sizeof ratios - used, "%s%.3f +- %.3f", k ? ", " : "", d[k],
+                     e[k]);
+    if (n < 0) break;
+    used += (size_t)n;
+  }
+  int up = 0, down = 0;
+  for (int k = 1; k < c->ncascade; ++k)
+    up |= c->cascade[k] > c->cascade[k - 1], down |= c->cascade[k] < c->cascade[k - 1];
+  hd_report_para(r,
+                 "Above the meeting point the doublings go on. At 86 mm, continued from 18 down "
+                 "to 14 km/h with the switches (stability_cascade86.csv, %ld switches), the "
+                 "longest chain of doublings, each on the branch born at the one before, is: "
+                 "%s; it is %s in speed. The ratios of successive intervals, signed, with the "
+                 "bound their location gives: %s. Feigenbaum's 4.669 is the limit of a long, "
+                 "regular cascade, which a chain of this length cannot show (docs/physics.md "
+                 "9.2a, where a sweep from the paper's initial condition also finds chaotic "
+                 "motion at the lower speeds).",
+                 R->c86.switches, c->ncascade ? chain : "none",
+                 up && down ? "not monotone" : "monotone", nd ? ratios : "none (too few)");
+}
+
 static void report_stability(paper *p, const results *R) {
   const branch *b = &R->br;
   hd_report *r = p->rep;
@@ -1484,6 +1548,7 @@ static void report_stability(paper *p, const results *R) {
                    "|mu1| of the period-1 orbit and of the period-2 orbit born at its period "
                    "doubling (stability_pd80.csv)");
   report_loci(r, R);
+  report_cascade(p, r, R);
 }
 
 static void report_design(paper *p, const results *R) {

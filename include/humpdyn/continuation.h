@@ -28,7 +28,7 @@ extern "C" {
 #endif
 
 /** Samples a period of the switching functions for the graze test. */
-#define HD_CONT_GRAZE_SAMPLES 4000
+#define HD_CONT_GRAZE_SAMPLES 1000
 
 /** Most branch switches (switch_pd), and so the longest cascade. */
 #define HD_CONT_MAX_CASCADE 16

@@ -412,6 +412,10 @@ static int locate(const cont *c, const node *a, double ds, hd_cont_event e, node
   const size_t w = c->neq + 1;
   const tests ta = tests_of(&a->orbit);
   double lo = 0.0, hi = ds;
+  /* a graze to 1e-3 of the range at most: its sampling places it no closer anyway */
+  double width = c->o->locate > 0.0 ? c->o->locate : 1e-6 * fabs(c->range);
+  if (e == HD_CONT_GRAZE)
+    width = fmax(width, 1e-3 * fabs(c->range));
   node mid = *a;
   int have = 0;
   for (int it = 0; it < 60; ++it) {
@@ -429,8 +433,7 @@ static int locate(const cont *c, const node *a, double ds, hd_cont_event e, node
       hi = sm;
     else
       lo = sm;
-    if (fabs(hi - lo) * fabs(c->range) <=
-        (c->o->locate > 0.0 ? c->o->locate : 1e-6 * fabs(c->range)))
+    if (fabs(hi - lo) * fabs(c->range) <= width)
       break;
   }
   return have ? HD_OK : HD_ENOCONV;
@@ -615,7 +618,9 @@ static int follow(cont *c, node *a0, int switched, hd_cont_sink sink, void *ctx,
     int cr = out ? finish(c, &a, out, ystar[out] >= 1.0 ? 1.0 : 0.0, ds, &b)
                  : correct(c, ystar, a.t, ds, &b);
     if (cr != HD_OK) {
-      if (cr != HD_ENOCONV && cr != HD_ESTEPSIZE && cr != HD_EMAXSTEPS && cr != HD_EDIVERGED)
+      /* a failed correction (HD_EINVAL too: a run from a wild Newton iterate, the options
+       * were checked at the start) shortens the step; only an allocation failure ends */
+      if (cr == HD_ENOMEM || cr == HD_ESINK)
         return cr;
       ds *= 0.5;
       if (ds < o->ds_min)
