@@ -917,11 +917,18 @@ int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_
   res->locate_width = o->locate > 0.0 ? o->locate : 1e-6 * fabs(c.range);
   hd_model m;
   int rc = model_at(&c, o->from, c.base2, &m);
-  if (rc != HD_OK)
+  if (rc != HD_OK) {
+    hd_vehicle_params v = *vp;
+    hd_road_params r = *rp;
+    char why[200] = "";
+    hd_param_apply(o->param, o->from / c.info->user_div, o->keep, &v, &r);
+    if (o->curve)
+      hd_param_apply(o->param2, c.base2 / c.info2->user_div, o->keep, &v, &r);
+    hd_model_init(&m, &v, &r, why, sizeof why);
     return res->status = hd_fail(err, errlen, HD_EINVAL,
-                                 "continue: the model at --from %g is "
-                                 "invalid",
-                                 o->from);
+                                 "continue: the model at --from %g is invalid%s%s", o->from,
+                                 why[0] ? ": " : "", why);
+  }
   c.n = hd_model_dim(&m);
   c.neq = c.n;
   c.N = o->period;

@@ -141,6 +141,9 @@ expect_error_msg 2 "--locus with --switch-pd" "exclude each other" \
 expect_error_msg 2 "--locus of an unknown event" "--locus" continue --locus ns
 expect_error_msg 2 "--points2 is not an option of continue" "--points2" continue --points2 3
 
+expect_error_msg 2 "a parameter that cannot be continued (k1 < 0 at --from)" \
+  "the model at --from -5 is invalid: vehicle.k1 = -5" continue --param k1 --from -5 --to 100
+expect_error_msg 2 "an unknown parameter" "--param bogus" continue --param bogus
 expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
 expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
 expect_error_msg 2 "--period 0" "period 0" continue --period 0
