@@ -520,6 +520,12 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
                 o.period, o.from, res.start.why ? res.start.why : hd_strerror(st),
                 res.start.residual, res.start.iterations);
       rc = CLI_EXIT_FAIL;
+    } else if (st != HD_OK && o.curve) {
+      fprintf(stderr,
+              "humpdyn: warning: continue: the locus could not be followed to the edge of the "
+              "range in one direction (%s at the smallest step); the rows hold what was "
+              "followed\n",
+              hd_strerror(st));
     } else if (st != HD_OK) {
       fprintf(stderr,
               "humpdyn: warning: continue: the branch could not be continued past %s = %.6g "

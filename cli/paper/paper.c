@@ -1423,18 +1423,33 @@ static void report_loci(hd_report *r, const results *R) {
     if ((a->h[i - 1] - b->h[itop]) * (a->h[i] - b->h[itop]) <= 0.0 && a->h[i] != a->h[i - 1])
       vat = a->v[i - 1] + (a->v[i] - a->v[i - 1]) * (b->h[itop] - a->h[i - 1]) /
                               (a->h[i] - a->h[i - 1]);
+  char fold[768];
+  const int turns = b->n > 2 && itop > 0 && itop < b->n - 1 && b->h[itop] < 90.0 - 1e-6;
+  if (b->n < 2)
+    snprintf(fold, sizeof fold,
+             "The fold of the period-2 orbit could not be followed in speed and height (%s).",
+             hd_strerror(b->status));
+  else if (turns && isfinite(vat))
+    snprintf(fold, sizeof fold,
+             "The fold of the period-2 orbit (humpdyn continue --period 2 --locus fold, "
+             "70-90 mm; stability_fold_locus.csv) rises to %.2f mm at %.4f km/h and turns back "
+             "there on the other phase of the same orbit; the doubling's locus is at %.4f km/h "
+             "at that height. Below it the two loci bound the speeds where period 1 and "
+             "period 2 coexist; where they meet the doubling turns from subcritical to "
+             "supercritical (docs/physics.md 9.2a).",
+             b->h[itop], b->v[itop], vat);
+  else
+    snprintf(fold, sizeof fold,
+             "The fold of the period-2 orbit (humpdyn continue --period 2 --locus fold, "
+             "70-90 mm; stability_fold_locus.csv) reaches %.2f mm at %.4f km/h without turning "
+             "back inside the range followed%s.",
+             b->h[itop], b->v[itop], b->status == HD_OK ? "" : " (it could not be followed to the end)");
   hd_report_para(r,
                  "Where in speed and height? The period doubling followed in both (humpdyn "
                  "continue --locus pd --param2 height, 60-100 mm; stability_pd_locus.csv) "
                  "has its least speed, %.4f km/h, at %.2f mm: a higher or a lower hump "
-                 "doubles the period only at a higher speed. The fold of the period-2 orbit "
-                 "(humpdyn continue --period 2 --locus fold, 70-90 mm; "
-                 "stability_fold_locus.csv) rises to %.2f mm at %.4f km/h and turns back there "
-                 "on the other phase of the same orbit; the doubling's locus is at %.4f km/h at "
-                 "that height. Below it the two loci bound the speeds where period 1 and period "
-                 "2 coexist; where they meet the doubling turns from subcritical to "
-                 "supercritical (docs/physics.md 9.2a).",
-                 a->v[imin], a->h[imin], b->n ? b->h[itop] : NAN, b->n ? b->v[itop] : NAN, vat);
+                 "doubles the period only at a higher speed. %s",
+                 a->v[imin], a->h[imin], fold);
   hd_report_figure(r, "stability_loci.png", "stability_loci.svg",
                    "the period doubling's locus and the period-2 fold's, speed against height");
 }

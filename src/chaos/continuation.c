@@ -869,7 +869,10 @@ static int run_curve(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res,
   double bb[NMAX], cc[NMAX]; /* the start's bordering, for the second direction */
   memcpy(bb, c->bb, sizeof bb);
   memcpy(cc, c->cc, sizeof cc);
-  rc = follow(c, &back, 0, hold, &h, res, NULL, 0, NULL);
+  /* a direction that cannot be continued (HD_ENOCONV) ends there: its points are given,
+   * and the other direction is followed still; the result says it is incomplete */
+  const int rb = follow(c, &back, 0, hold, &h, res, NULL, 0, NULL);
+  rc = rb == HD_ENOCONV ? HD_OK : rb;
   memcpy(c->bb, bb, sizeof bb);
   memcpy(c->cc, cc, sizeof cc);
   for (long i = h.n - 1; rc == HD_OK && i >= 0; --i) {
@@ -882,7 +885,7 @@ static int run_curve(cont *c, hd_cont_sink sink, void *ctx, hd_cont_result *res,
     rc = emit(c, sink, ctx, &s0, kind, res);
   if (rc == HD_OK && !c->closed) /* a closed locus has been followed all round */
     rc = follow(c, &s0, 0, sink, ctx, res, NULL, 0, NULL);
-  return rc;
+  return rc == HD_OK && rb == HD_ENOCONV ? HD_ENOCONV : rc;
 }
 
 int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_solver_config *cfg,
