@@ -529,8 +529,9 @@ int cmd_continue(const cli_command *cmd, int argc, char **argv) {
     } else if (st != HD_OK) {
       fprintf(stderr,
               "humpdyn: warning: continue: the branch could not be continued past %s = %.6g "
-              "(%s at the smallest step); the rows end there\n",
-              hd_param_info_get(o.param)->name, res.stopped_at, hd_strerror(st));
+              "(%s at the smallest step%s%s); the rows end there\n",
+              hd_param_info_get(o.param)->name, res.stopped_at, hd_strerror(st),
+              r.err[0] ? "; " : "", r.err);
     }
   }
   if (rc == CLI_CONTINUE && r.set.plot_path && out.n > 0 && !out.locus &&

@@ -72,6 +72,7 @@ typedef struct cont {
   int stop_kept;             /* follow(): return at the first kept event */
   int closed;                /* follow(): the locus came back to its start */
   int branch, parent;        /* emit(): the branch followed and the one it was born on */
+  char *invalid;             /* the first message of a parameter value the model refuses */
 } cont;
 
 /* A point on the arc: the unknowns, the orbit there, the tangent. */
@@ -94,7 +95,12 @@ static int model_at(const cont *c, double value, double value2, hd_model *m) {
   hd_param_apply(c->o->param, value / c->info->user_div, c->o->keep, &vp, &rp);
   if (c->curve)
     hd_param_apply(c->o->param2, value2 / c->info2->user_div, c->o->keep, &vp, &rp);
-  return hd_model_init(m, &vp, &rp, NULL, 0) == HD_OK ? HD_OK : HD_EINVAL;
+  char why[200] = "";
+  if (hd_model_init(m, &vp, &rp, why, sizeof why) == HD_OK)
+    return HD_OK;
+  if (c->invalid && !c->invalid[0])
+    hd_fail(c->invalid, 200, HD_EINVAL, "%s", why);
+  return HD_EINVAL;
 }
 
 /* The section times of model m: (theta) T and (N + theta) T, as the stops are computed. */
@@ -939,11 +945,15 @@ int hd_continue(const hd_vehicle_params *vp, const hd_road_params *rp, const hd_
   hd_model_solver_config(&m, &c.cfg);
   c.w = hd_lyap_alloc(&c.cfg, c.n, (int)c.n, err, errlen);
   c.base = c.w ? hd_solver_alloc(&c.cfg, c.n, err, errlen) : NULL;
+  char invalid[200] = "";
+  c.invalid = invalid; /* from here on: the start was valid */
   rc = !c.base    ? HD_ENOMEM
        : o->curve ? run_curve(&c, sink, ctx, res, err, errlen)
                   : run(&c, sink, ctx, res, err, errlen);
   hd_solver_free(c.base);
   hd_lyap_free(c.w);
+  if (rc == HD_ENOCONV && res->points > 0 && invalid[0]) /* say why, where the model ends */
+    hd_fail(err, errlen, rc, "the model is not defined beyond: %s", invalid);
   res->status = rc;
   return rc;
 }

@@ -144,6 +144,13 @@ expect_error_msg 2 "--points2 is not an option of continue" "--points2" continue
 expect_error_msg 2 "a parameter that cannot be continued (k1 < 0 at --from)" \
   "the model at --from -5 is invalid: vehicle.k1 = -5" continue --param k1 --from -5 --to 100
 expect_error_msg 2 "an unknown parameter" "--param bogus" continue --param bogus
+rc=0
+"$HUMPDYN" continue --param k1 --from 12394 --to -5000 --out "$d/k1.csv" 2>"$d/k1.err" || rc=$?
+check "a branch that runs out of the model's range: exit 0, rows kept ($(wc -l <"$d/k1.csv") lines)" \
+  test "$rc" -eq 0 -a "$(wc -l <"$d/k1.csv")" -gt 5
+check "... and its warning names the key and its range" \
+  grep -q "warning: continue: the branch could not be continued past k1 = .*vehicle.k1 = .*> 0" \
+  "$d/k1.err"
 expect_error_msg 2 "--from equal to --to" "need two different ends" continue --from 50 --to 50
 expect_error_msg 2 "--points 1" "at least 2 points" continue --points 1
 expect_error_msg 2 "--period 0" "period 0" continue --period 0
