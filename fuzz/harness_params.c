@@ -151,6 +151,8 @@ int hd_fuzz_params(const uint8_t *data, size_t size) {
   hd_vehicle_params_default(&dv);
   hd_road_params_default(&dr);
   hd_solver_config_default(&dc);
+  vp = dv; /* every field set: those not fuzzed below keep their defaults */
+  rp = dr;
   vp.ms = take_double(&b, dv.ms);
   vp.mu = take_double(&b, dv.mu);
   vp.k1 = take_double(&b, dv.k1);
@@ -293,5 +295,24 @@ int hd_fuzz_params(const uint8_t *data, size_t size) {
       hd_fuzz_fail("HD_EDIVERGED without a reason", NULL);
   }
   hd_solver_free(s);
+  /* Another profile, from the bytes after all the above (the regression inputs keep their
+   * meaning): hd_model_init agrees with the profile's own road type, and an accepted road
+   * is sound (a sine row may have no gap: duty 1). */
+  rp.profile = (hd_road_profile)(take_u8(&b) % 3); /* 2: not a valid value */
+  rp.ramp = take_double(&b, dr.ramp);
+  rp.gap = take_double(&b, rp.gap);
+  const hd_road_type *rt = hd_road_type_of(rp.profile);
+  err[0] = '\0';
+  rr = rt ? hd_road_init(&road, rt, &rp, err, sizeof err) : HD_EINVAL;
+  check_err(rr, err, sizeof err);
+  err[0] = '\0';
+  rm = hd_model_init(&m, &vp, &rp, err, sizeof err);
+  check_err(rm, err, sizeof err);
+  if ((rm == HD_OK) != (rv == HD_OK && rr == HD_OK))
+    hd_fuzz_fail("hd_model_init disagrees with hd_vehicle_init + the profile's road init", err);
+  if (rr == HD_OK && !(isfinite(road.period) && road.period > 0 && isfinite(road.freq) &&
+                       road.duty > 0 &&
+                       (road.duty < 1 || (road.duty == 1 && rp.profile == HD_PROFILE_SINE))))
+    hd_fuzz_fail("an accepted profile has a bad period, frequency or duty", NULL);
   return 0;
 }
