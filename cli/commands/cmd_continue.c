@@ -62,32 +62,30 @@ static void section_points(const cont_out *o, const hd_cont_point *p, double *ph
   free(pts);
 }
 
+/* @p old reallocated to @p bytes; on failure (or after an earlier one, *fail set) the old
+ * block, with *fail set. */
+static void *grow_to(void *old, size_t bytes, int *fail) {
+  void *q = *fail ? NULL : realloc(old, bytes);
+  if (!q)
+    *fail = 1;
+  return q ? q : old;
+}
+#define GROW(ptr, count, fail) ((ptr) = grow_to((ptr), (count) * sizeof *(ptr), (fail)))
+
 static int keep_point(cont_out *o, const hd_cont_point *p) {
   if (o->n == o->cap) {
-    long cap = o->cap ? 2 * o->cap : 256;
-    double *v = realloc(o->v, (size_t)cap * sizeof *v);
-    if (v)
-      o->v = v;
-    double *v2 = v ? realloc(o->v2, (size_t)cap * sizeof *v2) : NULL;
-    if (v2)
-      o->v2 = v2;
-    double *xs = v2 ? realloc(o->xs, (size_t)cap * sizeof *xs) : NULL;
-    if (xs)
-      o->xs = xs;
-    double *mu = xs ? realloc(o->mu, (size_t)cap * sizeof *mu) : NULL;
-    if (mu)
-      o->mu = mu;
-    int *st = mu ? realloc(o->stable, (size_t)cap * sizeof *st) : NULL;
-    if (st)
-      o->stable = st;
-    int *ev = st ? realloc(o->ev, (size_t)cap * sizeof *ev) : NULL;
-    if (ev)
-      o->ev = ev;
-    double *ph = ev ? realloc(o->ph, (size_t)cap * PH_MAX * sizeof *ph) : NULL;
-    if (!ph)
+    const size_t cap = o->cap ? 2 * (size_t)o->cap : 256;
+    int fail = 0;
+    GROW(o->v, cap, &fail);
+    GROW(o->v2, cap, &fail);
+    GROW(o->xs, cap, &fail);
+    GROW(o->mu, cap, &fail);
+    GROW(o->stable, cap, &fail);
+    GROW(o->ev, cap, &fail);
+    GROW(o->ph, cap * PH_MAX, &fail);
+    if (fail)
       return -1;
-    o->ph = ph;
-    o->cap = cap;
+    o->cap = (long)cap;
   }
   o->v[o->n] = p->value;
   o->v2[o->n] = p->value2;
@@ -136,14 +134,12 @@ static int on_sample_point(void *ctx, const hd_point_result *p) {
     return 0;
   for (long k = 0; k < p->nsec; k++) {
     if (o->dn == o->dcap) {
-      size_t cap = o->dcap ? 2 * o->dcap : 4096;
-      double *v = realloc(o->dv, cap * sizeof *v);
-      if (v)
-        o->dv = v;
-      double *x = v ? realloc(o->dx, cap * sizeof *x) : NULL;
-      if (!x)
+      const size_t cap = o->dcap ? 2 * o->dcap : 4096;
+      int fail = 0;
+      GROW(o->dv, cap, &fail);
+      GROW(o->dx, cap, &fail);
+      if (fail)
         return -1;
-      o->dx = x;
       o->dcap = cap;
     }
     o->dv[o->dn] = p->value;
