@@ -16,16 +16,7 @@ T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 THREADS=${THREADS:-2}
 
-now_ms() { date +%s%3N; }
-# wall MS of one run of "$@" (output to files named by the caller)
-run_ms() {
-  local t0 t1
-  t0=$(now_ms)
-  "$@" >/dev/null 2>&1
-  t1=$(now_ms)
-  echo $((t1 - t0))
-}
-median3() { printf '%s\n' "$@" | sort -n | sed -n 2p; }
+source "$(dirname "$0")/lib.bash"
 
 # max |a - b| of numeric column C (1-based) between two CSVs with the same rows
 maxdiff() {

@@ -25,15 +25,7 @@ trap 'rm -rf "$T"' EXIT
 THREADS=${THREADS:-2}
 PD=(--height 80 --set vehicle.symmetric_damper=true --set vehicle.tire_liftoff=true)
 
-now_ms() { date +%s%3N; }
-run_ms() {
-  local t0 t1
-  t0=$(now_ms)
-  "$@" >/dev/null 2>&1
-  t1=$(now_ms)
-  echo $((t1 - t0))
-}
-median3() { printf '%s\n' "$@" | sort -n | sed -n 2p; }
+source "$(dirname "$0")/lib.bash"
 sec() { awk -v m="$1" 'BEGIN { printf "%.2f", m / 1000 }'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.0f", b / a }'; }
 
